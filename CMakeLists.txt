@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.16)
+project(stereovo VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(STEREOVO_BUILD_TESTS "Build the unit and integration tests" ON)
+option(STEREOVO_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(STEREOVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STEREOVO_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(STEREOVO_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(STEREOVO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(Ceres 2.0 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(GNUInstallDirs)
+set(STEREOVO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/stereovo)
+
+# One library per folder; the public headers live beside the sources.
+function(stereovo_library name folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
+  file(GLOB hdrs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.h)
+  add_library(${name} ${srcs} ${hdrs})
+  add_library(stereovo::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/stereovo>)
+  install(FILES ${hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stereovo/${folder})
+  install(TARGETS ${name} EXPORT stereovoTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+stereovo_library(stereovo_core core)
+target_link_libraries(stereovo_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
+target_include_directories(stereovo_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+stereovo_library(stereovo_frontend frontend)
+target_link_libraries(stereovo_frontend PUBLIC stereovo_core)
+
+stereovo_library(stereovo_backend backend)
+target_link_libraries(stereovo_backend PUBLIC stereovo_frontend Ceres::ceres)
+
+file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
+add_executable(stereovo ${app_srcs})
+target_link_libraries(stereovo PRIVATE stereovo_backend)
+install(TARGETS stereovo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Installable CMake package: find_package(stereovo) gives stereovo::stereovo_core etc.
+include(CMakePackageConfigHelpers)
+install(EXPORT stereovoTargets NAMESPACE stereovo:: DESTINATION ${STEREOVO_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/stereovoConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/stereovoConfig.cmake
+  INSTALL_DESTINATION ${STEREOVO_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/stereovoConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stereovoConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/stereovoConfigVersion.cmake
+  DESTINATION ${STEREOVO_INSTALL_CMAKEDIR})
+
+if(STEREOVO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STEREOVO_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(tests/bench)
+  endif()
+endif()

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace cv {
+class FileStorage;
+}
+
+namespace stereovo {
+
+// Typed access to a YAML configuration (read with cv::FileStorage). Keys are dotted paths into
+// nested maps ("features.max_features"). Every Get() marks its key as known; after all the
+// components have read their keys, RejectUnknownKeys() names any key nobody asked for, so a typo
+// never passes silently. A key that is absent leaves the default in place. Type errors throw
+// InputError naming the file and the key.
+class ConfigReader {
+ public:
+  ConfigReader();  // empty configuration: every Get() keeps the default
+  ~ConfigReader();
+  ConfigReader(ConfigReader&&) noexcept;
+  ConfigReader& operator=(ConfigReader&&) noexcept;
+
+  // Throws InputError when the file is missing or is not valid YAML.
+  static ConfigReader FromFile(const std::string& path);
+
+  void Get(const std::string& key, int* value);
+  void Get(const std::string& key, double* value);
+  void Get(const std::string& key, bool* value);
+  void Get(const std::string& key, std::string* value);
+  // A string that must be one of `allowed`.
+  void GetChoice(const std::string& key, const std::vector<std::string>& allowed,
+                 std::string* value);
+
+  void RejectUnknownKeys() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  // Returns the node's scalar text or number, or false when the key is absent.
+  bool Find(const std::string& key, std::string* text, bool* is_number, double* number);
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+
+  std::string path_;
+  std::unique_ptr<cv::FileStorage> storage_;
+  std::set<std::string> known_;
+};
+
+// Formats "<config file>: key 'name': message" and throws InputError; for Options::Validate().
+[[noreturn]] void ThrowConfigError(const std::string& key, const std::string& message);
+
+}  // namespace stereovo

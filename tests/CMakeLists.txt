@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per area; each file in the folder is one component's tests.
+function(stereovo_test_suite name folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE stereovo_backend GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    STEREOVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STEREOVO_BINARY="$<TARGET_FILE:stereovo>")
+  add_dependencies(${name} stereovo)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+stereovo_test_suite(test_core core)
+stereovo_test_suite(test_frontend frontend)
+stereovo_test_suite(test_backend backend)
+stereovo_test_suite(test_integration integration)

@@ -1,0 +1,51 @@
+#pragma once
+
+#include <string>
+
+namespace stereovo::test {
+
+// Absolute path of the project's source tree and of the built stereovo binary.
+std::string SourceDir();
+std::string StereovoBinary();
+
+// ../shared/data relative to the project root.
+std::string SharedDataDir();
+
+// True when `path` exists. Otherwise: under CI=true the calling test fails; elsewhere it is
+// skipped with a visible message. Use as: if (!RequireSharedData(p)) GTEST_SKIP() << ...;
+bool SharedDataAvailable(const std::string& path);
+
+// A fresh, empty temporary folder removed when the object goes out of scope.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+// Runs a shell command line; returns the exit status and fills the combined stdout+stderr.
+int RunShell(const std::string& command, std::string* output);
+
+}  // namespace stereovo::test
+
+// Skips (or, under CI=true, fails) the current test when shared data is missing.
+#define STEREOVO_REQUIRE_SHARED_DATA(path)                                             \
+  do {                                                                                 \
+    if (!::stereovo::test::SharedDataAvailable(path)) {                                \
+      if (::stereovo::test::InCi()) {                                                  \
+        FAIL() << "shared data missing under CI=true: " << (path);                     \
+      } else {                                                                         \
+        GTEST_SKIP() << "shared data not found, test skipped: " << (path);             \
+      }                                                                                \
+    }                                                                                  \
+  } while (0)
+
+namespace stereovo::test {
+bool InCi();
+}
