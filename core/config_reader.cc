@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <sstream>
 
@@ -24,13 +25,24 @@ ConfigReader ConfigReader::FromFile(const std::string& path) {
   ConfigReader reader;
   reader.path_ = path;
   reader.storage_ = std::make_unique<cv::FileStorage>();
+  // cv::FileStorage insists on the "%YAML:1.0" directive; plain YAML files get it prepended.
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (!in.good() && !in.eof()) ThrowInputError(path, 0, "cannot read configuration file");
+  std::string text = buffer.str();
+  if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
+  if (text.find_first_not_of(" \t\r\n", text.find('\n')) == std::string::npos) {
+    reader.storage_.reset();  // only the directive: an empty configuration
+    return reader;
+  }
   try {
-    // FORMAT_YAML: the file may or may not start with the "%YAML:1.0" directive.
-    if (!reader.storage_->open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML)) {
+    if (!reader.storage_->open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |
+                                         cv::FileStorage::FORMAT_YAML)) {
       ThrowInputError(path, 0, "cannot read configuration file");
     }
   } catch (const cv::Exception& e) {
-    ThrowInputError(path, 0, "not valid YAML: " + e.msg);
+    ThrowInputError(path, 0, "not valid YAML: " + e.err);
   }
   const cv::FileNode root = reader.storage_->root();
   if (!root.empty() && !root.isMap() && !root.isNone()) {

@@ -1,0 +1,58 @@
+#include "backend/odometry_options.h"
+
+#include "core/config_reader.h"
+#include "core/error.h"
+
+namespace stereovo {
+
+void KeyframeOptions::Read(ConfigReader* config) {
+  config->Get("keyframes.min_tracked_ratio", &min_tracked_ratio);
+  config->Get("keyframes.min_tracked", &min_tracked);
+  config->Get("keyframes.max_frames_between", &max_frames_between);
+  config->Get("keyframes.max_distance_m", &max_distance_m);
+}
+
+void KeyframeOptions::Validate() const {
+  if (!(min_tracked_ratio >= 0.0 && min_tracked_ratio <= 1.0)) {
+    ThrowConfigError("keyframes.min_tracked_ratio", "must be in [0, 1]");
+  }
+  if (min_tracked < 0 || min_tracked > 10000) ThrowConfigError("keyframes.min_tracked", "must be in [0, 10000]");
+  if (max_frames_between < 1 || max_frames_between > 1000) {
+    ThrowConfigError("keyframes.max_frames_between", "must be in [1, 1000]");
+  }
+  if (!(max_distance_m > 0.0 && max_distance_m <= 1000.0)) {
+    ThrowConfigError("keyframes.max_distance_m", "must be in (0, 1000]");
+  }
+}
+
+void OdometryOptions::Read(ConfigReader* config) {
+  config->GetChoice("odometry.mode", {"pnp", "ba"}, &mode);
+  int seed_value = static_cast<int>(seed);
+  config->Get("odometry.seed", &seed_value);
+  if (seed_value < 0) ThrowConfigError("odometry.seed", "must be >= 0");
+  seed = static_cast<uint64_t>(seed_value);
+  frontend.Read(config);
+  keyframes.Read(config);
+}
+
+void OdometryOptions::Validate() const {
+  if (mode != "pnp" && mode != "ba") ThrowConfigError("odometry.mode", "must be pnp or ba");
+  frontend.Validate();
+  keyframes.Validate();
+}
+
+OdometryOptions LoadOdometryOptions(const std::string& path) {
+  OdometryOptions options;
+  ConfigReader config = path.empty() ? ConfigReader() : ConfigReader::FromFile(path);
+  options.Read(&config);
+  config.RejectUnknownKeys();
+  try {
+    options.Validate();
+  } catch (const InputError& e) {
+    if (path.empty()) throw;
+    throw InputError(path + ": " + e.what());
+  }
+  return options;
+}
+
+}  // namespace stereovo

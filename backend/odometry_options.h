@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "frontend/frontend.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+// When a tracked frame becomes a keyframe (its stereo points then extend the map).
+struct KeyframeOptions {
+  double min_tracked_ratio = 0.5;  // of the inliers the current reference had when created
+  int min_tracked = 100;           // absolute floor of tracked inliers
+  int max_frames_between = 2;
+  double max_distance_m = 5.0;  // distance travelled since the reference keyframe
+
+  void Read(ConfigReader* config);
+  void Validate() const;
+};
+
+struct OdometryOptions {
+  std::string mode = "ba";  // pnp (frontend only) | ba (with the sliding-window backend)
+  uint64_t seed = 1;
+  FrontendOptions frontend;
+  KeyframeOptions keyframes;
+
+  void Read(ConfigReader* config);
+  void Validate() const;
+};
+
+// Reads a YAML configuration into the options (defaults for absent keys), rejecting unknown
+// keys, wrong types and out-of-range values with the file and key in the message. An empty
+// path gives the defaults.
+OdometryOptions LoadOdometryOptions(const std::string& path);
+
+}  // namespace stereovo

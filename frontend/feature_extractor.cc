@@ -1,0 +1,194 @@
+#include "frontend/feature_extractor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/config_reader.h"
+
+namespace stereovo {
+
+void FeatureOptions::Read(ConfigReader* config) {
+  config->GetChoice("features.type", {"orb", "sift", "fast_orb"}, &type);
+  config->Get("features.max_features", &max_features);
+  config->Get("features.scale_factor", &scale_factor);
+  config->Get("features.levels", &levels);
+  config->Get("features.fast_threshold", &fast_threshold);
+  config->Get("features.min_fast_threshold", &min_fast_threshold);
+  config->Get("features.grid_cols", &grid_cols);
+  config->Get("features.grid_rows", &grid_rows);
+  config->Get("features.border_px", &border_px);
+  config->Get("features.overlap_margin_px", &overlap_margin_px);
+}
+
+void FeatureOptions::Validate() const {
+  if (type != "orb" && type != "sift" && type != "fast_orb") {
+    ThrowConfigError("features.type", "must be orb, sift or fast_orb");
+  }
+  if (max_features < 50 || max_features > 100000) {
+    ThrowConfigError("features.max_features", "must be in [50, 100000]");
+  }
+  if (!(scale_factor > 1.0 && scale_factor <= 2.0)) {
+    ThrowConfigError("features.scale_factor", "must be in (1, 2]");
+  }
+  if (levels < 1 || levels > 16) ThrowConfigError("features.levels", "must be in [1, 16]");
+  if (fast_threshold < 1 || fast_threshold > 200) {
+    ThrowConfigError("features.fast_threshold", "must be in [1, 200]");
+  }
+  if (min_fast_threshold < 1 || min_fast_threshold > fast_threshold) {
+    ThrowConfigError("features.min_fast_threshold", "must be in [1, features.fast_threshold]");
+  }
+  if (grid_cols < 1 || grid_cols > 100) ThrowConfigError("features.grid_cols", "must be in [1, 100]");
+  if (grid_rows < 1 || grid_rows > 100) ThrowConfigError("features.grid_rows", "must be in [1, 100]");
+  if (border_px < 0 || border_px > 200) ThrowConfigError("features.border_px", "must be in [0, 200]");
+  if (overlap_margin_px < 0 || overlap_margin_px > 1000) {
+    ThrowConfigError("features.overlap_margin_px", "must be in [0, 1000]");
+  }
+}
+
+std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypoints,
+                                          const cv::Size& image_size, int grid_cols,
+                                          int grid_rows, int max_keypoints) {
+  if (static_cast<int>(keypoints.size()) <= max_keypoints) return keypoints;
+  const int cells = grid_cols * grid_rows;
+  std::vector<std::vector<int>> cell_members(cells);
+  for (int i = 0; i < static_cast<int>(keypoints.size()); ++i) {
+    const cv::Point2f& p = keypoints[i].pt;
+    const int cx = std::clamp(static_cast<int>(p.x * grid_cols / image_size.width), 0, grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(p.y * grid_rows / image_size.height), 0, grid_rows - 1);
+    cell_members[cy * grid_cols + cx].push_back(i);
+  }
+  // Strongest first within each cell; ties broken by index for determinism.
+  auto stronger = [&](int a, int b) {
+    if (keypoints[a].response != keypoints[b].response) {
+      return keypoints[a].response > keypoints[b].response;
+    }
+    return a < b;
+  };
+  for (auto& m : cell_members) std::sort(m.begin(), m.end(), stronger);
+  const int quota = std::max(1, max_keypoints / cells);
+  std::vector<int> kept;
+  std::vector<int> rest;
+  for (const auto& m : cell_members) {
+    for (size_t j = 0; j < m.size(); ++j) (static_cast<int>(j) < quota ? kept : rest).push_back(m[j]);
+  }
+  if (static_cast<int>(kept.size()) > max_keypoints) {
+    std::sort(kept.begin(), kept.end(), stronger);
+    kept.resize(max_keypoints);
+  } else {
+    std::sort(rest.begin(), rest.end(), stronger);
+    const size_t extra = std::min(rest.size(), static_cast<size_t>(max_keypoints) - kept.size());
+    kept.insert(kept.end(), rest.begin(), rest.begin() + static_cast<long>(extra));
+  }
+  std::sort(kept.begin(), kept.end());
+  std::vector<cv::KeyPoint> out;
+  out.reserve(kept.size());
+  for (int i : kept) out.push_back(keypoints[i]);
+  return out;
+}
+
+FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(options) {
+  options_.Validate();
+  if (options_.type == "sift") {
+    // Detect more than needed so bucketing can spread them.
+    detector_ = cv::SIFT::create(options_.max_features * 2);
+    describer_ = detector_;
+  } else {
+    // ORB's own detector over-detects, bucketing keeps max_features spread over the image.
+    auto orb = cv::ORB::create(options_.max_features * 2, static_cast<float>(options_.scale_factor),
+                               options_.levels, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31,
+                               options_.fast_threshold);
+    detector_ = orb;
+    describer_ = orb;
+  }
+}
+
+std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& image,
+                                                              const cv::Rect& roi) const {
+  // FAST on each pyramid level, cell by cell, with a lower threshold where a cell is empty;
+  // keypoints carry octave, size and angle so ORB descriptors can be computed on them.
+  std::vector<cv::KeyPoint> all;
+  cv::Mat level_img = image;
+  double scale = 1.0;
+  const int levels = options_.levels;
+  const int per_level_cells_x = options_.grid_cols;
+  const int per_level_cells_y = options_.grid_rows;
+  for (int level = 0; level < levels; ++level) {
+    if (level > 0) {
+      scale *= options_.scale_factor;
+      cv::resize(image, level_img,
+                 cv::Size(cvRound(image.cols / scale), cvRound(image.rows / scale)), 0, 0,
+                 cv::INTER_LINEAR);
+    }
+    const cv::Rect level_roi(cvRound(roi.x / scale), cvRound(roi.y / scale),
+                             cvRound(roi.width / scale), cvRound(roi.height / scale));
+    if (level_roi.width < 32 || level_roi.height < 32) break;
+    const int cx = std::max(1, per_level_cells_x >> level);
+    const int cy = std::max(1, per_level_cells_y >> (level / 2));
+    for (int gy = 0; gy < cy; ++gy) {
+      for (int gx = 0; gx < cx; ++gx) {
+        const int x0 = level_roi.x + gx * level_roi.width / cx;
+        const int x1 = level_roi.x + (gx + 1) * level_roi.width / cx;
+        const int y0 = level_roi.y + gy * level_roi.height / cy;
+        const int y1 = level_roi.y + (gy + 1) * level_roi.height / cy;
+        // Pad by 3 px so FAST's circle sees the neighbours at the cell border.
+        const cv::Rect cell(std::max(0, x0 - 3), std::max(0, y0 - 3),
+                            std::min(level_img.cols, x1 + 3) - std::max(0, x0 - 3),
+                            std::min(level_img.rows, y1 + 3) - std::max(0, y0 - 3));
+        std::vector<cv::KeyPoint> kps;
+        cv::FAST(level_img(cell), kps, options_.fast_threshold, true);
+        if (kps.empty()) cv::FAST(level_img(cell), kps, options_.min_fast_threshold, true);
+        for (cv::KeyPoint& kp : kps) {
+          const float x = kp.pt.x + static_cast<float>(cell.x);
+          const float y = kp.pt.y + static_cast<float>(cell.y);
+          if (x < x0 || x >= x1 || y < y0 || y >= y1) continue;
+          kp.pt = cv::Point2f(static_cast<float>(x * scale), static_cast<float>(y * scale));
+          kp.octave = level;
+          kp.size = static_cast<float>(31.0 * scale);
+          all.push_back(kp);
+        }
+      }
+    }
+  }
+  return all;
+}
+
+FeatureSet FeatureExtractor::Extract(const cv::Mat& image, CameraSide side) const {
+  const int b = options_.border_px;
+  const int margin = options_.overlap_margin_px;
+  const int x0 = b + (side == CameraSide::kLeft ? margin : 0);
+  const int x1 = image.cols - b - (side == CameraSide::kRight ? margin : 0);
+  const int y0 = b;
+  const int y1 = image.rows - b;
+  FeatureSet out;
+  if (x1 - x0 < 32 || y1 - y0 < 32) return out;
+  const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
+
+  std::vector<cv::KeyPoint> kps;
+  if (options_.type == "fast_orb") {
+    kps = DetectFastPyramid(image, roi);
+  } else {
+    cv::Mat mask = cv::Mat::zeros(image.size(), CV_8U);
+    mask(roi).setTo(255);
+    detector_->detect(image, kps, mask);
+  }
+  kps = BucketKeypoints(kps, image.size(), options_.grid_cols, options_.grid_rows,
+                        options_.max_features);
+  describer_->compute(image, kps, out.descriptors);
+  if (options_.type == "sift") {
+    // SIFT packs octave, layer and scale into kp.octave; keep the octave only (the upsampled
+    // octave -1 counts as 0), so that octave means the same for every detector.
+    for (cv::KeyPoint& kp : kps) {
+      int octave = kp.octave & 255;
+      if (octave >= 128) octave -= 256;
+      kp.octave = std::max(0, octave);
+    }
+  }
+  out.keypoints = std::move(kps);
+  if (out.descriptors.rows != static_cast<int>(out.keypoints.size())) out.keypoints.clear();
+  return out;
+}
+
+}  // namespace stereovo

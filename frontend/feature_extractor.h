@@ -1,0 +1,62 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+namespace stereovo {
+
+class ConfigReader;
+
+struct FeatureOptions {
+  std::string type = "fast_orb";  // orb | sift | fast_orb
+  int max_features = 2000;   // per image, after bucketing
+  double scale_factor = 1.2;  // image pyramid (orb, fast_orb)
+  int levels = 8;
+  int fast_threshold = 20;  // orb, fast_orb
+  int min_fast_threshold = 7;  // fast_orb: retried in cells where the first pass finds nothing
+  int grid_cols = 16;  // bucketing grid: features are spread over the image
+  int grid_rows = 6;
+  int border_px = 16;  // keypoints closer to the image border are dropped
+  // Width of the strip that the other camera does not see (left image: left strip, right image:
+  // right strip); features there cannot be stereo matched and are masked out.
+  int overlap_margin_px = 32;
+
+  void Read(ConfigReader* config);
+  void Validate() const;
+  bool binary() const { return type != "sift"; }
+};
+
+enum class CameraSide { kLeft, kRight };
+
+// Keypoints with descriptors (one row each, CV_8U for binary, CV_32F for SIFT).
+struct FeatureSet {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  size_t size() const { return keypoints.size(); }
+};
+
+// Detects and describes features with bucketing over a grid, masking the strip of the image the
+// other camera does not see. Deterministic for a given image.
+class FeatureExtractor {
+ public:
+  explicit FeatureExtractor(const FeatureOptions& options);
+  FeatureSet Extract(const cv::Mat& image, CameraSide side) const;
+  const FeatureOptions& options() const { return options_; }
+
+ private:
+  std::vector<cv::KeyPoint> DetectFastPyramid(const cv::Mat& image, const cv::Rect& roi) const;
+  FeatureOptions options_;
+  cv::Ptr<cv::Feature2D> detector_;
+  cv::Ptr<cv::Feature2D> describer_;
+};
+
+// Keeps the strongest keypoints spread over a grid: each cell keeps its best ones, the global
+// quota `max_keypoints` is shared evenly, unused quota goes to the strongest of the rest.
+std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypoints,
+                                          const cv::Size& image_size, int grid_cols,
+                                          int grid_rows, int max_keypoints);
+
+}  // namespace stereovo

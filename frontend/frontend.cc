@@ -1,0 +1,277 @@
+#include "frontend/frontend.h"
+
+#include <algorithm>
+#include <cmath>
+#include <future>
+
+#include "core/config_reader.h"
+#include "frontend/rigid_alignment.h"
+
+namespace stereovo {
+
+void AssociationOptions::Read(ConfigReader* config) {
+  config->GetChoice("association.consistency", {"ransac", "clique", "both"}, &consistency);
+  config->Get("association.search_radius_px", &search_radius_px);
+  config->Get("association.wide_search_radius_px", &wide_search_radius_px);
+  config->Get("association.min_guided_matches", &min_guided_matches);
+  config->Get("association.ratio", &matcher.ratio);
+  config->Get("association.max_hamming", &matcher.max_hamming);
+  config->Get("association.max_l2", &matcher.max_l2);
+  config->Get("association.cross_check", &matcher.cross_check);
+  config->Get("association.clique_abs_tolerance_m", &clique.abs_tolerance_m);
+  config->Get("association.clique_depth_tolerance_per_m2", &clique.depth_tolerance_per_m2);
+  config->Get("association.clique_max_nodes", &clique.max_nodes);
+}
+
+void AssociationOptions::Validate(bool binary) const {
+  (void)binary;
+  if (consistency != "ransac" && consistency != "clique" && consistency != "both") {
+    ThrowConfigError("association.consistency", "must be ransac, clique or both");
+  }
+  if (!(search_radius_px > 0.0 && search_radius_px <= 500.0)) {
+    ThrowConfigError("association.search_radius_px", "must be in (0, 500]");
+  }
+  if (!(wide_search_radius_px >= search_radius_px && wide_search_radius_px <= 2000.0)) {
+    ThrowConfigError("association.wide_search_radius_px",
+                     "must be >= association.search_radius_px and <= 2000");
+  }
+  if (min_guided_matches < 0 || min_guided_matches > 10000) {
+    ThrowConfigError("association.min_guided_matches", "must be in [0, 10000]");
+  }
+  if (!(matcher.ratio > 0.0 && matcher.ratio <= 1.0)) {
+    ThrowConfigError("association.ratio", "must be in (0, 1]");
+  }
+  if (matcher.max_hamming < 1 || matcher.max_hamming > 256) {
+    ThrowConfigError("association.max_hamming", "must be in [1, 256]");
+  }
+  if (!(matcher.max_l2 > 0.0)) ThrowConfigError("association.max_l2", "must be positive");
+  if (!(clique.abs_tolerance_m > 0.0 && clique.abs_tolerance_m < 10.0)) {
+    ThrowConfigError("association.clique_abs_tolerance_m", "must be in (0, 10)");
+  }
+  if (!(clique.depth_tolerance_per_m2 >= 0.0 && clique.depth_tolerance_per_m2 < 1.0)) {
+    ThrowConfigError("association.clique_depth_tolerance_per_m2", "must be in [0, 1)");
+  }
+  if (clique.max_nodes < 10 || clique.max_nodes > 5000) {
+    ThrowConfigError("association.clique_max_nodes", "must be in [10, 5000]");
+  }
+}
+
+void MotionOptions::Read(ConfigReader* config) {
+  config->GetChoice("motion.estimator", {"pnp", "alignment"}, &estimator);
+  config->Get("motion.planar", &planar);
+  config->Get("motion.min_inliers", &min_inliers);
+  config->Get("motion.ransac_iterations", &ransac.max_iterations);
+  config->Get("motion.ransac_threshold_px", &ransac.reprojection_threshold_px);
+  config->Get("motion.refine_rounds", &refiner.rounds);
+  config->Get("motion.refine_iterations", &refiner.iterations);
+  config->Get("motion.use_stereo_residual", &refiner.use_stereo);
+}
+
+void MotionOptions::Validate() const {
+  if (estimator != "pnp" && estimator != "alignment") {
+    ThrowConfigError("motion.estimator", "must be pnp or alignment");
+  }
+  if (min_inliers < 4 || min_inliers > 1000) ThrowConfigError("motion.min_inliers", "must be in [4, 1000]");
+  if (ransac.max_iterations < 1 || ransac.max_iterations > 100000) {
+    ThrowConfigError("motion.ransac_iterations", "must be in [1, 100000]");
+  }
+  if (!(ransac.reprojection_threshold_px > 0.0 && ransac.reprojection_threshold_px <= 50.0)) {
+    ThrowConfigError("motion.ransac_threshold_px", "must be in (0, 50]");
+  }
+  if (refiner.rounds < 1 || refiner.rounds > 20) ThrowConfigError("motion.refine_rounds", "must be in [1, 20]");
+  if (refiner.iterations < 1 || refiner.iterations > 100) {
+    ThrowConfigError("motion.refine_iterations", "must be in [1, 100]");
+  }
+}
+
+void FrontendOptions::Read(ConfigReader* config) {
+  features.Read(config);
+  stereo.Read(config);
+  association.Read(config);
+  motion.Read(config);
+  config->Get("frontend.threads", &threads);
+  motion.refiner.planar = motion.planar;
+  motion.ransac.min_inliers = std::min(motion.ransac.min_inliers, motion.min_inliers);
+}
+
+void FrontendOptions::Validate() const {
+  features.Validate();
+  stereo.Validate();
+  association.Validate(features.binary());
+  motion.Validate();
+  if (threads < 1 || threads > 2) ThrowConfigError("frontend.threads", "must be 1 or 2");
+}
+
+Frontend::Frontend(const StereoCamera& camera, const FrontendOptions& options)
+    : camera_(camera),
+      options_(options),
+      extractor_(options.features),
+      stereo_(camera, options.stereo, options.features.binary()) {
+  options_.Validate();
+  options_.motion.refiner.planar = options_.motion.planar;
+}
+
+double Frontend::Sigma(int octave) const {
+  return std::pow(options_.features.scale_factor, std::max(0, octave));
+}
+
+StereoFeatures Frontend::Extract(const StereoFrame& frame, StageTimes* times) const {
+  Stopwatch watch;
+  FeatureSet left, right;
+  const bool need_right = options_.stereo.method == "sparse";
+  if (options_.threads > 1 && need_right) {
+    auto right_job = std::async(std::launch::async,
+                                [&] { return extractor_.Extract(frame.right, CameraSide::kRight); });
+    left = extractor_.Extract(frame.left, CameraSide::kLeft);
+    right = right_job.get();
+  } else {
+    left = extractor_.Extract(frame.left, CameraSide::kLeft);
+    if (need_right) right = extractor_.Extract(frame.right, CameraSide::kRight);
+  }
+  if (times) times->Add("detect", watch.ElapsedMs());
+  watch.Restart();
+  StereoFeatures out = stereo_.Match(frame.left, frame.right, std::move(left), right);
+  if (times) times->Add("stereo", watch.ElapsedMs());
+  return out;
+}
+
+std::vector<Match> Frontend::Associate(const StereoFeatures& current,
+                                       const std::vector<MapPoint>& map,
+                                       const Pose& predicted) const {
+  const AssociationOptions& a = options_.association;
+  std::vector<Match> matches =
+      MatchByProjection(camera_, map, predicted, current, a.search_radius_px, a.matcher);
+  if (static_cast<int>(matches.size()) >= a.min_guided_matches) return matches;
+  std::vector<Match> wide =
+      MatchByProjection(camera_, map, predicted, current, a.wide_search_radius_px, a.matcher);
+  if (static_cast<int>(wide.size()) >= a.min_guided_matches) return wide;
+  // The prediction is unusable (sharp turn, dropped frames): match descriptors globally.
+  std::vector<Match> global = MatchByDescriptor(map, current, a.matcher);
+  return global.size() > wide.size() ? global : wide;
+}
+
+std::vector<Match> Frontend::CheckConsistency(const StereoFeatures& current,
+                                              const std::vector<MapPoint>& map,
+                                              const Pose& predicted,
+                                              const std::vector<Match>& matches) const {
+  // Only matches with a stereo point in the current frame take part in the 3D graph; the
+  // rest are left for RANSAC to judge.
+  std::vector<Eigen::Vector3d> a, b;
+  std::vector<int> with_depth;
+  std::vector<Match> out;
+  for (size_t k = 0; k < matches.size(); ++k) {
+    const int f = matches[k].second;
+    if (current.HasDepth(f)) {
+      // World points moved into the predicted camera frame: distances are unchanged, and the
+      // depth for the tolerance is the one the map point would have here.
+      a.push_back(predicted * map[matches[k].first].p_w);
+      b.push_back(current.points[f]);
+      with_depth.push_back(static_cast<int>(k));
+    } else if (options_.association.consistency == "both") {
+      out.push_back(matches[k]);
+    }
+  }
+  if (with_depth.size() < 8) return matches;
+  for (int k : MaximumConsistentClique(a, b, options_.association.clique)) {
+    out.push_back(matches[with_depth[k]]);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TrackingResult Frontend::Track(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                               const Pose& predicted, uint64_t seed, StageTimes* times) const {
+  TrackingResult result;
+  Stopwatch watch;
+  std::vector<Match> matches = Associate(current, map, predicted);
+  result.candidates = static_cast<int>(matches.size());
+  if (options_.association.consistency != "ransac" && !matches.empty()) {
+    matches = CheckConsistency(current, map, predicted, matches);
+  }
+  result.consistent = static_cast<int>(matches.size());
+  if (times) times->Add("associate", watch.ElapsedMs());
+  watch.Restart();
+  const MotionOptions& motion = options_.motion;
+  if (static_cast<int>(matches.size()) < motion.min_inliers) {
+    result.failure = "too few matches (" + std::to_string(matches.size()) + ")";
+    if (times) times->Add("pose", watch.ElapsedMs());
+    return result;
+  }
+
+  // Initial guess and inlier set.
+  Pose initial = predicted;
+  std::vector<bool> inlier;
+  bool ok = false;
+  if (motion.estimator == "alignment") {
+    std::vector<Eigen::Vector3d> a, b;
+    std::vector<int> idx;
+    for (size_t k = 0; k < matches.size(); ++k) {
+      if (!current.HasDepth(matches[k].second)) continue;
+      a.push_back(map[matches[k].first].p_w);
+      b.push_back(current.points[matches[k].second]);
+      idx.push_back(static_cast<int>(k));
+    }
+    AlignmentRansacOptions ao;
+    ao.min_inliers = motion.min_inliers;
+    std::vector<bool> sub;
+    ok = AlignPointsRansac(a, b, ao, seed, &initial, &sub);
+    if (ok) {
+      // Matches without depth are judged by the refiner below, starting as inliers.
+      inlier.assign(matches.size(), true);
+      for (size_t j = 0; j < idx.size(); ++j) inlier[idx[j]] = sub[j];
+    }
+  } else {
+    std::vector<Eigen::Vector3d> p_w;
+    std::vector<Eigen::Vector2d> uv;
+    std::vector<double> sigma;
+    for (const Match& m : matches) {
+      const cv::KeyPoint& kp = current.left.keypoints[m.second];
+      p_w.push_back(map[m.first].p_w);
+      uv.emplace_back(kp.pt.x, kp.pt.y);
+      sigma.push_back(Sigma(kp.octave));
+    }
+    const PnpResult pnp = SolvePnpRansac(camera_, p_w, uv, sigma, motion.ransac, seed, &predicted);
+    ok = pnp.ok;
+    if (ok) {
+      initial = pnp.T_c_w;
+      inlier = pnp.inliers;
+    }
+  }
+  if (!ok) {
+    result.failure = "no consistent motion hypothesis";
+    if (times) times->Add("pose", watch.ElapsedMs());
+    return result;
+  }
+
+  // Motion-only refinement on the inliers, with the right-image column where there is one.
+  std::vector<PoseObservation> obs;
+  std::vector<Match> used;
+  for (size_t k = 0; k < matches.size(); ++k) {
+    if (!inlier[k]) continue;
+    const int f = matches[k].second;
+    const cv::KeyPoint& kp = current.left.keypoints[f];
+    PoseObservation o;
+    o.p_w = map[matches[k].first].p_w;
+    o.uv = Eigen::Vector2d(kp.pt.x, kp.pt.y);
+    o.u_right = current.HasDepth(f) ? current.u_right[f] : -1.0;
+    o.sigma_px = Sigma(kp.octave);
+    obs.push_back(o);
+    used.push_back(matches[k]);
+  }
+  Pose T = initial;
+  std::vector<bool> refined_inlier;
+  const int count = RefinePose(camera_, obs, motion.refiner, &T, &refined_inlier);
+  if (times) times->Add("pose", watch.ElapsedMs());
+  if (count < motion.min_inliers) {
+    result.failure = "too few inliers after refinement (" + std::to_string(count) + ")";
+    return result;
+  }
+  result.ok = true;
+  result.T_c_w = T;
+  for (size_t k = 0; k < used.size(); ++k) {
+    if (refined_inlier[k]) result.inlier_matches.push_back(used[k]);
+  }
+  return result;
+}
+
+}  // namespace stereovo

@@ -1,0 +1,98 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/se3.h"
+#include "core/stage_timer.h"
+#include "core/stereo_frame.h"
+#include "frontend/correspondence_graph.h"
+#include "frontend/feature_extractor.h"
+#include "frontend/map_matcher.h"
+#include "frontend/map_point.h"
+#include "frontend/pnp_ransac.h"
+#include "frontend/pose_refiner.h"
+#include "frontend/stereo_matcher.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+struct AssociationOptions {
+  std::string consistency = "both";  // ransac | clique | both
+  double search_radius_px = 15.0;    // around the constant-velocity prediction
+  double wide_search_radius_px = 60.0;  // retried when the narrow search finds too few
+  int min_guided_matches = 40;          // below: widen, then unguided descriptor matching
+  MatcherOptions matcher;
+  CliqueOptions clique;
+
+  void Read(ConfigReader* config);
+  void Validate(bool binary) const;
+};
+
+struct MotionOptions {
+  std::string estimator = "pnp";  // pnp | alignment (3D-3D)
+  bool planar = false;            // 3 dof (x, z, yaw) for ground robots
+  int min_inliers = 15;
+  PnpRansacOptions ransac;
+  PoseRefinerOptions refiner;
+
+  void Read(ConfigReader* config);
+  void Validate() const;
+};
+
+struct FrontendOptions {
+  FeatureOptions features;
+  StereoOptions stereo;
+  AssociationOptions association;
+  MotionOptions motion;
+  int threads = 2;  // left/right extraction in parallel; 1 gives the identical result serially
+
+  void Read(ConfigReader* config);
+  void Validate() const;
+};
+
+struct TrackingResult {
+  bool ok = false;
+  Pose T_c_w = Pose::Identity();
+  std::vector<Match> inlier_matches;  // map point index -> current feature index
+  int candidates = 0;                 // matches before the consistency check
+  int consistent = 0;                 // after the clique check (== candidates without it)
+  std::string failure;                // why tracking failed, when !ok
+};
+
+// The frontend: features, stereo matching, triangulation, association with a set of map points
+// and the initial pose estimate. Stateless between frames; the caller keeps the map.
+class Frontend {
+ public:
+  Frontend(const StereoCamera& camera, const FrontendOptions& options);
+
+  // Detects and describes features in both images, matches them along the rows and
+  // triangulates. Times "detect" and "stereo" into `times` when given.
+  StereoFeatures Extract(const StereoFrame& frame, StageTimes* times = nullptr) const;
+
+  // Estimates T_c_w of the current frame against `map`, starting from `predicted`.
+  TrackingResult Track(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                       const Pose& predicted, uint64_t seed, StageTimes* times = nullptr) const;
+
+  const FrontendOptions& options() const { return options_; }
+  const StereoCamera& camera() const { return camera_; }
+  // Pixel noise of a keypoint at `octave`, for whitening.
+  double Sigma(int octave) const;
+
+ private:
+  std::vector<Match> Associate(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                               const Pose& predicted) const;
+  std::vector<Match> CheckConsistency(const StereoFeatures& current,
+                                      const std::vector<MapPoint>& map, const Pose& predicted,
+                                      const std::vector<Match>& matches) const;
+
+  StereoCamera camera_;
+  FrontendOptions options_;
+  FeatureExtractor extractor_;
+  StereoMatcher stereo_;
+};
+
+}  // namespace stereovo

@@ -1,0 +1,239 @@
+#include "frontend/stereo_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/hal/hal.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/config_reader.h"
+
+namespace stereovo {
+
+void StereoOptions::Read(ConfigReader* config) {
+  config->GetChoice("stereo.method", {"sparse", "bm", "sgbm"}, &method);
+  config->Get("stereo.row_tolerance_px", &row_tolerance_px);
+  config->Get("stereo.min_disparity_px", &min_disparity_px);
+  config->Get("stereo.max_disparity_px", &max_disparity_px);
+  config->Get("stereo.max_descriptor_distance", &max_descriptor_distance);
+  config->Get("stereo.max_descriptor_distance_l2", &max_descriptor_distance_l2);
+  config->Get("stereo.ratio", &ratio);
+  config->Get("stereo.subpixel", &subpixel);
+  config->Get("stereo.patch_radius", &patch_radius);
+  config->Get("stereo.max_depth_baselines", &max_depth_baselines);
+  config->Get("stereo.dense_block_size", &dense_block_size);
+}
+
+void StereoOptions::Validate() const {
+  if (method != "sparse" && method != "bm" && method != "sgbm") {
+    ThrowConfigError("stereo.method", "must be sparse, bm or sgbm");
+  }
+  if (!(row_tolerance_px >= 0.0 && row_tolerance_px <= 20.0)) {
+    ThrowConfigError("stereo.row_tolerance_px", "must be in [0, 20]");
+  }
+  if (!(min_disparity_px > 0.0 && min_disparity_px < max_disparity_px)) {
+    ThrowConfigError("stereo.min_disparity_px", "must be > 0 and below stereo.max_disparity_px");
+  }
+  if (!(max_disparity_px <= 1000.0)) ThrowConfigError("stereo.max_disparity_px", "must be <= 1000");
+  if (max_descriptor_distance < 1 || max_descriptor_distance > 256) {
+    ThrowConfigError("stereo.max_descriptor_distance", "must be in [1, 256]");
+  }
+  if (!(max_descriptor_distance_l2 > 0.0)) {
+    ThrowConfigError("stereo.max_descriptor_distance_l2", "must be positive");
+  }
+  if (!(ratio > 0.0 && ratio <= 1.0)) ThrowConfigError("stereo.ratio", "must be in (0, 1]");
+  if (patch_radius < 1 || patch_radius > 15) ThrowConfigError("stereo.patch_radius", "must be in [1, 15]");
+  if (!(max_depth_baselines > 1.0 && max_depth_baselines <= 10000.0)) {
+    ThrowConfigError("stereo.max_depth_baselines", "must be in (1, 10000]");
+  }
+  if (dense_block_size < 3 || dense_block_size > 31 || dense_block_size % 2 == 0) {
+    ThrowConfigError("stereo.dense_block_size", "must be odd and in [3, 31]");
+  }
+}
+
+int StereoFeatures::CountWithDepth() const {
+  return static_cast<int>(std::count_if(u_right.begin(), u_right.end(),
+                                        [](float u) { return u >= 0.0f; }));
+}
+
+double DescriptorDistance(const cv::Mat& a, int row_a, const cv::Mat& b, int row_b) {
+  if (a.type() == CV_8U) {
+    return cv::hal::normHamming(a.ptr<uchar>(row_a), b.ptr<uchar>(row_b), a.cols);
+  }
+  const float* pa = a.ptr<float>(row_a);
+  const float* pb = b.ptr<float>(row_b);
+  double s = 0.0;
+  for (int i = 0; i < a.cols; ++i) {
+    const double d = pa[i] - pb[i];
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
+
+StereoMatcher::StereoMatcher(const StereoCamera& camera, const StereoOptions& options, bool binary)
+    : camera_(camera), options_(options), binary_(binary) {
+  options_.Validate();
+}
+
+StereoFeatures StereoMatcher::Match(const cv::Mat& left_image, const cv::Mat& right_image,
+                                    FeatureSet left, const FeatureSet& right) const {
+  StereoFeatures out;
+  out.left = std::move(left);
+  out.u_right.assign(out.left.size(), -1.0f);
+  if (options_.method == "sparse") {
+    MatchSparse(left_image, right_image, right, &out);
+  } else {
+    MatchDense(left_image, right_image, &out);
+  }
+  Triangulate(&out);
+  return out;
+}
+
+void StereoMatcher::MatchSparse(const cv::Mat& left_image, const cv::Mat& right_image,
+                                const FeatureSet& right, StereoFeatures* out) const {
+  const int rows = left_image.rows;
+  // Right keypoints indexed by every image row their tolerance band covers.
+  std::vector<std::vector<int>> by_row(rows);
+  for (int j = 0; j < static_cast<int>(right.size()); ++j) {
+    const cv::KeyPoint& kp = right.keypoints[j];
+    const double tol = options_.row_tolerance_px * std::pow(1.2, kp.octave);
+    const int r0 = std::max(0, static_cast<int>(std::floor(kp.pt.y - tol)));
+    const int r1 = std::min(rows - 1, static_cast<int>(std::ceil(kp.pt.y + tol)));
+    for (int r = r0; r <= r1; ++r) by_row[r].push_back(j);
+  }
+  const double max_dist = binary_ ? options_.max_descriptor_distance : options_.max_descriptor_distance_l2;
+  const FeatureSet& left = out->left;
+  for (int i = 0; i < static_cast<int>(left.size()); ++i) {
+    const cv::KeyPoint& kl = left.keypoints[i];
+    const int row = std::clamp(static_cast<int>(std::lround(kl.pt.y)), 0, rows - 1);
+    double best = std::numeric_limits<double>::max();
+    double second = best;
+    int best_j = -1;
+    for (int j : by_row[row]) {
+      const cv::KeyPoint& kr = right.keypoints[j];
+      if (std::abs(kr.octave - kl.octave) > 1) continue;
+      const double d = kl.pt.x - kr.pt.x;
+      if (d < options_.min_disparity_px || d > options_.max_disparity_px) continue;
+      const double dist = DescriptorDistance(left.descriptors, i, right.descriptors, j);
+      if (dist < best) {
+        second = best;
+        best = dist;
+        best_j = j;
+      } else if (dist < second) {
+        second = dist;
+      }
+    }
+    if (best_j < 0 || best > max_dist) continue;
+    if (second < std::numeric_limits<double>::max() && best > options_.ratio * second) continue;
+    float u_r = right.keypoints[best_j].pt.x;
+    if (options_.subpixel && !RefineSubpixel(left_image, right_image, kl, &u_r)) continue;
+    const double d = kl.pt.x - u_r;
+    if (d < options_.min_disparity_px || d > options_.max_disparity_px) continue;
+    out->u_right[i] = u_r;
+  }
+}
+
+bool StereoMatcher::RefineSubpixel(const cv::Mat& left_image, const cv::Mat& right_image,
+                                   const cv::KeyPoint& kp, float* u_right) const {
+  // SAD on the full-resolution image around the keypoint, searched +-window px along the row.
+  const int w = options_.patch_radius;
+  const int window = 5;
+  const int ul = static_cast<int>(std::lround(kp.pt.x));
+  const int v = static_cast<int>(std::lround(kp.pt.y));
+  const int ur0 = static_cast<int>(std::lround(*u_right));
+  if (v - w < 0 || v + w >= left_image.rows || ul - w < 0 || ul + w >= left_image.cols) return false;
+  if (ur0 - w - window < 0 || ur0 + w + window >= right_image.cols) return false;
+  // Remove the patch mean (robust to left/right gain differences).
+  auto patch_sad = [&](int ur, float mean_l, float mean_r) {
+    float sad = 0.0f;
+    for (int dy = -w; dy <= w; ++dy) {
+      const uchar* pl = left_image.ptr<uchar>(v + dy) + ul - w;
+      const uchar* pr = right_image.ptr<uchar>(v + dy) + ur - w;
+      for (int dx = 0; dx <= 2 * w; ++dx) sad += std::abs((pl[dx] - mean_l) - (pr[dx] - mean_r));
+    }
+    return sad;
+  };
+  auto patch_mean = [&](const cv::Mat& img, int u) {
+    int s = 0;
+    for (int dy = -w; dy <= w; ++dy) {
+      const uchar* p = img.ptr<uchar>(v + dy) + u - w;
+      for (int dx = 0; dx <= 2 * w; ++dx) s += p[dx];
+    }
+    return static_cast<float>(s) / static_cast<float>((2 * w + 1) * (2 * w + 1));
+  };
+  const float mean_l = patch_mean(left_image, ul);
+  float costs[2 * window + 1];
+  int best = 0;
+  for (int k = -window; k <= window; ++k) {
+    costs[k + window] = patch_sad(ur0 + k, mean_l, patch_mean(right_image, ur0 + k));
+    if (costs[k + window] < costs[best]) best = k + window;
+  }
+  if (best == 0 || best == 2 * window) return false;
+  const float c0 = costs[best - 1];
+  const float c1 = costs[best];
+  const float c2 = costs[best + 1];
+  const float denom = 2.0f * (c0 + c2 - 2.0f * c1);
+  if (denom <= 0.0f) return false;
+  const float delta = (c0 - c2) / denom;
+  if (delta < -1.0f || delta > 1.0f) return false;
+  // The refined column of the right match for the left keypoint's exact position.
+  *u_right = static_cast<float>(ur0 + (best - window) + delta) + (kp.pt.x - static_cast<float>(ul));
+  return true;
+}
+
+cv::Mat StereoMatcher::DenseDisparity(const cv::Mat& left_image, const cv::Mat& right_image) const {
+  const int num_disp = ((static_cast<int>(options_.max_disparity_px) + 15) / 16) * 16;
+  const int block = options_.dense_block_size;
+  cv::Mat disp16;
+  if (options_.method == "bm") {
+    auto bm = cv::StereoBM::create(num_disp, block);
+    bm->setUniquenessRatio(10);
+    bm->setTextureThreshold(10);
+    bm->setSpeckleWindowSize(100);
+    bm->setSpeckleRange(2);
+    bm->compute(left_image, right_image, disp16);
+  } else {
+    auto sgbm = cv::StereoSGBM::create(0, num_disp, block, 8 * block * block, 32 * block * block, 1,
+                                       63, 10, 100, 2, cv::StereoSGBM::MODE_SGBM);
+    sgbm->compute(left_image, right_image, disp16);
+  }
+  cv::Mat disp;
+  disp16.convertTo(disp, CV_32F, 1.0 / 16.0);  // fixed point, 4 fractional bits
+  return disp;
+}
+
+void StereoMatcher::MatchDense(const cv::Mat& left_image, const cv::Mat& right_image,
+                               StereoFeatures* out) const {
+  const cv::Mat disp = DenseDisparity(left_image, right_image);
+  for (size_t i = 0; i < out->left.size(); ++i) {
+    const cv::Point2f& p = out->left.keypoints[i].pt;
+    const int u = static_cast<int>(std::lround(p.x));
+    const int v = static_cast<int>(std::lround(p.y));
+    if (u < 0 || v < 0 || u >= disp.cols || v >= disp.rows) continue;
+    const float d = disp.at<float>(v, u);
+    // Zero and negative values mark invalid pixels; very small disparities are useless.
+    if (!(d >= options_.min_disparity_px) || d > options_.max_disparity_px) continue;
+    out->u_right[i] = p.x - d;
+  }
+}
+
+void StereoMatcher::Triangulate(StereoFeatures* out) const {
+  const double max_depth = options_.max_depth_baselines * camera_.baseline;
+  out->points.assign(out->left.size(), Eigen::Vector3d::Zero());
+  out->trusted.assign(out->left.size(), false);
+  for (size_t i = 0; i < out->left.size(); ++i) {
+    if (out->u_right[i] < 0.0f) continue;
+    const cv::Point2f& p = out->left.keypoints[i].pt;
+    const double d = p.x - out->u_right[i];
+    if (!(d > 0.0)) {
+      out->u_right[i] = -1.0f;
+      continue;
+    }
+    out->points[i] = camera_.Triangulate(p.x, p.y, d);
+    out->trusted[i] = out->points[i].z() <= max_depth;
+  }
+}
+
+}  // namespace stereovo

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+#include "frontend/feature_extractor.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+struct StereoOptions {
+  std::string method = "sparse";  // sparse | bm | sgbm
+  double row_tolerance_px = 2.0;  // sparse: |v_left - v_right| allowed, scaled by the octave
+  double min_disparity_px = 1.0;
+  double max_disparity_px = 160.0;
+  int max_descriptor_distance = 60;  // binary (Hamming); SIFT uses max_descriptor_distance_l2
+  double max_descriptor_distance_l2 = 250.0;
+  double ratio = 0.9;  // best / second-best along the row (rejects repeated texture)
+  bool subpixel = true;  // sparse: SAD patch search + parabola fit along the row
+  int patch_radius = 3;
+  // Depth limit for points trusted for translation, in baselines (ORB-SLAM2 uses 35-40).
+  double max_depth_baselines = 40.0;
+  int dense_block_size = 9;  // bm | sgbm
+
+  void Read(ConfigReader* config);
+  void Validate() const;
+};
+
+// Stereo features of one frame: left keypoints and descriptors, with, for each left keypoint,
+// the right-image column (or -1 when unmatched) and the triangulated point in the left frame.
+struct StereoFeatures {
+  FeatureSet left;
+  std::vector<float> u_right;           // -1: no stereo match
+  std::vector<Eigen::Vector3d> points;  // valid where u_right >= 0
+  std::vector<bool> trusted;            // depth within the trusted limit
+  size_t size() const { return left.size(); }
+  bool HasDepth(size_t i) const { return u_right[i] >= 0.0f; }
+  int CountWithDepth() const;
+};
+
+// Matches left keypoints to right keypoints along the rectified row (sparse), or samples a dense
+// disparity map (StereoBM / StereoSGBM) at the left keypoints, and triangulates z = f * b / d.
+class StereoMatcher {
+ public:
+  StereoMatcher(const StereoCamera& camera, const StereoOptions& options, bool binary);
+
+  StereoFeatures Match(const cv::Mat& left_image, const cv::Mat& right_image, FeatureSet left,
+                       const FeatureSet& right) const;
+
+  // Dense disparity in pixels (CV_32F, <= 0 where invalid).
+  cv::Mat DenseDisparity(const cv::Mat& left_image, const cv::Mat& right_image) const;
+
+ private:
+  void MatchSparse(const cv::Mat& left_image, const cv::Mat& right_image, const FeatureSet& right,
+                   StereoFeatures* out) const;
+  void MatchDense(const cv::Mat& left_image, const cv::Mat& right_image,
+                  StereoFeatures* out) const;
+  // Refines u_right by SAD patch search along the row; returns false when the minimum lies on
+  // the search border (no reliable subpixel estimate).
+  bool RefineSubpixel(const cv::Mat& left_image, const cv::Mat& right_image,
+                      const cv::KeyPoint& kp, float* u_right) const;
+  void Triangulate(StereoFeatures* out) const;
+
+  StereoCamera camera_;
+  StereoOptions options_;
+  bool binary_;
+};
+
+// Distance between two descriptors (Hamming for CV_8U rows, L2 for CV_32F rows).
+double DescriptorDistance(const cv::Mat& a, int row_a, const cv::Mat& b, int row_b);
+
+}  // namespace stereovo
