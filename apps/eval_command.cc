@@ -1,12 +1,232 @@
+// stereovo eval: KITTI devkit metric, ATE, RPE and drift of estimates against a ground truth.
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
 
+#include "apps/args.h"
 #include "apps/commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/evaluation_json.h"
+#include "core/json_writer.h"
+#include "core/text_parsing.h"
+#include "core/trajectory_io.h"
+#include "core/trajectory_metrics.h"
+#include "core/trajectory_plot.h"
 
 namespace stereovo {
 
-int EvalCommand(int, char**) {
-  std::fprintf(stderr, "stereovo eval: not yet available\n");
-  return kExitBadInput;
+namespace {
+
+const char kUsage[] =
+    "usage: stereovo eval --gt FILE --est FILE [--est FILE2 ...] [options]\n"
+    "\n"
+    "Evaluates estimated trajectories against a ground truth, frame by frame (KITTI: 12 numbers\n"
+    "a line; TUM: 'time tx ty tz qx qy qz qw', paired by line order, not by timestamp).\n"
+    "\n"
+    "options:\n"
+    "  --gt FILE           ground-truth poses\n"
+    "  --est FILE          estimated poses (repeat for several estimates)\n"
+    "  --label NAME        legend name of each --est, in order (default: the file stem)\n"
+    "  --lengths L1,L2,..  KITTI segment lengths in metres (default 100,200,...,800)\n"
+    "  --json FILE         write the metrics as JSON\n"
+    "  --plot FILE.png     write a top-view and error-vs-length plot\n"
+    "  --allow-truncate    evaluate the common prefix when the frame counts differ\n";
+
+struct Estimate {
+  std::string path;
+  std::string label;
+  size_t file_frames = 0;
+  bool truncated = false;
+  std::vector<Pose> poses;
+  TrajectoryEvaluation evaluation;
+};
+
+std::vector<double> ParseLengths(const std::string& text) {
+  std::vector<double> lengths;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string token = text.substr(start, comma - start);
+    double v = 0.0;
+    if (!ParseFiniteDouble(token, &v)) {
+      throw InputError("--lengths expects comma-separated numbers in metres, got '" + text + "'");
+    }
+    lengths.push_back(v);
+    start = comma + 1;
+  }
+  return lengths;
+}
+
+std::string Stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+std::string Fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, value);
+  return buf;
+}
+
+std::string JoinLengths(const std::vector<double>& lengths) {
+  std::string out;
+  for (const double l : lengths) {
+    if (!out.empty()) out += ",";
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%g", l);
+    out += buf;
+  }
+  return out;
+}
+
+void PrintTable(const std::string& gt_path, size_t gt_frames, const EvaluationOptions& options,
+                const std::vector<Estimate>& estimates) {
+  std::printf("ground truth: %s (%zu frames)\n", gt_path.c_str(), gt_frames);
+  std::printf("KITTI segments: lengths %s m, one start every %d frames\n\n",
+              JoinLengths(options.kitti.lengths_m).c_str(), options.kitti.step_frames);
+  struct Row {
+    const char* name;
+    std::string (*value)(const TrajectoryEvaluation&);
+  };
+  const Row rows[] = {
+      {"frames", [](const TrajectoryEvaluation& e) { return std::to_string(e.frames); }},
+      {"path length [m]", [](const TrajectoryEvaluation& e) { return Fixed(e.path_length_m, 2); }},
+      {"KITTI segments",
+       [](const TrajectoryEvaluation& e) { return std::to_string(e.kitti.segment_count()); }},
+      {"t_err [%]", [](const TrajectoryEvaluation& e) { return Fixed(e.kitti.t_err_pct(), 4); }},
+      {"r_err [deg/100m]",
+       [](const TrajectoryEvaluation& e) { return Fixed(e.kitti.r_err_deg_per_100m(), 4); }},
+      {"ATE RMSE [m]", [](const TrajectoryEvaluation& e) { return Fixed(e.ate.rmse_m, 4); }},
+      {"RPE trans RMSE [m]",
+       [](const TrajectoryEvaluation& e) { return Fixed(e.rpe.trans_rmse_m, 4); }},
+      {"RPE rot RMSE [deg]",
+       [](const TrajectoryEvaluation& e) { return Fixed(e.rpe.rot_rmse_deg, 4); }},
+      {"endpoint error [m]",
+       [](const TrajectoryEvaluation& e) { return Fixed(e.endpoint_error_m, 4); }},
+      {"drift [%]", [](const TrajectoryEvaluation& e) { return Fixed(e.drift_pct, 4); }},
+  };
+  std::vector<int> widths;
+  for (const Estimate& e : estimates) {
+    widths.push_back(std::max(12, static_cast<int>(e.label.size()) + 2));
+  }
+  std::printf("%-20s", "");
+  for (size_t i = 0; i < estimates.size(); ++i) {
+    std::printf("%*s", widths[i], estimates[i].label.c_str());
+  }
+  std::printf("\n");
+  for (const Row& row : rows) {
+    std::printf("%-20s", row.name);
+    for (size_t i = 0; i < estimates.size(); ++i) {
+      std::printf("%*s", widths[i], row.value(estimates[i].evaluation).c_str());
+    }
+    std::printf("\n");
+  }
+}
+
+JsonValue EstimateJson(const std::string& gt_path, const Estimate& e) {
+  JsonValue out = JsonValue::Object();
+  out.Set("label", e.label);
+  out.Set("gt", gt_path);
+  out.Set("est", e.path);
+  out.Set("est_file_frames", e.file_frames);
+  out.Set("truncated", e.truncated);
+  const JsonValue metrics = EvaluationToJson(e.evaluation);
+  for (const auto& [key, value] : metrics.members()) out.Set(key, value);
+  return out;
+}
+
+JsonValue ReportJson(const std::string& gt_path, size_t gt_frames, const EvaluationOptions& options,
+                     const std::vector<Estimate>& estimates) {
+  JsonValue report = EstimateJson(gt_path, estimates.front());
+  report.Set("gt_file_frames", gt_frames);
+  report.Set("lengths_m", JsonValue::ArrayOf(options.kitti.lengths_m));
+  report.Set("step_frames", options.kitti.step_frames);
+  report.Set("kitti_precision",
+             options.kitti.precision == KittiPrecision::kDevkitFloat ? "devkit_float" : "double");
+  if (estimates.size() > 1) {
+    JsonValue list = JsonValue::Array();
+    for (const Estimate& e : estimates) list.Append(EstimateJson(gt_path, e));
+    report.Set("estimates", std::move(list));
+  }
+  return report;
+}
+
+}  // namespace
+
+int EvalCommand(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::fputs(kUsage, stdout);
+      return kExitOk;
+    }
+  }
+  const Args args(argc, argv, {"gt", "lengths", "json", "plot"}, {"allow-truncate"},
+                  {"est", "label"});
+  const std::string gt_path = args.Require("gt");
+  const std::vector<std::string> est_paths = args.GetAll("est");
+  if (est_paths.empty()) throw InputError("--est is required (see --help)");
+  const std::vector<std::string> labels = args.GetAll("label");
+  if (!labels.empty() && labels.size() != est_paths.size()) {
+    throw InputError("--label given " + std::to_string(labels.size()) + " times for " +
+                     std::to_string(est_paths.size()) + " --est files");
+  }
+  EvaluationOptions options;
+  if (args.Has("lengths")) options.kitti.lengths_m = ParseLengths(args.Get("lengths"));
+  options.Validate();
+  const bool allow_truncate = args.Switch("allow-truncate");
+  if (args.Has("json")) CheckWritable(args.Get("json"));
+  if (args.Has("plot")) CheckWritable(args.Get("plot"));
+
+  const std::vector<Pose> gt = ReadTrajectory(gt_path).poses;
+  std::vector<Estimate> estimates;
+  for (size_t i = 0; i < est_paths.size(); ++i) {
+    Estimate e;
+    e.path = est_paths[i];
+    e.label = labels.empty() ? Stem(e.path) : labels[i];
+    e.poses = ReadTrajectory(e.path).poses;
+    e.file_frames = e.poses.size();
+    if (e.poses.size() != gt.size()) {
+      if (!allow_truncate) {
+        throw InputError("frame count mismatch: ground truth " + gt_path + " has " +
+                         std::to_string(gt.size()) + " poses, estimate " + e.path + " has " +
+                         std::to_string(e.poses.size()) +
+                         " (--allow-truncate evaluates the common prefix)");
+      }
+      const size_t common = std::min(gt.size(), e.poses.size());
+      std::fprintf(stderr,
+                   "stereovo eval: note: %s has %zu poses and %s has %zu; evaluating the first "
+                   "%zu frames\n",
+                   gt_path.c_str(), gt.size(), e.path.c_str(), e.poses.size(), common);
+      e.poses.resize(common);
+      e.truncated = true;
+    }
+    const std::vector<Pose> gt_part(gt.begin(), gt.begin() + e.poses.size());
+    e.evaluation = EvaluateTrajectory(gt_part, e.poses, options);
+    if (e.evaluation.kitti.segment_count() == 0) {
+      std::fprintf(stderr,
+                   "stereovo eval: warning: %s: no KITTI segments (ground-truth path %.2f m is "
+                   "not longer than the shortest segment length); t_err and r_err are undefined\n",
+                   e.path.c_str(), e.evaluation.path_length_m);
+    }
+    estimates.push_back(std::move(e));
+  }
+
+  PrintTable(gt_path, gt.size(), options, estimates);
+
+  if (args.Has("json")) {
+    WriteFileAtomically(args.Get("json"),
+                        ReportJson(gt_path, gt.size(), options, estimates).Dump());
+  }
+  if (args.Has("plot")) {
+    std::vector<PlotSeries> series;
+    for (const Estimate& e : estimates) {
+      series.push_back({e.label, e.poses, e.evaluation.kitti.per_length});
+    }
+    WritePlotImage(args.Get("plot"), RenderTrajectoryPlot(gt, series, TrajectoryPlotOptions()));
+  }
+  return kExitOk;
 }
 
 }  // namespace stereovo
