@@ -81,4 +81,20 @@ double Args::GetDouble(const std::string& name, double fallback) const {
   return v;
 }
 
+std::vector<double> Args::GetDoubleList(const std::string& name) const {
+  const std::string text = Get(name);
+  std::vector<double> values;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    double v = 0.0;
+    if (!ParseFiniteDouble(text.substr(start, comma - start), &v)) {
+      throw InputError("--" + name + " expects comma-separated numbers, got '" + text + "'");
+    }
+    values.push_back(v);
+    start = comma + 1;
+  }
+  return values;
+}
+
 }  // namespace stereovo

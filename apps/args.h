@@ -22,6 +22,8 @@ class Args {
   int GetInt(const std::string& name, int fallback) const;
   double GetDouble(const std::string& name, double fallback) const;
   bool Switch(const std::string& name) const { return Has(name); }
+  // Comma-separated numbers ("10,20,30").
+  std::vector<double> GetDoubleList(const std::string& name) const;
 
  private:
   std::map<std::string, std::vector<std::string>> values_;

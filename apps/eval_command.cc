@@ -45,22 +45,6 @@ struct Estimate {
   TrajectoryEvaluation evaluation;
 };
 
-std::vector<double> ParseLengths(const std::string& text) {
-  std::vector<double> lengths;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = std::min(text.find(',', start), text.size());
-    const std::string token = text.substr(start, comma - start);
-    double v = 0.0;
-    if (!ParseFiniteDouble(token, &v)) {
-      throw InputError("--lengths expects comma-separated numbers in metres, got '" + text + "'");
-    }
-    lengths.push_back(v);
-    start = comma + 1;
-  }
-  return lengths;
-}
-
 std::string Stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 std::string Fixed(double value, int decimals) {
@@ -173,7 +157,7 @@ int EvalCommand(int argc, char** argv) {
                      std::to_string(est_paths.size()) + " --est files");
   }
   EvaluationOptions options;
-  if (args.Has("lengths")) options.kitti.lengths_m = ParseLengths(args.Get("lengths"));
+  if (args.Has("lengths")) options.kitti.lengths_m = args.GetDoubleList("lengths");
   options.Validate();
   const bool allow_truncate = args.Switch("allow-truncate");
   if (args.Has("json")) CheckWritable(args.Get("json"));

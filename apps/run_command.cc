@@ -1,29 +1,32 @@
-#include <unistd.h>
-
-#include <csignal>
 #include <cstdio>
 #include <string>
 
 #include "apps/args.h"
 #include "apps/commands.h"
-#include "backend/odometry.h"
+#include "apps/sequence_runner.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/kitti_sequence.h"
-#include "core/stage_timer.h"
-#include "core/trajectory_io.h"
+#include "core/evaluation_json.h"
+#include "core/trajectory_metrics.h"
 
 namespace stereovo {
 
 namespace {
 
-volatile std::sig_atomic_t g_signal = 0;
-void OnSignal(int sig) { g_signal = sig; }
-
 const char* kUsage =
-    "usage: stereovo run --sequence DIR --output FILE [--config FILE] [--mode pnp|ba]\n"
-    "                    [--format kitti|tum] [--gt FILE] [--report FILE.json]\n"
-    "                    [--first N] [--last M] [--seed S] [--quiet]\n";
+    "usage: stereovo run --sequence DIR --output FILE [options]\n"
+    "  --sequence DIR       KITTI odometry sequence folder (image_0/, image_1/, calib.txt)\n"
+    "  --output FILE        trajectory, one pose per input frame, the first the identity\n"
+    "  --config FILE        YAML configuration (configs/kitti.yaml documents every key)\n"
+    "  --mode pnp|ba        frontend only, or with the sliding-window bundle adjustment\n"
+    "  --refine             after the run, batch bundle adjustment over all keyframes (ba)\n"
+    "  --format kitti|tum   output format (default kitti)\n"
+    "  --gt FILE            ground truth: the summary includes the evaluation\n"
+    "  --lengths L1,L2,..   KITTI segment lengths for --gt (default 100,...,800 m)\n"
+    "  --report FILE.json   frames, fps, stage times, keyframes, lost frames, evaluation\n"
+    "  --first N --last M   frame range (inclusive)\n"
+    "  --seed S             RANSAC seed (default from the config, 1)\n"
+    "  --quiet              no progress or summary on stderr\n";
 
 }  // namespace
 
@@ -34,106 +37,120 @@ int RunCommand(int argc, char** argv) {
   }
   const Args args(argc, argv,
                   {"sequence", "output", "config", "mode", "format", "gt", "report", "first",
-                   "last", "seed"},
-                  {"quiet"});
+                   "last", "seed", "lengths"},
+                  {"quiet", "refine"});
   const std::string sequence_dir = args.Require("sequence");
   const std::string output = args.Require("output");
   const TrajectoryFormat format = ParseTrajectoryFormat(args.Get("format", "kitti"));
-  OdometryOptions options = LoadOdometryOptions(args.Get("config"));
+  const std::string config_path = args.Get("config");
+  OdometryOptions options = LoadOdometryOptions(config_path);
   if (args.Has("mode")) {
     options.mode = args.Get("mode");
     if (options.mode != "pnp" && options.mode != "ba") {
       throw InputError("--mode must be 'pnp' or 'ba', got '" + options.mode + "'");
     }
   }
+  if (args.Switch("refine")) options.refine = true;
+  if (options.refine && options.mode != "ba") throw InputError("--refine needs --mode ba");
   if (args.Has("seed")) {
     const int seed = args.GetInt("seed", 1);
     if (seed < 0) throw InputError("--seed must be >= 0");
     options.seed = static_cast<uint64_t>(seed);
   }
   const bool quiet = args.Switch("quiet");
+  EvaluationOptions eval_options;
+  if (args.Has("lengths")) eval_options.kitti.lengths_m = args.GetDoubleList("lengths");
+  eval_options.Validate();
 
   const KittiSequence seq = KittiSequence::Open(sequence_dir);
   if (!seq.has_times_file() && !quiet) {
     std::fprintf(stderr, "warning: %s/times.txt is missing; assuming 0.1 s between frames\n",
                  sequence_dir.c_str());
   }
-  const int first = args.GetInt("first", 0);
-  const int last = args.GetInt("last", static_cast<int>(seq.size()) - 1);
-  if (first < 0 || first >= static_cast<int>(seq.size())) {
-    throw InputError("--first must be in [0, " + std::to_string(seq.size() - 1) + "]");
+  RunSettings settings;
+  settings.first = args.GetInt("first", 0);
+  settings.last = args.GetInt("last", static_cast<int>(seq.size()) - 1);
+  settings.progress = !quiet;
+  const int n = static_cast<int>(seq.size());
+  if (settings.first < 0 || settings.first >= n) {
+    throw InputError("--first must be in [0, " + std::to_string(n - 1) + "]");
   }
-  if (last < first || last >= static_cast<int>(seq.size())) {
-    throw InputError("--last must be in [" + std::to_string(first) + ", " +
-                     std::to_string(seq.size() - 1) + "]");
+  if (settings.last < settings.first || settings.last >= n) {
+    throw InputError("--last must be in [" + std::to_string(settings.first) + ", " +
+                     std::to_string(n - 1) + "]");
+  }
+  std::vector<Pose> gt;
+  if (args.Has("gt")) {
+    gt = ReadKittiPoses(args.Get("gt"));
+    if (static_cast<int>(gt.size()) < settings.last + 1) {
+      throw InputError(args.Get("gt") + ": has " + std::to_string(gt.size()) +
+                       " poses, the run needs " + std::to_string(settings.last + 1));
+    }
+    // Ground truth of the range, re-expressed relative to its first frame.
+    std::vector<Pose> range(gt.begin() + settings.first, gt.begin() + settings.last + 1);
+    const Pose inv0 = range.front().inverse();
+    for (Pose& p : range) p = inv0 * p;
+    gt = std::move(range);
   }
   CheckWritable(output);
   if (args.Has("report")) CheckWritable(args.Get("report"));
 
-  Odometry odometry(seq.camera(), options);
-  StageTimes times;
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const bool tty = ::isatty(STDERR_FILENO);
-  const int total = last - first + 1;
-  Stopwatch wall;
-  std::vector<double> stamps;
-  auto write_output = [&]() {
-    Trajectory traj;
-    traj.poses = odometry.Poses();
-    traj.timestamps = stamps;
-    WriteTrajectory(output, traj, format);
-  };
-  int done = 0;
-  for (int i = first; i <= last; ++i) {
-    if (g_signal != 0) break;
-    Stopwatch decode;
-    StereoFrame frame;
-    try {
-      frame = seq.Read(static_cast<size_t>(i));
-    } catch (const InputError&) {
-      write_output();  // the trajectory so far is kept
-      throw;
-    }
-    times.Add("decode", decode.ElapsedMs());
-    Stopwatch step;
-    const FrameStatus st = odometry.ProcessFrame(frame, &times);
-    if (getenv("SVO_DEBUG")) std::fprintf(stderr, "frame %d tracked %d kf %d inliers %d %s\n", i, st.tracked, st.keyframe, st.inliers, st.note.c_str());
-    times.Add("frame", step.ElapsedMs());
-    stamps.push_back(frame.timestamp);
-    ++done;
-    if (!quiet) {
-      const double fps = done / std::max(1e-9, wall.ElapsedMs() / 1000.0);
-      if (tty) {
-        std::fprintf(stderr, "\r[%5d/%5d] %6.1f fps  keyframes %d  lost %d", done, total, fps,
-                     odometry.num_keyframes(), odometry.lost_frames());
-      } else if (done % 100 == 0) {
-        std::fprintf(stderr, "[%d/%d] %.1f fps, keyframes %d, lost %d\n", done, total, fps,
-                     odometry.num_keyframes(), odometry.lost_frames());
-      }
-    }
+  InstallStopSignals();
+  const RunResult run = RunOdometry(seq, options, settings);
+  WriteTrajectory(output, run.trajectory, format);
+  if (!run.failure.empty()) {
+    std::fprintf(stderr, "stopped at a bad frame: the %d poses before it are in %s\n", run.frames,
+                 output.c_str());
+    throw InputError(run.failure);
   }
-  if (!quiet && tty) std::fprintf(stderr, "\n");
-  write_output();
-  const double seconds = wall.ElapsedMs() / 1000.0;
-  if (g_signal != 0) {
+
+  JsonValue report = JsonValue::Object();
+  report.Set("sequence", sequence_dir);
+  report.Set("output", output);
+  report.Set("mode", options.mode);
+  report.Set("refine", options.refine);
+  report.Set("config", config_path.empty() ? JsonValue() : JsonValue(config_path));
+  report.Set("seed", static_cast<int64_t>(options.seed));
+  report.Set("frames", run.frames);
+  report.Set("seconds", run.seconds);
+  report.Set("fps", run.fps());
+  report.Set("keyframes", run.keyframes);
+  report.Set("lost_frames", run.lost_frames);
+  report.Set("interrupted", run.interrupted_by != 0);
+  report.Set("stages", StageTimesToJson(run.times));
+  const bool complete = run.interrupted_by == 0;
+  TrajectoryEvaluation evaluation;
+  if (!gt.empty() && complete) {
+    evaluation = EvaluateTrajectory(gt, run.trajectory.poses, eval_options);
+    report.Set("evaluation", EvaluationToJson(evaluation));
+  }
+  if (args.Has("report")) WriteFileAtomically(args.Get("report"), report.Dump() + "\n");
+
+  if (!complete) {
     std::fprintf(stderr, "interrupted by signal %d after %d frames: %s holds their poses\n",
-                 static_cast<int>(g_signal), done, output.c_str());
-    return 128 + static_cast<int>(g_signal);
+                 run.interrupted_by, run.frames, output.c_str());
+    return 128 + run.interrupted_by;
   }
   if (!quiet) {
-    std::fprintf(stderr, "%d frames in %.2f s (%.1f fps), mode %s, %d keyframes, %d lost -> %s\n",
-                 done, seconds, done / std::max(1e-9, seconds), options.mode.c_str(),
-                 odometry.num_keyframes(), odometry.lost_frames(), output.c_str());
+    std::fprintf(stderr, "%d frames in %.2f s (%.1f fps), mode %s%s, %d keyframes, %d lost -> %s\n",
+                 run.frames, run.seconds, run.fps(), options.mode.c_str(),
+                 options.refine ? "+refine" : "", run.keyframes, run.lost_frames, output.c_str());
     std::string stages;
     for (const char* stage : {"decode", "detect", "stereo", "associate", "pose", "backend"}) {
-      if (!times.samples().count(stage)) continue;
+      if (!run.times.samples().count(stage)) continue;
       char buf[96];
-      std::snprintf(buf, sizeof(buf), "  %s %.1f/%.1f", stage, times.Percentile(stage, 50),
-                    times.Percentile(stage, 95));
+      std::snprintf(buf, sizeof(buf), "  %s %.1f/%.1f", stage, run.times.Percentile(stage, 50),
+                    run.times.Percentile(stage, 95));
       stages += buf;
     }
     std::fprintf(stderr, "stage ms (median/p95):%s\n", stages.c_str());
+    if (!gt.empty()) {
+      std::fprintf(stderr,
+                   "evaluation: t_err %.3f %%  r_err %.4f deg/100m (%d segments)  ATE %.4f m  "
+                   "drift %.3f %%\n",
+                   evaluation.kitti.t_err_pct(), evaluation.kitti.r_err_deg_per_100m(),
+                   evaluation.kitti.segment_count(), evaluation.ate.rmse_m, evaluation.drift_pct);
+    }
   }
   return kExitOk;
 }

@@ -21,6 +21,8 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
 
 Odometry::~Odometry() = default;
 
+void Odometry::Finish() {}
+
 Pose Odometry::CurrentPose(size_t frame) const {
   const FrameRecord& r = frames_[frame];
   if (r.keyframe < 0) return r.T_w_c_fallback;

@@ -30,6 +30,8 @@ class Odometry {
   ~Odometry();
 
   FrameStatus ProcessFrame(const StereoFrame& frame, StageTimes* times = nullptr);
+  // Ends the run: the backend's last window solve and, with options.refine, the batch refinement.
+  void Finish();
 
   // Poses T_w_c of every processed frame (the first is the identity). Frames are stored relative
   // to their reference keyframe, so backend refinements of keyframes carry over to them.

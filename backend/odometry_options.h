@@ -23,6 +23,7 @@ struct KeyframeOptions {
 struct OdometryOptions {
   std::string mode = "ba";  // pnp (frontend only) | ba (with the sliding-window backend)
   uint64_t seed = 1;
+  bool refine = false;  // ba: batch bundle adjustment over all keyframes after the run
   FrontendOptions frontend;
   KeyframeOptions keyframes;
 

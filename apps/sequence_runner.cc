@@ -1,0 +1,88 @@
+#include "apps/sequence_runner.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "core/error.h"
+
+namespace stereovo {
+
+namespace {
+volatile std::sig_atomic_t g_stop_signal = 0;
+void OnStopSignal(int sig) { g_stop_signal = sig; }
+}  // namespace
+
+void InstallStopSignals() {
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+}
+
+RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& options,
+                      const RunSettings& settings) {
+  const int last = settings.last < 0 ? static_cast<int>(sequence.size()) - 1 : settings.last;
+  const int total = last - settings.first + 1;
+  Odometry odometry(sequence.camera(), options);
+  RunResult result;
+  const bool tty = ::isatty(STDERR_FILENO);
+  const std::string prefix = settings.label.empty() ? "" : settings.label + " ";
+  Stopwatch wall;
+  for (int i = settings.first; i <= last; ++i) {
+    if (g_stop_signal != 0) {
+      result.interrupted_by = g_stop_signal;
+      break;
+    }
+    Stopwatch decode;
+    StereoFrame frame;
+    try {
+      frame = sequence.Read(static_cast<size_t>(i));
+    } catch (const InputError& e) {
+      result.failure = e.what();
+      break;
+    }
+    result.times.Add("decode", decode.ElapsedMs());
+    Stopwatch step;
+    odometry.ProcessFrame(frame, &result.times);
+    result.times.Add("frame", step.ElapsedMs() + result.times.samples().at("decode").back());
+    result.trajectory.timestamps.push_back(frame.timestamp);
+    ++result.frames;
+    if (settings.progress) {
+      const double fps = result.frames / std::max(1e-9, wall.ElapsedMs() / 1000.0);
+      if (tty) {
+        std::fprintf(stderr, "\r%s[%5d/%5d] %6.1f fps  keyframes %d  lost %d", prefix.c_str(),
+                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames());
+      } else if (result.frames % 100 == 0) {
+        std::fprintf(stderr, "%s[%d/%d] %.1f fps, keyframes %d, lost %d\n", prefix.c_str(),
+                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames());
+      }
+    }
+  }
+  if (settings.progress && tty) std::fprintf(stderr, "\n");
+  Stopwatch finish;
+  odometry.Finish();
+  if (odometry.num_frames() > 0) result.times.Add("finish", finish.ElapsedMs());
+  result.trajectory.poses = odometry.Poses();
+  result.seconds = wall.ElapsedMs() / 1000.0;
+  result.keyframes = odometry.num_keyframes();
+  result.lost_frames = odometry.lost_frames();
+  if (g_stop_signal != 0 && result.interrupted_by == 0 && result.frames < total) {
+    result.interrupted_by = g_stop_signal;
+  }
+  return result;
+}
+
+JsonValue StageTimesToJson(const StageTimes& times) {
+  JsonValue stages = JsonValue::Object();
+  for (const char* stage :
+       {"decode", "detect", "stereo", "associate", "pose", "backend", "frame", "finish"}) {
+    if (!times.samples().count(stage)) continue;
+    JsonValue s = JsonValue::Object();
+    s.Set("median_ms", times.Percentile(stage, 50));
+    s.Set("p95_ms", times.Percentile(stage, 95));
+    s.Set("samples", static_cast<int64_t>(times.samples().at(stage).size()));
+    stages.Set(stage, std::move(s));
+  }
+  return stages;
+}
+
+}  // namespace stereovo

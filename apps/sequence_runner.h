@@ -1,0 +1,46 @@
+#pragma once
+
+#include <csignal>
+#include <string>
+#include <vector>
+
+#include "backend/odometry.h"
+#include "core/json_writer.h"
+#include "core/kitti_sequence.h"
+#include "core/stage_timer.h"
+#include "core/trajectory_io.h"
+
+namespace stereovo {
+
+struct RunSettings {
+  int first = 0;
+  int last = -1;  // inclusive; -1: the last frame
+  bool progress = true;
+  std::string label;  // shown in progress lines
+};
+
+struct RunResult {
+  Trajectory trajectory;  // one pose per processed frame
+  StageTimes times;
+  double seconds = 0.0;
+  int frames = 0;
+  int keyframes = 0;
+  int lost_frames = 0;
+  int interrupted_by = 0;       // signal number, 0 when the run completed
+  std::string failure;          // InputError met while reading a frame (empty: none)
+  double fps() const { return frames / std::max(1e-9, seconds); }
+};
+
+// Runs the odometry over frames [first, last] of the sequence, one at a time. Stops early on
+// SIGINT/SIGTERM (see InstallStopSignals) or when a frame cannot be read; what was processed up
+// to then is in the result.
+RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& options,
+                      const RunSettings& settings);
+
+// Makes SIGINT and SIGTERM request a clean stop of RunOdometry instead of killing the process.
+void InstallStopSignals();
+
+// Median and 95th percentile time per stage, and the frame totals, as JSON.
+JsonValue StageTimesToJson(const StageTimes& times);
+
+}  // namespace stereovo
