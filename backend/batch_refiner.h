@@ -1,0 +1,48 @@
+#pragma once
+
+#include <string>
+
+#include "backend/bundle_adjuster.h"
+#include "backend/window_problem.h"
+#include "core/camera.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+// Options of the whole-run refinement; config keys "backend.batch.<name>". No time budget: the
+// result is bit-reproducible with num_threads = 1.
+struct BatchRefinerOptions {
+  int max_iterations = 100;
+  std::string loss = "huber";  // huber | cauchy | none
+  double loss_scale = 2.7955;  // sigma units, sqrt(7.815)
+  bool use_alignment_residual = true;
+  double alignment_weight = 1.0;
+  double alignment_min_disparity_px = 1.0;
+  double chi2_threshold = 7.815;
+  double chi2_threshold_mono = 5.991;
+  int outlier_rounds = 1;
+  int refine_iterations_after_culling = 20;
+  int num_threads = 1;
+  double min_landmark_depth = 0.1;
+  double max_landmark_depth = 200.0;
+
+  void Validate() const;  // throws InputError naming "backend.batch.<key>"
+  void Read(ConfigReader* config);
+};
+
+using BatchRefineSummary = BundleSummary;
+
+// Bundle adjustment over every keyframe and landmark of a run. The first keyframe (vector order)
+// is held fixed as the gauge, as are keyframes marked fixed.
+class BatchRefiner {
+ public:
+  explicit BatchRefiner(const BatchRefinerOptions& options);  // validates
+  // Refines `problem` in place; on failure (summary.usable == false) leaves it unchanged.
+  BatchRefineSummary Refine(const StereoCamera& camera, WindowProblem* problem) const;
+
+ private:
+  BatchRefinerOptions options_;
+};
+
+}  // namespace stereovo

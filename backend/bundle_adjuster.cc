@@ -1,0 +1,378 @@
+#include "backend/bundle_adjuster.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <ceres/loss_function.h>
+#include <ceres/manifold.h>
+#include <ceres/ordered_groups.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <ceres/types.h>
+
+#include "backend/cost_functions.h"
+#include "backend/robust_loss.h"
+#include "backend/stereo_triangulation.h"
+
+namespace stereovo {
+namespace {
+
+constexpr int kPoseSize = 7;  // quaternion (x, y, z, w) followed by the translation
+
+// An observation that takes part in the solve, with its keyframe and landmark positions.
+struct ActiveObservation {
+  int obs = 0;
+  int kf = 0;
+  int lm = 0;
+};
+
+// One SolveBundle() call: the parameter values it optimises and the observations still in use.
+class BundleRun {
+ public:
+  BundleRun(const StereoCamera& camera, const BundleSettings& settings, WindowProblem* problem)
+      : camera_(camera),
+        intrinsics_(StereoIntrinsics::From(camera)),
+        s_(settings),
+        problem_(problem),
+        loss_(MakeLossFunction(settings.loss, settings.loss_scale)) {}
+
+  BundleSummary Run();
+
+ private:
+  double* Quaternion(int kf) { return &pose_params_[kPoseSize * kf]; }
+  double* Translation(int kf) { return &pose_params_[kPoseSize * kf + 4]; }
+  double* Point(int lm) { return &point_params_[3 * lm]; }
+
+  void LoadParameters();
+  void SelectObservations();
+  // Builds and solves the Ceres problem over active_; false on a numerical failure.
+  bool Solve(int max_iterations, BundleSummary* summary);
+  // Flags active observations that fail the chi-square or depth test; returns how many.
+  int Cull();
+  bool Finite() const;
+  void WriteBack();
+
+  const StereoCamera& camera_;
+  const StereoIntrinsics intrinsics_;
+  const BundleSettings& s_;
+  WindowProblem* problem_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  ceres::EigenQuaternionManifold quaternion_manifold_;
+
+  std::vector<double> pose_params_;
+  std::vector<double> point_params_;
+  std::vector<char> pose_ok_, point_ok_;
+  std::vector<char> new_outlier_;  // per observation
+  std::vector<ActiveObservation> active_;
+  // Per solve: which blocks were used and which were free (written back at the end).
+  std::vector<char> pose_used_, pose_free_, point_free_;
+};
+
+void BundleRun::LoadParameters() {
+  const auto& kfs = problem_->keyframes;
+  pose_params_.assign(kPoseSize * kfs.size(), 0.0);
+  pose_ok_.assign(kfs.size(), 0);
+  for (size_t i = 0; i < kfs.size(); ++i) {
+    const Pose& T = kfs[i].T_c_w;
+    if (!T.matrix().allFinite()) continue;
+    Eigen::Quaterniond q(T.linear());
+    q.normalize();
+    if (!q.coeffs().allFinite()) continue;
+    Eigen::Map<Eigen::Vector4d>{Quaternion(i)} = q.coeffs();
+    Eigen::Map<Eigen::Vector3d>{Translation(i)} = T.translation();
+    pose_ok_[i] = 1;
+  }
+  const auto& lms = problem_->landmarks;
+  point_params_.assign(3 * lms.size(), 0.0);
+  point_ok_.assign(lms.size(), 0);
+  for (size_t i = 0; i < lms.size(); ++i) {
+    if (!lms[i].p_w.allFinite()) continue;
+    Eigen::Map<Eigen::Vector3d>{Point(i)} = lms[i].p_w;
+    point_ok_[i] = 1;
+  }
+}
+
+void BundleRun::SelectObservations() {
+  const auto kf_index = problem_->KeyframeIndex();
+  const auto lm_index = problem_->LandmarkIndex();
+  const double min_depth = std::max(s_.min_landmark_depth, kMinProjectionDepth);
+  new_outlier_.assign(problem_->observations.size(), 0);
+  active_.clear();
+  for (size_t i = 0; i < problem_->observations.size(); ++i) {
+    const StereoObservation& o = problem_->observations[i];
+    if (o.outlier) continue;
+    const auto kf = kf_index.find(o.keyframe_id);
+    const auto lm = lm_index.find(o.landmark_id);
+    bool ok = kf != kf_index.end() && lm != lm_index.end() && o.uvu.allFinite() &&
+              o.sigma_px > 0.0 && std::isfinite(o.sigma_px);
+    if (ok) ok = pose_ok_[kf->second] && point_ok_[lm->second];
+    if (ok) {
+      // Only observations that can be evaluated at the initial state may enter the problem.
+      Eigen::Vector3d p_c;
+      TransformPoint(Quaternion(kf->second), Translation(kf->second), Point(lm->second), &p_c,
+                     nullptr, nullptr);
+      ok = p_c.z() > min_depth;
+    }
+    if (ok) {
+      active_.push_back({static_cast<int>(i), kf->second, lm->second});
+    } else {
+      new_outlier_[i] = 1;
+    }
+  }
+}
+
+bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
+  const auto& kfs = problem_->keyframes;
+  const auto& lms = problem_->landmarks;
+  // Which blocks take part, and which are held constant.
+  pose_used_.assign(kfs.size(), 0);
+  std::vector<int> stereo_count(lms.size(), 0);
+  std::vector<int> first_kf(lms.size(), -1);
+  std::vector<char> multi_view(lms.size(), 0);
+  for (const ActiveObservation& a : active_) {
+    pose_used_[a.kf] = 1;
+    if (problem_->observations[a.obs].IsStereo()) ++stereo_count[a.lm];
+    if (first_kf[a.lm] < 0) first_kf[a.lm] = a.kf;
+    if (first_kf[a.lm] != a.kf) multi_view[a.lm] = 1;
+  }
+  int gauge = -1;
+  bool any_fixed = false;
+  for (size_t i = 0; i < kfs.size(); ++i) {
+    if (!pose_used_[i]) continue;
+    if (gauge < 0) gauge = static_cast<int>(i);
+    any_fixed = any_fixed || kfs[i].fixed;
+  }
+  pose_free_.assign(kfs.size(), 0);
+  int num_free_poses = 0;
+  summary->num_keyframes = 0;
+  summary->num_fixed_keyframes = 0;
+  for (size_t i = 0; i < kfs.size(); ++i) {
+    if (!pose_used_[i]) continue;
+    const bool constant = kfs[i].fixed || (static_cast<int>(i) == gauge &&
+                                           (s_.fix_first_keyframe || !any_fixed));
+    pose_free_[i] = constant ? 0 : 1;
+    num_free_poses += pose_free_[i];
+    ++summary->num_keyframes;
+    summary->num_fixed_keyframes += constant ? 1 : 0;
+  }
+  // A landmark seen once and only monocularly has an unobservable depth: keep it constant (its
+  // residual still constrains the pose). A single stereo observation does fix all 3 dof.
+  point_free_.assign(lms.size(), 0);
+  int num_free_points = 0;
+  summary->num_landmarks = 0;
+  for (size_t i = 0; i < lms.size(); ++i) {
+    if (first_kf[i] < 0) continue;
+    ++summary->num_landmarks;
+    point_free_[i] = !lms[i].fixed && (stereo_count[i] > 0 || multi_view[i]);
+    num_free_points += point_free_[i];
+  }
+  if (active_.empty() || (num_free_poses == 0 && num_free_points == 0)) return true;
+
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem cp(problem_options);
+  for (const ActiveObservation& a : active_) {
+    const StereoObservation& o = problem_->observations[a.obs];
+    double* q = Quaternion(a.kf);
+    double* t = Translation(a.kf);
+    double* p = Point(a.lm);
+    if (o.IsStereo()) {
+      cp.AddResidualBlock(new StereoReprojectionError(camera_, o.uvu, o.sigma_px), loss_.get(),
+                          q, t, p);
+      TriangulatedPoint tp;
+      if (s_.use_alignment_residual &&
+          TriangulateStereoObservation(camera_, o.uvu, o.sigma_px, s_.alignment_min_disparity_px,
+                                       &tp)) {
+        cp.AddResidualBlock(
+            new StereoAlignmentError(tp.p_c, tp.sqrt_information, s_.alignment_weight),
+            loss_.get(), q, t, p);
+      }
+    } else {
+      cp.AddResidualBlock(new MonoReprojectionError(camera_, o.uvu.head<2>(), o.sigma_px),
+                          loss_.get(), q, t, p);
+    }
+  }
+  // Landmarks are eliminated first (Schur complement), then the poses are solved for.
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (size_t i = 0; i < kfs.size(); ++i) {
+    if (!pose_used_[i]) continue;
+    cp.SetManifold(Quaternion(i), &quaternion_manifold_);
+    if (!pose_free_[i]) {
+      cp.SetParameterBlockConstant(Quaternion(i));
+      cp.SetParameterBlockConstant(Translation(i));
+    }
+    ordering->AddElementToGroup(Quaternion(i), 1);
+    ordering->AddElementToGroup(Translation(i), 1);
+  }
+  for (size_t i = 0; i < lms.size(); ++i) {
+    if (first_kf[i] < 0) continue;
+    if (!point_free_[i]) cp.SetParameterBlockConstant(Point(i));
+    ordering->AddElementToGroup(Point(i), 0);
+  }
+
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.max_num_iterations = max_iterations;
+  if (s_.max_solver_time_s > 0.0) options.max_solver_time_in_seconds = s_.max_solver_time_s;
+  options.num_threads = s_.num_threads;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  if (num_free_points > 0 && num_free_poses > 0) {
+    // Schur elimination needs both a non-empty landmark group and something left to solve.
+    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+      options.linear_solver_type = ceres::SPARSE_SCHUR;
+      options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      options.linear_solver_type = ceres::SPARSE_SCHUR;
+      options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    } else {
+      options.linear_solver_type = ceres::DENSE_SCHUR;
+    }
+    options.linear_solver_ordering = ordering;
+  } else {
+    // Only points (independent 3x3 blocks) or only poses: no elimination to exploit.
+    options.linear_solver_type = num_free_points > 0 ? ceres::SPARSE_NORMAL_CHOLESKY
+                                                     : ceres::DENSE_QR;
+    if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) &&
+        !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      options.linear_solver_type = ceres::DENSE_QR;
+    } else if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+      options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    }
+  }
+
+  ceres::Solver::Summary result;
+  ceres::Solve(options, &cp, &result);
+  if (summary->num_solves == 0) summary->initial_cost = result.initial_cost;
+  ++summary->num_solves;
+  const int steps = result.num_successful_steps + result.num_unsuccessful_steps;
+  summary->iterations += steps;
+  summary->final_cost = result.final_cost;
+  summary->converged = result.termination_type == ceres::CONVERGENCE;
+  if (result.termination_type == ceres::NO_CONVERGENCE && steps < max_iterations) {
+    summary->hit_time_limit = true;
+  }
+  if (result.termination_type == ceres::FAILURE ||
+      result.termination_type == ceres::USER_FAILURE) {
+    summary->message = "ceres failed: " + result.message;
+    return false;
+  }
+  if (!std::isfinite(result.final_cost) || !Finite()) {
+    summary->message = "solution is not finite";
+    return false;
+  }
+  // Levenberg-Marquardt only accepts decreasing steps; anything else means a broken problem.
+  if (result.final_cost > result.initial_cost * (1.0 + 1e-12)) {
+    summary->message = "cost increased";
+    return false;
+  }
+  return true;
+}
+
+int BundleRun::Cull() {
+  const double min_depth = std::max(s_.min_landmark_depth, kMinProjectionDepth);
+  int culled = 0;
+  std::vector<ActiveObservation> kept;
+  kept.reserve(active_.size());
+  for (const ActiveObservation& a : active_) {
+    const StereoObservation& o = problem_->observations[a.obs];
+    Eigen::Vector3d p_c;
+    TransformPoint(Quaternion(a.kf), Translation(a.kf), Point(a.lm), &p_c, nullptr, nullptr);
+    bool inlier = p_c.z() > min_depth && p_c.z() <= s_.max_landmark_depth;
+    Eigen::Vector3d predicted;
+    if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
+      const Eigen::Vector3d r = (o.uvu - predicted) / o.sigma_px;
+      inlier = o.IsStereo() ? r.squaredNorm() <= s_.chi2_stereo
+                            : r.head<2>().squaredNorm() <= s_.chi2_mono;
+    } else {
+      inlier = false;
+    }
+    if (inlier) {
+      kept.push_back(a);
+    } else {
+      new_outlier_[a.obs] = 1;
+      ++culled;
+    }
+  }
+  active_.swap(kept);
+  return culled;
+}
+
+bool BundleRun::Finite() const {
+  for (size_t i = 0; i < pose_used_.size(); ++i) {
+    if (!pose_used_[i]) continue;
+    for (int j = 0; j < kPoseSize; ++j) {
+      if (!std::isfinite(pose_params_[kPoseSize * i + j])) return false;
+    }
+  }
+  for (size_t i = 0; i < point_free_.size(); ++i) {
+    if (!point_free_[i]) continue;
+    for (int j = 0; j < 3; ++j) {
+      if (!std::isfinite(point_params_[3 * i + j])) return false;
+    }
+  }
+  return true;
+}
+
+void BundleRun::WriteBack() {
+  for (size_t i = 0; i < problem_->keyframes.size(); ++i) {
+    if (!pose_used_[i] || !pose_free_[i]) continue;
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(Quaternion(i))).normalized();
+    Pose& T = problem_->keyframes[i].T_c_w;
+    T.linear() = q.toRotationMatrix();
+    T.translation() = Eigen::Map<const Eigen::Vector3d>(Translation(i));
+  }
+  for (size_t i = 0; i < problem_->landmarks.size(); ++i) {
+    if (point_free_[i]) problem_->landmarks[i].p_w = Eigen::Map<const Eigen::Vector3d>(Point(i));
+  }
+  for (size_t i = 0; i < new_outlier_.size(); ++i) {
+    if (new_outlier_[i]) problem_->observations[i].outlier = true;
+  }
+}
+
+BundleSummary BundleRun::Run() {
+  BundleSummary summary;
+  LoadParameters();
+  SelectObservations();
+  summary.num_rejected_input = static_cast<int>(
+      std::count(new_outlier_.begin(), new_outlier_.end(), static_cast<char>(1)));
+
+  bool ok = Solve(s_.max_iterations, &summary);
+  for (int round = 0; ok && round < s_.outlier_rounds; ++round) {
+    const int culled = Cull();
+    summary.num_new_outliers += culled;
+    if (culled == 0 || s_.refine_iterations_after_culling <= 0) break;
+    ok = Solve(s_.refine_iterations_after_culling, &summary);
+  }
+  if (ok) {
+    // Flags always describe the returned solution, also after the last re-solve. The block
+    // bookkeeping of the last Solve() stays valid: culling only removes observations, and a
+    // landmark that lost them all is simply not changed by WriteBack() any more than by Solve().
+    summary.num_new_outliers += Cull();
+    summary.num_observations_used = static_cast<int>(active_.size());
+    WriteBack();
+    summary.usable = true;
+    if (summary.message.empty()) summary.message = "ok";
+  }
+  return summary;
+}
+
+}  // namespace
+
+BundleSummary SolveBundle(const StereoCamera& camera, const BundleSettings& settings,
+                          WindowProblem* problem) {
+  const auto start = std::chrono::steady_clock::now();
+  BundleRun run(camera, settings, problem);
+  BundleSummary summary = run.Run();
+  summary.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace stereovo

@@ -1,0 +1,58 @@
+#pragma once
+
+#include <string>
+
+#include "backend/window_problem.h"
+#include "core/camera.h"
+
+namespace stereovo {
+
+// The machinery shared by the sliding-window optimizer and the batch refiner: one stereo bundle
+// adjustment over a WindowProblem with robust losses, optional 3D alignment residuals, Schur
+// elimination of the landmarks and chi-square outlier culling. Callers use Optimize() or
+// BatchRefiner; the settings below are filled from their (validated) options.
+struct BundleSettings {
+  int max_iterations = 10;
+  double max_solver_time_s = 0.0;  // <= 0: no time limit (the only bit-reproducible choice)
+  std::string loss = "huber";
+  double loss_scale = 2.7955;  // sigma units
+  bool use_alignment_residual = true;
+  double alignment_weight = 1.0;
+  double alignment_min_disparity_px = 1.0;  // below this, no alignment residual (depth unusable)
+  double chi2_stereo = 7.815;  // 95 %, 3 dof
+  double chi2_mono = 5.991;    // 95 %, 2 dof
+  int outlier_rounds = 1;
+  int refine_iterations_after_culling = 5;
+  int num_threads = 1;
+  double min_landmark_depth = 0.1;  // metres in the observing camera
+  double max_landmark_depth = 200.0;
+  // When no keyframe with observations is marked fixed, hold the first such keyframe constant:
+  // a bundle adjustment without a fixed pose has a free 6-dof gauge.
+  bool fix_first_keyframe = false;  // hold the first keyframe (vector order) fixed regardless
+};
+
+struct BundleSummary {
+  // True when the solution was written back. False: the problem is left exactly as it was
+  // (including outlier flags) and `message` says why.
+  bool usable = false;
+  bool converged = false;       // the last Ceres solve reported CONVERGENCE
+  bool hit_time_limit = false;  // a solve stopped on max_solver_time_s (timing-dependent result)
+  double initial_cost = 0.0;    // Ceres cost at the start of the first solve
+  double final_cost = 0.0;      // Ceres cost at the end of the last solve (inliers only)
+  int iterations = 0;           // summed over all solves
+  int num_solves = 0;
+  double solve_time_s = 0.0;    // wall time of the whole call (building + solving + culling)
+  int num_keyframes = 0;        // keyframes with at least one used observation
+  int num_fixed_keyframes = 0;
+  int num_landmarks = 0;        // landmarks with at least one used observation
+  int num_observations_used = 0;   // inliers after the last solve
+  int num_rejected_input = 0;      // newly flagged before solving: unknown ids, non-finite
+                                   // values, or not in front of the camera
+  int num_new_outliers = 0;        // newly flagged after solving (chi-square or depth)
+  std::string message;
+};
+
+BundleSummary SolveBundle(const StereoCamera& camera, const BundleSettings& settings,
+                          WindowProblem* problem);
+
+}  // namespace stereovo

@@ -1,0 +1,139 @@
+#include "backend/cost_functions.h"
+
+#include <Eigen/Geometry>
+
+namespace stereovo {
+namespace {
+
+using Matrix34d = Eigen::Matrix<double, 3, 4>;
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return s;
+}
+
+// Writes J_r * [dpc_dq | I | dpc_dp] into whichever Jacobian blocks Ceres asked for.
+template <int kRows>
+void ChainPoseAndPoint(const Eigen::Matrix<double, kRows, 3>& dr_dpc, const Matrix34d& dpc_dq,
+                       const Eigen::Matrix3d& dpc_dp, double** jacobians, bool has_point) {
+  using RowMajorQ = Eigen::Matrix<double, kRows, 4, Eigen::RowMajor>;
+  using RowMajorP = Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>;
+  if (jacobians[0] != nullptr) Eigen::Map<RowMajorQ>{jacobians[0]} = dr_dpc * dpc_dq;
+  if (jacobians[1] != nullptr) Eigen::Map<RowMajorP>{jacobians[1]} = dr_dpc;
+  if (has_point && jacobians[2] != nullptr) {
+    Eigen::Map<RowMajorP>{jacobians[2]} = dr_dpc * dpc_dp;
+  }
+}
+
+}  // namespace
+
+void TransformPoint(const double* q, const double* t, const double* p, Eigen::Vector3d* p_c,
+                    Eigen::Matrix3d* dpc_dp, Eigen::Matrix<double, 3, 4>* dpc_dq) {
+  const Eigen::Map<const Eigen::Vector3d> v(q);  // vector part (x, y, z)
+  const double w = q[3];
+  const Eigen::Map<const Eigen::Vector3d> pt(p);
+  const Eigen::Vector3d v_x_p = v.cross(pt);
+  *p_c = pt + 2.0 * w * v_x_p + 2.0 * v.cross(v_x_p) + Eigen::Map<const Eigen::Vector3d>(t);
+  if (dpc_dp != nullptr || dpc_dq != nullptr) {
+    const Eigen::Matrix3d v_hat = Skew(v);
+    if (dpc_dp != nullptr) {
+      *dpc_dp = Eigen::Matrix3d::Identity() + 2.0 * w * v_hat + 2.0 * v_hat * v_hat;
+    }
+    if (dpc_dq != nullptr) {
+      // d/dv [2w (v x p)] = -2w [p]x;  d/dv [2 v x (v x p)] = 2((v.p) I + v p^T - 2 p v^T).
+      dpc_dq->leftCols<3>() = -2.0 * w * Skew(pt) +
+                              2.0 * (v.dot(pt) * Eigen::Matrix3d::Identity() +
+                                     v * pt.transpose() - 2.0 * pt * v.transpose());
+      dpc_dq->col(3) = 2.0 * v_x_p;
+    }
+  }
+}
+
+bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
+                        Eigen::Vector3d* uvu, Eigen::Matrix3d* jacobian) {
+  const double z = p_c.z();
+  if (!(z > kMinProjectionDepth)) return false;  // also rejects NaN
+  const double inv_z = 1.0 / z;
+  const double xz = p_c.x() * inv_z;
+  const double yz = p_c.y() * inv_z;
+  const double u = k.fx * xz + k.cx;
+  *uvu << u, k.fy * yz + k.cy, u - k.fx_b * inv_z;
+  if (jacobian != nullptr) {
+    *jacobian << k.fx * inv_z, 0.0, -k.fx * xz * inv_z,  //
+        0.0, k.fy * inv_z, -k.fy * yz * inv_z,            //
+        k.fx * inv_z, 0.0, (k.fx_b * inv_z - k.fx * xz) * inv_z;
+  }
+  return true;
+}
+
+bool StereoReprojectionError::Evaluate(double const* const* parameters, double* residuals,
+                                       double** jacobians) const {
+  Eigen::Vector3d p_c;
+  Eigen::Matrix3d dpc_dp;
+  Matrix34d dpc_dq;
+  const bool want_jacobians = jacobians != nullptr;
+  TransformPoint(parameters[0], parameters[1], parameters[2], &p_c,
+                 want_jacobians ? &dpc_dp : nullptr, want_jacobians ? &dpc_dq : nullptr);
+  Eigen::Vector3d predicted;
+  Eigen::Matrix3d dproj;
+  if (!ProjectStereoPoint(k_, p_c, &predicted, want_jacobians ? &dproj : nullptr)) return false;
+  Eigen::Map<Eigen::Vector3d>{residuals} = (uvu_ - predicted) * inv_sigma_;
+  if (want_jacobians) {
+    const Eigen::Matrix3d dr_dpc = -inv_sigma_ * dproj;
+    ChainPoseAndPoint<3>(dr_dpc, dpc_dq, dpc_dp, jacobians, true);
+  }
+  return true;
+}
+
+bool MonoReprojectionError::Evaluate(double const* const* parameters, double* residuals,
+                                     double** jacobians) const {
+  Eigen::Vector3d p_c;
+  Eigen::Matrix3d dpc_dp;
+  Matrix34d dpc_dq;
+  const bool want_jacobians = jacobians != nullptr;
+  TransformPoint(parameters[0], parameters[1], parameters[2], &p_c,
+                 want_jacobians ? &dpc_dp : nullptr, want_jacobians ? &dpc_dq : nullptr);
+  Eigen::Vector3d predicted;
+  Eigen::Matrix3d dproj;
+  if (!ProjectStereoPoint(k_, p_c, &predicted, want_jacobians ? &dproj : nullptr)) return false;
+  Eigen::Map<Eigen::Vector2d>{residuals} = (uv_ - predicted.head<2>()) * inv_sigma_;
+  if (want_jacobians) {
+    const Eigen::Matrix<double, 2, 3> dr_dpc = -inv_sigma_ * dproj.topRows<2>();
+    ChainPoseAndPoint<2>(dr_dpc, dpc_dq, dpc_dp, jacobians, true);
+  }
+  return true;
+}
+
+bool PoseOnlyStereoReprojectionError::Evaluate(double const* const* parameters,
+                                               double* residuals, double** jacobians) const {
+  Eigen::Vector3d p_c;
+  Matrix34d dpc_dq;
+  const bool want_jacobians = jacobians != nullptr;
+  TransformPoint(parameters[0], parameters[1], p_w_.data(), &p_c, nullptr,
+                 want_jacobians ? &dpc_dq : nullptr);
+  Eigen::Vector3d predicted;
+  Eigen::Matrix3d dproj;
+  if (!ProjectStereoPoint(k_, p_c, &predicted, want_jacobians ? &dproj : nullptr)) return false;
+  Eigen::Map<Eigen::Vector3d>{residuals} = (uvu_ - predicted) * inv_sigma_;
+  if (want_jacobians) {
+    const Eigen::Matrix3d dr_dpc = -inv_sigma_ * dproj;
+    ChainPoseAndPoint<3>(dr_dpc, dpc_dq, Eigen::Matrix3d::Zero(), jacobians, false);
+  }
+  return true;
+}
+
+bool StereoAlignmentError::Evaluate(double const* const* parameters, double* residuals,
+                                    double** jacobians) const {
+  Eigen::Vector3d p_c;
+  Eigen::Matrix3d dpc_dp;
+  Matrix34d dpc_dq;
+  const bool want_jacobians = jacobians != nullptr;
+  TransformPoint(parameters[0], parameters[1], parameters[2], &p_c,
+                 want_jacobians ? &dpc_dp : nullptr, want_jacobians ? &dpc_dq : nullptr);
+  Eigen::Map<Eigen::Vector3d>{residuals} = weighted_sqrt_info_ * (p_c - p_c_measured_);
+  if (want_jacobians) ChainPoseAndPoint<3>(weighted_sqrt_info_, dpc_dq, dpc_dp, jacobians, true);
+  return true;
+}
+
+}  // namespace stereovo

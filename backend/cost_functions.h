@@ -1,0 +1,109 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <ceres/sized_cost_function.h>
+
+#include "core/camera.h"
+
+namespace stereovo {
+
+// Analytic-Jacobian cost functions for the window, batch and pose-only problems.
+//
+// Parameter blocks: the world -> camera rotation as a unit quaternion in Eigen memory order
+// (x, y, z, w; use ceres::EigenQuaternionManifold), the translation t (3) and, where present,
+// the landmark p_w (3); p_c = R p_w + t. Jacobians are with respect to the ambient quaternion
+// coordinates, as Ceres expects; the manifold maps them to the 3-dof tangent space.
+//
+// Every residual is whitened (divided by its standard deviation) so that a robust loss scale and
+// a chi-square threshold can be expressed in sigma units.
+//
+// Depth guard: when the point is at or behind kMinDepth in front of the camera, Evaluate()
+// returns false. Ceres then rejects the trial step (a residual is never NaN or infinite);
+// callers must not build a problem whose *initial* state fails this guard.
+
+// Smallest camera-frame depth (metres) at which a projection is evaluated.
+inline constexpr double kMinProjectionDepth = 1e-3;
+
+// Pinhole constants shared by the functors; a small value type.
+struct StereoIntrinsics {
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+  double fx_b = 0.0;  // fx * baseline: u_right = u_left - fx_b / z
+  static StereoIntrinsics From(const StereoCamera& camera) {
+    return {camera.fx, camera.fy, camera.cx, camera.cy, camera.fx * camera.baseline};
+  }
+};
+
+// residual = (u_l - û_l, v - v̂, u_r - û_r) / sigma. Parameters: q (4), t (3), p_w (3).
+class StereoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3, 3> {
+ public:
+  StereoReprojectionError(const StereoCamera& camera, const Eigen::Vector3d& uvu, double sigma_px)
+      : k_(StereoIntrinsics::From(camera)), uvu_(uvu), inv_sigma_(1.0 / sigma_px) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  StereoIntrinsics k_;
+  Eigen::Vector3d uvu_;
+  double inv_sigma_;
+};
+
+// Left image only: residual = (u_l - û_l, v - v̂) / sigma. Parameters: q (4), t (3), p_w (3).
+class MonoReprojectionError final : public ceres::SizedCostFunction<2, 4, 3, 3> {
+ public:
+  MonoReprojectionError(const StereoCamera& camera, const Eigen::Vector2d& uv, double sigma_px)
+      : k_(StereoIntrinsics::From(camera)), uv_(uv), inv_sigma_(1.0 / sigma_px) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  StereoIntrinsics k_;
+  Eigen::Vector2d uv_;
+  double inv_sigma_;
+};
+
+// StereoReprojectionError with the landmark held constant (motion-only refinement).
+// Parameters: q (4), t (3).
+class PoseOnlyStereoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3> {
+ public:
+  PoseOnlyStereoReprojectionError(const StereoCamera& camera, const Eigen::Vector3d& p_w,
+                                  const Eigen::Vector3d& uvu, double sigma_px)
+      : k_(StereoIntrinsics::From(camera)), p_w_(p_w), uvu_(uvu), inv_sigma_(1.0 / sigma_px) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  StereoIntrinsics k_;
+  Eigen::Vector3d p_w_;
+  Eigen::Vector3d uvu_;
+  double inv_sigma_;
+};
+
+// 3D alignment: residual = weight * S (R p_w + t - p_c_measured), where p_c_measured is the
+// triangulated stereo observation and S its sqrt-information (S^T S = Sigma^-1; see
+// stereo_triangulation.h). Linear in p_c, so no depth guard is needed. Parameters: q, t, p_w.
+class StereoAlignmentError final : public ceres::SizedCostFunction<3, 4, 3, 3> {
+ public:
+  StereoAlignmentError(const Eigen::Vector3d& p_c_measured, const Eigen::Matrix3d& sqrt_information,
+                       double weight)
+      : p_c_measured_(p_c_measured), weighted_sqrt_info_(weight * sqrt_information) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  Eigen::Vector3d p_c_measured_;
+  Eigen::Matrix3d weighted_sqrt_info_;
+};
+
+// Helpers shared with the optimizers' own residual evaluation (chi-square tests).
+
+// p_c = R(q) p + t with R(q) p = p + 2w (v x p) + 2 v x (v x p), q = (v, w) in Eigen order.
+// Optionally the 3x3 matrix M with p_c = M p + t (R for a unit quaternion) and d p_c / d q (3x4).
+void TransformPoint(const double* q, const double* t, const double* p, Eigen::Vector3d* p_c,
+                    Eigen::Matrix3d* dpc_dp, Eigen::Matrix<double, 3, 4>* dpc_dq);
+
+// Predicted (u_left, v, u_right) of a camera-frame point; false when z <= kMinProjectionDepth.
+// Optionally the 3x3 Jacobian with respect to p_c.
+bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
+                        Eigen::Vector3d* uvu, Eigen::Matrix3d* jacobian);
+
+}  // namespace stereovo

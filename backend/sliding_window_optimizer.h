@@ -1,0 +1,50 @@
+#pragma once
+
+#include <string>
+
+#include "backend/bundle_adjuster.h"
+#include "backend/window_problem.h"
+#include "core/camera.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+// Options of the local (sliding-window) bundle adjustment; config keys "backend.<name>".
+struct WindowOptimizerOptions {
+  int max_iterations = 10;
+  // Wall-time budget per Ceres solve; <= 0 disables it. When it triggers, the result depends on
+  // machine load (summary.hit_time_limit tells); set 0 for bit-reproducible runs.
+  double max_solver_time_s = 0.05;
+  std::string loss = "huber";  // huber | cauchy | none
+  // In sigma units on the whitened residual norm; sqrt(7.815): quadratic inside the 95 % 3-dof
+  // chi-square gate, linear beyond.
+  double loss_scale = 2.7955;
+  bool use_alignment_residual = true;
+  double alignment_weight = 1.0;
+  double alignment_min_disparity_px = 1.0;
+  double chi2_threshold = 7.815;       // stereo observations, 95 % with 3 dof
+  double chi2_threshold_mono = 5.991;  // monocular observations (u_right < 0), 95 % with 2 dof
+  int outlier_rounds = 1;
+  int refine_iterations_after_culling = 5;
+  int num_threads = 1;
+  double min_landmark_depth = 0.1;    // metres; shallower observations are outliers
+  double max_landmark_depth = 200.0;  // metres; deeper observations are outliers
+
+  // Throws InputError naming the config key of the first bad value.
+  void Validate() const;
+  // Reads every key under "backend." that is present, then validates.
+  void Read(ConfigReader* config);
+};
+
+using WindowSolveSummary = BundleSummary;
+
+// Jointly refines the non-fixed keyframe poses and the landmarks of `problem` from its stereo
+// (and monocular) observations, flags outliers (observation.outlier = true) and writes the result
+// back. Fixed keyframes are the gauge; when none of the observed keyframes is fixed the first one
+// is held constant. Observations already flagged are ignored. On failure (summary.usable ==
+// false) the problem is left unchanged. Throws InputError when the options are invalid.
+WindowSolveSummary Optimize(const StereoCamera& camera, const WindowOptimizerOptions& options,
+                            WindowProblem* problem);
+
+}  // namespace stereovo

@@ -1,0 +1,65 @@
+#pragma once
+
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/se3.h"
+
+namespace stereovo {
+
+// Plain data exchanged between the frontend (which fills it) and the optimizers in this folder
+// (which refine it in place). Nothing here depends on how the frontend tracks features.
+
+struct WindowKeyframe {
+  int id = 0;
+  Pose T_c_w = Pose::Identity();  // world -> camera
+  bool fixed = false;             // held constant (gauge, or marginalised-away keyframes)
+};
+
+struct WindowLandmark {
+  int id = 0;
+  Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
+  bool fixed = false;
+};
+
+struct StereoObservation {
+  int keyframe_id = 0;
+  int landmark_id = 0;
+  // (u_left, v, u_right) in pixels. u_right < 0 means "no right measurement": the observation
+  // is monocular and contributes 2 residuals instead of 3.
+  Eigen::Vector3d uvu = Eigen::Vector3d::Zero();
+  double sigma_px = 1.0;  // e.g. 1.2^octave for an image-pyramid keypoint
+  bool outlier = false;   // set by the optimizer; outliers are ignored on input
+
+  bool IsStereo() const { return uvu.z() >= 0.0; }
+};
+
+struct WindowProblem {
+  std::vector<WindowKeyframe> keyframes;
+  std::vector<WindowLandmark> landmarks;
+  std::vector<StereoObservation> observations;
+
+  // Index maps from id to position in the vectors above; rebuilt on every call, so call once
+  // and keep the result while the vectors are unchanged. Duplicate ids keep the first entry.
+  std::unordered_map<int, int> KeyframeIndex() const { return IndexOf(keyframes); }
+  std::unordered_map<int, int> LandmarkIndex() const { return IndexOf(landmarks); }
+
+  int NumOutliers() const {
+    int n = 0;
+    for (const StereoObservation& o : observations) n += o.outlier ? 1 : 0;
+    return n;
+  }
+
+ private:
+  template <typename T>
+  static std::unordered_map<int, int> IndexOf(const std::vector<T>& items) {
+    std::unordered_map<int, int> index;
+    index.reserve(items.size());
+    for (size_t i = 0; i < items.size(); ++i) index.emplace(items[i].id, static_cast<int>(i));
+    return index;
+  }
+};
+
+}  // namespace stereovo

@@ -1,0 +1,259 @@
+#include "backend/cost_functions.h"
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/manifold.h>
+#include <gtest/gtest.h>
+
+#include "backend/autodiff_cost_functors.h"
+#include "backend/stereo_triangulation.h"
+
+namespace stereovo {
+namespace {
+
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+StereoCamera KittiLikeCamera() {
+  StereoCamera cam;
+  cam.fx = 718.856;
+  cam.fy = 718.856;
+  cam.cx = 607.1928;
+  cam.cy = 185.2157;
+  cam.baseline = 0.5372;
+  cam.width = 1241;
+  cam.height = 376;
+  return cam;
+}
+
+// A random pose (q in Eigen order, t) and a world point that lies 2-50 m in front of it.
+struct RandomState {
+  Eigen::Vector4d q;
+  Eigen::Vector3d t;
+  Eigen::Vector3d p_w;
+  Eigen::Vector3d p_c;
+};
+
+RandomState MakeState(std::mt19937* rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> depth(2.0, 50.0);
+  RandomState s;
+  const Eigen::Quaterniond q =
+      Eigen::Quaterniond(Eigen::Vector4d(unit(*rng), unit(*rng), unit(*rng), unit(*rng)))
+          .normalized();
+  s.q = q.coeffs();
+  s.t = Eigen::Vector3d(unit(*rng), unit(*rng), unit(*rng)) * 5.0;
+  const double z = depth(*rng);
+  s.p_c = Eigen::Vector3d(unit(*rng) * 0.7 * z, unit(*rng) * 0.25 * z, z);
+  s.p_w = q.conjugate() * (s.p_c - s.t);
+  return s;
+}
+
+// Jacobians of `cost` at `params`, with the first block (the quaternion) expressed in the
+// 3-dof tangent space of ceres::EigenQuaternionManifold.
+std::vector<Matrix> TangentJacobians(const ceres::CostFunction& cost,
+                                     const std::vector<double*>& params) {
+  const int rows = cost.num_residuals();
+  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+  std::vector<Matrix> ambient;
+  std::vector<double*> jac_ptrs;
+  for (int32_t size : sizes) ambient.emplace_back(Matrix::Zero(rows, size));
+  for (Matrix& m : ambient) jac_ptrs.push_back(m.data());
+  std::vector<double> residuals(rows);
+  EXPECT_TRUE(cost.Evaluate(params.data(), residuals.data(), jac_ptrs.data()));
+  ceres::EigenQuaternionManifold manifold;
+  Matrix plus_jacobian(4, 3);
+  manifold.PlusJacobian(params[0], plus_jacobian.data());
+  ambient[0] = Matrix(ambient[0] * plus_jacobian);
+  return ambient;
+}
+
+// Central differences: the quaternion block is perturbed through the manifold's Plus().
+std::vector<Matrix> NumericJacobians(const ceres::CostFunction& cost,
+                                     const std::vector<double*>& params) {
+  const int rows = cost.num_residuals();
+  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+  ceres::EigenQuaternionManifold manifold;
+  std::vector<Matrix> result;
+  for (size_t b = 0; b < params.size(); ++b) {
+    const int dof = b == 0 ? 3 : sizes[b];
+    Matrix J(rows, dof);
+    for (int j = 0; j < dof; ++j) {
+      std::vector<double> plus(params[b], params[b] + sizes[b]);
+      std::vector<double> minus = plus;
+      const double h = b == 0 ? 1e-6 : 1e-6 * std::max(1.0, std::abs(params[b][j]));
+      if (b == 0) {
+        Eigen::Vector3d delta = Eigen::Vector3d::Zero();
+        delta[j] = h;
+        manifold.Plus(params[b], delta.data(), plus.data());
+        delta[j] = -h;
+        manifold.Plus(params[b], delta.data(), minus.data());
+      } else {
+        plus[j] += h;
+        minus[j] -= h;
+      }
+      std::vector<double*> p_plus = params, p_minus = params;
+      p_plus[b] = plus.data();
+      p_minus[b] = minus.data();
+      Eigen::VectorXd r_plus(rows), r_minus(rows);
+      EXPECT_TRUE(cost.Evaluate(p_plus.data(), r_plus.data(), nullptr));
+      EXPECT_TRUE(cost.Evaluate(p_minus.data(), r_minus.data(), nullptr));
+      J.col(j) = (r_plus - r_minus) / (2.0 * h);
+    }
+    result.push_back(J);
+  }
+  return result;
+}
+
+double RelativeDifference(const Matrix& a, const Matrix& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, a.cwiseAbs().maxCoeff());
+}
+
+// Analytic vs central differences (~1e-6 relative) and vs autodiff (exact up to rounding).
+void ExpectJacobiansMatch(const ceres::CostFunction& analytic, const ceres::CostFunction& autodiff,
+                          const std::vector<double*>& params) {
+  const std::vector<Matrix> a = TangentJacobians(analytic, params);
+  const std::vector<Matrix> ad = TangentJacobians(autodiff, params);
+  const std::vector<Matrix> n = NumericJacobians(analytic, params);
+  ASSERT_EQ(a.size(), n.size());
+  for (size_t b = 0; b < a.size(); ++b) {
+    EXPECT_LT(RelativeDifference(a[b], n[b]), 1e-6) << "block " << b << "\n"
+                                                     << a[b] << "\nvs numeric\n"
+                                                     << n[b];
+    EXPECT_LT(RelativeDifference(a[b], ad[b]), 1e-10) << "block " << b << "\n"
+                                                      << a[b] << "\nvs autodiff\n"
+                                                      << ad[b];
+  }
+}
+
+TEST(StereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
+  const StereoCamera cam = KittiLikeCamera();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomState s = MakeState(&rng);
+    const Eigen::Vector3d uvu =
+        cam.ProjectStereo(s.p_c) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const double sigma = 1.2;
+    StereoReprojectionError analytic(cam, uvu, sigma);
+    ceres::AutoDiffCostFunction<StereoReprojectionFunctor, 3, 4, 3, 3> autodiff(
+        new StereoReprojectionFunctor{StereoIntrinsics::From(cam), uvu, sigma});
+    ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data(), s.p_w.data()});
+  }
+}
+
+TEST(MonoReprojectionError, JacobiansMatchNumericAndAutodiff) {
+  const StereoCamera cam = KittiLikeCamera();
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomState s = MakeState(&rng);
+    const Eigen::Vector2d uv = cam.Project(s.p_c) + Eigen::Vector2d(1.5, -0.7);
+    MonoReprojectionError analytic(cam, uv, 1.0);
+    ceres::AutoDiffCostFunction<MonoReprojectionFunctor, 2, 4, 3, 3> autodiff(
+        new MonoReprojectionFunctor{StereoIntrinsics::From(cam), uv, 1.0});
+    ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data(), s.p_w.data()});
+  }
+}
+
+TEST(PoseOnlyStereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
+  const StereoCamera cam = KittiLikeCamera();
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomState s = MakeState(&rng);
+    const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c) + Eigen::Vector3d(0.3, -2.0, 1.0);
+    PoseOnlyStereoReprojectionError analytic(cam, s.p_w, uvu, 0.8);
+    ceres::AutoDiffCostFunction<PoseOnlyStereoReprojectionFunctor, 3, 4, 3> autodiff(
+        new PoseOnlyStereoReprojectionFunctor{StereoIntrinsics::From(cam), s.p_w, uvu, 0.8});
+    ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data()});
+  }
+}
+
+TEST(StereoAlignmentError, JacobiansMatchNumericAndAutodiff) {
+  const StereoCamera cam = KittiLikeCamera();
+  std::mt19937 rng(10);
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomState s = MakeState(&rng);
+    const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c) + Eigen::Vector3d(0.5, 0.2, -0.4);
+    TriangulatedPoint tp;
+    ASSERT_TRUE(TriangulateStereoObservation(cam, uvu, 1.0, 0.1, &tp));
+    StereoAlignmentError analytic(tp.p_c, tp.sqrt_information, 0.7);
+    ceres::AutoDiffCostFunction<StereoAlignmentFunctor, 3, 4, 3, 3> autodiff(
+        new StereoAlignmentFunctor{tp.p_c, tp.sqrt_information, 0.7});
+    ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data(), s.p_w.data()});
+  }
+}
+
+TEST(CostFunctions, ResidualsVanishAtTheTruth) {
+  const StereoCamera cam = KittiLikeCamera();
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    RandomState s = MakeState(&rng);
+    const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c);
+    std::vector<double*> params = {s.q.data(), s.t.data(), s.p_w.data()};
+    Eigen::Vector3d r3;
+    Eigen::Vector2d r2;
+    ASSERT_TRUE(StereoReprojectionError(cam, uvu, 1.0).Evaluate(params.data(), r3.data(), nullptr));
+    EXPECT_LT(r3.norm(), 1e-8);
+    ASSERT_TRUE(
+        MonoReprojectionError(cam, uvu.head<2>(), 1.0).Evaluate(params.data(), r2.data(), nullptr));
+    EXPECT_LT(r2.norm(), 1e-8);
+    ASSERT_TRUE(PoseOnlyStereoReprojectionError(cam, s.p_w, uvu, 1.0)
+                    .Evaluate(params.data(), r3.data(), nullptr));
+    EXPECT_LT(r3.norm(), 1e-8);
+    TriangulatedPoint tp;
+    ASSERT_TRUE(TriangulateStereoObservation(cam, uvu, 1.0, 0.1, &tp));
+    EXPECT_LT((tp.p_c - s.p_c).norm(), 1e-9 * s.p_c.norm());
+    ASSERT_TRUE(StereoAlignmentError(tp.p_c, tp.sqrt_information, 1.0)
+                    .Evaluate(params.data(), r3.data(), nullptr));
+    EXPECT_LT(r3.norm(), 1e-6);
+  }
+}
+
+TEST(CostFunctions, PointBehindTheCameraIsRejectedNotNaN) {
+  const StereoCamera cam = KittiLikeCamera();
+  Eigen::Vector4d q(0, 0, 0, 1);
+  Eigen::Vector3d t(0, 0, 0);
+  Eigen::Vector3d p(1.0, 0.5, -3.0);
+  std::vector<double*> params = {q.data(), t.data(), p.data()};
+  Eigen::Vector3d r;
+  Eigen::Matrix<double, 3, 4, Eigen::RowMajor> jq;
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> jt, jp;
+  double* jacobians[] = {jq.data(), jt.data(), jp.data()};
+  StereoReprojectionError cost(cam, Eigen::Vector3d(600, 180, 580), 1.0);
+  EXPECT_FALSE(cost.Evaluate(params.data(), r.data(), jacobians));
+  p.z() = 0.0;
+  EXPECT_FALSE(cost.Evaluate(params.data(), r.data(), nullptr));
+  p.z() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(cost.Evaluate(params.data(), r.data(), nullptr));
+}
+
+TEST(TriangulateStereoObservation, CovarianceFollowsStereoGeometry) {
+  const StereoCamera cam = KittiLikeCamera();
+  const double sigma = 0.5;
+  const Eigen::Vector3d p_c(2.0, -1.0, 30.0);
+  TriangulatedPoint tp;
+  ASSERT_TRUE(TriangulateStereoObservation(cam, cam.ProjectStereo(p_c), sigma, 0.1, &tp));
+  const double fb = cam.fx * cam.baseline;
+  // Depth std = z^2 / (f b) * sigma_d with sigma_d = sqrt(2) sigma (two independent u's).
+  EXPECT_NEAR(std::sqrt(tp.covariance(2, 2)), p_c.z() * p_c.z() / fb * std::sqrt(2.0) * sigma,
+              1e-9);
+  EXPECT_TRUE((tp.sqrt_information.transpose() * tp.sqrt_information * tp.covariance)
+                  .isApprox(Eigen::Matrix3d::Identity(), 1e-8));
+  // Lower triangular, as an inverse Cholesky factor.
+  EXPECT_EQ(tp.sqrt_information(0, 1), 0.0);
+  EXPECT_EQ(tp.sqrt_information(0, 2), 0.0);
+  EXPECT_EQ(tp.sqrt_information(1, 2), 0.0);
+
+  // Zero, negative or tiny disparity and bad sigma are refused.
+  EXPECT_FALSE(TriangulateStereoObservation(cam, {600, 180, 600}, sigma, 0.1, &tp));
+  EXPECT_FALSE(TriangulateStereoObservation(cam, {600, 180, 601}, sigma, 0.1, &tp));
+  EXPECT_FALSE(TriangulateStereoObservation(cam, {600, 180, 599.95}, sigma, 0.1, &tp));
+  EXPECT_FALSE(TriangulateStereoObservation(cam, {600, 180, 590}, 0.0, 0.1, &tp));
+  EXPECT_FALSE(TriangulateStereoObservation(
+      cam, {600, std::numeric_limits<double>::quiet_NaN(), 590}, 1.0, 0.1, &tp));
+}
+
+}  // namespace
+}  // namespace stereovo
