@@ -41,11 +41,9 @@ struct MonoReprojectionFunctor {
 
   template <typename T>
   bool operator()(const T* q, const T* t, const T* p, T* residuals) const {
-    T full[3];
     const StereoReprojectionFunctor stereo{k, Eigen::Vector3d(uv.x(), uv.y(), 0.0), sigma_px};
-    if (!stereo(q, t, p, full)) return false;
-    residuals[0] = full[0];
-    residuals[1] = full[1];
+    if (!stereo(q, t, p, residuals)) return false;
+    residuals[2] = T(0.0);  // padding, see MonoReprojectionError
     return true;
   }
 };

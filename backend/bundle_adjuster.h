@@ -16,7 +16,7 @@ struct BundleSettings {
   double max_solver_time_s = 0.0;  // <= 0: no time limit (the only bit-reproducible choice)
   std::string loss = "huber";
   double loss_scale = 2.7955;  // sigma units
-  bool use_alignment_residual = true;
+  bool use_alignment_residual = false;
   double alignment_weight = 1.0;
   double alignment_min_disparity_px = 1.0;  // below this, no alignment residual (depth unusable)
   double chi2_stereo = 7.815;  // 95 %, 3 dof
@@ -29,6 +29,11 @@ struct BundleSettings {
   // When no keyframe with observations is marked fixed, hold the first such keyframe constant:
   // a bundle adjustment without a fixed pose has a free 6-dof gauge.
   bool fix_first_keyframe = false;  // hold the first keyframe (vector order) fixed regardless
+  // "auto", "sparse_schur" or "dense_schur". Auto: DENSE_SCHUR for up to
+  // dense_schur_max_poses free poses (a small reduced camera system, where a sparse
+  // factorisation's set-up dominates), else SPARSE_SCHUR (SuiteSparse, else Eigen sparse).
+  std::string linear_solver = "auto";
+  int dense_schur_max_poses = 30;
 };
 
 struct BundleSummary {

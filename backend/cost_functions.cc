@@ -98,9 +98,11 @@ bool MonoReprojectionError::Evaluate(double const* const* parameters, double* re
   Eigen::Matrix3d dproj;
   if (!ProjectStereoPoint(k_, p_c, &predicted, want_jacobians ? &dproj : nullptr)) return false;
   Eigen::Map<Eigen::Vector2d>{residuals} = (uv_ - predicted.head<2>()) * inv_sigma_;
+  residuals[2] = 0.0;
   if (want_jacobians) {
-    const Eigen::Matrix<double, 2, 3> dr_dpc = -inv_sigma_ * dproj.topRows<2>();
-    ChainPoseAndPoint<2>(dr_dpc, dpc_dq, dpc_dp, jacobians, true);
+    Eigen::Matrix3d dr_dpc = -inv_sigma_ * dproj;
+    dr_dpc.row(2).setZero();
+    ChainPoseAndPoint<3>(dr_dpc, dpc_dq, dpc_dp, jacobians, true);
   }
   return true;
 }

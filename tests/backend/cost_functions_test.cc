@@ -151,7 +151,7 @@ TEST(MonoReprojectionError, JacobiansMatchNumericAndAutodiff) {
     RandomState s = MakeState(&rng);
     const Eigen::Vector2d uv = cam.Project(s.p_c) + Eigen::Vector2d(1.5, -0.7);
     MonoReprojectionError analytic(cam, uv, 1.0);
-    ceres::AutoDiffCostFunction<MonoReprojectionFunctor, 2, 4, 3, 3> autodiff(
+    ceres::AutoDiffCostFunction<MonoReprojectionFunctor, 3, 4, 3, 3> autodiff(
         new MonoReprojectionFunctor{StereoIntrinsics::From(cam), uv, 1.0});
     ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data(), s.p_w.data()});
   }
@@ -193,12 +193,11 @@ TEST(CostFunctions, ResidualsVanishAtTheTruth) {
     const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c);
     std::vector<double*> params = {s.q.data(), s.t.data(), s.p_w.data()};
     Eigen::Vector3d r3;
-    Eigen::Vector2d r2;
     ASSERT_TRUE(StereoReprojectionError(cam, uvu, 1.0).Evaluate(params.data(), r3.data(), nullptr));
     EXPECT_LT(r3.norm(), 1e-8);
     ASSERT_TRUE(
-        MonoReprojectionError(cam, uvu.head<2>(), 1.0).Evaluate(params.data(), r2.data(), nullptr));
-    EXPECT_LT(r2.norm(), 1e-8);
+        MonoReprojectionError(cam, uvu.head<2>(), 1.0).Evaluate(params.data(), r3.data(), nullptr));
+    EXPECT_LT(r3.norm(), 1e-8);
     ASSERT_TRUE(PoseOnlyStereoReprojectionError(cam, s.p_w, uvu, 1.0)
                     .Evaluate(params.data(), r3.data(), nullptr));
     EXPECT_LT(r3.norm(), 1e-8);

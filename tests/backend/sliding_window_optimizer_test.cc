@@ -1,0 +1,209 @@
+#include "backend/sliding_window_optimizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "synthetic_scene.h"
+
+namespace stereovo {
+namespace {
+
+struct WindowErrors {
+  double max_position_m = 0.0;
+  double max_rotation_deg = 0.0;
+  double outlier_recall = 0.0;      // planted outliers flagged / planted outliers
+  double inlier_flag_rate = 0.0;    // clean observations flagged / clean observations
+  double median_landmark_error_m = 0.0;
+};
+
+WindowErrors Measure(const test::Scene& scene, const WindowProblem& result) {
+  WindowErrors e;
+  for (size_t i = 0; i < result.keyframes.size(); ++i) {
+    e.max_position_m = std::max(
+        e.max_position_m,
+        test::PositionError(result.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
+    e.max_rotation_deg = std::max(
+        e.max_rotation_deg,
+        test::RotationErrorDeg(result.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
+  }
+  int gross = 0, gross_flagged = 0, clean = 0, clean_flagged = 0;
+  for (size_t i = 0; i < result.observations.size(); ++i) {
+    const bool flagged = result.observations[i].outlier;
+    if (scene.gross[i]) {
+      ++gross;
+      gross_flagged += flagged ? 1 : 0;
+    } else {
+      ++clean;
+      clean_flagged += flagged ? 1 : 0;
+    }
+  }
+  e.outlier_recall = gross > 0 ? static_cast<double>(gross_flagged) / gross : 1.0;
+  e.inlier_flag_rate = static_cast<double>(clean_flagged) / std::max(clean, 1);
+  std::vector<double> errors;
+  for (size_t i = 0; i < result.landmarks.size(); ++i) {
+    errors.push_back((result.landmarks[i].p_w - scene.truth.landmarks[i].p_w).norm());
+  }
+  if (!errors.empty()) {
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+    e.median_landmark_error_m = errors[errors.size() / 2];
+  }
+  return e;
+}
+
+WindowOptimizerOptions DeterministicOptions() {
+  WindowOptimizerOptions options;
+  options.max_solver_time_s = 0.0;  // iteration-bounded only: reproducible on a loaded machine
+  return options;
+}
+
+// Thresholds measured on this scene (seed 42): reprojection only reaches 0.008 m / 0.019 deg
+// with 0.1 % of clean observations flagged; with the alignment term at weight 0.3, 0.011 m and
+// 1.3 %. Observations have sigma = 1.2^octave px and noise 0.5 * 1.2^octave px, as a frontend
+// with 1 px nominal sigma and sub-pixel keypoints would produce; with sigma equal to the noise,
+// the 95 % gate would by construction flag ~5 % of clean observations.
+void ExpectAccurateWindow(const WindowOptimizerOptions& options, double max_position_m,
+                          double max_inlier_flag_rate) {
+  const test::Scene scene = test::MakeScene(test::SceneSpec{});
+  WindowProblem problem = scene.initial;
+  const WindowErrors before = Measure(scene, problem);
+  const WindowSolveSummary summary = Optimize(scene.camera, options, &problem);
+  const WindowErrors after = Measure(scene, problem);
+  ASSERT_TRUE(summary.usable) << summary.message;
+  std::printf(
+      "window: %zu obs, cost %.1f -> %.1f, %d iterations in %d solves, %.1f ms; position %.4f -> "
+      "%.4f m, rotation %.3f -> %.4f deg, landmarks %.3f -> %.3f m, recall %.3f, inliers "
+      "flagged %.4f\n",
+      problem.observations.size(), summary.initial_cost, summary.final_cost, summary.iterations,
+      summary.num_solves, summary.solve_time_s * 1e3, before.max_position_m, after.max_position_m,
+      before.max_rotation_deg, after.max_rotation_deg, before.median_landmark_error_m,
+      after.median_landmark_error_m, after.outlier_recall, after.inlier_flag_rate);
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
+  EXPECT_LT(after.max_position_m, max_position_m);
+  EXPECT_LT(after.max_rotation_deg, 0.05);
+  EXPECT_GT(after.outlier_recall, 0.95);
+  EXPECT_LT(after.inlier_flag_rate, max_inlier_flag_rate);
+  EXPECT_LT(after.median_landmark_error_m, 0.5 * before.median_landmark_error_m);
+  // The gauge keyframe is untouched.
+  EXPECT_TRUE(problem.keyframes[0].T_c_w.isApprox(scene.truth.keyframes[0].T_c_w, 0.0));
+}
+
+TEST(SlidingWindowOptimizer, RecoversPosesAndFlagsOutliers) {
+  WindowOptimizerOptions options = DeterministicOptions();
+  options.use_alignment_residual = false;
+  ExpectAccurateWindow(options, 0.015, 0.005);
+}
+
+TEST(SlidingWindowOptimizer, RecoversPosesWithAlignmentResidual) {
+  WindowOptimizerOptions options = DeterministicOptions();
+  options.use_alignment_residual = true;
+  options.alignment_weight = 0.3;
+  ExpectAccurateWindow(options, 0.02, 0.02);
+}
+
+TEST(SlidingWindowOptimizer, SparseAndDenseSchurAgree) {
+  const test::Scene scene = test::MakeScene(test::SceneSpec{});
+  BundleSettings dense, sparse;
+  dense.linear_solver = "dense_schur";
+  sparse.linear_solver = "sparse_schur";
+  WindowProblem a = scene.initial, b = scene.initial;
+  ASSERT_TRUE(SolveBundle(scene.camera, dense, &a).usable);
+  ASSERT_TRUE(SolveBundle(scene.camera, sparse, &b).usable);
+  for (size_t i = 0; i < a.keyframes.size(); ++i) {
+    EXPECT_LT(test::PositionError(a.keyframes[i].T_c_w, b.keyframes[i].T_c_w), 1e-6);
+  }
+  EXPECT_EQ(a.NumOutliers(), b.NumOutliers());
+}
+
+TEST(SlidingWindowOptimizer, IsBitReproducible) {
+  const test::Scene scene = test::MakeScene(test::SceneSpec{});
+  WindowProblem a = scene.initial, b = scene.initial;
+  Optimize(scene.camera, DeterministicOptions(), &a);
+  Optimize(scene.camera, DeterministicOptions(), &b);
+  for (size_t i = 0; i < a.keyframes.size(); ++i) {
+    EXPECT_EQ(a.keyframes[i].T_c_w.matrix(), b.keyframes[i].T_c_w.matrix());
+  }
+  for (size_t i = 0; i < a.landmarks.size(); ++i) EXPECT_EQ(a.landmarks[i].p_w, b.landmarks[i].p_w);
+}
+
+TEST(SlidingWindowOptimizer, SurvivesNaNAndPointsBehindTheCamera) {
+  test::SceneSpec spec;
+  spec.landmarks = 150;
+  const test::Scene scene = test::MakeScene(spec);
+  WindowProblem problem = scene.initial;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  problem.landmarks[3].p_w.x() = nan;
+  problem.keyframes[5].T_c_w.translation().y() = nan;
+  problem.observations[10].uvu.y() = nan;
+  problem.observations[11].sigma_px = 0.0;
+  problem.landmarks[7].p_w = problem.keyframes[2].T_c_w.inverse() * Eigen::Vector3d(0, 0, -5);
+  problem.observations.push_back({2, 7, Eigen::Vector3d(600, 180, 590), 1.0, false});
+  problem.observations.push_back({99, 7, Eigen::Vector3d(600, 180, 590), 1.0, false});  // no kf
+
+  const WindowSolveSummary summary = Optimize(scene.camera, DeterministicOptions(), &problem);
+  ASSERT_TRUE(summary.usable) << summary.message;
+  EXPECT_TRUE(std::isfinite(summary.initial_cost));
+  EXPECT_TRUE(std::isfinite(summary.final_cost));
+  EXPECT_GE(summary.num_rejected_input, 4);
+  for (size_t i = 0; i < problem.keyframes.size(); ++i) {
+    if (i != 5) {
+      EXPECT_TRUE(problem.keyframes[i].T_c_w.matrix().allFinite()) << i;
+    }
+  }
+  for (size_t i = 0; i < problem.landmarks.size(); ++i) {
+    if (i != 3) {
+      EXPECT_TRUE(problem.landmarks[i].p_w.allFinite()) << i;
+    }
+  }
+  EXPECT_TRUE(problem.observations[10].outlier);
+  EXPECT_TRUE(problem.observations[11].outlier);
+  EXPECT_TRUE(problem.observations[problem.observations.size() - 2].outlier);
+  EXPECT_TRUE(problem.observations.back().outlier);
+  for (const StereoObservation& o : problem.observations) {
+    if (o.landmark_id == 3 || o.keyframe_id == 5) {
+      EXPECT_TRUE(o.outlier);
+    }
+  }
+}
+
+TEST(SlidingWindowOptimizer, EmptyProblemIsHarmless) {
+  WindowProblem problem;
+  const WindowSolveSummary summary = Optimize(test::TestCamera(), DeterministicOptions(), &problem);
+  EXPECT_TRUE(summary.usable);
+  EXPECT_EQ(summary.num_observations_used, 0);
+}
+
+TEST(SlidingWindowOptimizer, FixesTheFirstKeyframeWhenNoneIsFixed) {
+  const test::Scene scene = test::MakeScene(test::SceneSpec{});
+  WindowProblem problem = scene.initial;
+  problem.keyframes[0].fixed = false;
+  const WindowSolveSummary summary = Optimize(scene.camera, DeterministicOptions(), &problem);
+  ASSERT_TRUE(summary.usable);
+  EXPECT_EQ(summary.num_fixed_keyframes, 1);
+  EXPECT_TRUE(problem.keyframes[0].T_c_w.isApprox(scene.initial.keyframes[0].T_c_w, 0.0));
+}
+
+TEST(WindowOptimizerOptions, ValidateNamesTheKey) {
+  WindowOptimizerOptions options;
+  EXPECT_NO_THROW(options.Validate());
+  options.loss = "tukey";
+  try {
+    options.Validate();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("backend.loss"), std::string::npos) << e.what();
+  }
+  options = WindowOptimizerOptions();
+  options.chi2_threshold = -1.0;
+  EXPECT_THROW(options.Validate(), InputError);
+  options = WindowOptimizerOptions();
+  options.max_landmark_depth = 0.05;
+  EXPECT_THROW(options.Validate(), InputError);
+}
+
+}  // namespace
+}  // namespace stereovo
