@@ -1,0 +1,54 @@
+#pragma once
+
+#include <string>
+
+#include "backend/bundle_adjuster.h"
+#include "backend/window_problem.h"
+#include "core/camera.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+// Options of the whole-run refinement; config keys "backend.batch.<name>". No time budget: the
+// result is bit-reproducible with num_threads = 1.
+struct BatchRefinerOptions {
+  int max_iterations = 100;
+  std::string loss = "huber";  // huber | cauchy | none
+  double loss_scale = 2.7955;  // sigma units, sqrt(7.815)
+  // Off by default, by measurement (tests/backend synthetic 8-keyframe windows, 3 seeds): the
+  // alignment term re-uses the information of the reprojection term it accompanies and its
+  // Gaussian approximation of the triangulated depth is biased for far points. With weight 1.0
+  // the worst pose error grew from 0.007 to 0.020-0.030 m and 3-4 % of clean observations failed
+  // the chi-square gate (0.1 % without it); weight 0.3 still cost +10-40 %; no case converged
+  // better with it, even from 0.3 m / 3 deg / 15 % depth perturbations.
+  bool use_alignment_residual = false;
+  double alignment_weight = 1.0;
+  double alignment_min_disparity_px = 1.0;
+  double chi2_threshold = 7.815;
+  double chi2_threshold_mono = 5.991;
+  int outlier_rounds = 1;
+  int refine_iterations_after_culling = 20;
+  int num_threads = 1;
+  double min_landmark_depth = 0.1;
+  double max_landmark_depth = 200.0;
+
+  void Validate() const;  // throws InputError naming "backend.batch.<key>"
+  void Read(ConfigReader* config);
+};
+
+using BatchRefineSummary = BundleSummary;
+
+// Bundle adjustment over every keyframe and landmark of a run. The first keyframe (vector order)
+// is held fixed as the gauge, as are keyframes marked fixed.
+class BatchRefiner {
+ public:
+  explicit BatchRefiner(const BatchRefinerOptions& options);  // validates
+  // Refines `problem` in place; on failure (summary.usable == false) leaves it unchanged.
+  BatchRefineSummary Refine(const StereoCamera& camera, WindowProblem* problem) const;
+
+ private:
+  BatchRefinerOptions options_;
+};
+
+}  // namespace stereovo
