@@ -118,6 +118,7 @@ int RunCommand(int argc, char** argv) {
   report.Set("lost_frames", run.lost_frames);
   report.Set("interrupted", run.interrupted_by != 0);
   report.Set("stages", StageTimesToJson(run.times));
+  report.Set("backend", BackendStatsToJson(run.backend));
   const bool complete = run.interrupted_by == 0;
   TrajectoryEvaluation evaluation;
   if (!gt.empty() && complete) {
@@ -144,6 +145,12 @@ int RunCommand(int argc, char** argv) {
       stages += buf;
     }
     std::fprintf(stderr, "stage ms (median/p95):%s\n", stages.c_str());
+    if (run.backend.refined) {
+      std::fprintf(stderr, "refinement: %d keyframes, %d landmarks, cost %.6g -> %.6g in %.2f s\n",
+                   run.backend.refine_keyframes, run.backend.refine_landmarks,
+                   run.backend.refine_initial_cost, run.backend.refine_final_cost,
+                   run.backend.refine_seconds);
+    }
     if (!gt.empty()) {
       std::fprintf(stderr,
                    "evaluation: t_err %.3f %%  r_err %.4f deg/100m (%d segments)  ATE %.4f m  "

@@ -65,6 +65,7 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   result.seconds = wall.ElapsedMs() / 1000.0;
   result.keyframes = odometry.num_keyframes();
   result.lost_frames = odometry.lost_frames();
+  result.backend = odometry.backend_stats();
   if (g_stop_signal != 0 && result.interrupted_by == 0 && result.frames < total) {
     result.interrupted_by = g_stop_signal;
   }
@@ -83,6 +84,23 @@ JsonValue StageTimesToJson(const StageTimes& times) {
     stages.Set(stage, std::move(s));
   }
   return stages;
+}
+
+JsonValue BackendStatsToJson(const BackendStats& stats) {
+  JsonValue b = JsonValue::Object();
+  b.Set("window_solves", stats.window_solves);
+  b.Set("failed_solves", stats.failed_solves);
+  b.Set("outliers_removed", stats.outliers_removed);
+  if (stats.refined) {
+    JsonValue r = JsonValue::Object();
+    r.Set("keyframes", stats.refine_keyframes);
+    r.Set("landmarks", stats.refine_landmarks);
+    r.Set("initial_cost", stats.refine_initial_cost);
+    r.Set("final_cost", stats.refine_final_cost);
+    r.Set("seconds", stats.refine_seconds);
+    b.Set("refine", std::move(r));
+  }
+  return b;
 }
 
 }  // namespace stereovo

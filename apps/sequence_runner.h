@@ -26,6 +26,7 @@ struct RunResult {
   int frames = 0;
   int keyframes = 0;
   int lost_frames = 0;
+  BackendStats backend;
   int interrupted_by = 0;       // signal number, 0 when the run completed
   std::string failure;          // InputError met while reading a frame (empty: none)
   double fps() const { return frames / std::max(1e-9, seconds); }
@@ -42,5 +43,8 @@ void InstallStopSignals();
 
 // Median and 95th percentile time per stage, and the frame totals, as JSON.
 JsonValue StageTimesToJson(const StageTimes& times);
+
+// Window solve counts and the offline refinement's cost before/after and time, as JSON.
+JsonValue BackendStatsToJson(const BackendStats& stats);
 
 }  // namespace stereovo

@@ -1,10 +1,15 @@
 #include "backend/odometry.h"
 
 #include <algorithm>
+#include <set>
+
+#include "backend/batch_refiner.h"
+#include "backend/sliding_window_optimizer.h"
 
 namespace stereovo {
 
 namespace {
+
 // Per-frame RANSAC seed from the run seed and the frame index (splitmix64).
 uint64_t FrameSeed(uint64_t seed, int frame) {
   uint64_t z = seed + 0x9E3779B97F4A7C15ULL * static_cast<uint64_t>(frame + 1);
@@ -12,6 +17,12 @@ uint64_t FrameSeed(uint64_t seed, int frame) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
+
+Eigen::Vector3d Measurement(const StereoFeatures& features, size_t i) {
+  const cv::KeyPoint& kp = features.left.keypoints[i];
+  return {kp.pt.x, kp.pt.y, features.HasDepth(i) ? features.u_right[i] : -1.0};
+}
+
 }  // namespace
 
 Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
@@ -20,8 +31,6 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
 }
 
 Odometry::~Odometry() = default;
-
-void Odometry::Finish() {}
 
 Pose Odometry::CurrentPose(size_t frame) const {
   const FrameRecord& r = frames_[frame];
@@ -47,24 +56,60 @@ void Odometry::RecordPose(const Pose& T_w_c) {
   frames_.push_back(r);
 }
 
+int Odometry::WindowStart() const {
+  return std::max(0, static_cast<int>(keyframes_.size()) - options_.window.size);
+}
+
+std::vector<MapPoint> Odometry::TrackingMap() const {
+  std::vector<MapPoint> map;
+  map.reserve(landmarks_.size());
+  for (const auto& [id, lm] : landmarks_) {
+    MapPoint mp;
+    mp.id = id;
+    mp.p_w = lm.p_w;
+    mp.descriptor = lm.descriptor;
+    mp.octave = lm.octave;
+    map.push_back(std::move(mp));
+  }
+  return map;
+}
+
 void Odometry::AddKeyframe(int frame_index, const Pose& T_w_c, const StereoFeatures& features,
-                           int tracked) {
+                           const std::vector<Match>& tracked, const std::vector<MapPoint>& map,
+                           bool anchor) {
+  const int k = static_cast<int>(keyframes_.size());
   Keyframe kf;
   kf.frame_index = frame_index;
   kf.T_w_c = T_w_c;
-  for (size_t i = 0; i < features.size(); ++i) {
-    if (!features.HasDepth(i)) continue;
-    MapPoint mp;
-    mp.id = next_point_id_++;
-    mp.p_w = T_w_c * features.points[i];
-    mp.descriptor = features.left.descriptors.row(static_cast<int>(i));
-    mp.octave = features.left.keypoints[i].octave;
-    kf.points.push_back(std::move(mp));
+  kf.anchor = anchor;
+  keyframes_.push_back(kf);
+
+  std::vector<bool> used(features.size(), false);
+  if (ba()) {
+    // Tracked features extend the tracks of their landmarks.
+    for (const Match& m : tracked) {
+      auto it = landmarks_.find(map[m.first].id);
+      if (it == landmarks_.end()) continue;
+      const size_t f = static_cast<size_t>(m.second);
+      it->second.observations.push_back(
+          {k, Measurement(features, f), frontend_.Sigma(features.left.keypoints[f].octave)});
+      it->second.descriptor = features.left.descriptors.row(m.second);  // latest appearance
+      it->second.octave = features.left.keypoints[f].octave;
+      used[f] = true;
+    }
+  } else {
+    // Frontend only: the map is the newest keyframe's stereo points.
+    landmarks_.clear();
   }
-  kf.tracked_at_creation = tracked;  // 0 until the first frame is tracked against it
-  // Only the newest keyframe's points are tracked against; older ones free their memory.
-  if (!keyframes_.empty()) std::vector<MapPoint>().swap(keyframes_.back().points);
-  keyframes_.push_back(std::move(kf));
+  for (size_t i = 0; i < features.size(); ++i) {
+    if (used[i] || !features.HasDepth(i)) continue;
+    Landmark lm;
+    lm.p_w = T_w_c * features.points[i];
+    lm.descriptor = features.left.descriptors.row(static_cast<int>(i));
+    lm.octave = features.left.keypoints[i].octave;
+    lm.observations.push_back({k, Measurement(features, i), frontend_.Sigma(lm.octave)});
+    landmarks_.emplace(next_landmark_id_++, std::move(lm));
+  }
 }
 
 bool Odometry::NeedKeyframe(const TrackingResult& tracking, const Pose& T_w_c) const {
@@ -77,59 +122,171 @@ bool Odometry::NeedKeyframe(const TrackingResult& tracking, const Pose& T_w_c) c
          frames_since >= k.max_frames_between || moved >= k.max_distance_m;
 }
 
+void Odometry::OptimizeWindow(StageTimes* times) {
+  Stopwatch watch;
+  const int start = WindowStart();
+  const int end = static_cast<int>(keyframes_.size());
+  if (end - start < 2) return;
+  WindowProblem problem;
+  for (int k = start; k < end; ++k) {
+    WindowKeyframe wk;
+    wk.id = k;
+    wk.T_c_w = keyframes_[k].T_w_c.inverse();
+    wk.fixed = k == start || keyframes_[k].anchor;
+    problem.keyframes.push_back(wk);
+  }
+  // Observation order: by landmark id, then as stored; kept to map the outlier flags back.
+  std::vector<std::pair<int, size_t>> refs;
+  for (const auto& [id, lm] : landmarks_) {
+    bool in_window = false;
+    for (size_t j = 0; j < lm.observations.size(); ++j) {
+      const Observation& o = lm.observations[j];
+      if (o.keyframe < start) continue;
+      StereoObservation so;
+      so.keyframe_id = o.keyframe;
+      so.landmark_id = id;
+      so.uvu = o.uvu;
+      so.sigma_px = o.sigma_px;
+      problem.observations.push_back(so);
+      refs.emplace_back(id, j);
+      in_window = true;
+    }
+    if (in_window) problem.landmarks.push_back({id, lm.p_w, false});
+  }
+  const WindowSolveSummary summary = Optimize(camera_, options_.optimizer, &problem);
+  ++stats_.window_solves;
+  if (!summary.usable) {
+    ++stats_.failed_solves;
+  } else {
+    for (const WindowKeyframe& wk : problem.keyframes) {
+      keyframes_[wk.id].T_w_c = wk.T_c_w.inverse();
+    }
+    for (const WindowLandmark& wl : problem.landmarks) landmarks_[wl.id].p_w = wl.p_w;
+    // Drop outlier observations (from the back, so the stored indices stay valid).
+    for (size_t i = problem.observations.size(); i-- > 0;) {
+      if (!problem.observations[i].outlier) continue;
+      auto& obs = landmarks_[refs[i].first].observations;
+      obs.erase(obs.begin() + static_cast<long>(refs[i].second));
+      ++stats_.outliers_removed;
+    }
+    for (auto it = landmarks_.begin(); it != landmarks_.end();) {
+      it = it->second.observations.empty() ? landmarks_.erase(it) : std::next(it);
+    }
+  }
+  if (times) times->Add("backend", watch.ElapsedMs());
+}
+
+void Odometry::SlideWindow() {
+  // Observations of keyframes leaving the window go, and so do landmarks left without any;
+  // with refinement on, both are archived for the batch adjustment.
+  const int start = std::max(0, static_cast<int>(keyframes_.size()) + 1 - options_.window.size);
+  for (auto it = landmarks_.begin(); it != landmarks_.end();) {
+    auto& obs = it->second.observations;
+    auto keep = std::stable_partition(obs.begin(), obs.end(),
+                                      [&](const Observation& o) { return o.keyframe >= start; });
+    if (options_.refine) {
+      for (auto o = keep; o != obs.end(); ++o) archived_observations_.emplace_back(it->first, *o);
+    }
+    obs.erase(keep, obs.end());
+    if (obs.empty()) {
+      if (options_.refine) archived_points_[it->first] = it->second.p_w;
+      it = landmarks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
 FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) {
   FrameStatus status;
   const int index = static_cast<int>(frames_.size());
   const StereoFeatures features = frontend_.Extract(frame, times);
+  const int min_points = options_.frontend.motion.min_inliers;
 
-  if (index == 0) {
-    RecordPose(Pose::Identity());
-    if (features.CountWithDepth() >= options_.frontend.motion.min_inliers) {
-      AddKeyframe(0, Pose::Identity(), features, 0);
-      frames_.back().keyframe = 0;
-      frames_.back().T_kf_c = Pose::Identity();
+  if (keyframes_.empty()) {
+    // Start (or keep waiting for) the first keyframe at the identity.
+    const Pose T_w_c = index == 0 ? Pose::Identity() : CurrentPose(frames_.size() - 1);
+    RecordPose(T_w_c);
+    if (index > 0) ++lost_frames_;
+    status.tracked = index == 0;
+    if (features.CountWithDepth() >= min_points) {
+      AddKeyframe(index, T_w_c, features, {}, {}, false);
+      frames_.back() = FrameRecord{0, Pose::Identity(), Pose::Identity()};
       status.keyframe = true;
     }
-    status.tracked = true;
     return status;
   }
 
   const Pose T_w_prev = CurrentPose(frames_.size() - 1);
   const Pose predicted_T_c_w = velocity_ * T_w_prev.inverse();
-  TrackingResult tracking;
-  if (!keyframes_.empty()) {
-    tracking = frontend_.Track(features, keyframes_.back().points, predicted_T_c_w,
-                               FrameSeed(options_.seed, index), times);
-  } else {
-    tracking.failure = "no map yet";
-  }
+  const std::vector<MapPoint> map = TrackingMap();
+  const TrackingResult tracking =
+      frontend_.Track(features, map, predicted_T_c_w, FrameSeed(options_.seed, index), times);
 
   Pose T_w_c;
   if (tracking.ok) {
     T_w_c = tracking.T_c_w.inverse();
-    Keyframe& ref = keyframes_.back();
-    if (ref.tracked_at_creation == 0) {
-      ref.tracked_at_creation = static_cast<int>(tracking.inlier_matches.size());
-    }
     velocity_ = tracking.T_c_w * T_w_prev;
     status.tracked = true;
     status.inliers = static_cast<int>(tracking.inlier_matches.size());
+    Keyframe& ref = keyframes_.back();
+    if (ref.tracked_at_creation == 0) ref.tracked_at_creation = status.inliers;
   } else {
-    // Lost: keep the constant-velocity prediction, re-initialise from this pair if it can.
+    // Lost: keep the constant-velocity prediction; re-initialise from this pair if it can.
     T_w_c = predicted_T_c_w.inverse();
     ++lost_frames_;
     status.note = tracking.failure;
   }
   RecordPose(T_w_c);
 
-  const bool reinit = !tracking.ok && features.CountWithDepth() >= options_.frontend.motion.min_inliers;
+  const bool reinit = !tracking.ok && features.CountWithDepth() >= min_points;
   if (reinit || (tracking.ok && NeedKeyframe(tracking, T_w_c))) {
-    AddKeyframe(index, T_w_c, features, 0);
+    if (ba()) SlideWindow();
+    AddKeyframe(index, T_w_c, features, tracking.inlier_matches, map, reinit);
     frames_.back().keyframe = static_cast<int>(keyframes_.size()) - 1;
     frames_.back().T_kf_c = Pose::Identity();
     status.keyframe = true;
+    if (ba()) OptimizeWindow(times);
   }
   return status;
+}
+
+void Odometry::Finish() {
+  if (!ba() || !options_.refine || keyframes_.size() < 2) return;
+  Stopwatch watch;
+  WindowProblem problem;
+  for (int k = 0; k < static_cast<int>(keyframes_.size()); ++k) {
+    problem.keyframes.push_back({k, keyframes_[k].T_w_c.inverse(), k == 0});
+  }
+  auto add_observation = [&](int id, const Observation& o) {
+    StereoObservation so;
+    so.keyframe_id = o.keyframe;
+    so.landmark_id = id;
+    so.uvu = o.uvu;
+    so.sigma_px = o.sigma_px;
+    problem.observations.push_back(so);
+  };
+  for (const auto& [id, o] : archived_observations_) add_observation(id, o);
+  for (const auto& [id, p_w] : archived_points_) problem.landmarks.push_back({id, p_w, false});
+  for (const auto& [id, lm] : landmarks_) {
+    for (const Observation& o : lm.observations) add_observation(id, o);
+    problem.landmarks.push_back({id, lm.p_w, false});
+  }
+  const BatchRefiner refiner(options_.batch);
+  const BatchRefineSummary summary = refiner.Refine(camera_, &problem);
+  if (summary.usable) {
+    for (const WindowKeyframe& wk : problem.keyframes) keyframes_[wk.id].T_w_c = wk.T_c_w.inverse();
+    for (const WindowLandmark& wl : problem.landmarks) {
+      auto it = landmarks_.find(wl.id);
+      if (it != landmarks_.end()) it->second.p_w = wl.p_w;
+    }
+  }
+  stats_.refined = summary.usable;
+  stats_.refine_initial_cost = summary.initial_cost;
+  stats_.refine_final_cost = summary.final_cost;
+  stats_.refine_seconds = watch.ElapsedMs() / 1000.0;
+  stats_.refine_keyframes = static_cast<int>(problem.keyframes.size());
+  stats_.refine_landmarks = static_cast<int>(problem.landmarks.size());
 }
 
 }  // namespace stereovo

@@ -25,32 +25,46 @@ void KeyframeOptions::Validate() const {
   }
 }
 
+void WindowOptions::Read(ConfigReader* config) { config->Get("window.size", &size); }
+
+void WindowOptions::Validate() const {
+  if (size < 2 || size > 50) ThrowConfigError("window.size", "must be in [2, 50]");
+}
+
 void OdometryOptions::Read(ConfigReader* config) {
   config->GetChoice("odometry.mode", {"pnp", "ba"}, &mode);
   int seed_value = static_cast<int>(seed);
   config->Get("odometry.seed", &seed_value);
   if (seed_value < 0) ThrowConfigError("odometry.seed", "must be >= 0");
   seed = static_cast<uint64_t>(seed_value);
+  config->Get("odometry.refine", &refine);
   frontend.Read(config);
   keyframes.Read(config);
+  window.Read(config);
+  optimizer.Read(config);
+  batch.Read(config);
 }
 
 void OdometryOptions::Validate() const {
   if (mode != "pnp" && mode != "ba") ThrowConfigError("odometry.mode", "must be pnp or ba");
   frontend.Validate();
   keyframes.Validate();
+  window.Validate();
+  optimizer.Validate();
+  batch.Validate();
 }
 
 OdometryOptions LoadOdometryOptions(const std::string& path) {
   OdometryOptions options;
   ConfigReader config = path.empty() ? ConfigReader() : ConfigReader::FromFile(path);
-  options.Read(&config);
-  config.RejectUnknownKeys();
   try {
+    options.Read(&config);
+    config.RejectUnknownKeys();
     options.Validate();
   } catch (const InputError& e) {
-    if (path.empty()) throw;
-    throw InputError(path + ": " + e.what());
+    const std::string what = e.what();
+    if (path.empty() || what.rfind(path, 0) == 0) throw;
+    throw InputError(path + ": " + what);
   }
   return options;
 }

@@ -144,7 +144,9 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
           const float x = kp.pt.x + static_cast<float>(cell.x);
           const float y = kp.pt.y + static_cast<float>(cell.y);
           if (x < x0 || x >= x1 || y < y0 || y >= y1) continue;
-          kp.pt = cv::Point2f(static_cast<float>(x * scale), static_cast<float>(y * scale));
+          // Pixel centres: level pixel x covers full-resolution [x s, (x + 1) s).
+          kp.pt = cv::Point2f(static_cast<float>((x + 0.5) * scale - 0.5),
+                              static_cast<float>((y + 0.5) * scale - 0.5));
           kp.octave = level;
           kp.size = static_cast<float>(31.0 * scale);
           all.push_back(kp);
