@@ -76,7 +76,16 @@ bool ConfigReader::Find(const std::string& key, std::string* text, bool* is_numb
     *text = s.str();
   } else {
     *is_number = false;
-    *text = static_cast<std::string>(node);
+    // cv::FileStorage keeps a trailing "# comment" in plain scalars; YAML says it is a comment.
+    std::string value = static_cast<std::string>(node);
+    for (size_t hash = value.find('#'); hash != std::string::npos; hash = value.find('#', hash + 1)) {
+      if (hash > 0 && (value[hash - 1] == ' ' || value[hash - 1] == '\t')) {
+        value.erase(hash);
+        break;
+      }
+    }
+    value.erase(value.find_last_not_of(" \t") + 1);
+    *text = value;
   }
   return true;
 }

@@ -1,0 +1,8 @@
+%YAML:1.0
+# Speed first: fewer features, a smaller window, fewer solver iterations.
+features:
+  max_features: 1200
+window:
+  size: 4
+backend:
+  max_iterations: 6

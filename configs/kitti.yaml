@@ -1,0 +1,144 @@
+%YAML:1.0
+# StereoVO configuration for KITTI odometry sequences. Every accepted key is listed here with
+# its default; a key that is absent keeps its default, an unknown key is an error.
+
+odometry:
+  # pnp: frontend only | ba: with the sliding-window bundle adjustment
+  mode: ba
+  # RANSAC seed; same input + config + seed = same trajectory, bit for bit
+  seed: 1
+  # ba: batch bundle adjustment over all keyframes after the run
+  refine: false
+
+frontend:
+  # 2: left and right features extracted in parallel (identical result to 1)
+  threads: 2
+
+features:
+  # fast_orb: grid-bucketed FAST + ORB descriptors | orb: OpenCV ORB | sift
+  type: fast_orb
+  # per image, after bucketing
+  max_features: 2000
+  # image pyramid scale between levels
+  scale_factor: 1.2
+  # pyramid levels
+  levels: 8
+  # FAST corner threshold
+  fast_threshold: 20
+  # fast_orb: retried in grid cells where the first pass finds nothing
+  min_fast_threshold: 7
+  # bucketing grid, so features spread over the whole image
+  grid_cols: 16
+  grid_rows: 6
+  # keypoints nearer the image border are dropped
+  border_px: 16
+  # strip the other camera does not see (left: left edge, right: right edge)
+  overlap_margin_px: 32
+
+stereo:
+  # sparse: row-epipolar descriptor matching | bm: StereoBM | sgbm: StereoSGBM
+  method: sparse
+  # sparse: |v_left - v_right| allowed (scaled by 1.2^octave)
+  row_tolerance_px: 2.0
+  min_disparity_px: 1.0
+  max_disparity_px: 160.0
+  # sparse, binary descriptors (Hamming)
+  max_descriptor_distance: 60
+  max_descriptor_distance_l2: 250.0   # sparse, SIFT (L2)
+  # best / second best along the row
+  ratio: 0.9
+  # sparse: SAD patch search with parabola fit along the row
+  subpixel: true
+  # SAD patch half size (px)
+  patch_radius: 3
+  # depth limit (in baselines) of points trusted for translation
+  max_depth_baselines: 40.0
+  # bm / sgbm block size (odd)
+  dense_block_size: 9
+
+association:
+  # ransac | clique (correspondence graph, maximum clique) | both
+  consistency: both
+  # guided search around the constant-velocity prediction
+  search_radius_px: 15.0
+  # retried when the narrow search finds too few matches
+  wide_search_radius_px: 60.0
+  # below: widen, then match descriptors over the whole image
+  min_guided_matches: 40
+  # Lowe's ratio test
+  ratio: 0.8
+  # binary descriptors
+  max_hamming: 64
+  max_l2: 300.0       # SIFT
+  # unguided matching: mutual best matches only
+  cross_check: false
+  # edge if | |a_i - a_j| - |b_i - b_j| | <= abs + depth term
+  clique_abs_tolerance_m: 0.05
+  clique_depth_tolerance_per_m2: 0.002  # depth term: per m^2 of z_i^2 + z_j^2
+  # candidates kept for the graph (nearest first)
+  clique_max_nodes: 600
+
+motion:
+  # pnp: P3P RANSAC + refinement | alignment: 3D-3D RANSAC + refinement
+  estimator: pnp
+  # 3 dof (x, z, yaw) for ground robots
+  planar: false
+  # fewer: the frame is lost (constant-velocity pose, counted in lost_frames)
+  min_inliers: 15
+  ransac_iterations: 200
+  # scaled by 1.2^octave
+  ransac_threshold_px: 2.0
+  # robust Gauss-Newton rounds with chi-square outlier reclassification
+  refine_rounds: 4
+  refine_iterations: 10
+  # refinement also uses the right-image column
+  use_stereo_residual: true
+
+keyframes:
+  # new keyframe when tracked < ratio * tracked at the reference
+  min_tracked_ratio: 0.5
+  # ... or fewer tracked inliers than this
+  min_tracked: 100
+  # ... or this many frames since the reference
+  max_frames_between: 2
+  # ... or this far from the reference
+  max_distance_m: 5.0
+
+window:
+  # keyframes in the sliding window; the oldest is held fixed (gauge)
+  size: 6
+
+backend:
+  max_iterations: 10
+  # <= 0: no time limit (a limit makes results load-dependent)
+  max_solver_time_s: 0.0
+  # huber | cauchy | none
+  loss: huber
+  # in sigma units (sqrt of the 95% chi-square, 3 dof)
+  loss_scale: 2.7955
+  # 3D alignment residual, whitened by the stereo covariance
+  use_alignment_residual: true
+  alignment_weight: 1.0
+  alignment_min_disparity_px: 1.0
+  chi2_threshold: 7.815       # stereo observations: outlier above (95%, 3 dof)
+  chi2_threshold_mono: 5.991  # monocular observations (95%, 2 dof)
+  outlier_rounds: 1
+  refine_iterations_after_culling: 5
+  num_threads: 1
+  min_landmark_depth: 0.1
+  max_landmark_depth: 200.0
+  # the offline refinement (odometry.refine / --refine)
+  batch:
+    max_iterations: 100
+    loss: huber
+    loss_scale: 2.7955
+    use_alignment_residual: true
+    alignment_weight: 1.0
+    alignment_min_disparity_px: 1.0
+    chi2_threshold: 7.815
+    chi2_threshold_mono: 5.991
+    outlier_rounds: 1
+    refine_iterations_after_culling: 20
+    num_threads: 1
+    min_landmark_depth: 0.1
+    max_landmark_depth: 200.0
