@@ -1,0 +1,93 @@
+// End-to-end accuracy on the shared real clip (KITTI 06, frames 0-50) with the default config.
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/trajectory_io.h"
+#include "core/trajectory_metrics.h"
+#include "test_support.h"
+
+namespace stereovo {
+namespace {
+
+struct ClipResult {
+  TrajectoryEvaluation evaluation;
+  size_t poses = 0;
+};
+
+std::string ClipDir() { return test::SharedDataDir() + "/kitti/sequences/06"; }
+std::string ClipGt() { return test::SharedDataDir() + "/kitti/poses/06.txt"; }
+
+ClipResult RunClip(const std::string& extra_args, const test::TempDir& dir) {
+  const std::string out = dir / "trajectory.txt";
+  std::string log;
+  const int status = test::RunShell(test::StereovoBinary() + " run --quiet --sequence " +
+                                        ClipDir() + " --output " + out + " " + extra_args,
+                                    &log);
+  EXPECT_EQ(status, 0) << log;
+  ClipResult result;
+  const std::vector<Pose> est = ReadKittiPoses(out);
+  const std::vector<Pose> gt = ReadKittiPoses(ClipGt());
+  result.poses = est.size();
+  EvaluationOptions options;
+  options.kitti.lengths_m = {10, 20, 30, 40};
+  result.evaluation = EvaluateTrajectory(gt, est, options);
+  return result;
+}
+
+class KittiClipTest : public ::testing::Test {
+ protected:
+  void SetUp() override { STEREOVO_REQUIRE_SHARED_DATA(ClipDir()); }
+};
+
+// libviso2 on this clip: ATE 0.12 m, drift 1.06 %, t_err 1.02 %.
+TEST_F(KittiClipTest, PnpModeBeatsLibviso2) {
+  test::TempDir dir;
+  const ClipResult pnp = RunClip("--mode pnp", dir);
+  EXPECT_EQ(pnp.poses, 51u);
+  EXPECT_LT(pnp.evaluation.ate.rmse_m, 0.12);
+  EXPECT_LT(pnp.evaluation.drift_pct, 1.06);
+  EXPECT_LT(pnp.evaluation.kitti.t_err_pct(), 1.1);
+}
+
+TEST_F(KittiClipTest, BundleAdjustmentBeatsPnp) {
+  test::TempDir dir;
+  const ClipResult pnp = RunClip("--mode pnp", dir);
+  const ClipResult ba = RunClip("--mode ba", dir);
+  EXPECT_EQ(ba.poses, 51u);
+  EXPECT_LE(ba.evaluation.ate.rmse_m, 0.05);
+  EXPECT_LE(ba.evaluation.ate.rmse_m, 0.7 * pnp.evaluation.ate.rmse_m);
+  EXPECT_LT(ba.evaluation.kitti.t_err_pct(), pnp.evaluation.kitti.t_err_pct());
+  EXPECT_LT(ba.evaluation.drift_pct, 1.0);
+}
+
+TEST_F(KittiClipTest, RefinementKeepsAccuracyAndReportsCost) {
+  test::TempDir dir;
+  const ClipResult refined = RunClip("--mode ba --refine --report " + (dir / "r.json"), dir);
+  EXPECT_LE(refined.evaluation.ate.rmse_m, 0.05);
+  std::ifstream in(dir / "r.json");
+  std::stringstream json;
+  json << in.rdbuf();
+  EXPECT_NE(json.str().find("\"refine\""), std::string::npos) << json.str();
+  EXPECT_NE(json.str().find("\"final_cost\""), std::string::npos);
+}
+
+TEST_F(KittiClipTest, DocumentedConfigIsTheDefault) {
+  // configs/kitti.yaml lists every key with its default: loading it changes nothing.
+  test::TempDir dir;
+  std::string log;
+  const std::string common =
+      test::StereovoBinary() + " run --quiet --last 8 --sequence " + ClipDir() + " --output ";
+  ASSERT_EQ(test::RunShell(common + (dir / "a.txt"), &log), 0) << log;
+  ASSERT_EQ(test::RunShell(common + (dir / "b.txt") + " --config " + test::SourceDir() +
+                               "/configs/kitti.yaml",
+                           &log),
+            0)
+      << log;
+  ASSERT_EQ(test::RunShell("cmp " + (dir / "a.txt") + " " + (dir / "b.txt"), &log), 0) << log;
+}
+
+}  // namespace
+}  // namespace stereovo
