@@ -1,12 +1,108 @@
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 
+#include "apps/args.h"
 #include "apps/commands.h"
+#include "apps/sequence_runner.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/evaluation_json.h"
+#include "core/trajectory_metrics.h"
+#include "core/trajectory_plot.h"
 
 namespace stereovo {
 
-int CompareCommand(int, char**) {
-  std::fprintf(stderr, "stereovo compare: not yet available\n");
-  return kExitBadInput;
+namespace {
+
+const char* kUsage =
+    "usage: stereovo compare --sequence DIR --gt FILE [--out DIR] [--config FILE]\n"
+    "                        [--lengths L1,L2,..] [--first N] [--last M]\n"
+    "Runs pnp, ba and ba+refine with the same config, prints ATE, drift, t_err, r_err and fps\n"
+    "for each, and writes DIR/{pnp,ba,ba_refine}.txt, DIR/compare.json and DIR/compare.png.\n";
+
+struct Variant {
+  const char* name;
+  const char* mode;
+  bool refine;
+};
+
+}  // namespace
+
+int CompareCommand(int argc, char** argv) {
+  if (argc >= 1 && std::string(argv[0]) == "--help") {
+    std::printf("%s", kUsage);
+    return kExitOk;
+  }
+  const Args args(argc, argv, {"sequence", "gt", "out", "config", "lengths", "first", "last"}, {});
+  const std::string out_dir = args.Get("out", "compare_output");
+  const OdometryOptions base = LoadOdometryOptions(args.Get("config"));
+  EvaluationOptions eval_options;
+  if (args.Has("lengths")) eval_options.kitti.lengths_m = args.GetDoubleList("lengths");
+  eval_options.Validate();
+  const KittiSequence seq = KittiSequence::Open(args.Require("sequence"));
+  RunSettings settings;
+  settings.first = args.GetInt("first", 0);
+  settings.last = args.GetInt("last", static_cast<int>(seq.size()) - 1);
+  if (settings.first < 0 || settings.last < settings.first ||
+      settings.last >= static_cast<int>(seq.size())) {
+    throw InputError("--first/--last must select frames within [0, " +
+                     std::to_string(seq.size() - 1) + "]");
+  }
+  std::vector<Pose> gt = ReadKittiPoses(args.Require("gt"));
+  if (static_cast<int>(gt.size()) <= settings.last) {
+    throw InputError(args.Get("gt") + ": has " + std::to_string(gt.size()) +
+                     " poses, the sequence range needs " + std::to_string(settings.last + 1));
+  }
+  gt = std::vector<Pose>(gt.begin() + settings.first, gt.begin() + settings.last + 1);
+  const Pose inv0 = gt.front().inverse();
+  for (Pose& p : gt) p = inv0 * p;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+
+  InstallStopSignals();
+  const Variant variants[] = {{"pnp", "pnp", false}, {"ba", "ba", false}, {"ba_refine", "ba", true}};
+  std::vector<PlotSeries> series;
+  JsonValue report = JsonValue::Object();
+  JsonValue runs = JsonValue::Array();
+  std::printf("%-10s %8s %9s %9s %12s %8s %7s %5s\n", "variant", "frames", "ATE [m]", "drift %",
+              "t_err %", "r_err", "fps", "lost");
+  for (const Variant& v : variants) {
+    OdometryOptions options = base;
+    options.mode = v.mode;
+    options.refine = v.refine;
+    settings.label = v.name;
+    const RunResult run = RunOdometry(seq, options, settings);
+    if (run.interrupted_by != 0) return 128 + run.interrupted_by;
+    if (!run.failure.empty()) throw InputError(run.failure);
+    const std::string path = out_dir + "/" + v.name + ".txt";
+    WriteKittiPoses(path, run.trajectory.poses);
+    const TrajectoryEvaluation e = EvaluateTrajectory(gt, run.trajectory.poses, eval_options);
+    std::printf("%-10s %8d %9.4f %9.3f %12.3f %8.4f %7.1f %5d\n", v.name, run.frames, e.ate.rmse_m,
+                e.drift_pct, e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(), run.fps(),
+                run.lost_frames);
+    JsonValue entry = EvaluationToJson(e);
+    entry.Set("variant", v.name);
+    entry.Set("trajectory", path);
+    entry.Set("fps", run.fps());
+    entry.Set("seconds", run.seconds);
+    entry.Set("keyframes", run.keyframes);
+    entry.Set("lost_frames", run.lost_frames);
+    entry.Set("backend", BackendStatsToJson(run.backend));
+    runs.Append(std::move(entry));
+    series.push_back({v.name, run.trajectory.poses, e.kitti.per_length});
+  }
+  std::printf("(r_err in deg/100 m; KITTI segment lengths as given by --lengths)\n");
+  report.Set("sequence", seq.dir());
+  report.Set("runs", std::move(runs));
+  WriteFileAtomically(out_dir + "/compare.json", report.Dump() + "\n");
+  TrajectoryPlotOptions plot;
+  plot.title = "pnp vs ba vs ba+refine: " + seq.dir();
+  WritePlotImage(out_dir + "/compare.png", RenderTrajectoryPlot(gt, series, plot));
+  std::printf("wrote %s/{pnp,ba,ba_refine}.txt, compare.json, compare.png\n", out_dir.c_str());
+  return kExitOk;
 }
 
 }  // namespace stereovo
