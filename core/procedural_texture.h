@@ -1,0 +1,84 @@
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace stereovo {
+
+// Deterministic, stateless procedural texture primitives. Every function is a pure function of
+// its arguments (no global state), so a texture evaluated in world coordinates gives the same
+// value for the same surface point whichever camera, thread or frame asks.
+
+// 32-bit integer avalanche hash (lowbias32).
+inline uint32_t HashU32(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
+// 64-bit mixing (splitmix64 finaliser) of a combination of two words.
+inline uint64_t HashU64(uint64_t a, uint64_t b) {
+  uint64_t z = a * 0x9e3779b97f4a7c15ULL + b + 0x632be59bd9b4e019ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// Hash of an integer lattice point to [0, 1].
+inline float LatticeValue01(int64_t ix, int64_t iy, uint32_t seed) {
+  const uint32_t h = HashU32((static_cast<uint32_t>(ix) * 0x8da6b343U) ^
+                             (static_cast<uint32_t>(iy) * 0xd8163841U) ^ seed);
+  return static_cast<float>(h >> 8) * (1.0f / 16777215.0f);
+}
+
+// Smooth 2D value noise in [-1, 1] with unit wavelength.
+inline float ValueNoise2(double x, double y, uint32_t seed) {
+  const double fx = std::floor(x);
+  const double fy = std::floor(y);
+  const uint32_t ix = static_cast<uint32_t>(static_cast<int64_t>(fx));
+  const uint32_t iy = static_cast<uint32_t>(static_cast<int64_t>(fy));
+  const uint32_t ax = ix * 0x8da6b343U;
+  const uint32_t bx = ax + 0x8da6b343U;
+  const uint32_t ay = (iy * 0xd8163841U) ^ seed;
+  const uint32_t by = ((iy + 1U) * 0xd8163841U) ^ seed;
+  const float tx = static_cast<float>(x - fx);
+  const float ty = static_cast<float>(y - fy);
+  const float sx = tx * tx * (3.0f - 2.0f * tx);
+  const float sy = ty * ty * (3.0f - 2.0f * ty);
+  constexpr float kScale = 1.0f / 16777215.0f;
+  const float v00 = static_cast<float>(HashU32(ax ^ ay) >> 8) * kScale;
+  const float v10 = static_cast<float>(HashU32(bx ^ ay) >> 8) * kScale;
+  const float v01 = static_cast<float>(HashU32(ax ^ by) >> 8) * kScale;
+  const float v11 = static_cast<float>(HashU32(bx ^ by) >> 8) * kScale;
+  const float a = v00 + (v10 - v00) * sx;
+  const float b = v01 + (v11 - v01) * sx;
+  return 2.0f * (a + (b - a) * sy) - 1.0f;
+}
+
+// Smooth 1D value noise in [-1, 1] with unit wavelength.
+float ValueNoise1(double x, uint32_t seed);
+
+// Band-limited fractal noise: octaves of ValueNoise2 starting at `base_wavelength` (metres or
+// whatever unit x, y use), each half the wavelength of the previous one and `gain` times its
+// amplitude. Octaves whose wavelength is below two pixel footprints are dropped (faded out
+// between four and two footprints), so the texture does not alias at distance. Returns roughly
+// [-1.5, 1.5]; 0 on average.
+float FilteredFbm(double x, double y, double footprint, double base_wavelength, int max_octaves,
+                  float gain, uint32_t seed);
+
+// Box-filtered pulse train: the fraction of [x - width/2, x + width/2] covered by the pulses
+// [k * period, k * period + duty * period). Exact for any width; tends to `duty` when the
+// filter is wide, so periodic patterns fade to their mean instead of aliasing.
+float FilteredPulse(double x, double period, double duty, double width);
+
+// Fraction of [x - width/2, x + width/2] inside [a, b].
+float FilteredBox(double x, double a, double b, double width);
+
+// Smoothstep-like weight that fades per-cell random variation of a pattern with the given cell
+// size as the footprint approaches it: 1 when the cells are well resolved, 0 when not.
+float DetailWeight(double cell_size, double footprint);
+
+}  // namespace stereovo

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/camera.h"
+#include "core/synthetic_renderer.h"
+#include "core/synthetic_trajectory.h"
+#include "core/synthetic_world.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+// Everything that defines a synthetic sequence. Same options (and seed) => bit-identical output.
+struct SyntheticSequenceOptions {
+  static constexpr int kDefaultFrames = 300;
+  // Frames to render; -1: kDefaultFrames, or the whole trajectory file when one is given.
+  int frames = -1;
+  std::string name = "00";           // sequence folder name (and poses/NAME.txt)
+  std::string trajectory_path;       // KITTI pose file to replay; empty: built-in drive
+  int png_compression = 1;           // 0..9 (synth.png_compression)
+  StereoCamera camera = DefaultCamera();
+  SyntheticWorldOptions world;       // world.seed is the seed of everything
+  SyntheticImageOptions image;
+  SyntheticTrajectoryOptions trajectory;
+
+  // KITTI 00-like: 1241x376, f = 718.856, principal point (607.1928, 185.2157), b = 0.54 m.
+  static StereoCamera DefaultCamera();
+  // Throws InputError naming the key of the bad field.
+  void Validate() const;
+};
+
+// Reads the synth.* keys (synth.width, synth.fx, synth.baseline, synth.noise_sigma,
+// synth.moving_objects, ...) over the defaults in *options.
+void ReadSyntheticOptions(ConfigReader* config, SyntheticSequenceOptions* options);
+
+}  // namespace stereovo

@@ -1,0 +1,224 @@
+#include "core/synthetic_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/config_reader.h"
+#include "core/error.h"
+#include "core/procedural_texture.h"
+#include "core/synthetic_materials.h"
+
+namespace stereovo {
+
+namespace {
+
+constexpr double kTMin = 0.05;
+constexpr double kTMax = 2000.0;
+
+// Pixel rectangle covered by a dynamic primitive (whole image when it is behind the camera).
+struct ScreenRect {
+  double u0, v0, u1, v1;
+};
+
+ScreenRect Project(const ScenePrimitive& p, const StereoCamera& cam, const Pose& T_cam_w) {
+  ScreenRect r{1e300, 1e300, -1e300, -1e300};
+  const double ext = std::max({p.half.x(), p.half.z()}) * 1.5;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner =
+        p.center + Eigen::Vector3d((k & 1) ? ext : -ext, (k & 2) ? p.half.y() : -p.half.y(),
+                                   (k & 4) ? ext : -ext);
+    const Eigen::Vector3d c = T_cam_w * corner;
+    if (c.z() < 0.1) return {-1e300, -1e300, 1e300, 1e300};
+    const Eigen::Vector2d uv = cam.Project(c);
+    r.u0 = std::min(r.u0, uv.x());
+    r.v0 = std::min(r.v0, uv.y());
+    r.u1 = std::max(r.u1, uv.x());
+    r.v1 = std::max(r.v1, uv.y());
+  }
+  r.u0 -= 2;
+  r.v0 -= 2;
+  r.u1 += 2;
+  r.v1 += 2;
+  return r;
+}
+
+float ShadeRay(const SyntheticWorld& world, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+               double inv_focal, const ScenePrimitive* dynamic, int dynamic_count) {
+  const SyntheticScene& scene = world.scene();
+  const uint32_t seed = static_cast<uint32_t>(HashU64(world.seed(), 0x74657874ULL));
+  SurfaceHit hit;
+  const double len = d.norm();
+  if (!scene.Trace(o, d, kTMin, kTMax, dynamic, dynamic_count, &hit)) {
+    return BackgroundRadiance(d / len, inv_focal, seed);
+  }
+  const double distance = hit.t * len;
+  const double cosine = std::max(std::abs(hit.normal.dot(d)) / len, 0.05);
+  const double footprint = distance * inv_focal / std::sqrt(cosine);
+  const ScenePrimitive* prim = nullptr;
+  if (hit.primitive >= 0) prim = hit.dynamic ? &dynamic[hit.primitive] : &scene.primitives()[hit.primitive];
+  const float albedo = SurfaceAlbedo(scene, prim, hit, footprint, seed);
+  return albedo * SunShading(hit.normal);
+}
+
+void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose& T_w_cam,
+                const std::vector<ScenePrimitive>& dynamic, const std::vector<ScreenRect>& rects,
+                int thread, int threads, cv::Mat* out) {
+  const Eigen::Matrix3d R = T_w_cam.linear();
+  const Eigen::Vector3d o = T_w_cam.translation();
+  const Eigen::Vector3d col_x = R.col(0) / cam.fx;
+  const double inv_focal = 1.0 / cam.fx;
+  constexpr int kChunk = 8;
+  std::vector<ScenePrimitive> row_dynamic;
+  std::vector<ScreenRect> row_rects;
+  for (int v = 0; v < out->rows; ++v) {
+    if ((v / kChunk) % threads != thread) continue;
+    // Ray of pixel (u, v): R * ((u - cx) / fx, (v - cy) / fy, 1); its parameter is the depth.
+    const Eigen::Vector3d row_base = R * Eigen::Vector3d(-cam.cx / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+    row_dynamic.clear();
+    row_rects.clear();
+    double u_lo = 1e300, u_hi = -1e300;
+    for (size_t k = 0; k < dynamic.size(); ++k) {
+      if (v < rects[k].v0 || v > rects[k].v1) continue;
+      row_dynamic.push_back(dynamic[k]);
+      u_lo = std::min(u_lo, rects[k].u0);
+      u_hi = std::max(u_hi, rects[k].u1);
+    }
+    float* dst = out->ptr<float>(v);
+    for (int u = 0; u < out->cols; ++u) {
+      const Eigen::Vector3d d = row_base + u * col_x;
+      const bool with_dynamic = !row_dynamic.empty() && u >= u_lo && u <= u_hi;
+      dst[u] = ShadeRay(world, o, d, inv_focal, with_dynamic ? row_dynamic.data() : nullptr,
+                        with_dynamic ? static_cast<int>(row_dynamic.size()) : 0);
+    }
+  }
+}
+
+// Approximately Gaussian, zero mean, unit variance, from one 64-bit hash (sum of four 16-bit
+// uniforms, Irwin-Hall).
+inline float HashGaussian(uint64_t h) {
+  const float s = static_cast<float>((h & 0xffff) + ((h >> 16) & 0xffff) + ((h >> 32) & 0xffff) +
+                                     (h >> 48)) *
+                  (1.0f / 65535.0f);
+  return (s - 2.0f) * 1.7320508f;  // variance of the sum is 4 / 12
+}
+
+cv::Mat FinishImage(const cv::Mat& radiance, double gain, double sigma, uint64_t noise_seed) {
+  cv::Mat out(radiance.size(), CV_8UC1);
+  for (int v = 0; v < radiance.rows; ++v) {
+    const float* src = radiance.ptr<float>(v);
+    uint8_t* dst = out.ptr<uint8_t>(v);
+    const uint64_t row_seed = HashU64(noise_seed, static_cast<uint64_t>(v));
+    for (int u = 0; u < radiance.cols; ++u) {
+      float value = static_cast<float>(gain) * src[u];
+      if (sigma > 0.0) value += static_cast<float>(sigma) * HashGaussian(HashU64(row_seed, u));
+      dst[u] = static_cast<uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void SyntheticImageOptions::Validate() const {
+  if (!(noise_sigma >= 0.0 && noise_sigma <= 100.0)) {
+    ThrowConfigError("synth.noise_sigma",
+                     "must be within [0, 100] grey levels, got " + std::to_string(noise_sigma));
+  }
+  if (!(exposure_jitter >= 0.0 && exposure_jitter < 1.0)) {
+    ThrowConfigError("synth.exposure_jitter",
+                     "must be within [0, 1), got " + std::to_string(exposure_jitter));
+  }
+  if (!(gain_mismatch > -1.0 && gain_mismatch < 1.0)) {
+    ThrowConfigError("synth.gain_mismatch",
+                     "must be within (-1, 1), got " + std::to_string(gain_mismatch));
+  }
+  if (motion_blur_samples < 1 || motion_blur_samples > 64) {
+    ThrowConfigError("synth.motion_blur_samples",
+                     "must be within [1, 64], got " + std::to_string(motion_blur_samples));
+  }
+  if (!(brightness > 0.0 && brightness <= 1000.0)) {
+    ThrowConfigError("synth.brightness",
+                     "must be within (0, 1000], got " + std::to_string(brightness));
+  }
+  if (threads < 1 || threads > 256) {
+    ThrowConfigError("synth.threads", "must be within [1, 256], got " + std::to_string(threads));
+  }
+}
+
+cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera,
+                       const Pose& T_w_cam, int frame_index, int threads) {
+  camera.Validate("synthetic camera");
+  if (camera.width <= 0 || camera.height <= 0) {
+    ThrowInputError("synthetic camera", 0, "the image size must be positive");
+  }
+  cv::Mat out(camera.height, camera.width, CV_32FC1);
+  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
+  const Pose T_cam_w = T_w_cam.inverse();
+  std::vector<ScreenRect> rects;
+  for (const ScenePrimitive& p : dynamic) rects.push_back(Project(p, camera, T_cam_w));
+  threads = std::max(1, threads);
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) {
+    pool.emplace_back(RenderRows, std::cref(world), std::cref(camera), std::cref(T_w_cam),
+                      std::cref(dynamic), std::cref(rects), k, threads, &out);
+  }
+  RenderRows(world, camera, T_w_cam, dynamic, rects, 0, threads, &out);
+  for (std::thread& t : pool) t.join();
+  return out;
+}
+
+StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
+                              const Pose& T_w_c, int frame_index,
+                              const SyntheticImageOptions& options,
+                              const Pose* T_w_c_previous) {
+  options.Validate();
+  Pose right_offset = Pose::Identity();
+  right_offset.translation() = Eigen::Vector3d(camera.baseline, 0.0, 0.0);
+  cv::Mat radiance[2];
+  const int samples = (options.motion_blur && T_w_c_previous) ? options.motion_blur_samples : 1;
+  for (int k = 0; k < samples; ++k) {
+    const Pose T = samples == 1 ? T_w_c
+                                : InterpolatePose(*T_w_c_previous, T_w_c,
+                                                  1.0 - 0.5 * (k + 0.5) / samples);
+    for (int cam = 0; cam < 2; ++cam) {
+      const cv::Mat r = RenderRadiance(world, camera, cam == 0 ? T : T * right_offset,
+                                       frame_index, options.threads);
+      if (k == 0) {
+        radiance[cam] = r;
+      } else {
+        radiance[cam] += r;
+      }
+    }
+  }
+  const uint64_t seed = HashU64(world.seed(), 0x6e6f697365ULL);
+  const double drift = options.exposure_jitter *
+                       ValueNoise1(frame_index / 20.0, static_cast<uint32_t>(seed));
+  StereoImages images;
+  for (int cam = 0; cam < 2; ++cam) {
+    const double mismatch = (cam == 0 ? -0.5 : 0.5) * options.gain_mismatch;
+    const double gain = options.brightness * (1.0 + drift) * (1.0 + mismatch) / samples;
+    const uint64_t noise_seed = HashU64(HashU64(seed, static_cast<uint64_t>(frame_index)), cam);
+    (cam == 0 ? images.left : images.right) =
+        FinishImage(radiance[cam], gain, options.noise_sigma, noise_seed);
+  }
+  return images;
+}
+
+double RenderDepth(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_c,
+                   double u, double v, int frame_index) {
+  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
+  const Eigen::Vector3d d =
+      T_w_c.linear() * Eigen::Vector3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
+  SurfaceHit hit;
+  if (!world.scene().Trace(T_w_c.translation(), d, kTMin, kTMax, dynamic.data(),
+                           static_cast<int>(dynamic.size()), &hit)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return hit.t;
+}
+
+}  // namespace stereovo

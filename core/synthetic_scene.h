@@ -1,0 +1,151 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace stereovo {
+
+// Geometry of the synthetic world: analytic solids, a triangulated ground height field, the road
+// centre line and a two-level uniform grid over x-z that the ray caster walks (DDA). The world
+// frame is the first camera's: x right, y down, z forward.
+
+enum class PrimitiveKind : uint8_t { kBox, kCylinder, kSphere };
+
+enum class Material : uint8_t {
+  kGround,
+  kFacade,
+  kCarBody,
+  kCarGlass,
+  kWall,
+  kBark,
+  kFoliage,
+  kMetal,
+  kTestPattern,
+};
+
+struct ScenePrimitive {
+  PrimitiveKind kind = PrimitiveKind::kBox;
+  Material material = Material::kTestPattern;
+  uint32_t seed = 0;     // per-object texture seed
+  float albedo = 0.5f;   // mean reflectance, [0, 1]
+  float param0 = 0.0f;   // material parameters (facade: window spacing; floor height in param1)
+  float param1 = 0.0f;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  // Box: half extents along its local axes (u, y, w). Cylinder (vertical): (radius, half height,
+  // radius). Sphere: (radius, radius, radius).
+  Eigen::Vector3d half = Eigen::Vector3d::Ones();
+  // Box only: local u axis = (cos_yaw, 0, sin_yaw), local w axis = (-sin_yaw, 0, cos_yaw).
+  double cos_yaw = 1.0;
+  double sin_yaw = 0.0;
+
+  static ScenePrimitive Box(const Eigen::Vector3d& center, const Eigen::Vector3d& half,
+                            double yaw, Material material, float albedo, uint32_t seed);
+  static ScenePrimitive Cylinder(double x, double z, double y_top, double y_bottom, double radius,
+                                 Material material, float albedo, uint32_t seed);
+  static ScenePrimitive Sphere(const Eigen::Vector3d& center, double radius, Material material,
+                               float albedo, uint32_t seed);
+
+  double TopY() const { return center.y() - half.y(); }  // smallest y (highest point)
+  // Footprint bounds in x-z: (min x, min z, max x, max z).
+  Eigen::Vector4d FootprintBounds() const;
+  // Ray parameter of the first intersection with t > t_min, or +infinity.
+  double Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min) const;
+};
+
+// One piece of the road centre line, on the ground, for the road markings.
+struct RoadSegment {
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();  // (x, z)
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  double s0 = 0.0;  // arc length at a
+  // Filled by SyntheticScene.
+  double length = 0.0;
+  double inv_length2 = 0.0;
+};
+
+struct SurfaceHit {
+  static constexpr int kNone = -1;
+  static constexpr int kGround = -2;
+  double t = 0.0;  // ray parameter
+  int primitive = kNone;  // index into the primitives, kGround, or kNone (background)
+  bool dynamic = false;   // primitive indexes the dynamic list passed to Trace()
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, facing the ray
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();      // surface coordinates, metres
+  int face = 0;  // box: 0/1 = +-u, 2/3 = +-y (top, bottom), 4/5 = +-w; cylinder: 2 = top cap
+};
+
+struct SceneGridOptions {
+  double cell_size = 8.0;  // metres
+  double margin = 150.0;   // ground and grid extend this far beyond the content
+  double road_reach = 10.0;  // road segments are listed in cells closer than this
+  // Throws InputError naming the bad field.
+  void Validate() const;
+};
+
+struct GroundSpec {
+  bool enabled = true;
+  double default_y = 1.65;  // used when there are no anchors
+  // A polyline of points (x, y_ground, z) the ground passes through (the road under the path);
+  // elsewhere the ground takes the height of the nearest point of the polyline.
+  std::vector<Eigen::Vector3d> anchors;
+};
+
+class SyntheticScene {
+ public:
+  SyntheticScene() = default;
+  // `extra_points` (x, z) are included in the grid (e.g. every camera centre).
+  SyntheticScene(std::vector<ScenePrimitive> primitives, std::vector<RoadSegment> road,
+                 const GroundSpec& ground, const std::vector<Eigen::Vector2d>& extra_points,
+                 const SceneGridOptions& options = {});
+
+  // Nearest hit with t in (t_min, t_max) of the ray o + t d (d need not be unit length),
+  // against the static content and `dynamic` (a few extra primitives, e.g. moving cars).
+  // Returns false when nothing is hit (the ray sees the background).
+  bool Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max,
+             const ScenePrimitive* dynamic, int dynamic_count, SurfaceHit* hit) const;
+
+  // Signed lateral offset (positive to the right of the direction of travel) and arc length of
+  // the nearest road segment listed in the cell of (x, z). False when no road is near.
+  bool NearestRoad(double x, double z, double* lateral, double* arc_length) const;
+
+  // Height (y) of the ground at (x, z); default_y outside the grid or without ground.
+  double GroundY(double x, double z) const;
+
+  const std::vector<ScenePrimitive>& primitives() const { return primitives_; }
+  const std::vector<RoadSegment>& road() const { return road_; }
+  bool has_ground() const { return ground_enabled_; }
+  int cells_x() const { return nx_; }
+  int cells_z() const { return nz_; }
+
+ private:
+  struct GroundCell {
+    // Two triangles, each the plane y = c0 + cx * x + cz * z. Triangle 0: local fx >= fz.
+    double c[2][3];
+  };
+  int CellIndex(int ix, int iz) const { return iz * nx_ + ix; }
+  void BuildGround(const GroundSpec& ground);
+  void FillHit(const ScenePrimitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+               SurfaceHit* hit) const;
+  void FillGroundHit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SurfaceHit* hit) const;
+
+  std::vector<ScenePrimitive> primitives_;
+  std::vector<RoadSegment> road_;
+  SceneGridOptions options_;
+  bool ground_enabled_ = false;
+  double default_ground_y_ = 1.65;
+  double x0_ = 0.0, z0_ = 0.0;  // grid origin
+  int nx_ = 0, nz_ = 0;         // cells
+  int bnx_ = 0, bnz_ = 0;       // blocks of kBlock x kBlock cells
+  static constexpr int kBlock = 8;
+  std::vector<uint32_t> cell_start_, cell_items_;
+  std::vector<uint32_t> road_start_, road_items_;
+  std::vector<float> cell_top_, block_top_;  // smallest y of anything in the cell / block
+  std::vector<float> ground_top_;            // smallest ground y in the cell
+  std::vector<double> vertex_y_;             // (nx + 1) * (nz + 1) ground heights
+  std::vector<GroundCell> ground_;
+  double global_top_ = 0.0;
+};
+
+}  // namespace stereovo
