@@ -1,12 +1,108 @@
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 
+#include "apps/args.h"
 #include "apps/commands.h"
+#include "apps/sequence_runner.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/evaluation_json.h"
+#include "core/synthetic_options.h"
+#include "core/synthetic_sequence_writer.h"
+#include "core/trajectory_metrics.h"
+#include "core/trajectory_plot.h"
 
 namespace stereovo {
 
-int DemoCommand(int, char**) {
-  std::fprintf(stderr, "stereovo demo: not yet available\n");
-  return kExitBadInput;
+namespace {
+
+const char* kUsage =
+    "usage: stereovo demo [--output DIR] [--frames N] [--seed S] [--config FILE]\n"
+    "Renders a synthetic stereo sequence with exact ground truth (a drive with turns), runs the\n"
+    "odometry in pnp and ba modes, evaluates both and prints a table. Writes DIR/synthetic/\n"
+    "(the rendered KITTI-layout sequence), DIR/{pnp,ba}.txt, DIR/report.json, DIR/top_view.png.\n";
+
+}  // namespace
+
+int DemoCommand(int argc, char** argv) {
+  if (argc >= 1 && std::string(argv[0]) == "--help") {
+    std::printf("%s", kUsage);
+    return kExitOk;
+  }
+  const Args args(argc, argv, {"output", "frames", "seed", "config"}, {});
+  const std::string out_dir = args.Get("output", "demo_output");
+  const OdometryOptions base = LoadOdometryOptions(args.Get("config"));
+  SyntheticSequenceOptions synth;
+  synth.frames = args.GetInt("frames", 300);
+  if (synth.frames < 10) throw InputError("--frames must be at least 10");
+  if (args.Has("seed")) {
+    const int seed = args.GetInt("seed", 1);
+    if (seed < 0) throw InputError("--seed must be >= 0");
+    synth.world.seed = static_cast<uint64_t>(seed);
+  }
+  synth.Validate();
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+
+  std::printf("rendering %d synthetic stereo frames ...\n", synth.frames);
+  std::fflush(stdout);
+  const SyntheticSequenceInfo info = WriteSyntheticSequence(out_dir + "/synthetic", synth);
+  std::printf("rendered in %.1f s -> %s\n", info.render_seconds, info.sequence_dir.c_str());
+  const KittiSequence seq = KittiSequence::Open(info.sequence_dir);
+  const std::vector<Pose> gt = ReadKittiPoses(info.poses_path);
+
+  InstallStopSignals();
+  EvaluationOptions eval_options;
+  eval_options.kitti.lengths_m = {25, 50, 75, 100, 150, 200};  // the drive is a few hundred m
+  std::vector<PlotSeries> series;
+  JsonValue runs = JsonValue::Array();
+  std::vector<std::string> lines;
+  for (const char* mode : {"pnp", "ba"}) {
+    OdometryOptions options = base;
+    options.mode = mode;
+    RunSettings settings;
+    settings.label = mode;
+    const RunResult run = RunOdometry(seq, options, settings);
+    if (run.interrupted_by != 0) return 128 + run.interrupted_by;
+    if (!run.failure.empty()) throw InputError(run.failure);
+    const std::string path = out_dir + "/" + mode + ".txt";
+    WriteKittiPoses(path, run.trajectory.poses);
+    const TrajectoryEvaluation e = EvaluateTrajectory(gt, run.trajectory.poses, eval_options);
+    char line[256];
+    std::snprintf(line, sizeof(line), "%-5s %7d %7.1f %9.3f %12.4f %9.3f %9.3f %5d", mode,
+                  run.frames, run.fps(), e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(),
+                  e.ate.rmse_m, e.drift_pct, run.lost_frames);
+    lines.push_back(line);
+    JsonValue entry = EvaluationToJson(e);
+    entry.Set("mode", mode);
+    entry.Set("trajectory", path);
+    entry.Set("fps", run.fps());
+    entry.Set("keyframes", run.keyframes);
+    entry.Set("lost_frames", run.lost_frames);
+    entry.Set("stages", StageTimesToJson(run.times));
+    runs.Append(std::move(entry));
+    series.push_back({mode, run.trajectory.poses, e.kitti.per_length});
+  }
+  std::printf("\n%-5s %7s %7s %9s %12s %9s %9s %5s\n", "mode", "frames", "fps", "t_err %",
+              "r_err", "ATE m", "drift %", "lost");
+  for (const std::string& l : lines) std::printf("%s\n", l.c_str());
+  std::printf("(synthetic drive of %.0f m; t_err/r_err over %s m segments; r_err in deg/100 m)\n",
+              EvaluateTrajectory(gt, gt, eval_options).path_length_m, "25-200");
+
+  JsonValue report = JsonValue::Object();
+  report.Set("sequence", info.sequence_dir);
+  report.Set("ground_truth", info.poses_path);
+  report.Set("render_seconds", info.render_seconds);
+  report.Set("runs", std::move(runs));
+  WriteFileAtomically(out_dir + "/report.json", report.Dump() + "\n");
+  TrajectoryPlotOptions plot;
+  plot.title = "StereoVO demo: synthetic drive, exact ground truth";
+  WritePlotImage(out_dir + "/top_view.png", RenderTrajectoryPlot(gt, series, plot));
+  std::printf("wrote %s/{pnp,ba}.txt, report.json, top_view.png\n", out_dir.c_str());
+  return kExitOk;
 }
 
 }  // namespace stereovo
