@@ -145,6 +145,8 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
           const float y = kp.pt.y + static_cast<float>(cell.y);
           if (x < x0 || x >= x1 || y < y0 || y >= y1) continue;
           kp.pt = cv::Point2f(static_cast<float>(x * scale), static_cast<float>(y * scale));
+          // The rounded level ROI can reach ~scale/2 px past the full-resolution ROI (the mask).
+          if (kp.pt.x < roi.x || kp.pt.x >= roi.br().x || kp.pt.y < roi.y || kp.pt.y >= roi.br().y) continue;
           kp.octave = level;
           kp.size = static_cast<float>(31.0 * scale);
           all.push_back(kp);
