@@ -1,0 +1,182 @@
+#include "frontend/frontend.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "synthetic_scene.h"
+
+namespace stereovo {
+namespace {
+
+constexpr int kWidth = 640;
+constexpr int kHeight = 360;
+constexpr double kDepth = 10.0;  // fronto-parallel textured plane, metres
+
+// A stereo pair of the plane seen from a left camera at x = tx (metres, world frame = the
+// camera at tx = 0). A plane at depth Z moves by fx * tx / Z pixels when the camera moves by
+// tx; the right camera sits `baseline` further along x.
+StereoFrame RenderPlane(const StereoCamera& cam, const cv::Mat& texture, double tx, int index) {
+  StereoFrame f;
+  f.index = index;
+  f.left = test::ShiftX(texture, -cam.fx * tx / kDepth, kWidth);
+  f.right = test::ShiftX(texture, -cam.fx * (tx + cam.baseline) / kDepth, kWidth);
+  return f;
+}
+
+std::vector<MapPoint> MapFromFrame(const StereoFeatures& sf) {
+  std::vector<MapPoint> map;
+  for (size_t i = 0; i < sf.size(); ++i) {
+    if (!sf.HasDepth(i)) continue;
+    MapPoint mp;
+    mp.id = static_cast<int>(map.size());
+    mp.p_w = sf.points[i];  // frame A is the world frame
+    mp.descriptor = sf.left.descriptors.row(static_cast<int>(i)).clone();
+    mp.octave = sf.left.keypoints[i].octave;
+    map.push_back(mp);
+  }
+  return map;
+}
+
+class FrontendPlane : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    cam_ = test::MakeCamera(kWidth, kHeight, 500.0, 0.5);  // disparity 25 px at 10 m
+    texture_ = test::MakeTexture(cv::Size(kWidth + 160, kHeight), 81);
+  }
+  StereoCamera cam_;
+  cv::Mat texture_;
+};
+
+TEST_F(FrontendPlane, ExtractGivesFeaturesWithDepth) {
+  const Frontend frontend(cam_, FrontendOptions());
+  StageTimes times;
+  const StereoFeatures sf = frontend.Extract(RenderPlane(cam_, texture_, 0.0, 0), &times);
+  ASSERT_GT(sf.size(), 500u);
+  EXPECT_LE(static_cast<int>(sf.size()), frontend.options().features.max_features);
+  EXPECT_GT(sf.CountWithDepth(), static_cast<int>(sf.size()) / 2);
+  std::vector<double> depth_error;
+  for (size_t i = 0; i < sf.size(); ++i) {
+    if (sf.HasDepth(i)) depth_error.push_back(std::abs(sf.points[i].z() - kDepth));
+  }
+  EXPECT_LT(test::Median(depth_error), 0.05 * kDepth);
+  // 10 m = 20 baselines: trusted.
+  int trusted = 0;
+  for (size_t i = 0; i < sf.size(); ++i) trusted += sf.HasDepth(i) && sf.trusted[i];
+  EXPECT_GT(trusted, sf.CountWithDepth() * 9 / 10);
+  EXPECT_EQ(times.samples().count("detect"), 1u);
+  EXPECT_EQ(times.samples().count("stereo"), 1u);
+
+  // One thread gives the identical result.
+  FrontendOptions serial;
+  serial.threads = 1;
+  const StereoFeatures one = Frontend(cam_, serial).Extract(RenderPlane(cam_, texture_, 0.0, 0));
+  ASSERT_EQ(one.size(), sf.size());
+  EXPECT_EQ(one.u_right, sf.u_right);
+  EXPECT_EQ(cv::norm(one.left.descriptors, sf.left.descriptors, cv::NORM_INF), 0.0);
+}
+
+struct TrackCase {
+  std::string estimator;
+  double tx;  // metres; 0.2 m is a 10 px shift, 0.8 m is 40 px (beyond the narrow search)
+  int min_guided_matches;
+};
+
+class FrontendTrack : public FrontendPlane, public ::testing::WithParamInterface<TrackCase> {};
+
+TEST_P(FrontendTrack, RecoversTranslation) {
+  const TrackCase tc = GetParam();
+  FrontendOptions o;
+  o.motion.estimator = tc.estimator;
+  o.association.min_guided_matches = tc.min_guided_matches;
+  const Frontend frontend(cam_, o);
+  const StereoFeatures a = frontend.Extract(RenderPlane(cam_, texture_, 0.0, 0));
+  const StereoFeatures b = frontend.Extract(RenderPlane(cam_, texture_, tc.tx, 1));
+  const std::vector<MapPoint> map = MapFromFrame(a);
+  ASSERT_GT(map.size(), 300u);
+  StageTimes times;
+  const TrackingResult r = frontend.Track(b, map, Pose::Identity(), 7, &times);
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_EQ(times.samples().count("associate"), 1u);
+  EXPECT_EQ(times.samples().count("pose"), 1u);
+  // T_c_w of a camera at x = tx: points move by -tx.
+  const Eigen::Vector3d t = r.T_c_w.translation();
+  EXPECT_NEAR(t.x(), -tc.tx, 0.03);
+  EXPECT_NEAR(t.y(), 0.0, 0.03);
+  EXPECT_NEAR(t.z(), 0.0, 0.05);
+  EXPECT_LT(test::RotationErrorDeg(r.T_c_w, Pose::Identity()), 0.2);
+  EXPECT_GT(r.inlier_matches.size(), 100u);
+  EXPECT_LE(r.consistent, r.candidates);
+  // Inlier matches join the same physical point: the map point's column moved by fx tx / Z.
+  int right_place = 0;
+  for (const Match& m : r.inlier_matches) {
+    const double u_map = cam_.Project(map[m.first].p_w).x();
+    const double u_cur = b.left.keypoints[m.second].pt.x;
+    right_place += std::abs(u_map - cam_.fx * tc.tx / kDepth - u_cur) < 2.0;
+  }
+  EXPECT_GT(right_place, static_cast<int>(r.inlier_matches.size()) * 95 / 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(EstimatorsAndMotions, FrontendTrack,
+                         // At 0.8 m the narrow search (15 px * 1.2^octave) only reaches
+                         // octaves >= 6; with the default threshold of 40 guided matches
+                         // those ~90 coarse matches are accepted without widening and give a
+                         // ~10 cm / 0.6 deg pose. 200 forces the wide search being tested.
+                         ::testing::Values(TrackCase{"pnp", 0.2, 40},
+                                           TrackCase{"alignment", 0.2, 40},
+                                           TrackCase{"pnp", 0.8, 200}),
+                         [](const ::testing::TestParamInfo<TrackCase>& info) {
+                           return info.param.estimator + "_" +
+                                  std::to_string(static_cast<int>(info.param.tx * 100)) + "cm";
+                         });
+
+TEST_F(FrontendPlane, TrackFailsWithoutMap) {
+  const Frontend frontend(cam_, FrontendOptions());
+  const StereoFeatures b = frontend.Extract(RenderPlane(cam_, texture_, 0.2, 1));
+  const TrackingResult r = frontend.Track(b, {}, Pose::Identity(), 1);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.candidates, 0);
+  EXPECT_NE(r.failure.find("too few matches"), std::string::npos) << r.failure;
+}
+
+TEST_F(FrontendPlane, TrackIsDeterministic) {
+  const Frontend frontend(cam_, FrontendOptions());
+  const StereoFeatures a = frontend.Extract(RenderPlane(cam_, texture_, 0.0, 0));
+  const StereoFeatures b = frontend.Extract(RenderPlane(cam_, texture_, 0.2, 1));
+  const auto map = MapFromFrame(a);
+  const TrackingResult r1 = frontend.Track(b, map, Pose::Identity(), 3);
+  const TrackingResult r2 = frontend.Track(b, map, Pose::Identity(), 3);
+  ASSERT_TRUE(r1.ok);
+  EXPECT_EQ(r1.T_c_w.matrix(), r2.T_c_w.matrix());
+  EXPECT_EQ(r1.inlier_matches, r2.inlier_matches);
+}
+
+TEST(FrontendOptions, ValidateNamesTheKey) {
+  const StereoCamera cam = test::MakeCamera();
+  FrontendOptions o;
+  EXPECT_NO_THROW(o.Validate());
+  o.threads = 3;
+  try {
+    Frontend frontend(cam, o);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frontend.threads"), std::string::npos) << e.what();
+  }
+  o = FrontendOptions();
+  o.association.wide_search_radius_px = 5.0;  // below the narrow radius
+  EXPECT_THROW(o.Validate(), InputError);
+  o = FrontendOptions();
+  o.motion.estimator = "icp";
+  EXPECT_THROW(o.Validate(), InputError);
+}
+
+TEST(Frontend, SigmaGrowsWithOctave) {
+  const Frontend frontend(test::MakeCamera(), FrontendOptions());
+  EXPECT_DOUBLE_EQ(frontend.Sigma(0), 1.0);
+  EXPECT_NEAR(frontend.Sigma(3), std::pow(1.2, 3), 1e-12);
+  EXPECT_DOUBLE_EQ(frontend.Sigma(-1), 1.0);
+}
+
+}  // namespace
+}  // namespace stereovo
