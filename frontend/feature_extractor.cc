@@ -147,6 +147,10 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
           // Pixel centres: level pixel x covers full-resolution [x s, (x + 1) s).
           kp.pt = cv::Point2f(static_cast<float>((x + 0.5) * scale - 0.5),
                               static_cast<float>((y + 0.5) * scale - 0.5));
+          // The rounded level ROI can reach ~scale/2 px past the full-resolution ROI (the mask).
+          if (kp.pt.x < roi.x || kp.pt.x >= roi.br().x || kp.pt.y < roi.y || kp.pt.y >= roi.br().y) {
+            continue;
+          }
           kp.octave = level;
           kp.size = static_cast<float>(31.0 * scale);
           all.push_back(kp);
