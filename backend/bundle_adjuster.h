@@ -30,10 +30,12 @@ struct BundleSettings {
   // a bundle adjustment without a fixed pose has a free 6-dof gauge.
   bool fix_first_keyframe = false;  // hold the first keyframe (vector order) fixed regardless
   // "auto", "sparse_schur" or "dense_schur". Auto: DENSE_SCHUR for up to
-  // dense_schur_max_poses free poses (a small reduced camera system, where a sparse
+  // dense_schur_max_poses free keyframes (a small reduced camera system, where the sparse
   // factorisation's set-up dominates), else SPARSE_SCHUR (SuiteSparse, else Eigen sparse).
+  // Measured (median, loaded 2-core machine): 7 free keyframes / 2.9k observations dense 25 ms
+  // vs sparse 43 ms; 29 free keyframes / 34k observations dense 1.21 s vs sparse 1.00 s.
   std::string linear_solver = "auto";
-  int dense_schur_max_poses = 30;
+  int dense_schur_max_poses = 20;
 };
 
 struct BundleSummary {

@@ -1,0 +1,95 @@
+// Timings for the report, not assertions (the machine may be shared): run with
+//   build/bin/test_backend --gtest_also_run_disabled_tests --gtest_filter='*DISABLED_Timing*'
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "backend/batch_refiner.h"
+#include "backend/pose_only_refiner.h"
+#include "backend/sliding_window_optimizer.h"
+#include "synthetic_scene.h"
+
+namespace stereovo {
+namespace {
+
+template <typename F>
+double MedianMs(int runs, F&& f) {
+  std::vector<double> ms;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
+
+TEST(DISABLED_Timing, WindowPoseOnlyAndBatch) {
+  const test::Scene scene = test::MakeScene(test::SceneSpec{});
+  for (const char* solver : {"auto", "sparse_schur", "dense_schur"}) {
+    for (bool align : {false, true}) {
+      BundleSettings s;  // the window defaults, minus the time budget
+      s.linear_solver = solver;
+      s.use_alignment_residual = align;
+      int iterations = 0;
+      const double ms = MedianMs(21, [&] {
+        WindowProblem p = scene.initial;
+        iterations = SolveBundle(scene.camera, s, &p).iterations;
+      });
+      std::printf("window 8 kf / 400 lm / %zu obs, %s, alignment %d: median %.2f ms (%d it)\n",
+                  scene.initial.observations.size(), solver, align, ms, iterations);
+    }
+  }
+  {
+    WindowOptimizerOptions options;  // defaults, including the 0.05 s budget
+    const double ms = MedianMs(21, [&] {
+      WindowProblem p = scene.initial;
+      Optimize(scene.camera, options, &p);
+    });
+    std::printf("Optimize() with default options: median %.2f ms\n", ms);
+  }
+
+  // RefinePoseOnly on 300 points of one keyframe of the scene, perturbed by 0.1 m / 1 deg.
+  const WindowKeyframe& kf = scene.truth.keyframes[3];
+  std::vector<Eigen::Vector3d> p_w, uvu;
+  std::vector<double> sigma;
+  for (const StereoObservation& o : scene.truth.observations) {
+    if (o.keyframe_id != kf.id || p_w.size() == 300) continue;
+    p_w.push_back(scene.truth.landmarks[o.landmark_id].p_w);
+    uvu.push_back(o.uvu);
+    sigma.push_back(o.sigma_px);
+  }
+  const Pose start = test::Perturb(kf.T_c_w, 0.1, 1.0, 5);
+  std::vector<bool> inlier;
+  const double ms = MedianMs(201, [&] {
+    Pose T = start;
+    RefinePoseOnly(scene.camera, PoseOnlyOptions(), p_w, uvu, sigma, &T, &inlier);
+  });
+  std::printf("RefinePoseOnly %zu points: median %.3f ms\n", p_w.size(), ms);
+
+  test::SceneSpec spec;
+  spec.keyframes = 30;
+  spec.landmarks = 1500;
+  const test::Scene big = test::MakeScene(spec);
+  for (const char* solver : {"sparse_schur", "dense_schur"}) {
+    BundleSettings s;
+    s.max_iterations = 100;
+    s.refine_iterations_after_culling = 20;
+    s.fix_first_keyframe = true;
+    s.linear_solver = solver;
+    const double batch_ms = MedianMs(3, [&] {
+      WindowProblem p = big.initial;
+      SolveBundle(big.camera, s, &p);
+    });
+    std::printf("batch 30 kf / 1500 lm / %zu obs, %s: median %.1f ms\n",
+                big.initial.observations.size(), solver, batch_ms);
+  }
+}
+
+}  // namespace
+}  // namespace stereovo
