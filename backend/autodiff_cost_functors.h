@@ -20,9 +20,8 @@ struct StereoReprojectionFunctor {
   template <typename T>
   bool operator()(const T* q, const T* t, const T* p, T* residuals) const {
     const Eigen::Map<const Eigen::Quaternion<T>> rotation(q);
-    const Eigen::Matrix<T, 3, 1> p_c =
-        rotation * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(p) +
-        Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
+    const Eigen::Matrix<T, 3, 1> p_c = rotation * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(p) +
+                                       Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
     if (!(p_c.z() > T(kMinProjectionDepth))) return false;
     const T u = T(k.fx) * p_c.x() / p_c.z() + T(k.cx);
     const T v = T(k.fy) * p_c.y() / p_c.z() + T(k.cy);
@@ -69,9 +68,8 @@ struct StereoAlignmentFunctor {
   template <typename T>
   bool operator()(const T* q, const T* t, const T* p, T* residuals) const {
     const Eigen::Map<const Eigen::Quaternion<T>> rotation(q);
-    const Eigen::Matrix<T, 3, 1> p_c =
-        rotation * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(p) +
-        Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
+    const Eigen::Matrix<T, 3, 1> p_c = rotation * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(p) +
+                                       Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
     Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residuals);
     r = T(weight) * sqrt_information.cast<T>() * (p_c - p_c_measured.cast<T>());
     return true;

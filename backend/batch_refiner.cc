@@ -62,8 +62,7 @@ BatchRefiner::BatchRefiner(const BatchRefinerOptions& options) : options_(option
   options_.Validate();
 }
 
-BatchRefineSummary BatchRefiner::Refine(const StereoCamera& camera,
-                                        WindowProblem* problem) const {
+BatchRefineSummary BatchRefiner::Refine(const StereoCamera& camera, WindowProblem* problem) const {
   BundleSettings s;
   s.max_iterations = options_.max_iterations;
   s.max_solver_time_s = 0.0;

@@ -151,8 +151,8 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   summary->num_fixed_keyframes = 0;
   for (size_t i = 0; i < kfs.size(); ++i) {
     if (!pose_used_[i]) continue;
-    const bool constant = kfs[i].fixed || (static_cast<int>(i) == gauge &&
-                                           (s_.fix_first_keyframe || !any_fixed));
+    const bool constant =
+        kfs[i].fixed || (static_cast<int>(i) == gauge && (s_.fix_first_keyframe || !any_fixed));
     pose_free_[i] = constant ? 0 : 1;
     num_free_poses += pose_free_[i];
     ++summary->num_keyframes;
@@ -181,15 +181,15 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     double* t = Translation(a.kf);
     double* p = Point(a.lm);
     if (o.IsStereo()) {
-      cp.AddResidualBlock(new StereoReprojectionError(camera_, o.uvu, o.sigma_px), loss_.get(),
-                          q, t, p);
+      cp.AddResidualBlock(new StereoReprojectionError(camera_, o.uvu, o.sigma_px), loss_.get(), q,
+                          t, p);
       TriangulatedPoint tp;
       if (s_.use_alignment_residual &&
           TriangulateStereoObservation(camera_, o.uvu, o.sigma_px, s_.alignment_min_disparity_px,
                                        &tp)) {
         cp.AddResidualBlock(
-            new StereoAlignmentError(tp.p_c, tp.sqrt_information, s_.alignment_weight),
-            loss_.get(), q, t, p);
+            new StereoAlignmentError(tp.p_c, tp.sqrt_information, s_.alignment_weight), loss_.get(),
+            q, t, p);
       }
     } else {
       cp.AddResidualBlock(new MonoReprojectionError(camera_, o.uvu.head<2>(), o.sigma_px),
@@ -240,8 +240,8 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     options.linear_solver_ordering = ordering;
   } else {
     // Only points (independent 3x3 blocks) or only poses: no elimination to exploit.
-    options.linear_solver_type = num_free_points > 0 ? ceres::SPARSE_NORMAL_CHOLESKY
-                                                     : ceres::DENSE_QR;
+    options.linear_solver_type =
+        num_free_points > 0 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
     if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) &&
         !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
       options.linear_solver_type = ceres::DENSE_QR;
@@ -261,8 +261,7 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   if (result.termination_type == ceres::NO_CONVERGENCE && steps < max_iterations) {
     summary->hit_time_limit = true;
   }
-  if (result.termination_type == ceres::FAILURE ||
-      result.termination_type == ceres::USER_FAILURE) {
+  if (result.termination_type == ceres::FAILURE || result.termination_type == ceres::USER_FAILURE) {
     summary->message = "ceres failed: " + result.message;
     return false;
   }
@@ -344,8 +343,8 @@ BundleSummary BundleRun::Run() {
   BundleSummary summary;
   LoadParameters();
   SelectObservations();
-  summary.num_rejected_input = static_cast<int>(
-      std::count(new_outlier_.begin(), new_outlier_.end(), static_cast<char>(1)));
+  summary.num_rejected_input =
+      static_cast<int>(std::count(new_outlier_.begin(), new_outlier_.end(), static_cast<char>(1)));
 
   bool ok = Solve(s_.max_iterations, &summary);
   for (int round = 0; ok && round < s_.outlier_rounds; ++round) {

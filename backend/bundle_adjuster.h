@@ -19,8 +19,8 @@ struct BundleSettings {
   bool use_alignment_residual = false;
   double alignment_weight = 1.0;
   double alignment_min_disparity_px = 1.0;  // below this, no alignment residual (depth unusable)
-  double chi2_stereo = 7.815;  // 95 %, 3 dof
-  double chi2_mono = 5.991;    // 95 %, 2 dof
+  double chi2_stereo = 7.815;               // 95 %, 3 dof
+  double chi2_mono = 5.991;                 // 95 %, 2 dof
   int outlier_rounds = 1;
   int refine_iterations_after_culling = 5;
   int num_threads = 1;
@@ -48,14 +48,14 @@ struct BundleSummary {
   double final_cost = 0.0;      // Ceres cost at the end of the last solve (inliers only)
   int iterations = 0;           // summed over all solves
   int num_solves = 0;
-  double solve_time_s = 0.0;    // wall time of the whole call (building + solving + culling)
-  int num_keyframes = 0;        // keyframes with at least one used observation
+  double solve_time_s = 0.0;  // wall time of the whole call (building + solving + culling)
+  int num_keyframes = 0;      // keyframes with at least one used observation
   int num_fixed_keyframes = 0;
-  int num_landmarks = 0;        // landmarks with at least one used observation
-  int num_observations_used = 0;   // inliers after the last solve
-  int num_rejected_input = 0;      // newly flagged before solving: unknown ids, non-finite
-                                   // values, or not in front of the camera
-  int num_new_outliers = 0;        // newly flagged after solving (chi-square or depth)
+  int num_landmarks = 0;          // landmarks with at least one used observation
+  int num_observations_used = 0;  // inliers after the last solve
+  int num_rejected_input = 0;     // newly flagged before solving: unknown ids, non-finite
+                                  // values, or not in front of the camera
+  int num_new_outliers = 0;       // newly flagged after solving (chi-square or depth)
   std::string message;
 };
 

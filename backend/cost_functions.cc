@@ -42,16 +42,16 @@ void TransformPoint(const double* q, const double* t, const double* p, Eigen::Ve
     }
     if (dpc_dq != nullptr) {
       // d/dv [2w (v x p)] = -2w [p]x;  d/dv [2 v x (v x p)] = 2((v.p) I + v p^T - 2 p v^T).
-      dpc_dq->leftCols<3>() = -2.0 * w * Skew(pt) +
-                              2.0 * (v.dot(pt) * Eigen::Matrix3d::Identity() +
-                                     v * pt.transpose() - 2.0 * pt * v.transpose());
+      dpc_dq->leftCols<3>() =
+          -2.0 * w * Skew(pt) + 2.0 * (v.dot(pt) * Eigen::Matrix3d::Identity() +
+                                       v * pt.transpose() - 2.0 * pt * v.transpose());
       dpc_dq->col(3) = 2.0 * v_x_p;
     }
   }
 }
 
-bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
-                        Eigen::Vector3d* uvu, Eigen::Matrix3d* jacobian) {
+bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c, Eigen::Vector3d* uvu,
+                        Eigen::Matrix3d* jacobian) {
   const double z = p_c.z();
   if (!(z > kMinProjectionDepth)) return false;  // also rejects NaN
   const double inv_z = 1.0 / z;
@@ -61,7 +61,7 @@ bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
   *uvu << u, k.fy * yz + k.cy, u - k.fx_b * inv_z;
   if (jacobian != nullptr) {
     *jacobian << k.fx * inv_z, 0.0, -k.fx * xz * inv_z,  //
-        0.0, k.fy * inv_z, -k.fy * yz * inv_z,            //
+        0.0, k.fy * inv_z, -k.fy * yz * inv_z,           //
         k.fx * inv_z, 0.0, (k.fx_b * inv_z - k.fx * xz) * inv_z;
   }
   return true;
@@ -107,8 +107,8 @@ bool MonoReprojectionError::Evaluate(double const* const* parameters, double* re
   return true;
 }
 
-bool PoseOnlyStereoReprojectionError::Evaluate(double const* const* parameters,
-                                               double* residuals, double** jacobians) const {
+bool PoseOnlyStereoReprojectionError::Evaluate(double const* const* parameters, double* residuals,
+                                               double** jacobians) const {
   Eigen::Vector3d p_c;
   Matrix34d dpc_dq;
   const bool want_jacobians = jacobians != nullptr;

@@ -1,7 +1,7 @@
 #pragma once
 
-#include <Eigen/Core>
 #include <ceres/sized_cost_function.h>
+#include <Eigen/Core>
 
 #include "core/camera.h"
 
@@ -107,7 +107,7 @@ void TransformPoint(const double* q, const double* t, const double* p, Eigen::Ve
 
 // Predicted (u_left, v, u_right) of a camera-frame point; false when z <= kMinProjectionDepth.
 // Optionally the 3x3 Jacobian with respect to p_c.
-bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
-                        Eigen::Vector3d* uvu, Eigen::Matrix3d* jacobian);
+bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c, Eigen::Vector3d* uvu,
+                        Eigen::Matrix3d* jacobian);
 
 }  // namespace stereovo

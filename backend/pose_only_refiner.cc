@@ -56,8 +56,7 @@ class PoseProblem {
     return chi2 >= 0.0 && chi2 <= (IsStereo(i) ? o_.chi2_threshold : o_.chi2_threshold_mono);
   }
 
-  double Evaluate(const Pose& T, const std::vector<bool>& inlier, Matrix6d* H,
-                  Vector6d* g) const {
+  double Evaluate(const Pose& T, const std::vector<bool>& inlier, Matrix6d* H, Vector6d* g) const {
     if (H != nullptr) {
       H->setZero();
       g->setZero();
@@ -137,8 +136,7 @@ void PoseOnlyOptions::Validate() const {
     ThrowConfigError("backend.pose_only.iterations_per_round", "must be at least 1");
   }
   if (!IsKnownLossName(loss)) {
-    ThrowConfigError("backend.pose_only.loss",
-                     "must be huber, cauchy or none, got '" + loss + "'");
+    ThrowConfigError("backend.pose_only.loss", "must be huber, cauchy or none, got '" + loss + "'");
   }
   RequirePositive("backend.pose_only.chi2_threshold", chi2_threshold);
   RequirePositive("backend.pose_only.chi2_threshold_mono", chi2_threshold_mono);

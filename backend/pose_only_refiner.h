@@ -25,9 +25,9 @@ struct PoseOnlyOptions {
   // The robust loss scale (sigma units) is sqrt(chi2 threshold) of the residual's dof, times
   // this factor.
   double loss_scale_factor = 1.0;
-  int min_inliers = 10;              // fewer inliers at the end: failure
-  double min_depth = 0.1;            // metres; shallower points are outliers
-  double max_depth = 1000.0;         // metres; deeper points are outliers
+  int min_inliers = 10;       // fewer inliers at the end: failure
+  double min_depth = 0.1;     // metres; shallower points are outliers
+  double max_depth = 1000.0;  // metres; deeper points are outliers
 
   void Validate() const;  // throws InputError naming "backend.pose_only.<key>"
   void Read(ConfigReader* config);

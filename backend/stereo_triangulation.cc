@@ -26,7 +26,7 @@ bool TriangulateStereoObservation(const StereoCamera& camera, const Eigen::Vecto
   const double dz_dur = -dz_dul;
   Eigen::Matrix3d J;
   J << z / camera.fx + xn * dz_dul, 0.0, xn * dz_dur,  //
-      yn * dz_dul, z / camera.fy, yn * dz_dur,          //
+      yn * dz_dul, z / camera.fy, yn * dz_dur,         //
       dz_dul, 0.0, dz_dur;
   const Eigen::Matrix3d covariance = sigma_px * sigma_px * J * J.transpose();
   const Eigen::LLT<Eigen::Matrix3d> llt(covariance);

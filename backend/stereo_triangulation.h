@@ -20,7 +20,6 @@ struct TriangulatedPoint {
 // False (and `out` untouched) when the disparity u_l - u_r is below `min_disparity_px` (or not
 // finite), the sigma is not positive, or the covariance is not numerically positive definite.
 bool TriangulateStereoObservation(const StereoCamera& camera, const Eigen::Vector3d& uvu,
-                                  double sigma_px, double min_disparity_px,
-                                  TriangulatedPoint* out);
+                                  double sigma_px, double min_disparity_px, TriangulatedPoint* out);
 
 }  // namespace stereovo

@@ -50,8 +50,7 @@ TEST(BackendOptions, ReadRejectsInvalidValuesByKey) {
     window.Read(&config);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.outlier_rounds"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("backend.outlier_rounds"), std::string::npos) << e.what();
   }
 }
 

@@ -43,12 +43,12 @@ TEST(BatchRefiner, ReducesTheErrorOfAThirtyKeyframeRun) {
   ASSERT_TRUE(summary.usable) << summary.message;
   const double position_after = MeanPositionError(problem, scene.truth);
   const double rotation_after = MeanRotationErrorDeg(problem, scene.truth);
-  std::printf("batch: %d keyframes, %d landmarks, %d observations used, cost %.1f -> %.1f, "
-              "%d iterations, %.1f ms; mean position %.4f -> %.4f m, rotation %.3f -> %.4f deg\n",
-              summary.num_keyframes, summary.num_landmarks, summary.num_observations_used,
-              summary.initial_cost, summary.final_cost, summary.iterations,
-              summary.solve_time_s * 1e3, position_before, position_after, rotation_before,
-              rotation_after);
+  std::printf(
+      "batch: %d keyframes, %d landmarks, %d observations used, cost %.1f -> %.1f, "
+      "%d iterations, %.1f ms; mean position %.4f -> %.4f m, rotation %.3f -> %.4f deg\n",
+      summary.num_keyframes, summary.num_landmarks, summary.num_observations_used,
+      summary.initial_cost, summary.final_cost, summary.iterations, summary.solve_time_s * 1e3,
+      position_before, position_after, rotation_before, rotation_after);
   EXPECT_LT(summary.final_cost, summary.initial_cost);
   EXPECT_EQ(summary.num_fixed_keyframes, 1);
   EXPECT_LT(position_after, 0.25 * position_before);

@@ -10,6 +10,7 @@
 
 #include "backend/autodiff_cost_functors.h"
 #include "backend/stereo_triangulation.h"
+#include "synthetic_scene.h"
 
 namespace stereovo {
 namespace {
@@ -40,13 +41,15 @@ RandomState MakeState(std::mt19937* rng) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::uniform_real_distribution<double> depth(2.0, 50.0);
   RandomState s;
-  const Eigen::Quaterniond q =
-      Eigen::Quaterniond(Eigen::Vector4d(unit(*rng), unit(*rng), unit(*rng), unit(*rng)))
-          .normalized();
+  const Eigen::Vector3d axis = test::Draw3(&unit, rng);
+  const double w = unit(*rng);
+  const Eigen::Quaterniond q = Eigen::Quaterniond(w, axis.x(), axis.y(), axis.z()).normalized();
   s.q = q.coeffs();
-  s.t = Eigen::Vector3d(unit(*rng), unit(*rng), unit(*rng)) * 5.0;
+  s.t = test::Draw3(&unit, rng) * 5.0;
   const double z = depth(*rng);
-  s.p_c = Eigen::Vector3d(unit(*rng) * 0.7 * z, unit(*rng) * 0.25 * z, z);
+  const double x = unit(*rng) * 0.7 * z;
+  const double y = unit(*rng) * 0.25 * z;
+  s.p_c = Eigen::Vector3d(x, y, z);
   s.p_w = q.conjugate() * (s.p_c - s.t);
   return s;
 }
@@ -120,8 +123,8 @@ void ExpectJacobiansMatch(const ceres::CostFunction& analytic, const ceres::Cost
   ASSERT_EQ(a.size(), n.size());
   for (size_t b = 0; b < a.size(); ++b) {
     EXPECT_LT(RelativeDifference(a[b], n[b]), 1e-6) << "block " << b << "\n"
-                                                     << a[b] << "\nvs numeric\n"
-                                                     << n[b];
+                                                    << a[b] << "\nvs numeric\n"
+                                                    << n[b];
     EXPECT_LT(RelativeDifference(a[b], ad[b]), 1e-10) << "block " << b << "\n"
                                                       << a[b] << "\nvs autodiff\n"
                                                       << ad[b];
@@ -134,8 +137,7 @@ TEST(StereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
   std::normal_distribution<double> noise(0.0, 2.0);
   for (int trial = 0; trial < 20; ++trial) {
     RandomState s = MakeState(&rng);
-    const Eigen::Vector3d uvu =
-        cam.ProjectStereo(s.p_c) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c) + test::Draw3(&noise, &rng);
     const double sigma = 1.2;
     StereoReprojectionError analytic(cam, uvu, sigma);
     ceres::AutoDiffCostFunction<StereoReprojectionFunctor, 3, 4, 3, 3> autodiff(

@@ -41,8 +41,8 @@ PoseOnlyCase MakeCase(int n, double outlier_fraction, double mono_fraction, uint
     const double depth = 3.0 + 57.0 * uniform(rng);
     const Eigen::Vector3d p_c = c.camera.BackProject(u, v, depth);
     const double scale = std::pow(1.2, static_cast<int>(uniform(rng) * 4));
-    Eigen::Vector3d uvu =
-        c.camera.ProjectStereo(p_c) + 0.5 * scale * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    const Eigen::Vector3d noise = test::Draw3(&gauss, &rng);
+    Eigen::Vector3d uvu = c.camera.ProjectStereo(p_c) + 0.5 * scale * noise;
     const bool gross = uniform(rng) < outlier_fraction;
     if (gross) {
       const double angle = 2.0 * M_PI * uniform(rng);
@@ -76,10 +76,11 @@ TEST(RefinePoseOnly, ConvergesFromPerturbedPoseAndFlagsOutliers) {
     }
     const double position = test::PositionError(T, c.truth);
     const double rotation = test::RotationErrorDeg(T, c.truth);
-    std::printf("pose-only seed %u: position %.4f m, rotation %.4f deg, recall %d/%d, clean "
-                "flagged %d/%d\n",
-                seed, position, rotation, gross_flagged, gross, clean_flagged, clean);
-    // Measured 0.0007 m / 0.005 deg from every start.
+    std::printf(
+        "pose-only seed %u: position %.4f m, rotation %.4f deg, recall %d/%d, clean "
+        "flagged %d/%d\n",
+        seed, position, rotation, gross_flagged, gross, clean_flagged, clean);
+    // Measured 0.0008 m / 0.006 deg from every start.
     EXPECT_LT(position, 0.005);
     EXPECT_LT(rotation, 0.02);
     EXPECT_GE(gross_flagged, 0.95 * gross);
@@ -123,8 +124,8 @@ TEST(RefinePoseOnly, BadInputFailsWithoutTouchingThePose) {
   PoseOnlyCase few = MakeCase(5, 0.0, 0.0, 6);
   const Pose start = test::Perturb(few.truth, 0.05, 0.5, 2);
   Pose T2 = start;
-  EXPECT_FALSE(RefinePoseOnly(few.camera, PoseOnlyOptions(), few.p_w, few.uvu, few.sigma, &T2,
-                              &inlier));
+  EXPECT_FALSE(
+      RefinePoseOnly(few.camera, PoseOnlyOptions(), few.p_w, few.uvu, few.sigma, &T2, &inlier));
   EXPECT_EQ(T2.matrix(), start.matrix());
   // A non-finite starting pose: false, no NaN spreading.
   Pose T3 = start;

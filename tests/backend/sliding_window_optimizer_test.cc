@@ -16,20 +16,20 @@ namespace {
 struct WindowErrors {
   double max_position_m = 0.0;
   double max_rotation_deg = 0.0;
-  double outlier_recall = 0.0;      // planted outliers flagged / planted outliers
-  double inlier_flag_rate = 0.0;    // clean observations flagged / clean observations
+  double outlier_recall = 0.0;    // planted outliers flagged / planted outliers
+  double inlier_flag_rate = 0.0;  // clean observations flagged / clean observations
   double median_landmark_error_m = 0.0;
 };
 
 WindowErrors Measure(const test::Scene& scene, const WindowProblem& result) {
   WindowErrors e;
   for (size_t i = 0; i < result.keyframes.size(); ++i) {
-    e.max_position_m = std::max(
-        e.max_position_m,
-        test::PositionError(result.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
-    e.max_rotation_deg = std::max(
-        e.max_rotation_deg,
-        test::RotationErrorDeg(result.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
+    e.max_position_m =
+        std::max(e.max_position_m,
+                 test::PositionError(result.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
+    e.max_rotation_deg =
+        std::max(e.max_rotation_deg,
+                 test::RotationErrorDeg(result.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
   }
   int gross = 0, gross_flagged = 0, clean = 0, clean_flagged = 0;
   for (size_t i = 0; i < result.observations.size(); ++i) {
@@ -61,9 +61,9 @@ WindowOptimizerOptions DeterministicOptions() {
   return options;
 }
 
-// Thresholds measured on this scene (seed 42): reprojection only reaches 0.008 m / 0.019 deg
-// with 0.1 % of clean observations flagged; with the alignment term at weight 0.3, 0.011 m and
-// 1.3 %. Observations have sigma = 1.2^octave px and noise 0.5 * 1.2^octave px, as a frontend
+// Thresholds measured on this scene (seed 42): reprojection only reaches 0.003 m / 0.018 deg
+// with 0.04 % of clean observations flagged; with the alignment term at weight 0.3, 0.005 m and
+// 1.1 % (other seeds: up to 0.008 m, and 0.011 m / 1.5 % with alignment). Observations have sigma = 1.2^octave px and noise 0.5 * 1.2^octave px, as a frontend
 // with 1 px nominal sigma and sub-pixel keypoints would produce; with sigma equal to the noise,
 // the 95 % gate would by construction flag ~5 % of clean observations.
 void ExpectAccurateWindow(const WindowOptimizerOptions& options, double max_position_m,

@@ -12,8 +12,7 @@ constexpr double kDegToRad = M_PI / 180.0;
 
 Eigen::Vector3d RandomUnit(std::mt19937* rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::Vector3d v(n(*rng), n(*rng), n(*rng));
-  return v.normalized();
+  return Draw3(&n, rng).normalized();
 }
 
 Pose PerturbWith(const Pose& T, double meters, double degrees, std::mt19937* rng) {
@@ -56,9 +55,11 @@ Scene MakeScene(const SceneSpec& spec) {
   for (int k = 0; k < spec.keyframes; ++k) {
     Pose T_w_c = Pose::Identity();
     const double yaw = k * spec.yaw_step_deg * kDegToRad;
-    T_w_c.linear() = ExpSO3(Eigen::Vector3d(0.003 * gauss(rng), yaw, 0.003 * gauss(rng)));
-    T_w_c.translation() = Eigen::Vector3d(0.05 * std::sin(0.7 * k), 0.02 * std::cos(0.5 * k),
-                                          k * spec.step_m);
+    const double pitch = 0.003 * gauss(rng);
+    const double roll = 0.003 * gauss(rng);
+    T_w_c.linear() = ExpSO3(Eigen::Vector3d(pitch, yaw, roll));
+    T_w_c.translation() =
+        Eigen::Vector3d(0.05 * std::sin(0.7 * k), 0.02 * std::cos(0.5 * k), k * spec.step_m);
     scene.truth.keyframes.push_back({k, T_w_c.inverse(), k == 0});
   }
 
@@ -79,13 +80,14 @@ Scene MakeScene(const SceneSpec& spec) {
       if (p_c.z() < 1.0) continue;
       const Eigen::Vector3d uvu = cam.ProjectStereo(p_c);
       if (!cam.InImage(uvu.x(), uvu.y()) || uvu.z() < 0.0) continue;
-      const int octave = static_cast<int>(uniform(rng) * (spec.max_octave + 1)) % (spec.max_octave + 1);
+      const int octaves = spec.max_octave + 1;
+      const int octave = static_cast<int>(uniform(rng) * octaves) % octaves;
       const double scale = std::pow(1.2, octave);
       StereoObservation o;
       o.keyframe_id = kf.id;
       o.landmark_id = j;
       o.sigma_px = scale;
-      o.uvu = uvu + spec.noise_px * scale * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+      o.uvu = uvu + spec.noise_px * scale * Draw3(&gauss, &rng);
       const bool gross = uniform(rng) < spec.outlier_fraction;
       if (gross) o.uvu += RandomUnit(&rng) * (20.0 + 30.0 * uniform(rng));
       scene.truth.observations.push_back(o);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "backend/window_problem.h"
@@ -18,9 +19,9 @@ struct SceneSpec {
   double yaw_step_deg = 1.0;
   double min_depth_m = 3.0;
   double max_depth_m = 60.0;
-  double noise_px = 0.5;            // pixel noise at octave 0, grows as 1.2^octave
-  int max_octave = 3;               // observation octaves drawn from 0..max_octave
-  double outlier_fraction = 0.05;   // gross outliers displaced by 20-50 px
+  double noise_px = 0.5;           // pixel noise at octave 0, grows as 1.2^octave
+  int max_octave = 3;              // observation octaves drawn from 0..max_octave
+  double outlier_fraction = 0.05;  // gross outliers displaced by 20-50 px
   double pose_noise_m = 0.05;
   double pose_noise_deg = 0.5;
   double landmark_noise_fraction = 0.03;  // of the landmark's depth in its anchor view
@@ -29,10 +30,19 @@ struct SceneSpec {
 
 struct Scene {
   StereoCamera camera;
-  WindowProblem truth;    // true poses and landmarks (observations identical to `initial`)
-  WindowProblem initial;  // perturbed poses (except keyframe 0, fixed) and landmarks
+  WindowProblem truth;      // true poses and landmarks (observations identical to `initial`)
+  WindowProblem initial;    // perturbed poses (except keyframe 0, fixed) and landmarks
   std::vector<bool> gross;  // per observation: a planted outlier
 };
+
+// Three draws in a fixed order (function arguments have an unspecified evaluation order, which
+// would make the scenes compiler-dependent).
+template <typename Distribution>
+Eigen::Vector3d Draw3(Distribution* d, std::mt19937* rng) {
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = (*d)(*rng);
+  return v;
+}
 
 StereoCamera TestCamera();
 Scene MakeScene(const SceneSpec& spec);
