@@ -347,7 +347,9 @@ BundleSummary BundleRun::Run() {
       static_cast<int>(std::count(new_outlier_.begin(), new_outlier_.end(), static_cast<char>(1)));
 
   bool ok = Solve(s_.max_iterations, &summary);
-  for (int round = 0; ok && round < s_.outlier_rounds; ++round) {
+  // After a solve cut short by the time budget the estimate may be far from converged, and the
+  // chi-square gate would flag good observations; then no further culling is done.
+  for (int round = 0; ok && !summary.hit_time_limit && round < s_.outlier_rounds; ++round) {
     const int culled = Cull();
     summary.num_new_outliers += culled;
     if (culled == 0 || s_.refine_iterations_after_culling <= 0) break;
@@ -357,7 +359,7 @@ BundleSummary BundleRun::Run() {
     // Flags always describe the returned solution, also after the last re-solve. The block
     // bookkeeping of the last Solve() stays valid: culling only removes observations, and a
     // landmark that lost them all is simply not changed by WriteBack() any more than by Solve().
-    summary.num_new_outliers += Cull();
+    if (!summary.hit_time_limit) summary.num_new_outliers += Cull();
     summary.num_observations_used = static_cast<int>(active_.size());
     WriteBack();
     summary.usable = true;

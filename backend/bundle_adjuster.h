@@ -42,11 +42,13 @@ struct BundleSummary {
   // True when the solution was written back. False: the problem is left exactly as it was
   // (including outlier flags) and `message` says why.
   bool usable = false;
-  bool converged = false;       // the last Ceres solve reported CONVERGENCE
-  bool hit_time_limit = false;  // a solve stopped on max_solver_time_s (timing-dependent result)
-  double initial_cost = 0.0;    // Ceres cost at the start of the first solve
-  double final_cost = 0.0;      // Ceres cost at the end of the last solve (inliers only)
-  int iterations = 0;           // summed over all solves
+  bool converged = false;  // the last Ceres solve reported CONVERGENCE
+  // A solve stopped on max_solver_time_s: the result depends on timing, and the chi-square
+  // culling that would have followed was skipped (no outliers flagged from an unconverged state).
+  bool hit_time_limit = false;
+  double initial_cost = 0.0;  // Ceres cost at the start of the first solve
+  double final_cost = 0.0;    // Ceres cost at the end of the last solve (inliers only)
+  int iterations = 0;         // summed over all solves
   int num_solves = 0;
   double solve_time_s = 0.0;  // wall time of the whole call (building + solving + culling)
   int num_keyframes = 0;      // keyframes with at least one used observation

@@ -32,7 +32,7 @@ WindowErrors Measure(const test::Scene& scene, const WindowProblem& result) {
                  test::RotationErrorDeg(result.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
   }
   int gross = 0, gross_flagged = 0, clean = 0, clean_flagged = 0;
-  for (size_t i = 0; i < result.observations.size(); ++i) {
+  for (size_t i = 0; i < scene.gross.size(); ++i) {
     const bool flagged = result.observations[i].outlier;
     if (scene.gross[i]) {
       ++gross;
@@ -45,7 +45,7 @@ WindowErrors Measure(const test::Scene& scene, const WindowProblem& result) {
   e.outlier_recall = gross > 0 ? static_cast<double>(gross_flagged) / gross : 1.0;
   e.inlier_flag_rate = static_cast<double>(clean_flagged) / std::max(clean, 1);
   std::vector<double> errors;
-  for (size_t i = 0; i < result.landmarks.size(); ++i) {
+  for (size_t i = 0; i < scene.truth.landmarks.size(); ++i) {
     errors.push_back((result.landmarks[i].p_w - scene.truth.landmarks[i].p_w).norm());
   }
   if (!errors.empty()) {
@@ -63,9 +63,10 @@ WindowOptimizerOptions DeterministicOptions() {
 
 // Thresholds measured on this scene (seed 42): reprojection only reaches 0.003 m / 0.018 deg
 // with 0.04 % of clean observations flagged; with the alignment term at weight 0.3, 0.005 m and
-// 1.1 % (other seeds: up to 0.008 m, and 0.011 m / 1.5 % with alignment). Observations have sigma = 1.2^octave px and noise 0.5 * 1.2^octave px, as a frontend
-// with 1 px nominal sigma and sub-pixel keypoints would produce; with sigma equal to the noise,
-// the 95 % gate would by construction flag ~5 % of clean observations.
+// 1.1 % (other seeds: up to 0.008 m, and 0.011 m / 1.5 % with alignment). Observations have sigma
+// = 1.2^octave px and noise 0.5 * 1.2^octave px, as a frontend with 1 px nominal sigma and
+// sub-pixel keypoints would produce; with sigma equal to the noise, the 95 % gate would by
+// construction flag ~5 % of clean observations.
 void ExpectAccurateWindow(const WindowOptimizerOptions& options, double max_position_m,
                           double max_inlier_flag_rate) {
   const test::Scene scene = test::MakeScene(test::SceneSpec{});
@@ -168,6 +169,47 @@ TEST(SlidingWindowOptimizer, SurvivesNaNAndPointsBehindTheCamera) {
       EXPECT_TRUE(o.outlier);
     }
   }
+}
+
+TEST(SlidingWindowOptimizer, HandlesFixedLandmarksAndMonocularObservations) {
+  const test::Scene scene = test::MakeScene(test::SceneSpec{});
+  WindowProblem problem = scene.initial;
+  // Every 10th landmark fixed at its true position; every 4th observation monocular.
+  for (size_t i = 0; i < problem.landmarks.size(); i += 10) {
+    problem.landmarks[i].p_w = scene.truth.landmarks[i].p_w;
+    problem.landmarks[i].fixed = true;
+  }
+  for (size_t i = 0; i < problem.observations.size(); i += 4) problem.observations[i].uvu.z() = -1;
+  // A landmark with a single monocular observation: depth unobservable, must be held constant.
+  const Eigen::Vector3d lonely = problem.keyframes[4].T_c_w.inverse() * Eigen::Vector3d(1, 0, 20);
+  problem.landmarks.push_back({1000, lonely, false});
+  problem.observations.push_back(
+      {4, 1000, scene.camera.ProjectStereo(Eigen::Vector3d(1, 0, 20)), 1.0, false});
+  problem.observations.back().uvu.z() = -1.0;
+
+  const WindowSolveSummary summary = Optimize(scene.camera, DeterministicOptions(), &problem);
+  ASSERT_TRUE(summary.usable) << summary.message;
+  const WindowErrors after = Measure(scene, problem);
+  EXPECT_LT(after.max_position_m, 0.015);
+  EXPECT_LT(after.max_rotation_deg, 0.05);
+  EXPECT_GT(after.outlier_recall, 0.9);
+  for (size_t i = 0; i < scene.truth.landmarks.size(); i += 10) {
+    EXPECT_EQ(problem.landmarks[i].p_w, scene.truth.landmarks[i].p_w);
+  }
+  EXPECT_EQ(problem.landmarks.back().p_w, lonely);
+}
+
+TEST(SlidingWindowOptimizer, ReportsTheTimeBudget) {
+  const test::Scene scene = test::MakeScene(test::SceneSpec{});
+  WindowProblem problem = scene.initial;
+  WindowOptimizerOptions options;
+  options.max_solver_time_s = 1e-9;
+  const WindowSolveSummary summary = Optimize(scene.camera, options, &problem);
+  ASSERT_TRUE(summary.usable) << summary.message;
+  EXPECT_TRUE(summary.hit_time_limit);
+  EXPECT_EQ(summary.num_new_outliers, 0);  // no culling from an unconverged state
+  EXPECT_LE(summary.final_cost, summary.initial_cost);
+  for (const WindowKeyframe& kf : problem.keyframes) EXPECT_TRUE(kf.T_c_w.matrix().allFinite());
 }
 
 TEST(SlidingWindowOptimizer, EmptyProblemIsHarmless) {
