@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -15,16 +16,23 @@
 namespace stereovo {
 namespace {
 
+// Median wall time in ms; also prints the median process CPU time, which on a shared machine is
+// the better estimate of the unloaded cost (everything here is single-threaded).
 template <typename F>
 double MedianMs(int runs, F&& f) {
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   for (int i = 0; i < runs; ++i) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     f();
+    cpu_ms.push_back(1e3 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count());
   }
   std::sort(ms.begin(), ms.end());
+  std::sort(cpu_ms.begin(), cpu_ms.end());
+  std::printf("  (median cpu %.3f ms, wall %.3f ms, %d runs)\n", cpu_ms[cpu_ms.size() / 2],
+              ms[ms.size() / 2], runs);
   return ms[ms.size() / 2];
 }
 
