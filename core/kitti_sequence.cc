@@ -1,6 +1,7 @@
 #include "core/kitti_sequence.h"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -80,9 +81,23 @@ cv::Mat ReadGrayImage(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) ThrowInputError(path, 0, "image file is missing");
   if (fs::file_size(path, ec) == 0) ThrowInputError(path, 0, "image file is empty (0 bytes)");
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)),
+                                 std::istreambuf_iterator<char>());
+  if (in.bad()) ThrowInputError(path, 0, "cannot read image file");
+  // libpng prints its own "libpng error: ..." line to stderr when the data ends early; catch a
+  // cut-off PNG (no IEND chunk near the end) before decoding so only one error line is printed.
+  static const char kPngSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngSignature, 8) == 0) {
+    const size_t tail = std::min<size_t>(bytes.size(), 4096);
+    const std::string end(bytes.end() - tail, bytes.end());
+    if (end.find("IEND") == std::string::npos) {
+      ThrowInputError(path, 0, "cannot decode image: truncated PNG (no IEND chunk)");
+    }
+  }
   cv::Mat img;
   try {
-    img = cv::imread(path, cv::IMREAD_UNCHANGED);
+    img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     ThrowInputError(path, 0, "cannot decode image: " + std::string(e.what()));
   }
