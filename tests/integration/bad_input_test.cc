@@ -1,0 +1,266 @@
+// `stereovo run` and `stereovo eval` on broken inputs built from a few frames of the shared
+// KITTI clip: every case must end with exit status 2 and one line naming the file (and line or
+// key), leave no temporary files behind and, when a frame fails mid-run, keep the poses so far.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "clip_util.h"
+#include "test_support.h"
+
+namespace stereovo {
+namespace {
+
+namespace fs = std::filesystem;
+using test::ClipDir;
+using test::LeftPath;
+using test::RightPath;
+
+constexpr int kFrames = 10;
+const char kIdentityPose[] = "1 0 0 0 0 1 0 0 0 0 1 0\n";
+
+class BadInputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    STEREOVO_REQUIRE_SHARED_DATA(ClipDir());
+    seq_ = dir_ / "seq";
+    out_dir_ = dir_ / "out";
+    output_ = out_dir_ + "/traj.txt";
+    test::MakeSequence(seq_, test::Range(0, kFrames));
+    fs::create_directories(out_dir_);
+  }
+
+  int Run(const std::string& extra, std::string* out) const {
+    return test::RunShell(test::StereovoBinary() + " run --sequence " + seq_ + " --output " +
+                              output_ + " --mode pnp " + extra,
+                          out);
+  }
+
+  // Checks a failed command: status 2, exactly one non-warning line, an error naming every
+  // needle, and no temporary file left in the output or sequence folder.
+  void ExpectOneLineError(int status, const std::string& command, const std::string& out,
+                          const std::vector<std::string>& needles) const {
+    EXPECT_EQ(status, 2) << out;
+    const std::vector<std::string> lines = test::NonWarningLines(out);
+    ASSERT_EQ(lines.size(), 1u) << "expected a one-line message:\n" << out;
+    EXPECT_EQ(lines[0].rfind("stereovo " + command + ": error: ", 0), 0u) << lines[0];
+    for (const std::string& needle : needles) {
+      EXPECT_NE(lines[0].find(needle), std::string::npos) << "'" << needle << "' not in\n" << out;
+    }
+    EXPECT_TRUE(test::TempFilesIn(out_dir_).empty()) << test::TempFilesIn(out_dir_)[0];
+    EXPECT_TRUE(test::TempFilesIn(seq_).empty());
+  }
+
+  // Runs and expects a one-line error that names the needles, with no output file written.
+  void ExpectRejected(const std::string& extra, const std::vector<std::string>& needles) const {
+    std::string out;
+    const int status = Run(extra, &out);
+    ExpectOneLineError(status, "run", out, needles);
+    EXPECT_FALSE(fs::exists(output_)) << "no trajectory expected when the input is rejected";
+  }
+
+  // Replaces line `line` (1-based) of calib.txt.
+  void SetCalibLine(int line, const std::string& text) const {
+    std::vector<std::string> lines;
+    std::ifstream in(seq_ + "/calib.txt");
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    ASSERT_GE(lines.size(), static_cast<size_t>(line));
+    lines[line - 1] = text;
+    std::string content;
+    for (const std::string& l : lines) content += l + "\n";
+    test::WriteFile(seq_ + "/calib.txt", content);
+  }
+
+  // Expects a run that stops at frame `bad_frame` with a message naming `file`, and a trajectory
+  // holding exactly the poses of the frames before it.
+  void ExpectStopsAt(int bad_frame, const std::string& file, const std::string& why) const {
+    std::string out;
+    const int status = Run("", &out);
+    ExpectOneLineError(status, "run", out, {file, why});
+    const test::PoseFile poses = test::ParsePoseFile(output_);
+    ASSERT_TRUE(poses.exists) << "the trajectory so far must be written\n" << out;
+    EXPECT_TRUE(poses.complete);
+    EXPECT_EQ(poses.rows.size(), static_cast<size_t>(bad_frame));
+  }
+
+  test::TempDir dir_;
+  std::string seq_;
+  std::string out_dir_;
+  std::string output_;
+};
+
+TEST_F(BadInputTest, MissingSequenceFolder) {
+  std::string out;
+  const std::string missing = dir_ / "no_such_sequence";
+  const int status = test::RunShell(test::StereovoBinary() + " run --sequence " + missing +
+                                        " --output " + output_ + " --mode pnp",
+                                    &out);
+  ExpectOneLineError(status, "run", out, {missing, "does not exist"});
+  EXPECT_FALSE(fs::exists(output_));
+}
+
+TEST_F(BadInputTest, MissingLeftImageFolder) {
+  fs::remove_all(seq_ + "/image_0");
+  ExpectRejected("", {seq_ + "/image_0", "missing image folder"});
+}
+
+TEST_F(BadInputTest, MissingRightImageFolder) {
+  fs::remove_all(seq_ + "/image_1");
+  ExpectRejected("", {seq_ + "/image_1", "missing image folder"});
+}
+
+TEST_F(BadInputTest, LeftAndRightCountsDiffer) {
+  fs::remove(RightPath(seq_, kFrames - 1));
+  ExpectRejected("", {seq_, "image_0 has 10", "image_1 has 9"});
+}
+
+TEST_F(BadInputTest, GapInNumbering) {
+  fs::remove(LeftPath(seq_, 4));
+  fs::remove(RightPath(seq_, 4));
+  ExpectRejected("", {"image_0", "gap in the frame numbering", "expected frame 4", "000005.png"});
+}
+
+TEST_F(BadInputTest, CalibMissing) {
+  fs::remove(seq_ + "/calib.txt");
+  ExpectRejected("", {seq_ + "/calib.txt", "missing"});
+}
+
+TEST_F(BadInputTest, CalibWithElevenNumbers) {
+  SetCalibLine(2, "P1: 7.07e+02 0 6.01e+02 -3.79e+02 0 7.07e+02 1.83e+02 0 0 0 1");
+  ExpectRejected("", {seq_ + "/calib.txt:2", "12 numbers", "found 11"});
+}
+
+TEST_F(BadInputTest, CalibWithText) {
+  SetCalibLine(1, "P0: 7.07e+02 0 6.01e+02 0 0 focal 1.83e+02 0 0 0 1 0");
+  ExpectRejected("", {seq_ + "/calib.txt:1", "'focal'"});
+}
+
+TEST_F(BadInputTest, CalibWithZeroFocalLength) {
+  SetCalibLine(1, "P0: 0 0 6.01e+02 0 0 7.07e+02 1.83e+02 0 0 0 1 0");
+  ExpectRejected("", {seq_ + "/calib.txt:1", "focal length"});
+}
+
+TEST_F(BadInputTest, CalibWithNonNegativeBaselineTerm) {
+  for (const char* p13 : {"0", "3.79e+02"}) {
+    SetCalibLine(2, std::string("P1: 7.07e+02 0 6.01e+02 ") + p13 +
+                        " 0 7.07e+02 1.83e+02 0 0 0 1 0");
+    ExpectRejected("", {seq_ + "/calib.txt:2", "P1[0,3] must be negative"});
+  }
+}
+
+TEST_F(BadInputTest, TimesWithText) {
+  test::WriteFile(seq_ + "/times.txt", "0.0\n0.1\nlater\n0.3\n");
+  ExpectRejected("", {seq_ + "/times.txt:3", "finite number"});
+}
+
+TEST_F(BadInputTest, ZeroBytePngInTheMiddle) {
+  test::WriteFile(LeftPath(seq_, 4), "");
+  ExpectStopsAt(4, LeftPath(seq_, 4), "empty");
+}
+
+TEST_F(BadInputTest, TruncatedPngInTheMiddle) {
+  const std::string png = test::ReadFile(RightPath(seq_, 6));
+  ASSERT_GT(png.size(), 1000u);
+  test::WriteFile(RightPath(seq_, 6), png.substr(0, png.size() / 2));
+  ExpectStopsAt(6, RightPath(seq_, 6), "truncated");
+}
+
+TEST_F(BadInputTest, LeftRightSizeMismatchInFirstPair) {
+  const cv::Mat right = cv::imread(RightPath(seq_, 0), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(right.empty());
+  ASSERT_TRUE(cv::imwrite(RightPath(seq_, 0), right(cv::Rect(0, 0, right.cols - 10, right.rows))));
+  ExpectRejected("", {RightPath(seq_, 0), "differs from the left image"});
+}
+
+TEST_F(BadInputTest, SizeMismatchInTheMiddle) {
+  const cv::Mat right = cv::imread(RightPath(seq_, 3), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(right.empty());
+  cv::Mat half;
+  cv::resize(right, half, cv::Size(right.cols / 2, right.rows / 2));
+  ASSERT_TRUE(cv::imwrite(RightPath(seq_, 3), half));
+  ExpectStopsAt(3, RightPath(seq_, 3), "differs from the sequence");
+}
+
+TEST_F(BadInputTest, ConfigWithUnknownKey) {
+  const std::string config = dir_ / "typo.yaml";
+  test::WriteFile(config, "features:\n  max_featurs: 500\n");
+  ExpectRejected("--config " + config, {config, "features.max_featurs", "unknown key"});
+}
+
+TEST_F(BadInputTest, ConfigWithWrongType) {
+  const std::string config = dir_ / "type.yaml";
+  test::WriteFile(config, "features:\n  max_features: many\n");
+  ExpectRejected("--config " + config, {config, "features.max_features", "integer"});
+}
+
+TEST_F(BadInputTest, ConfigWithOutOfRangeValue) {
+  const std::string config = dir_ / "range.yaml";
+  test::WriteFile(config, "frontend:\n  threads: 3\n");
+  ExpectRejected("--config " + config, {config, "frontend.threads", "must be 1 or 2"});
+}
+
+TEST_F(BadInputTest, ConfigThatIsNotYaml) {
+  const std::string config = dir_ / "broken.yaml";
+  test::WriteFile(config, "features: [1, 2\n  : :\n");
+  ExpectRejected("--config " + config, {config});
+}
+
+TEST_F(BadInputTest, UnwritableOutputFailsBeforeProcessing) {
+  std::string out;
+  const std::string output = "/nonexistent/dir/out.txt";
+  const int status = test::RunShell(test::StereovoBinary() + " run --sequence " + seq_ +
+                                        " --output " + output + " --mode pnp",
+                                    &out);
+  ExpectOneLineError(status, "run", out, {output, "cannot write"});
+  EXPECT_EQ(out.find("frames in"), std::string::npos) << "no frame may be processed\n" << out;
+}
+
+TEST_F(BadInputTest, OutputPathIsAFolder) {
+  std::string out;
+  const int status = test::RunShell(test::StereovoBinary() + " run --sequence " + seq_ +
+                                        " --output " + out_dir_ + " --mode pnp",
+                                    &out);
+  ExpectOneLineError(status, "run", out, {out_dir_, "directory"});
+}
+
+class BadPoseFileTest : public BadInputTest {
+ protected:
+  void ExpectEvalRejects(const std::string& gt_content, const std::string& needle) {
+    std::string est;
+    std::string gt = gt_content;
+    for (int i = 0; i < 3; ++i) est += kIdentityPose;
+    test::WriteFile(out_dir_ + "/est.txt", est);
+    test::WriteFile(out_dir_ + "/gt.txt", gt);
+    std::string out;
+    const int status =
+        test::RunShell(test::StereovoBinary() + " eval --gt " + out_dir_ + "/gt.txt --est " +
+                           out_dir_ + "/est.txt --json " + out_dir_ + "/m.json",
+                       &out);
+    ExpectOneLineError(status, "eval", out, {out_dir_ + "/gt.txt:2", needle});
+    EXPECT_FALSE(fs::exists(out_dir_ + "/m.json"));
+  }
+};
+
+TEST_F(BadPoseFileTest, ShortLine) {
+  ExpectEvalRejects(std::string(kIdentityPose) + "1 0 0 0 0 1 0 0 0 0 1\n" + kIdentityPose,
+                    "found 11");
+}
+
+TEST_F(BadPoseFileTest, Text) {
+  ExpectEvalRejects(std::string(kIdentityPose) + "1 0 0 x 0 1 0 0 0 0 1 0\n" + kIdentityPose,
+                    "'x'");
+}
+
+TEST_F(BadPoseFileTest, NaN) {
+  ExpectEvalRejects(std::string(kIdentityPose) + "1 0 0 nan 0 1 0 0 0 0 1 0\n" + kIdentityPose,
+                    "'nan'");
+}
+
+}  // namespace
+}  // namespace stereovo
