@@ -1,6 +1,8 @@
 #include "core/kitti_sequence.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +57,46 @@ std::vector<std::string> ListNumberedImages(const fs::path& folder) {
   return paths;
 }
 
+// libpng (inside OpenCV) prints its own "libpng error: ..." line to stderr on a cut-off or
+// corrupt PNG, and OpenCV offers no way to silence it. So the chunk structure is checked first:
+// every chunk complete, every CRC right, IEND reached. Returns "" when the file is sound or not
+// a PNG at all (other formats are left to the decoder), else what is wrong.
+std::string PngDefect(const std::vector<uchar>& b) {
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (b.size() < 8 || std::memcmp(b.data(), kSignature, 8) != 0) return "";
+  static const std::array<uint32_t, 256> kCrcTable = [] {
+    std::array<uint32_t, 256> t{};
+    for (uint32_t n = 0; n < 256; ++n) {
+      uint32_t c = n;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[n] = c;
+    }
+    return t;
+  }();
+  const auto be32 = [&](size_t at) {
+    return (uint32_t{b[at]} << 24) | (uint32_t{b[at + 1]} << 16) | (uint32_t{b[at + 2]} << 8) |
+           uint32_t{b[at + 3]};
+  };
+  size_t pos = 8;
+  while (true) {
+    // A chunk: 4-byte length, 4-byte type, data, 4-byte CRC of type and data.
+    if (b.size() - pos < 12 || be32(pos) > b.size() - pos - 12) {
+      return "truncated PNG (the file ends inside a chunk at byte " + std::to_string(pos) + ")";
+    }
+    const size_t length = be32(pos);
+    uint32_t crc = 0xFFFFFFFFu;
+    for (size_t i = pos + 4; i < pos + 8 + length; ++i) {
+      crc = kCrcTable[(crc ^ b[i]) & 0xFFu] ^ (crc >> 8);
+    }
+    if ((crc ^ 0xFFFFFFFFu) != be32(pos + 8 + length)) {
+      return "corrupt PNG (CRC mismatch in the chunk at byte " + std::to_string(pos) + ")";
+    }
+    const bool end = std::memcmp(&b[pos + 4], "IEND", 4) == 0;
+    pos += 12 + length;
+    if (end) return "";
+  }
+}
+
 }  // namespace
 
 std::vector<double> ReadTimes(const std::string& path) {
@@ -80,26 +122,28 @@ std::vector<double> ReadTimes(const std::string& path) {
 cv::Mat ReadGrayImage(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) ThrowInputError(path, 0, "image file is missing");
-  if (fs::file_size(path, ec) == 0) ThrowInputError(path, 0, "image file is empty (0 bytes)");
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) ThrowInputError(path, 0, "cannot read image file: " + ec.message());
+  if (size == 0) ThrowInputError(path, 0, "image file is empty (0 bytes)");
+  std::vector<uchar> bytes(size);
   std::ifstream in(path, std::ios::binary);
-  const std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)),
-                                 std::istreambuf_iterator<char>());
-  if (in.bad()) ThrowInputError(path, 0, "cannot read image file");
-  // libpng prints its own "libpng error: ..." line to stderr when the data ends early; catch a
-  // cut-off PNG (no IEND chunk near the end) before decoding so only one error line is printed.
-  static const char kPngSignature[] = "\x89PNG\r\n\x1a\n";
-  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngSignature, 8) == 0) {
-    const size_t tail = std::min<size_t>(bytes.size(), 4096);
-    const std::string end(bytes.end() - tail, bytes.end());
-    if (end.find("IEND") == std::string::npos) {
-      ThrowInputError(path, 0, "cannot decode image: truncated PNG (no IEND chunk)");
-    }
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
+    ThrowInputError(path, 0, "cannot read image file");
   }
+  const std::string defect = PngDefect(bytes);
+  if (!defect.empty()) ThrowInputError(path, 0, "cannot decode image: " + defect);
   cv::Mat img;
   try {
+    // On bad data OpenCV's decoder prints "imdecode_(''): can't read data: ..." to std::cerr
+    // itself; the failure is reported below as one line instead. (Decoding runs on the calling
+    // thread while no frontend worker is active.)
+    struct CerrSilencer {
+      std::streambuf* saved = std::cerr.rdbuf(nullptr);
+      ~CerrSilencer() { std::cerr.rdbuf(saved); }
+    } silence_cerr;
     img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    ThrowInputError(path, 0, "cannot decode image: " + std::string(e.what()));
+    ThrowInputError(path, 0, "cannot decode image: " + e.err);  // what() ends in a newline
   }
   if (img.empty()) ThrowInputError(path, 0, "cannot decode image (corrupt or truncated)");
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 256.0);

@@ -171,6 +171,21 @@ TEST_F(BadInputTest, TruncatedPngInTheMiddle) {
   ExpectStopsAt(6, RightPath(seq_, 6), "truncated");
 }
 
+TEST_F(BadInputTest, CorruptPngInTheMiddle) {
+  std::string png = test::ReadFile(LeftPath(seq_, 5));
+  ASSERT_GT(png.size(), 6000u);
+  for (size_t k = 5000; k < 5100; ++k) png[k] = static_cast<char>(png[k] ^ 0x55);
+  test::WriteFile(LeftPath(seq_, 5), png);
+  ExpectStopsAt(5, LeftPath(seq_, 5), "corrupt PNG");
+}
+
+TEST_F(BadInputTest, UndecodableImageInTheMiddle) {
+  // A PGM header with no pixels under a .png name: OpenCV's decoder fails (and would print its
+  // own message to std::cerr).
+  test::WriteFile(LeftPath(seq_, 7), "P5\n10 10\n255\n");
+  ExpectStopsAt(7, LeftPath(seq_, 7), "cannot decode");
+}
+
 TEST_F(BadInputTest, LeftRightSizeMismatchInFirstPair) {
   const cv::Mat right = cv::imread(RightPath(seq_, 0), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(right.empty());
