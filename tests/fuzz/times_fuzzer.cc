@@ -1,0 +1,22 @@
+// libFuzzer target for ReadTimes (times.txt).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "core/error.h"
+#include "core/kitti_sequence.h"
+#include "fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string& path = stereovo::fuzz::WriteInput("times", ".txt", data, size);
+  try {
+    const std::vector<double> times = stereovo::ReadTimes(path);
+    // Accepted times are non-empty, finite and non-decreasing.
+    if (times.empty()) __builtin_trap();
+    for (size_t i = 0; i < times.size(); ++i) {
+      if (!std::isfinite(times[i]) || (i > 0 && times[i] < times[i - 1])) __builtin_trap();
+    }
+  } catch (const stereovo::InputError&) {
+  }
+  return 0;
+}
