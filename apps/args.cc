@@ -64,8 +64,9 @@ int Args::GetInt(const std::string& name, int fallback) const {
   if (!Has(name)) return fallback;
   double v = 0.0;
   const std::string text = Get(name);
-  if (!ParseFiniteDouble(text, &v) || v != static_cast<double>(static_cast<long long>(v)) ||
-      v < -2e9 || v > 2e9) {
+  // Range first: converting a double outside long long's range is undefined behaviour.
+  if (!ParseFiniteDouble(text, &v) || v < -2e9 || v > 2e9 ||
+      v != static_cast<double>(static_cast<long long>(v))) {
     throw InputError("--" + name + " expects an integer, got '" + text + "'");
   }
   return static_cast<int>(v);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -87,6 +88,10 @@ void ConfigReader::Get(const std::string& key, int* value) {
   double number = 0.0;
   if (!Find(key, &text, &is_number, &number)) return;
   if (!is_number || number != std::floor(number)) Fail(key, "expected an integer, got '" + text + "'");
+  // Converting a double outside the int range is undefined behaviour: reject it first.
+  if (!(number >= std::numeric_limits<int>::min() && number <= std::numeric_limits<int>::max())) {
+    Fail(key, "integer out of range, got '" + text + "'");
+  }
   *value = static_cast<int>(number);
 }
 

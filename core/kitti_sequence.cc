@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -42,8 +43,11 @@ std::vector<std::string> ListNumberedImages(const fs::path& folder) {
   paths.reserve(names.size());
   for (size_t i = 0; i < names.size(); ++i) {
     const std::string stem = fs::path(names[i]).stem().string();
-    const bool numeric = !stem.empty() && std::all_of(stem.begin(), stem.end(), ::isdigit);
-    if (!numeric) {
+    const bool numeric = !stem.empty() && std::all_of(stem.begin(), stem.end(), [](char c) {
+      return std::isdigit(static_cast<unsigned char>(c)) != 0;
+    });
+    // More than 9 digits cannot be a frame index here (and std::stol would throw out_of_range).
+    if (!numeric || stem.size() - std::min(stem.find_first_not_of('0'), stem.size()) > 9) {
       ThrowInputError((folder / names[i]).string(), 0, "image name is not a frame number");
     }
     const long number = std::stol(stem);

@@ -126,6 +126,12 @@ TEST_F(BadInputTest, GapInNumbering) {
   ExpectRejected("", {"image_0", "gap in the frame numbering", "expected frame 4", "000005.png"});
 }
 
+TEST_F(BadInputTest, ImageNameWithAHugeNumber) {
+  const std::string name = seq_ + "/image_0/123456789012345678901234.png";
+  fs::copy_file(LeftPath(seq_, 0), name);
+  ExpectRejected("", {name, "not a frame number"});
+}
+
 TEST_F(BadInputTest, CalibMissing) {
   fs::remove(seq_ + "/calib.txt");
   ExpectRejected("", {seq_ + "/calib.txt", "missing"});
@@ -220,6 +226,12 @@ TEST_F(BadInputTest, ConfigWithOutOfRangeValue) {
   ExpectRejected("--config " + config, {config, "frontend.threads", "must be 1 or 2"});
 }
 
+TEST_F(BadInputTest, ConfigIntegerBeyondIntRange) {
+  const std::string config = dir_ / "huge.yaml";
+  test::WriteFile(config, "features:\n  max_features: 1.0e+12\n");
+  ExpectRejected("--config " + config, {config, "features.max_features", "out of range"});
+}
+
 TEST_F(BadInputTest, ConfigThatIsNotYaml) {
   const std::string config = dir_ / "broken.yaml";
   test::WriteFile(config, "features: [1, 2\n  : :\n");
@@ -234,6 +246,13 @@ TEST_F(BadInputTest, UnwritableOutputFailsBeforeProcessing) {
                                     &out);
   ExpectOneLineError(status, "run", out, {output, "cannot write"});
   EXPECT_EQ(out.find("frames in"), std::string::npos) << "no frame may be processed\n" << out;
+}
+
+TEST_F(BadInputTest, BadFrameRangeArguments) {
+  ExpectRejected("--first 1e300", {"--first", "integer", "1e300"});
+  ExpectRejected("--first abc", {"--first", "integer", "abc"});
+  ExpectRejected("--first 3 --last 2", {"--last must be in [3, 9]"});
+  ExpectRejected("--first 10", {"--first must be in [0, 9]"});
 }
 
 TEST_F(BadInputTest, OutputPathIsAFolder) {
