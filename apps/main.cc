@@ -33,6 +33,29 @@ void PrintUsage(std::FILE* out) {
   std::fprintf(out, "\n'stereovo <command> --help' describes a command's options.\n");
 }
 
+// Errors are reported as one line: trailing newlines are dropped and control characters that
+// come from the input (a quoted YAML "a\nb", a file name) are shown escaped.
+std::string OneLine(const char* text) {
+  std::string in(text);
+  while (!in.empty() && (in.back() == '\n' || in.back() == '\r')) in.pop_back();
+  std::string out;
+  for (const char ch : in) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,10 +75,11 @@ int main(int argc, char** argv) {
     try {
       return c.run(argc - 2, argv + 2);
     } catch (const stereovo::InputError& e) {
-      std::fprintf(stderr, "stereovo %s: error: %s\n", c.name, e.what());
+      std::fprintf(stderr, "stereovo %s: error: %s\n", c.name, OneLine(e.what()).c_str());
       return stereovo::kExitBadInput;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "stereovo %s: internal error: %s\n", c.name, e.what());
+      std::fprintf(stderr, "stereovo %s: internal error: %s\n", c.name,
+                   OneLine(e.what()).c_str());
       return stereovo::kExitFailure;
     }
   }

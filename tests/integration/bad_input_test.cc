@@ -232,6 +232,12 @@ TEST_F(BadInputTest, ConfigIntegerBeyondIntRange) {
   ExpectRejected("--config " + config, {config, "features.max_features", "out of range"});
 }
 
+TEST_F(BadInputTest, ConfigStringWithANewline) {
+  const std::string config = dir_ / "newline.yaml";
+  test::WriteFile(config, "features:\n  type: \"orb\\nsift\"\n");
+  ExpectRejected("--config " + config, {config, "features.type", "got 'orb\\nsift'"});
+}
+
 TEST_F(BadInputTest, ConfigThatIsNotYaml) {
   const std::string config = dir_ / "broken.yaml";
   test::WriteFile(config, "features: [1, 2\n  : :\n");
