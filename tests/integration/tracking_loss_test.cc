@@ -5,11 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cmath>
-#include <fstream>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
-#include <regex>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,16 +37,18 @@ struct RunSummary {
   int lost = 0;
 };
 
+// Parses "N frames in T s (F fps), mode M, K keyframes, L lost -> OUT". (sscanf rather than
+// std::regex, whose headers warn under GCC 12 with the sanitizers.)
 RunSummary ParseSummary(const std::string& out) {
-  static const std::regex kLine(
-      R"((\d+) frames in [0-9.]+ s \([0-9.]+ fps\), mode \w+, (\d+) keyframes, (\d+) lost)");
   RunSummary s;
-  std::smatch m;
-  if (std::regex_search(out, m, kLine)) {
-    s.found = true;
-    s.frames = std::stoi(m[1]);
-    s.keyframes = std::stoi(m[2]);
-    s.lost = std::stoi(m[3]);
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(" frames in ") == std::string::npos) continue;
+    char mode[16] = {0};
+    s.found = std::sscanf(line.c_str(),
+                          "%d frames in %*f s (%*f fps), mode %15[a-z], %d keyframes, %d lost",
+                          &s.frames, mode, &s.keyframes, &s.lost) == 4;
+    if (s.found) break;
   }
   return s;
 }
@@ -212,11 +215,16 @@ TEST_P(InterruptTest, WritesTheTrajectorySoFar) {
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << log;
   EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << log;
 
-  std::smatch m;
-  const std::regex note(R"(interrupted by signal (\d+) after (\d+) frames)");
-  ASSERT_TRUE(std::regex_search(log, m, note)) << log;
-  EXPECT_EQ(std::stoi(m[1]), sig);
-  const size_t done = std::stoul(m[2]);
+  const size_t at = log.find("interrupted by signal ");
+  ASSERT_NE(at, std::string::npos) << log;
+  int noted_signal = 0;
+  int noted_frames = -1;
+  ASSERT_EQ(std::sscanf(log.c_str() + at, "interrupted by signal %d after %d frames", &noted_signal,
+                        &noted_frames),
+            2)
+      << log;
+  EXPECT_EQ(noted_signal, sig);
+  const size_t done = static_cast<size_t>(noted_frames);
   const test::PoseFile poses = test::ParsePoseFile(output_);
   ASSERT_TRUE(poses.exists) << log;
   EXPECT_TRUE(poses.complete);
