@@ -99,9 +99,8 @@ int RunCommand(int argc, char** argv) {
   const RunResult run = RunOdometry(seq, options, settings);
   WriteTrajectory(output, run.trajectory, format);
   if (!run.failure.empty()) {
-    std::fprintf(stderr, "stopped at a bad frame: the %d poses before it are in %s\n", run.frames,
-                 output.c_str());
-    throw InputError(run.failure);
+    throw InputError(run.failure + " (the " + std::to_string(run.frames) +
+                     " poses before it are in " + output + ")");
   }
 
   JsonValue report = JsonValue::Object();
