@@ -44,6 +44,10 @@ ConfigReader ConfigReader::FromFile(const std::string& path) {
     }
   } catch (const cv::Exception& e) {
     ThrowInputError(path, 0, "not valid YAML: " + e.err);
+  } catch (const std::exception& e) {
+    // The parser also lets other exceptions through, e.g. std::length_error for an empty key
+    // ("  : value"), found by tests/fuzz/config_fuzzer.
+    ThrowInputError(path, 0, std::string("not valid YAML (") + e.what() + ")");
   }
   const cv::FileNode root = reader.storage_->root();
   if (!root.empty() && !root.isMap() && !root.isNone()) {

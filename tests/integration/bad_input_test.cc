@@ -238,6 +238,13 @@ TEST_F(BadInputTest, ConfigStringWithANewline) {
   ExpectRejected("--config " + config, {config, "features.type", "got 'orb\\nsift'"});
 }
 
+TEST_F(BadInputTest, ConfigWithAnEmptyKey) {
+  // Found by config_fuzzer: OpenCV's YAML parser threw std::length_error (exit 1).
+  const std::string config = dir_ / "empty_key.yaml";
+  test::WriteFile(config, "odometry:\n  mode: pnp\n  : pnp\n");
+  ExpectRejected("--config " + config, {config, "not valid YAML"});
+}
+
 TEST_F(BadInputTest, ConfigThatIsNotYaml) {
   const std::string config = dir_ / "broken.yaml";
   test::WriteFile(config, "features: [1, 2\n  : :\n");
