@@ -35,8 +35,8 @@ for t in "${targets[@]}"; do
   (cd "$work" && "$build_dir/bin/${t}_fuzzer" -max_total_time="$seconds" -jobs=1 -workers=1 \
     -max_len=4096 -timeout=10 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
     corpus >"$log" 2>&1) || status=$?
-  # With -jobs the fuzzing output goes to fuzz-0.log in the working folder.
-  [[ -f "$work/fuzz-0.log" ]] && cat "$work/fuzz-0.log" >>"$log" && rm -f "$work/fuzz-0.log"
+  # With -jobs the job writes fuzz-0.log, which the parent copies into $log when the job ends.
+  rm -f "$work/fuzz-0.log"
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
   crashes=$(find "$work/artifacts" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' \
     -o -name 'oom-*' \) | wc -l)
