@@ -26,7 +26,7 @@ summary=()
 failed=0
 for t in "${targets[@]}"; do
   work="$build_dir/fuzz/$t"
-  rm -rf "$work/corpus"
+  rm -rf "$work/corpus" "$work/artifacts"
   mkdir -p "$work/corpus" "$work/artifacts"
   cp "$root/tests/fuzz/corpus/$t/"* "$work/corpus/"
   log="$work/fuzz.log"
