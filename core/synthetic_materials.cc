@@ -134,36 +134,40 @@ float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim,
 }
 
 float SunShading(const Eigen::Vector3d& n) {
-  static const Eigen::Vector3d kSun = Eigen::Vector3d(0.35, -0.85, 0.4).normalized();
-  const double sun = std::max(0.0, n.dot(kSun));
+  // Unit vector towards the sun: (0.35, -0.85, 0.4) normalised.
+  constexpr double kInvNorm = 0.99750934;  // 1 / |(0.35, -0.85, 0.4)|
+  const double sun = std::max(0.0, (0.35 * n.x() - 0.85 * n.y() + 0.4 * n.z()) * kInvNorm);
   const double sky = 0.5 + 0.5 * std::max(0.0, -n.y());
   return static_cast<float>(0.32 + 0.18 * sky + 0.62 * sun);
 }
 
 float BackgroundRadiance(const Eigen::Vector3d& dir, double angular_fp, uint32_t seed) {
   const double el = std::asin(std::clamp(-dir.y(), -1.0, 1.0));
-  const double az = std::atan2(dir.x(), dir.z());
-  // Distant hills: a smooth silhouette seamless in azimuth.
-  const double k = 5.0;
-  const float hill_noise = FilteredFbm(std::cos(az) * k, std::sin(az) * k, angular_fp * k, 1.0,
-                                       5, 0.55f, seed + 21);
-  const double hill = 0.012 + 0.022 * (0.5 + 0.5 * hill_noise);
-  // A distant skyline of blocks.
-  const double bin = 0.011;
-  const int64_t idx = static_cast<int64_t>(std::floor(az / bin));
-  const float b = LatticeValue01(idx, 3, seed + 22);
-  const double block = b > 0.45 ? 0.008 + 0.05 * (b - 0.45) : 0.0;
-  if (el < std::max(hill, block)) {
-    const double scale = 1.0 / 0.002;  // texture unit: 2 mrad
-    const float tex = FilteredFbm(az * scale, el * scale, angular_fp * scale, 8.0, 6, 0.6f,
-                                  seed + 23);
-    if (el < block) {
-      const float win = FilteredPulse(el, 0.0035, 0.5, angular_fp) *
-                        FilteredPulse(az, 0.0025, 0.5, angular_fp);
-      return Clamp01(0.42f + 0.2f * (LatticeValue01(idx, 4, seed + 22) - 0.5f) -
-                     0.08f * win + 0.05f * tex);
+  constexpr double kHillMax = 0.034, kBlockMax = 0.008 + 0.05 * 0.55;
+  if (el < std::max(kHillMax, kBlockMax)) {
+    const double az = std::atan2(dir.x(), dir.z());
+    // Distant hills: a smooth silhouette seamless in azimuth.
+    const double k = 5.0;
+    const float hill_noise = FilteredFbm(std::cos(az) * k, std::sin(az) * k, angular_fp * k,
+                                         1.0, 5, 0.55f, seed + 21);
+    const double hill = 0.012 + (kHillMax - 0.012) * std::clamp(0.5 + 0.5 * hill_noise, 0.0, 1.0);
+    // A distant skyline of blocks.
+    const double bin = 0.011;
+    const int64_t idx = static_cast<int64_t>(std::floor(az / bin));
+    const float b = LatticeValue01(idx, 3, seed + 22);
+    const double block = b > 0.45 ? 0.008 + 0.05 * (b - 0.45) : 0.0;
+    if (el < std::max(hill, block)) {
+      const double scale = 1.0 / 0.002;  // texture unit: 2 mrad
+      const float tex = FilteredFbm(az * scale, el * scale, angular_fp * scale, 8.0, 6, 0.6f,
+                                    seed + 23);
+      if (el < block) {
+        const float win = FilteredPulse(el, 0.0035, 0.5, angular_fp) *
+                          FilteredPulse(az, 0.0025, 0.5, angular_fp);
+        return Clamp01(0.42f + 0.2f * (LatticeValue01(idx, 4, seed + 22) - 0.5f) -
+                       0.08f * win + 0.05f * tex);
+      }
+      return Clamp01(0.46f + 0.09f * tex);
     }
-    return Clamp01(0.46f + 0.09f * tex);
   }
   const double up = std::max(-dir.y(), 0.0);
   float sky = static_cast<float>(0.62 + 0.22 * std::exp(-up * 6.0));

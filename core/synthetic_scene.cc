@@ -18,22 +18,23 @@ constexpr double kEps = 1e-9;
 
 // Walks the cells of a uniform grid crossed by the x-z projection of a ray between t0 and t1.
 // visit(ix, iz, t_enter, t_exit) returns false to stop. Cells outside [lo, hi] end the walk.
+// inv_dx, inv_dz: 1 / dx, 1 / dz (infinite for a zero component).
 template <class Visit>
-void WalkCells(double ox, double oz, double dx, double dz, double t0, double t1, double gx,
-               double gz, double cell, int ix_lo, int ix_hi, int iz_lo, int iz_hi,
-               Visit&& visit) {
+void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double inv_dz,
+               double t0, double t1, double gx, double gz, double cell, int ix_lo, int ix_hi,
+               int iz_lo, int iz_hi, Visit&& visit) {
   const double px = ox + dx * t0;
   const double pz = oz + dz * t0;
   int ix = std::clamp(static_cast<int>(std::floor((px - gx) / cell)), ix_lo, ix_hi);
   int iz = std::clamp(static_cast<int>(std::floor((pz - gz) / cell)), iz_lo, iz_hi);
   const int sx = dx > 0 ? 1 : -1;
   const int sz = dz > 0 ? 1 : -1;
-  const double tdx = dx != 0.0 ? cell / std::abs(dx) : kInf;
-  const double tdz = dz != 0.0 ? cell / std::abs(dz) : kInf;
-  double tnx = dx > 0 ? (gx + (ix + 1) * cell - ox) / dx
-                      : (dx < 0 ? (gx + ix * cell - ox) / dx : kInf);
-  double tnz = dz > 0 ? (gz + (iz + 1) * cell - oz) / dz
-                      : (dz < 0 ? (gz + iz * cell - oz) / dz : kInf);
+  const double tdx = dx != 0.0 ? cell * std::abs(inv_dx) : kInf;
+  const double tdz = dz != 0.0 ? cell * std::abs(inv_dz) : kInf;
+  double tnx = dx > 0 ? (gx + (ix + 1) * cell - ox) * inv_dx
+                      : (dx < 0 ? (gx + ix * cell - ox) * inv_dx : kInf);
+  double tnz = dz > 0 ? (gz + (iz + 1) * cell - oz) * inv_dz
+                      : (dz < 0 ? (gz + iz * cell - oz) * inv_dz : kInf);
   double t = t0;
   while (true) {
     const double te = std::min(std::min(tnx, tnz), t1);
@@ -148,7 +149,7 @@ double ScenePrimitive::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d
                             -d.x() * sin_yaw + d.z() * cos_yaw};
       const double h[3] = {half.x(), half.y(), half.z()};
       double tn = -kInf, tf = kInf;
-      for (int i = 0; i < 3; ++i) {
+      for (int i : {1, 0, 2}) {  // the vertical slab first: it rejects most rays
         if (std::abs(ld[i]) < 1e-15) {
           if (std::abs(lo[i]) > h[i]) return kInf;
           continue;
@@ -159,7 +160,7 @@ double ScenePrimitive::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d
         if (ta > tb) std::swap(ta, tb);
         tn = std::max(tn, ta);
         tf = std::min(tf, tb);
-        if (tn > tf) return kInf;
+        if (tn > tf || tf <= t_min) return kInf;
       }
       return tn > t_min ? tn : kInf;
     }
@@ -477,13 +478,15 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   const double gx1 = x0_ + nx_ * c, gz1 = z0_ + nz_ * c;
   double t0 = t_min, t1 = best;
   const double lo[2] = {x0_, z0_}, hi[2] = {gx1, gz1};
-  const double oo[2] = {o.x(), o.z()}, dd[2] = {d.x(), d.z()};
+  const double inv_dx = d.x() != 0.0 ? 1.0 / d.x() : kInf;
+  const double inv_dz = d.z() != 0.0 ? 1.0 / d.z() : kInf;
+  const double oo[2] = {o.x(), o.z()}, dd[2] = {d.x(), d.z()}, inv[2] = {inv_dx, inv_dz};
   for (int k = 0; k < 2 && t0 <= t1; ++k) {
     if (std::abs(dd[k]) < 1e-15) {
       if (oo[k] < lo[k] || oo[k] > hi[k]) t1 = -1.0;
       continue;
     }
-    double ta = (lo[k] - oo[k]) / dd[k], tb = (hi[k] - oo[k]) / dd[k];
+    double ta = (lo[k] - oo[k]) * inv[k], tb = (hi[k] - oo[k]) * inv[k];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
@@ -491,6 +494,10 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   if (t0 <= t1) {
     const double oy = o.y(), dy = d.y();
     bool stop = false;
+    constexpr int kMailbox = 8;
+    uint32_t mailbox[kMailbox];
+    std::fill(mailbox, mailbox + kMailbox, 0xffffffffU);
+    int mailbox_next = 0;
     auto visit_cell = [&](int ix, int iz, double ta, double tb) {
       if (ta > best) {
         stop = true;
@@ -516,9 +523,20 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
           }
         }
       }
+      const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
       for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
         const uint32_t idx = cell_items_[j];
-        const double t = primitives_[idx].Intersect(o, d, t_min);
+        const ScenePrimitive& prim = primitives_[idx];
+        // A hit inside this cell lies below the primitive's top; a hit elsewhere is found in the
+        // cell where it lies.
+        if (ray_low < prim.TopY()) continue;
+        // Primitives spanning several cells are tested once per ray.
+        bool seen = false;
+        for (int k = 0; k < kMailbox; ++k) seen |= mailbox[k] == idx;
+        if (seen) continue;
+        mailbox[mailbox_next] = idx;
+        mailbox_next = (mailbox_next + 1) % kMailbox;
+        const double t = prim.Intersect(o, d, t_min);
         if (t < best) {
           best = t;
           best_prim = static_cast<int>(idx);
@@ -533,13 +551,13 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       if (dy <= 0.0 && ya < global_top_) return false;  // rising above everything
       if (std::max(ya, yb) < block_top_[bz * bnx_ + bx]) return true;
       const int ix0 = bx * kBlock, iz0 = bz * kBlock;
-      WalkCells(o.x(), o.z(), d.x(), d.z(), ta, tb, x0_, z0_, c, ix0,
+      WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, ta, tb, x0_, z0_, c, ix0,
                 std::min(ix0 + kBlock, nx_) - 1, iz0, std::min(iz0 + kBlock, nz_) - 1,
                 visit_cell);
       return !stop;
     };
-    WalkCells(o.x(), o.z(), d.x(), d.z(), t0, t1, x0_, z0_, c * kBlock, 0, bnx_ - 1, 0, bnz_ - 1,
-              visit_block);
+    WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock, 0,
+              bnx_ - 1, 0, bnz_ - 1, visit_block);
   }
   if (best_prim == SurfaceHit::kNone) return false;
   hit->t = best;
