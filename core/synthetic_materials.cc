@@ -121,9 +121,11 @@ float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim,
                                                            0.6f, p.seed)));
     case Material::kFoliage: {
       const Eigen::Vector3d& q = hit.point;
-      const float n = FilteredFbm(q.x() + q.z(), q.y(), fp, 1.2, 6, 0.8f, p.seed) +
-                      0.6f * FilteredFbm(q.z() - q.x(), q.y(), fp, 0.9, 5, 0.8f, p.seed + 5);
-      return Clamp01(p.albedo * (1.0f + 0.75f * n));
+      // Leaf clusters: high-contrast noise with nearly equal octave amplitudes; with fewer
+      // octaves at distance its contrast drops towards the canopy's mean.
+      const float n = FilteredFbm(q.x() + q.z(), q.y(), fp, 0.9, 6, 0.85f, p.seed) +
+                      0.6f * FilteredFbm(q.z() - q.x(), 1.3 * q.y(), fp, 0.5, 5, 0.85f, p.seed + 5);
+      return Clamp01(p.albedo * (1.0f + 1.1f * n));
     }
     case Material::kMetal:
       return Clamp01(p.albedo * (1.0f + 0.08f * FilteredFbm(u, h, fp, 1.0, 4, 0.5f, p.seed)));

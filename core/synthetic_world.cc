@@ -308,9 +308,19 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
         base.x(), base.z(), base.y() - trunk_h - 0.5 * radius, base.y() + 0.5,
         rng.Uniform(0.12, 0.3), Material::kBark, static_cast<float>(rng.Uniform(0.2, 0.35)),
         rng.Seed());
-    if (!clearance.Clear(canopy, min_clear) || !clearance.Clear(trunk, clear)) return;
+    // A second, smaller lobe makes the crown less of a ball.
+    const double a = rng.Uniform(0.0, 2.0 * M_PI);
+    const ScenePrimitive lobe = ScenePrimitive::Sphere(
+        canopy.center + radius * Eigen::Vector3d(0.55 * std::cos(a), rng.Uniform(-0.5, 0.1),
+                                                 0.55 * std::sin(a)),
+        radius * rng.Uniform(0.5, 0.75), Material::kFoliage, canopy.albedo, rng.Seed());
+    if (!clearance.Clear(canopy, min_clear) || !clearance.Clear(lobe, min_clear) ||
+        !clearance.Clear(trunk, clear)) {
+      return;
+    }
     prims.push_back(trunk);
     prims.push_back(canopy);
+    prims.push_back(lobe);
   };
   for (int side : {1, -1}) {
     double s = rng.Uniform(0.0, 8.0);
