@@ -22,7 +22,7 @@ float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp
   const float grain = FilteredFbm(x, z, fp, 0.4, 6, 0.9f, seed + 11);
   const float fine = grain;
   if (a < RoadProfile::kCurb) {
-    float asphalt = 0.27f + 0.07f * grain + 0.04f * ValueNoise2(x / 7.0, z / 7.0, seed + 13);
+    float asphalt = 0.27f + 0.10f * grain + 0.04f * ValueNoise2(x / 7.0, z / 7.0, seed + 13);
     if (a > RoadProfile::kEdgeLine + 0.1) asphalt += 0.03f;
     const float dashed = FilteredBox(a, RoadProfile::kLaneLine - 0.06, RoadProfile::kLaneLine + 0.06, fp) *
                          FilteredPulse(s, 8.0, 0.4, fp);
@@ -43,7 +43,7 @@ float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp
     return Clamp01((0.46f + var + 0.04f * grain + 0.06f * fine) * (1.0f - 0.45f * joint));
   }
   const float patches = FilteredFbm(x, z, fp, 9.0, 3, 0.5f, seed + 15);
-  return Clamp01(0.27f + 0.08f * patches + 0.12f * grain + 0.10f * fine);
+  return Clamp01(0.27f + 0.08f * patches + 0.30f * grain);
 }
 
 float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
@@ -51,8 +51,8 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
   if (hit.face == 3 || hit.face == 2) {  // roof (and the never seen bottom)
     return Clamp01(0.22f + 0.06f * FilteredFbm(u, h, fp, 3.0, 6, 0.6f, p.seed));
   }
-  float wall = p.albedo * (1.0f + 0.16f * FilteredFbm(u, h, fp, 3.0, 7, 0.8f, p.seed));
-  if (p.seed % 3 == 0) {  // brick
+  float wall = p.albedo * (1.0f + 0.22f * FilteredFbm(u, h, fp, 3.0, 7, 0.85f, p.seed));
+  if (p.seed % 2 == 0) {  // brick
     const double row = 0.075;
     const double shift = (static_cast<int64_t>(std::floor(h / row)) & 1) ? 0.125 : 0.0;
     const float mortar = std::max(1.0f - FilteredPulse(h, row, 0.85, fp),
@@ -76,7 +76,14 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
   const float sill = col * FilteredPulse(hg - 0.78, floor_h, 0.12 / floor_h, fp) * in_band;
   // Ground floor: doors and shop windows.
   const float shop = FilteredPulse(uc, 2.0 * spacing, 0.45, fp) * FilteredBox(hg, 0.05, floor_h - 0.5, fp);
-  float v = Mix(wall, glass, window);
+  // A light frame around each window.
+  const float frame = FilteredPulse(uc + 0.12, spacing, 0.5 + 0.24 / spacing, fp) *
+                      FilteredPulse(hg - 0.78, floor_h, (1.5 + 0.24) / floor_h, fp) * in_band;
+  float v = Mix(wall, 0.8f, 0.8f * frame);
+  v = Mix(v, glass, window);
+  // A storey band under each row of windows.
+  v = Mix(v, 0.75f * p.albedo, 0.8f * FilteredPulse(hg - 0.2, floor_h, 0.2 / floor_h, fp) *
+                                   in_band);
   v = Mix(v, 0.85f, 0.7f * sill);
   v = Mix(v, 0.12f + 0.1f * index_var, shop);
   // A cornice under the roof line.
