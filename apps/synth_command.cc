@@ -52,11 +52,10 @@ int SynthCommand(int argc, char** argv) {
   if (args.Has("name")) options.name = args.Get("name");
   options.Validate();
 
-  const SyntheticSequenceInfo info =
-      WriteSyntheticSequence(root, options, [](int done, int total) {
-        if (done % 50 == 0 || done == total) std::fprintf(stderr, "\rrendered %d/%d", done, total);
-        if (done == total) std::fputc('\n', stderr);
-      });
+  const SyntheticSequenceInfo info = WriteSyntheticSequence(root, options, [](int done, int total) {
+    if (done % 50 == 0 || done == total) std::fprintf(stderr, "\rrendered %d/%d", done, total);
+    if (done == total) std::fputc('\n', stderr);
+  });
   std::printf("wrote %d frames to %s (ground truth %s) in %.1f s, %.2f frames/s\n", info.frames,
               info.sequence_dir.c_str(), info.poses_path.c_str(), info.render_seconds,
               info.render_seconds > 0 ? info.frames / info.render_seconds : 0.0);

@@ -24,9 +24,11 @@ float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp
   if (a < RoadProfile::kCurb) {
     float asphalt = 0.27f + 0.10f * grain + 0.04f * ValueNoise2(x / 7.0, z / 7.0, seed + 13);
     if (a > RoadProfile::kEdgeLine + 0.1) asphalt += 0.03f;
-    const float dashed = FilteredBox(a, RoadProfile::kLaneLine - 0.06, RoadProfile::kLaneLine + 0.06, fp) *
-                         FilteredPulse(s, 8.0, 0.4, fp);
-    const float edge = FilteredBox(a, RoadProfile::kEdgeLine - 0.075, RoadProfile::kEdgeLine + 0.075, fp);
+    const float dashed =
+        FilteredBox(a, RoadProfile::kLaneLine - 0.06, RoadProfile::kLaneLine + 0.06, fp) *
+        FilteredPulse(s, 8.0, 0.4, fp);
+    const float edge =
+        FilteredBox(a, RoadProfile::kEdgeLine - 0.075, RoadProfile::kEdgeLine + 0.075, fp);
     const float mark = std::min(1.0f, dashed + edge) * (0.85f + 0.15f * grain);
     // A dark seam where the parking strip meets the curb.
     const float seam = FilteredBox(a, RoadProfile::kCurb - 0.12, RoadProfile::kCurb, fp);
@@ -35,11 +37,12 @@ float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp
   if (a < RoadProfile::kSidewalk) return Clamp01(0.58f + 0.04f * grain + 0.06f * fine);
   if (a < RoadProfile::kSidewalkEnd) {
     const double tile = 0.5;
-    const float joint = std::max(1.0f - FilteredPulse(s, tile, 0.93, fp),
-                                 1.0f - FilteredPulse(a, tile, 0.93, fp));
+    const float joint =
+        std::max(1.0f - FilteredPulse(s, tile, 0.93, fp), 1.0f - FilteredPulse(a, tile, 0.93, fp));
     const float var = (LatticeValue01(static_cast<int64_t>(std::floor(s / tile)),
                                       static_cast<int64_t>(std::floor(a / tile)), seed + 14) -
-                       0.5f) * 0.14f * DetailWeight(tile, fp);
+                       0.5f) *
+                      0.14f * DetailWeight(tile, fp);
     return Clamp01((0.46f + var + 0.04f * grain + 0.06f * fine) * (1.0f - 0.45f * joint));
   }
   const float patches = FilteredFbm(x, z, fp, 9.0, 3, 0.5f, seed + 15);
@@ -75,15 +78,16 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
                       0.06f * ValueNoise2(u / 2.0, h / 2.0, p.seed + 3);
   const float sill = col * FilteredPulse(hg - 0.78, floor_h, 0.12 / floor_h, fp) * in_band;
   // Ground floor: doors and shop windows.
-  const float shop = FilteredPulse(uc, 2.0 * spacing, 0.45, fp) * FilteredBox(hg, 0.05, floor_h - 0.5, fp);
+  const float shop =
+      FilteredPulse(uc, 2.0 * spacing, 0.45, fp) * FilteredBox(hg, 0.05, floor_h - 0.5, fp);
   // A light frame around each window.
   const float frame = FilteredPulse(uc + 0.12, spacing, 0.5 + 0.24 / spacing, fp) *
                       FilteredPulse(hg - 0.78, floor_h, (1.5 + 0.24) / floor_h, fp) * in_band;
   float v = Mix(wall, 0.8f, 0.8f * frame);
   v = Mix(v, glass, window);
   // A storey band under each row of windows.
-  v = Mix(v, 0.75f * p.albedo, 0.8f * FilteredPulse(hg - 0.2, floor_h, 0.2 / floor_h, fp) *
-                                   in_band);
+  v = Mix(v, 0.75f * p.albedo,
+          0.8f * FilteredPulse(hg - 0.2, floor_h, 0.2 / floor_h, fp) * in_band);
   v = Mix(v, 0.85f, 0.7f * sill);
   v = Mix(v, 0.12f + 0.1f * index_var, shop);
   // A cornice under the roof line.
@@ -93,8 +97,8 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
 
 }  // namespace
 
-float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim,
-                    const SurfaceHit& hit, double fp, uint32_t world_seed) {
+float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim, const SurfaceHit& hit,
+                    double fp, uint32_t world_seed) {
   if (prim == nullptr) return GroundAlbedo(scene, hit, fp, world_seed);
   const ScenePrimitive& p = *prim;
   const double u = hit.uv.x(), h = hit.uv.y();
@@ -124,8 +128,8 @@ float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim,
                      (1.0f - 0.4f * panel));
     }
     case Material::kBark:
-      return Clamp01(p.albedo * (1.0f + 0.5f * FilteredFbm(u * 6.0, h * 0.6, fp * 6.0, 1.0, 5,
-                                                           0.6f, p.seed)));
+      return Clamp01(p.albedo *
+                     (1.0f + 0.5f * FilteredFbm(u * 6.0, h * 0.6, fp * 6.0, 1.0, 5, 0.6f, p.seed)));
     case Material::kFoliage: {
       const Eigen::Vector3d& q = hit.point;
       // Leaf clusters: high-contrast noise with nearly equal octave amplitudes; with fewer
@@ -157,8 +161,8 @@ float BackgroundRadiance(const Eigen::Vector3d& dir, double angular_fp, uint32_t
     const double az = std::atan2(dir.x(), dir.z());
     // Distant hills: a smooth silhouette seamless in azimuth.
     const double k = 5.0;
-    const float hill_noise = FilteredFbm(std::cos(az) * k, std::sin(az) * k, angular_fp * k,
-                                         1.0, 5, 0.55f, seed + 21);
+    const float hill_noise =
+        FilteredFbm(std::cos(az) * k, std::sin(az) * k, angular_fp * k, 1.0, 5, 0.55f, seed + 21);
     const double hill = 0.012 + (kHillMax - 0.012) * std::clamp(0.5 + 0.5 * hill_noise, 0.0, 1.0);
     // A distant skyline of blocks.
     const double bin = 0.011;
@@ -167,13 +171,13 @@ float BackgroundRadiance(const Eigen::Vector3d& dir, double angular_fp, uint32_t
     const double block = b > 0.45 ? 0.008 + 0.05 * (b - 0.45) : 0.0;
     if (el < std::max(hill, block)) {
       const double scale = 1.0 / 0.002;  // texture unit: 2 mrad
-      const float tex = FilteredFbm(az * scale, el * scale, angular_fp * scale, 8.0, 6, 0.6f,
-                                    seed + 23);
+      const float tex =
+          FilteredFbm(az * scale, el * scale, angular_fp * scale, 8.0, 6, 0.6f, seed + 23);
       if (el < block) {
-        const float win = FilteredPulse(el, 0.0035, 0.5, angular_fp) *
-                          FilteredPulse(az, 0.0025, 0.5, angular_fp);
-        return Clamp01(0.42f + 0.2f * (LatticeValue01(idx, 4, seed + 22) - 0.5f) -
-                       0.08f * win + 0.05f * tex);
+        const float win =
+            FilteredPulse(el, 0.0035, 0.5, angular_fp) * FilteredPulse(az, 0.0025, 0.5, angular_fp);
+        return Clamp01(0.42f + 0.2f * (LatticeValue01(idx, 4, seed + 22) - 0.5f) - 0.08f * win +
+                       0.05f * tex);
       }
       return Clamp01(0.46f + 0.09f * tex);
     }
@@ -181,8 +185,8 @@ float BackgroundRadiance(const Eigen::Vector3d& dir, double angular_fp, uint32_t
   const double up = std::max(-dir.y(), 0.0);
   float sky = static_cast<float>(0.62 + 0.22 * std::exp(-up * 6.0));
   const double w = 1.0 / (up + 0.06);
-  const float c = FilteredFbm(dir.x() * w, dir.z() * w, angular_fp * w * w, 2.0, 5, 0.55f,
-                              seed + 24);
+  const float c =
+      FilteredFbm(dir.x() * w, dir.z() * w, angular_fp * w * w, 2.0, 5, 0.55f, seed + 24);
   const float cloud = Clamp01((c - 0.05f) * 1.6f);
   sky = Mix(sky, 0.97f, 0.7f * cloud);
   return sky;

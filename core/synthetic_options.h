@@ -17,11 +17,11 @@ struct SyntheticSequenceOptions {
   static constexpr int kDefaultFrames = 300;
   // Frames to render; -1: kDefaultFrames, or the whole trajectory file when one is given.
   int frames = -1;
-  std::string name = "00";           // sequence folder name (and poses/NAME.txt)
-  std::string trajectory_path;       // KITTI pose file to replay; empty: built-in drive
-  int png_compression = 1;           // 0..9 (synth.png_compression)
+  std::string name = "00";      // sequence folder name (and poses/NAME.txt)
+  std::string trajectory_path;  // KITTI pose file to replay; empty: built-in drive
+  int png_compression = 1;      // 0..9 (synth.png_compression)
   StereoCamera camera = DefaultCamera();
-  SyntheticWorldOptions world;       // world.seed is the seed of everything
+  SyntheticWorldOptions world;  // world.seed is the seed of everything
   SyntheticImageOptions image;
   SyntheticTrajectoryOptions trajectory;
 

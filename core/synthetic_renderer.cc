@@ -59,7 +59,8 @@ float ShadeRay(const SyntheticWorld& world, const Eigen::Vector3d& o, const Eige
   const double cosine = std::max(std::abs(hit.normal.dot(d)) / len, 0.05);
   const double footprint = distance * inv_focal / std::sqrt(cosine);
   const ScenePrimitive* prim = nullptr;
-  if (hit.primitive >= 0) prim = hit.dynamic ? &dynamic[hit.primitive] : &scene.primitives()[hit.primitive];
+  if (hit.primitive >= 0)
+    prim = hit.dynamic ? &dynamic[hit.primitive] : &scene.primitives()[hit.primitive];
   const float albedo = SurfaceAlbedo(scene, prim, hit, footprint, seed);
   return albedo * SunShading(hit.normal);
 }
@@ -77,7 +78,8 @@ void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose
   for (int v = 0; v < out->rows; ++v) {
     if ((v / kChunk) % threads != thread) continue;
     // Ray of pixel (u, v): R * ((u - cx) / fx, (v - cy) / fy, 1); its parameter is the depth.
-    const Eigen::Vector3d row_base = R * Eigen::Vector3d(-cam.cx / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+    const Eigen::Vector3d row_base =
+        R * Eigen::Vector3d(-cam.cx / cam.fx, (v - cam.cy) / cam.fy, 1.0);
     row_dynamic.clear();
     row_rects.clear();
     double u_lo = 1e300, u_hi = -1e300;
@@ -100,9 +102,9 @@ void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose
 // Approximately Gaussian, zero mean, unit variance, from one 64-bit hash (sum of four 16-bit
 // uniforms, Irwin-Hall).
 inline float HashGaussian(uint64_t h) {
-  const float s = static_cast<float>((h & 0xffff) + ((h >> 16) & 0xffff) + ((h >> 32) & 0xffff) +
-                                     (h >> 48)) *
-                  (1.0f / 65535.0f);
+  const float s =
+      static_cast<float>((h & 0xffff) + ((h >> 16) & 0xffff) + ((h >> 32) & 0xffff) + (h >> 48)) *
+      (1.0f / 65535.0f);
   return (s - 2.0f) * 1.7320508f;  // variance of the sum is 4 / 12
 }
 
@@ -149,8 +151,8 @@ void SyntheticImageOptions::Validate() const {
   }
 }
 
-cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera,
-                       const Pose& T_w_cam, int frame_index, int threads) {
+cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_cam,
+                       int frame_index, int threads) {
   camera.Validate("synthetic camera");
   if (camera.width <= 0 || camera.height <= 0) {
     ThrowInputError("synthetic camera", 0, "the image size must be positive");
@@ -173,20 +175,19 @@ cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera,
 
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
-                              const SyntheticImageOptions& options,
-                              const Pose* T_w_c_previous) {
+                              const SyntheticImageOptions& options, const Pose* T_w_c_previous) {
   options.Validate();
   Pose right_offset = Pose::Identity();
   right_offset.translation() = Eigen::Vector3d(camera.baseline, 0.0, 0.0);
   cv::Mat radiance[2];
   const int samples = (options.motion_blur && T_w_c_previous) ? options.motion_blur_samples : 1;
   for (int k = 0; k < samples; ++k) {
-    const Pose T = samples == 1 ? T_w_c
-                                : InterpolatePose(*T_w_c_previous, T_w_c,
-                                                  1.0 - 0.5 * (k + 0.5) / samples);
+    const Pose T = samples == 1
+                       ? T_w_c
+                       : InterpolatePose(*T_w_c_previous, T_w_c, 1.0 - 0.5 * (k + 0.5) / samples);
     for (int cam = 0; cam < 2; ++cam) {
-      const cv::Mat r = RenderRadiance(world, camera, cam == 0 ? T : T * right_offset,
-                                       frame_index, options.threads);
+      const cv::Mat r = RenderRadiance(world, camera, cam == 0 ? T : T * right_offset, frame_index,
+                                       options.threads);
       if (k == 0) {
         radiance[cam] = r;
       } else {
@@ -195,8 +196,8 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
     }
   }
   const uint64_t seed = HashU64(world.seed(), 0x6e6f697365ULL);
-  const double drift = options.exposure_jitter *
-                       ValueNoise1(frame_index / 20.0, static_cast<uint32_t>(seed));
+  const double drift =
+      options.exposure_jitter * ValueNoise1(frame_index / 20.0, static_cast<uint32_t>(seed));
   StereoImages images;
   for (int cam = 0; cam < 2; ++cam) {
     const double mismatch = (cam == 0 ? -0.5 : 0.5) * options.gain_mismatch;
@@ -211,8 +212,8 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
 double RenderDepth(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_c,
                    double u, double v, int frame_index) {
   const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
-  const Eigen::Vector3d d =
-      T_w_c.linear() * Eigen::Vector3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
+  const Eigen::Vector3d d = T_w_c.linear() * Eigen::Vector3d((u - camera.cx) / camera.fx,
+                                                             (v - camera.cy) / camera.fy, 1.0);
   SurfaceHit hit;
   if (!world.scene().Trace(T_w_c.translation(), d, kTMin, kTMax, dynamic.data(),
                            static_cast<int>(dynamic.size()), &hit)) {

@@ -37,8 +37,8 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
                               const Pose* T_w_c_previous = nullptr);
 
 // Noise-free radiance (CV_32FC1, 1 = white surface in full sun) of one pinhole camera at T_w_cam.
-cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera,
-                       const Pose& T_w_cam, int frame_index, int threads);
+cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_cam,
+                       int frame_index, int threads);
 
 // Exact depth (z in the left camera frame) of the surface seen through left pixel (u, v);
 // +infinity for the background.

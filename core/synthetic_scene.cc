@@ -20,9 +20,9 @@ constexpr double kEps = 1e-9;
 // visit(ix, iz, t_enter, t_exit) returns false to stop. Cells outside [lo, hi] end the walk.
 // inv_dx, inv_dz: 1 / dx, 1 / dz (infinite for a zero component).
 template <class Visit>
-void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double inv_dz,
-               double t0, double t1, double gx, double gz, double cell, int ix_lo, int ix_hi,
-               int iz_lo, int iz_hi, Visit&& visit) {
+void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double inv_dz, double t0,
+               double t1, double gx, double gz, double cell, int ix_lo, int ix_hi, int iz_lo,
+               int iz_hi, Visit&& visit) {
   const double px = ox + dx * t0;
   const double pz = oz + dz * t0;
   int ix = std::clamp(static_cast<int>(std::floor((px - gx) / cell)), ix_lo, ix_hi);
@@ -54,7 +54,8 @@ void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double
   }
 }
 
-double Dist2ToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double Dist2ToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                      const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -283,10 +284,10 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
     for (size_t i = 0; i < road_.size(); ++i) {
       const RoadSegment& s = road_[i];
       int ix0, ix1, iz0, iz1;
-      cell_range(std::min(s.a.x(), s.b.x()) - reach, std::max(s.a.x(), s.b.x()) + reach, x0_,
-                 nx_, &ix0, &ix1);
-      cell_range(std::min(s.a.y(), s.b.y()) - reach, std::max(s.a.y(), s.b.y()) + reach, z0_,
-                 nz_, &iz0, &iz1);
+      cell_range(std::min(s.a.x(), s.b.x()) - reach, std::max(s.a.x(), s.b.x()) + reach, x0_, nx_,
+                 &ix0, &ix1);
+      cell_range(std::min(s.a.y(), s.b.y()) - reach, std::max(s.a.y(), s.b.y()) + reach, z0_, nz_,
+                 &iz0, &iz1);
       for (int iz = iz0; iz <= iz1; ++iz) {
         for (int ix = ix0; ix <= ix1; ++ix) {
           const Eigen::Vector2d lo(x0_ + ix * c, z0_ + iz * c);
@@ -552,12 +553,11 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       if (std::max(ya, yb) < block_top_[bz * bnx_ + bx]) return true;
       const int ix0 = bx * kBlock, iz0 = bz * kBlock;
       WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, ta, tb, x0_, z0_, c, ix0,
-                std::min(ix0 + kBlock, nx_) - 1, iz0, std::min(iz0 + kBlock, nz_) - 1,
-                visit_cell);
+                std::min(ix0 + kBlock, nx_) - 1, iz0, std::min(iz0 + kBlock, nz_) - 1, visit_cell);
       return !stop;
     };
-    WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock, 0,
-              bnx_ - 1, 0, bnz_ - 1, visit_block);
+    WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock, 0, bnx_ - 1,
+              0, bnz_ - 1, visit_block);
   }
   if (best_prim == SurfaceHit::kNone) return false;
   hit->t = best;
@@ -619,7 +619,8 @@ void SyntheticScene::FillHit(const ScenePrimitive& p, const Eigen::Vector3d& o,
       break;
     }
     case PrimitiveKind::kCylinder: {
-      if (std::abs(r.y() + p.half.y()) < 1e-6 && r.x() * r.x() + r.z() * r.z() < p.half.x() * p.half.x() * 0.999) {
+      if (std::abs(r.y() + p.half.y()) < 1e-6 &&
+          r.x() * r.x() + r.z() * r.z() < p.half.x() * p.half.x() * 0.999) {
         hit->normal = {0, -1, 0};
         hit->face = 2;
         hit->uv = {r.x(), r.z()};

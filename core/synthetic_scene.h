@@ -28,9 +28,9 @@ enum class Material : uint8_t {
 struct ScenePrimitive {
   PrimitiveKind kind = PrimitiveKind::kBox;
   Material material = Material::kTestPattern;
-  uint32_t seed = 0;     // per-object texture seed
-  float albedo = 0.5f;   // mean reflectance, [0, 1]
-  float param0 = 0.0f;   // material parameters (facade: window spacing; floor height in param1)
+  uint32_t seed = 0;    // per-object texture seed
+  float albedo = 0.5f;  // mean reflectance, [0, 1]
+  float param0 = 0.0f;  // material parameters (facade: window spacing; floor height in param1)
   float param1 = 0.0f;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   // Box: half extents along its local axes (u, y, w). Cylinder (vertical): (radius, half height,
@@ -40,8 +40,8 @@ struct ScenePrimitive {
   double cos_yaw = 1.0;
   double sin_yaw = 0.0;
 
-  static ScenePrimitive Box(const Eigen::Vector3d& center, const Eigen::Vector3d& half,
-                            double yaw, Material material, float albedo, uint32_t seed);
+  static ScenePrimitive Box(const Eigen::Vector3d& center, const Eigen::Vector3d& half, double yaw,
+                            Material material, float albedo, uint32_t seed);
   static ScenePrimitive Cylinder(double x, double z, double y_top, double y_bottom, double radius,
                                  Material material, float albedo, uint32_t seed);
   static ScenePrimitive Sphere(const Eigen::Vector3d& center, double radius, Material material,
@@ -67,7 +67,7 @@ struct RoadSegment {
 struct SurfaceHit {
   static constexpr int kNone = -1;
   static constexpr int kGround = -2;
-  double t = 0.0;  // ray parameter
+  double t = 0.0;         // ray parameter
   int primitive = kNone;  // index into the primitives, kGround, or kNone (background)
   bool dynamic = false;   // primitive indexes the dynamic list passed to Trace()
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
@@ -77,8 +77,8 @@ struct SurfaceHit {
 };
 
 struct SceneGridOptions {
-  double cell_size = 8.0;  // metres
-  double margin = 150.0;   // ground and grid extend this far beyond the content
+  double cell_size = 8.0;    // metres
+  double margin = 150.0;     // ground and grid extend this far beyond the content
   double road_reach = 10.0;  // road segments are listed in cells closer than this
   // Throws InputError naming the bad field.
   void Validate() const;

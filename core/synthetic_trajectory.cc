@@ -124,7 +124,8 @@ std::vector<Pose> GenerateSyntheticTrajectory(int frames, uint64_t seed,
   const double amp = 0.5 * (options.max_speed - options.min_speed);
   const double decel = 1.5;  // m/s^2
   auto speed_at = [&](double s) {
-    const double cruise = mid + amp * std::clamp(1.4 * ValueNoise1(s / 180.0, speed_seed), -1.0, 1.0);
+    const double cruise =
+        mid + amp * std::clamp(1.4 * ValueNoise1(s / 180.0, speed_seed), -1.0, 1.0);
     const double d = sample(turn_distance, s);
     const double limit = std::sqrt(options.turn_speed * options.turn_speed + 2.0 * decel * d);
     return std::clamp(std::min(cruise, limit), options.min_speed, options.max_speed);

@@ -108,8 +108,8 @@ class PathClearance {
     };
     const Eigen::Vector2d la = local(a), lb = local(b), h(p.half.x(), p.half.z());
     double d = std::min(PointRectDistance(la, h), PointRectDistance(lb, h));
-    const Eigen::Vector2d corners[4] = {{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()},
-                                        {-h.x(), h.y()}};
+    const Eigen::Vector2d corners[4] = {
+        {-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
     for (const auto& q : corners) d = std::min(d, PointSegmentDistance(q, la, lb));
     // A segment crossing the rectangle with both ends outside: its ends are then within one
     // segment length, which is far below any clearance in use; treat it as touching.
@@ -203,8 +203,8 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
   std::vector<Eigen::Vector3d> ground;
   for (const Pose& T : T_w_c) {
     const Eigen::Vector3d g = T * down;
-    if (ground.empty() || Eigen::Vector2d(g.x() - ground.back().x(), g.z() - ground.back().z())
-                                  .norm() >= 2.0) {
+    if (ground.empty() ||
+        Eigen::Vector2d(g.x() - ground.back().x(), g.z() - ground.back().z()).norm() >= 2.0) {
       ground.push_back(g);
     }
   }
@@ -212,8 +212,8 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
     Eigen::Vector2d d(v.x(), v.z());
     return d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(0.0, 1.0);
   };
-  const Eigen::Vector2d dir_start =
-      ground.size() >= 2 ? flat_dir(ground[1] - ground[0]) : flat_dir(T_w_c.front().linear().col(2));
+  const Eigen::Vector2d dir_start = ground.size() >= 2 ? flat_dir(ground[1] - ground[0])
+                                                       : flat_dir(T_w_c.front().linear().col(2));
   const Eigen::Vector2d dir_end = ground.size() >= 2
                                       ? flat_dir(ground.back() - ground[ground.size() - 2])
                                       : flat_dir(T_w_c.back().linear().col(2));
@@ -269,10 +269,10 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
     return true;
   };
   struct Frame {
-    Eigen::Vector3d p;   // ground point on the centre line
-    Eigen::Vector2d t;   // tangent
-    Eigen::Vector2d n;   // normal towards the side
-    double yaw;          // of a box whose u axis is the tangent
+    Eigen::Vector3d p;  // ground point on the centre line
+    Eigen::Vector2d t;  // tangent
+    Eigen::Vector2d n;  // normal towards the side
+    double yaw;         // of a box whose u axis is the tangent
   };
   auto frame_at = [&](double s, int side) {
     Frame f;
@@ -291,8 +291,7 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
     const float albedo = static_cast<float>(rng.Uniform(0.3, 0.85));
     ScenePrimitive b = ScenePrimitive::Box(
         at(f, 0.0, setback + 0.5 * depth, f.p.y() - 0.5 * height + 1.0),
-        {0.5 * len, 0.5 * height + 1.0, 0.5 * depth}, f.yaw, Material::kFacade, albedo,
-        rng.Seed());
+        {0.5 * len, 0.5 * height + 1.0, 0.5 * depth}, f.yaw, Material::kFacade, albedo, rng.Seed());
     b.param0 = static_cast<float>(rng.Uniform(2.2, 3.8));  // window spacing
     b.param1 = static_cast<float>(rng.Uniform(2.8, 3.5));  // floor height
     return add(b, clear);
@@ -304,10 +303,10 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
     const ScenePrimitive canopy = ScenePrimitive::Sphere(
         {base.x(), base.y() - trunk_h - 0.7 * radius, base.z()}, radius, Material::kFoliage,
         static_cast<float>(rng.Uniform(0.25, 0.45)), rng.Seed());
-    const ScenePrimitive trunk = ScenePrimitive::Cylinder(
-        base.x(), base.z(), base.y() - trunk_h - 0.5 * radius, base.y() + 0.5,
-        rng.Uniform(0.12, 0.3), Material::kBark, static_cast<float>(rng.Uniform(0.2, 0.35)),
-        rng.Seed());
+    const ScenePrimitive trunk =
+        ScenePrimitive::Cylinder(base.x(), base.z(), base.y() - trunk_h - 0.5 * radius,
+                                 base.y() + 0.5, rng.Uniform(0.12, 0.3), Material::kBark,
+                                 static_cast<float>(rng.Uniform(0.2, 0.35)), rng.Seed());
     // A second, smaller lobe makes the crown less of a ball.
     const double a = rng.Uniform(0.0, 2.0 * M_PI);
     const ScenePrimitive lobe = ScenePrimitive::Sphere(
@@ -350,7 +349,8 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
               static_cast<float>(rng.Uniform(0.35, 0.8)), rng.Seed());
           add(w, 8.0);
         }
-        for (double a = -0.5 * lot + rng.Uniform(1.0, 4.0); a < 0.5 * lot; a += rng.Uniform(5.0, 9.0)) {
+        for (double a = -0.5 * lot + rng.Uniform(1.0, 4.0); a < 0.5 * lot;
+             a += rng.Uniform(5.0, 9.0)) {
           tree(f, a, rng.Uniform(7.2, 8.2), 6.0);
         }
         if (rng.Chance(0.7)) {
@@ -384,12 +384,12 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
       const float color = static_cast<float>(rng.Uniform(0.06, 0.85));
       const uint32_t seed = rng.Seed();
       const double len = rng.Uniform(3.8, 4.8);
-      ScenePrimitive body = ScenePrimitive::Box(at(f, 0.0, 4.95, f.p.y() - 0.45),
-                                                {0.5 * len, 0.55, 0.9}, f.yaw, Material::kCarBody,
-                                                color, seed);
-      ScenePrimitive cabin = ScenePrimitive::Box(at(f, -0.1 * len, 4.95, f.p.y() - 1.25),
-                                                 {0.28 * len, 0.27, 0.8}, f.yaw,
-                                                 Material::kCarGlass, color, seed);
+      ScenePrimitive body =
+          ScenePrimitive::Box(at(f, 0.0, 4.95, f.p.y() - 0.45), {0.5 * len, 0.55, 0.9}, f.yaw,
+                              Material::kCarBody, color, seed);
+      ScenePrimitive cabin =
+          ScenePrimitive::Box(at(f, -0.1 * len, 4.95, f.p.y() - 1.25), {0.28 * len, 0.27, 0.8},
+                              f.yaw, Material::kCarGlass, color, seed);
       if (clearance.Clear(body, min_clear)) {
         prims.push_back(body);
         prims.push_back(cabin);
@@ -431,8 +431,9 @@ std::vector<ScenePrimitive> SyntheticWorld::DynamicPrimitives(int frame_index) c
     const Eigen::Vector3d c(p.x() + m.lateral * n.x(), p.y(), p.z() + m.lateral * n.y());
     out.push_back(ScenePrimitive::Box(c - Eigen::Vector3d(0, 0.5, 0), {2.2, 0.5, 0.9}, yaw,
                                       Material::kCarBody, m.albedo, m.seed));
-    out.push_back(ScenePrimitive::Box(c - Eigen::Vector3d(0, 1.25, 0) - 0.3 * Eigen::Vector3d(t.x(), 0, t.y()),
-                                      {1.2, 0.27, 0.8}, yaw, Material::kCarGlass, m.albedo, m.seed));
+    out.push_back(ScenePrimitive::Box(
+        c - Eigen::Vector3d(0, 1.25, 0) - 0.3 * Eigen::Vector3d(t.x(), 0, t.y()), {1.2, 0.27, 0.8},
+        yaw, Material::kCarGlass, m.albedo, m.seed));
   }
   return out;
 }

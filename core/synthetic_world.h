@@ -15,11 +15,11 @@ namespace stereovo {
 // few cars driving on it. All of it is drawn from the seed; nothing is random at render time.
 struct SyntheticWorldOptions {
   uint64_t seed = 1;
-  double camera_height = 1.65;      // metres above the road (synth.camera_height)
-  int moving_objects = 2;           // cars driving on the road (synth.moving_objects)
-  double road_extension = 120.0;    // road continues this far beyond the path's ends
-  double object_clearance = 4.0;    // nothing static closer than this to any part of the path
-  double building_probability = 0.6;  // share of the roadside lots with a building
+  double camera_height = 1.65;          // metres above the road (synth.camera_height)
+  int moving_objects = 2;               // cars driving on the road (synth.moving_objects)
+  double road_extension = 120.0;        // road continues this far beyond the path's ends
+  double object_clearance = 4.0;        // nothing static closer than this to any part of the path
+  double building_probability = 0.6;    // share of the roadside lots with a building
   double parked_car_probability = 0.3;  // per 6 m parking slot
   SceneGridOptions grid;
   // Throws InputError naming the synth.* key of the bad field.
@@ -28,10 +28,10 @@ struct SyntheticWorldOptions {
 
 // Road layout across the centre line (lateral offsets in metres, both sides alike).
 struct RoadProfile {
-  static constexpr double kLaneLine = 1.8;    // dashed lines at +-1.8
-  static constexpr double kEdgeLine = 3.6;    // solid lines
-  static constexpr double kCurb = 6.0;        // end of the parking strip
-  static constexpr double kSidewalk = 6.3;    // start of the sidewalk
+  static constexpr double kLaneLine = 1.8;  // dashed lines at +-1.8
+  static constexpr double kEdgeLine = 3.6;  // solid lines
+  static constexpr double kCurb = 6.0;      // end of the parking strip
+  static constexpr double kSidewalk = 6.3;  // start of the sidewalk
   static constexpr double kSidewalkEnd = 9.0;
 };
 

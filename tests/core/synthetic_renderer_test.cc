@@ -101,8 +101,8 @@ TEST(SyntheticRenderer, SlantedPlaneDisparityAndDepth) {
 
 TEST(SyntheticRenderer, BoxOccludesWall) {
   const StereoCamera cam = KittiLikeCamera();
-  ScenePrimitive box = ScenePrimitive::Box({0.0, 0.0, 6.0}, {0.5, 0.5, 0.5}, 0.0,
-                                           Material::kTestPattern, 0.5f, 9);
+  ScenePrimitive box =
+      ScenePrimitive::Box({0.0, 0.0, 6.0}, {0.5, 0.5, 0.5}, 0.0, Material::kTestPattern, 0.5f, 9);
   const SyntheticWorld world = WallWorld({Wall({0.0, 0.0, 10.0}, 0.0, 3), box});
   const Pose I = Pose::Identity();
   const Eigen::Vector2d on_box = cam.Project({0.2, 0.1, 5.5});
@@ -110,7 +110,8 @@ TEST(SyntheticRenderer, BoxOccludesWall) {
   EXPECT_NEAR(RenderDepth(world, cam, I, on_box.x(), on_box.y(), 0), 5.5, 1e-9);
   EXPECT_NEAR(RenderDepth(world, cam, I, beside.x(), beside.y(), 0), 10.0, 1e-9);
   const StereoImages im = RenderStereoPair(world, cam, I, 0);
-  const int u = static_cast<int>(std::lround(on_box.x())), v = static_cast<int>(std::lround(on_box.y()));
+  const int u = static_cast<int>(std::lround(on_box.x())),
+            v = static_cast<int>(std::lround(on_box.y()));
   EXPECT_NEAR(MatchDisparity(im, u, v, 100), cam.fx * cam.baseline / 5.5, 0.5);
   // Sky above the wall is at infinity.
   GroundSpec no_ground;

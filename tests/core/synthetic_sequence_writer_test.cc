@@ -195,9 +195,8 @@ TEST(SyntheticCommand, WritesASequenceAndRejectsBadInput) {
   EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "x") + " --frames 0", &out), 2);
   EXPECT_NE(out.find("--frames"), std::string::npos) << out;
   WriteText(dir / "bad.yaml", "%YAML:1.0\nsynth:\n  noise_sigma: -2\n");
-  EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "x") + " --config " +
-                               (dir / "bad.yaml"),
-                           &out),
+  EXPECT_EQ(test::RunShell(
+                bin + " synth --output " + (dir / "x") + " --config " + (dir / "bad.yaml"), &out),
             2);
   EXPECT_NE(out.find("synth.noise_sigma"), std::string::npos) << out;
   EXPECT_EQ(test::RunShell(bin + " synth --frames 2", &out), 2);

@@ -24,8 +24,9 @@ TEST(SyntheticTrajectory, CarLikeDrive) {
     max_yaw_rate = std::max(max_yaw_rate, yaw / 0.1);
     turned += yaw;
     // Rigid and the camera stays upright (no roll): its x axis is horizontal.
-    EXPECT_NEAR((poses[i].linear().transpose() * poses[i].linear() -
-                 Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(
+        (poses[i].linear().transpose() * poses[i].linear() - Eigen::Matrix3d::Identity()).norm(),
+        0.0, 1e-12);
     EXPECT_NEAR(poses[i].linear().col(0).y(), 0.0, 1e-12);
     min_y = std::min(min_y, poses[i].translation().y());
     max_y = std::max(max_y, poses[i].translation().y());
@@ -33,9 +34,9 @@ TEST(SyntheticTrajectory, CarLikeDrive) {
   EXPECT_GE(min_speed, 5.0 - 0.01);  // chords of the turns are a little shorter
   EXPECT_LE(max_speed, 15.0 + 1e-6);
   EXPECT_GT(max_speed, 11.0);
-  EXPECT_GT(turned, 3 * M_PI / 2);  // several quarter turns
+  EXPECT_GT(turned, 3 * M_PI / 2);             // several quarter turns
   EXPECT_LT(max_yaw_rate, 6.0 / 10.0 + 0.05);  // turn speed / smallest radius
-  EXPECT_GT(max_y - min_y, 0.5);  // slopes
+  EXPECT_GT(max_y - min_y, 0.5);               // slopes
   const std::vector<Pose> again = GenerateSyntheticTrajectory(3000, 3);
   EXPECT_TRUE(again[2999].isApprox(poses[2999], 0.0));
   EXPECT_FALSE(GenerateSyntheticTrajectory(3000, 4)[2999].isApprox(poses[2999], 1e-3));
