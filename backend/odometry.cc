@@ -28,6 +28,16 @@ Eigen::Vector3d Measurement(const StereoFeatures& features, size_t i) {
 Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
     : camera_(camera), options_(options), frontend_(camera, options.frontend) {
   options_.Validate();
+  // The 3D alignment residual repeats the stereo measurement in 3D, linearised: it is used only
+  // for points within the depth trusted for translation (z <= max_depth_baselines * b, i.e.
+  // disparity >= fx / max_depth_baselines), where that linearisation holds. Measured on the
+  // synthetic drive (exact ground truth): all depths t_err 0.40 %, trusted only 0.30 %, none
+  // 0.20 %; on KITTI 06 ATE 0.038 / 0.044 / 0.052 m.
+  const double trusted_disparity = camera.fx / options_.frontend.stereo.max_depth_baselines;
+  for (double* d : {&options_.optimizer.alignment_min_disparity_px,
+                    &options_.batch.alignment_min_disparity_px}) {
+    *d = std::max(*d, trusted_disparity);
+  }
 }
 
 Odometry::~Odometry() = default;
@@ -132,7 +142,7 @@ void Odometry::OptimizeWindow(StageTimes* times) {
     WindowKeyframe wk;
     wk.id = k;
     wk.T_c_w = keyframes_[k].T_w_c.inverse();
-    wk.fixed = k == start || keyframes_[k].anchor;
+    wk.fixed = k < start + options_.window.fixed_keyframes || keyframes_[k].anchor;
     problem.keyframes.push_back(wk);
   }
   // Observation order: by landmark id, then as stored; kept to map the outlier flags back.

@@ -25,10 +25,16 @@ void KeyframeOptions::Validate() const {
   }
 }
 
-void WindowOptions::Read(ConfigReader* config) { config->Get("window.size", &size); }
+void WindowOptions::Read(ConfigReader* config) {
+  config->Get("window.size", &size);
+  config->Get("window.fixed_keyframes", &fixed_keyframes);
+}
 
 void WindowOptions::Validate() const {
   if (size < 2 || size > 50) ThrowConfigError("window.size", "must be in [2, 50]");
+  if (fixed_keyframes < 1 || fixed_keyframes >= size) {
+    ThrowConfigError("window.fixed_keyframes", "must be in [1, window.size - 1]");
+  }
 }
 
 void OdometryOptions::Read(ConfigReader* config) {

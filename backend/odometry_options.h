@@ -24,7 +24,8 @@ struct KeyframeOptions {
 
 // The sliding window of the `ba` mode.
 struct WindowOptions {
-  int size = 6;  // keyframes optimized together; the oldest of them is the gauge
+  int size = 6;  // keyframes optimized together
+  int fixed_keyframes = 1;  // the oldest ones held constant (the gauge)
 
   void Read(ConfigReader* config);
   void Validate() const;

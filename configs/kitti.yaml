@@ -105,8 +105,10 @@ keyframes:
   max_distance_m: 5.0
 
 window:
-  # keyframes in the sliding window; the oldest is held fixed (gauge)
+  # keyframes in the sliding window
   size: 6
+  # the oldest ones held fixed (the gauge)
+  fixed_keyframes: 1
 
 backend:
   max_iterations: 10
@@ -116,7 +118,8 @@ backend:
   loss: huber
   # in sigma units (sqrt of the 95% chi-square, 3 dof)
   loss_scale: 2.7955
-  # 3D alignment residual, whitened by the stereo covariance
+  # 3D alignment residual, whitened by the stereo covariance; used only for points within the
+  # trusted depth (disparity >= fx / stereo.max_depth_baselines, and >= the value below)
   use_alignment_residual: true
   alignment_weight: 1.0
   alignment_min_disparity_px: 1.0
