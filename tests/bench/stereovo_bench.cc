@@ -1,0 +1,328 @@
+// Google Benchmark micro-benchmarks of the hot stages, in ms per iteration.
+//
+// The frontend benchmarks run on frames 0 and 1 of the shared KITTI clip
+// ../shared/data/kitti/sequences/06 (relative to the project root); without the data they are
+// skipped with SkipWithError. The backend benchmarks use the synthetic window of the backend
+// tests (tests/backend/synthetic_scene.h, fixed seed). Everything is single-threaded except
+// where noted, and every random choice has a fixed seed.
+//
+//   build/bin/stereovo_bench [--benchmark_filter=REGEX] [--benchmark_repetitions=3 ...]
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "backend/pose_only_refiner.h"
+#include "backend/sliding_window_optimizer.h"
+#include "backend/synthetic_scene.h"
+#include "core/kitti_sequence.h"
+#include "core/trajectory_io.h"
+#include "frontend/correspondence_graph.h"
+#include "frontend/feature_extractor.h"
+#include "frontend/frontend.h"
+#include "frontend/map_matcher.h"
+#include "frontend/pnp_ransac.h"
+#include "frontend/pose_refiner.h"
+#include "frontend/stereo_matcher.h"
+
+namespace stereovo {
+namespace {
+
+constexpr uint64_t kSeed = 1;
+
+std::string ClipDir() {
+  return (std::filesystem::path(STEREOVO_SOURCE_DIR) / ".." / "shared" / "data" / "kitti" /
+          "sequences" / "06")
+      .lexically_normal()
+      .string();
+}
+
+std::string ClipPoses() {
+  return (std::filesystem::path(STEREOVO_SOURCE_DIR) / ".." / "shared" / "data" / "kitti" /
+          "poses" / "06.txt")
+      .lexically_normal()
+      .string();
+}
+
+// Frames 0 and 1 of the clip, decoded once, with frame 0's stereo features as the map.
+struct Clip {
+  std::optional<KittiSequence> seq;
+  StereoFrame frame0, frame1;
+  FrontendOptions options;  // the defaults (configs/kitti.yaml)
+  StereoFeatures features0, features1;
+  std::vector<MapPoint> map;  // frame 0's stereo points; world = camera 0
+  Pose gt_T_c1_w = Pose::Identity();  // ground-truth pose of frame 1 in the world of frame 0
+  std::string error;  // non-empty: the data is unusable
+};
+
+const Clip& GetClip() {
+  static const Clip clip = [] {
+    Clip c;
+    const std::string dir = ClipDir();
+    std::error_code ec;
+    if (!std::filesystem::exists(dir + "/image_0/000001.png", ec)) {
+      c.error = "shared KITTI data not found (" + dir + "), benchmark skipped";
+      return c;
+    }
+    try {
+      c.seq.emplace(KittiSequence::Open(dir));
+      c.frame0 = c.seq->Read(0);
+      c.frame1 = c.seq->Read(1);
+      const Frontend frontend(c.seq->camera(), c.options);
+      c.features0 = frontend.Extract(c.frame0);
+      c.features1 = frontend.Extract(c.frame1);
+      for (size_t i = 0; i < c.features0.size(); ++i) {
+        if (!c.features0.HasDepth(i)) continue;
+        MapPoint mp;
+        mp.id = static_cast<int>(c.map.size());
+        mp.p_w = c.features0.points[i];
+        mp.descriptor = c.features0.left.descriptors.row(static_cast<int>(i));
+        mp.octave = c.features0.left.keypoints[i].octave;
+        c.map.push_back(std::move(mp));
+      }
+      if (std::filesystem::exists(ClipPoses(), ec)) {
+        const std::vector<Pose> gt = ReadKittiPoses(ClipPoses());
+        if (gt.size() >= 2) c.gt_T_c1_w = gt[1].inverse() * gt[0];
+      } else {
+        c.error = "ground truth not found (" + ClipPoses() + "), benchmark skipped";
+      }
+    } catch (const std::exception& e) {
+      c.error = std::string("cannot load the shared KITTI clip: ") + e.what();
+    }
+    return c;
+  }();
+  return clip;
+}
+
+// Returns the clip, or nullptr after SkipWithError when it is missing.
+const Clip* ClipOrSkip(benchmark::State& state) {
+  const Clip& clip = GetClip();
+  if (!clip.error.empty()) {
+    state.SkipWithError(clip.error.c_str());
+    return nullptr;
+  }
+  return &clip;
+}
+
+// ---------------------------------------------------------------- frontend, real data
+
+void BM_DecodePair(benchmark::State& state) {
+  const Clip* clip = ClipOrSkip(state);
+  if (!clip) return;
+  for (auto _ : state) {
+    StereoFrame frame = clip->seq->Read(1);
+    benchmark::DoNotOptimize(frame.left.data);
+    benchmark::DoNotOptimize(frame.right.data);
+  }
+}
+BENCHMARK(BM_DecodePair)->Unit(benchmark::kMillisecond);
+
+// One image (the left one of frame 0), one detector; descriptors included.
+void BM_Extract(benchmark::State& state, const std::string& type) {
+  const Clip* clip = ClipOrSkip(state);
+  if (!clip) return;
+  FeatureOptions options = clip->options.features;
+  options.type = type;
+  const FeatureExtractor extractor(options);
+  size_t n = 0;
+  for (auto _ : state) {
+    FeatureSet set = extractor.Extract(clip->frame0.left, CameraSide::kLeft);
+    n = set.size();
+    benchmark::DoNotOptimize(set.keypoints.data());
+  }
+  state.counters["features"] = static_cast<double>(n);
+}
+BENCHMARK_CAPTURE(BM_Extract, fast_orb, std::string("fast_orb"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, orb, std::string("orb"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, sift, std::string("sift"))->Unit(benchmark::kMillisecond);
+
+// Stereo matching of frame 0 given its extracted (default fast_orb) features: sparse row search
+// with subpixel refinement, or a dense StereoBM / StereoSGBM disparity sampled at the keypoints.
+void BM_Stereo(benchmark::State& state, const std::string& method) {
+  const Clip* clip = ClipOrSkip(state);
+  if (!clip) return;
+  const FeatureExtractor extractor(clip->options.features);
+  const FeatureSet left = extractor.Extract(clip->frame0.left, CameraSide::kLeft);
+  const FeatureSet right = extractor.Extract(clip->frame0.right, CameraSide::kRight);
+  StereoOptions options = clip->options.stereo;
+  options.method = method;
+  const StereoMatcher matcher(clip->seq->camera(), options, clip->options.features.binary());
+  int with_depth = 0;
+  for (auto _ : state) {
+    StereoFeatures out = matcher.Match(clip->frame0.left, clip->frame0.right, left, right);
+    with_depth = out.CountWithDepth();
+    benchmark::DoNotOptimize(out.points.data());
+  }
+  state.counters["with_depth"] = with_depth;
+}
+BENCHMARK_CAPTURE(BM_Stereo, sparse, std::string("sparse"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Stereo, bm, std::string("bm"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Stereo, sgbm, std::string("sgbm"))->Unit(benchmark::kMillisecond);
+
+// Frontend::Track of frame 1 against frame 0's stereo points: guided association (widened or
+// unguided when the prediction finds too few), clique check, P3P RANSAC and pose refinement.
+// `gt`: predicted pose from the ground truth; otherwise the identity (no motion model).
+void BM_Track(benchmark::State& state, bool gt) {
+  const Clip* clip = ClipOrSkip(state);
+  if (!clip) return;
+  const Frontend frontend(clip->seq->camera(), clip->options);
+  const Pose predicted = gt ? clip->gt_T_c1_w : Pose::Identity();
+  TrackingResult r;
+  for (auto _ : state) {
+    r = frontend.Track(clip->features1, clip->map, predicted, kSeed);
+    benchmark::DoNotOptimize(r.T_c_w.data());
+  }
+  if (!r.ok) state.SkipWithError(("tracking failed: " + r.failure).c_str());
+  state.counters["map"] = static_cast<double>(clip->map.size());
+  state.counters["candidates"] = r.candidates;
+  state.counters["inliers"] = static_cast<double>(r.inlier_matches.size());
+}
+BENCHMARK_CAPTURE(BM_Track, identity_prediction, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Track, gt_prediction, true)->Unit(benchmark::kMillisecond);
+
+// The association part alone: guided matching by projection (15 px) from the ground-truth
+// prediction, then the maximum-clique consistency check on the matches with depth.
+void BM_AssociateGuided(benchmark::State& state) {
+  const Clip* clip = ClipOrSkip(state);
+  if (!clip) return;
+  const AssociationOptions& a = clip->options.association;
+  const StereoCamera& camera = clip->seq->camera();
+  size_t matches = 0, clique = 0;
+  for (auto _ : state) {
+    const std::vector<Match> m = MatchByProjection(camera, clip->map, clip->gt_T_c1_w,
+                                                   clip->features1, a.search_radius_px, a.matcher);
+    std::vector<Eigen::Vector3d> pa, pb;
+    for (const Match& x : m) {
+      if (!clip->features1.HasDepth(x.second)) continue;
+      pa.push_back(clip->gt_T_c1_w * clip->map[x.first].p_w);
+      pb.push_back(clip->features1.points[x.second]);
+    }
+    const std::vector<int> c = MaximumConsistentClique(pa, pb, a.clique);
+    matches = m.size();
+    clique = c.size();
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["matches"] = static_cast<double>(matches);
+  state.counters["clique"] = static_cast<double>(clique);
+}
+BENCHMARK(BM_AssociateGuided)->Unit(benchmark::kMillisecond);
+
+// P3P RANSAC (seeded, with the identity as the prior hypothesis) and the robust stereo pose
+// refinement on its inliers, on the guided matches of frame 1 against frame 0 (outliers kept).
+void BM_PnpRansacRefine(benchmark::State& state) {
+  const Clip* clip = ClipOrSkip(state);
+  if (!clip) return;
+  const StereoCamera& camera = clip->seq->camera();
+  const FrontendOptions& o = clip->options;
+  const Frontend frontend(camera, o);
+  const std::vector<Match> matches =
+      MatchByProjection(camera, clip->map, clip->gt_T_c1_w, clip->features1,
+                        o.association.search_radius_px, o.association.matcher);
+  std::vector<Eigen::Vector3d> p_w;
+  std::vector<Eigen::Vector2d> uv;
+  std::vector<double> sigma;
+  std::vector<PoseObservation> all;
+  for (const Match& m : matches) {
+    const cv::KeyPoint& kp = clip->features1.left.keypoints[m.second];
+    p_w.push_back(clip->map[m.first].p_w);
+    uv.emplace_back(kp.pt.x, kp.pt.y);
+    sigma.push_back(frontend.Sigma(kp.octave));
+    PoseObservation ob;
+    ob.p_w = p_w.back();
+    ob.uv = uv.back();
+    ob.u_right = clip->features1.HasDepth(m.second) ? clip->features1.u_right[m.second] : -1.0;
+    ob.sigma_px = sigma.back();
+    all.push_back(ob);
+  }
+  const Pose prior = Pose::Identity();
+  int ransac_inliers = 0, refined = 0;
+  for (auto _ : state) {
+    const PnpResult pnp = SolvePnpRansac(camera, p_w, uv, sigma, o.motion.ransac, kSeed, &prior);
+    std::vector<PoseObservation> obs;
+    for (size_t k = 0; k < all.size(); ++k) {
+      if (pnp.ok && pnp.inliers[k]) obs.push_back(all[k]);
+    }
+    Pose T = pnp.T_c_w;
+    std::vector<bool> inl;
+    refined = RefinePose(camera, obs, o.motion.refiner, &T, &inl);
+    ransac_inliers = pnp.num_inliers;
+    benchmark::DoNotOptimize(T.data());
+  }
+  state.counters["matches"] = static_cast<double>(matches.size());
+  state.counters["ransac_inliers"] = ransac_inliers;
+  state.counters["refined_inliers"] = refined;
+}
+BENCHMARK(BM_PnpRansacRefine)->Unit(benchmark::kMillisecond);
+
+// ---------------------------------------------------------------- backend, synthetic window
+
+const test::Scene& GetScene(int keyframes) {
+  static std::vector<std::pair<int, std::unique_ptr<test::Scene>>> scenes;
+  for (const auto& s : scenes) {
+    if (s.first == keyframes) return *s.second;
+  }
+  test::SceneSpec spec;  // 400 landmarks, 5 % gross outliers, seed 42
+  spec.keyframes = keyframes;
+  scenes.emplace_back(keyframes, std::make_unique<test::Scene>(test::MakeScene(spec)));
+  return *scenes.back().second;
+}
+
+// One sliding-window solve (Optimize, the window defaults) on the perturbed synthetic window,
+// without the wall-time budget so that every iteration does the same work (with the default
+// 0.05 s budget the result would depend on the machine load).
+void BM_WindowSolve(benchmark::State& state) {
+  const test::Scene& scene = GetScene(static_cast<int>(state.range(0)));
+  WindowOptimizerOptions options;
+  options.max_solver_time_s = 0.0;
+  int iterations = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    WindowProblem p = scene.initial;
+    state.ResumeTiming();
+    const WindowSolveSummary s = Optimize(scene.camera, options, &p);
+    iterations = s.iterations;
+    benchmark::DoNotOptimize(p.keyframes.data());
+  }
+  state.counters["observations"] = static_cast<double>(scene.initial.observations.size());
+  state.counters["iterations"] = iterations;
+}
+BENCHMARK(BM_WindowSolve)->Arg(6)->Arg(8)->ArgName("keyframes")->Unit(benchmark::kMillisecond);
+
+// RefinePoseOnly on 300 points of keyframe 3 of the 8-keyframe window, started 0.1 m / 1 deg
+// off the truth.
+void BM_RefinePoseOnly300(benchmark::State& state) {
+  const test::Scene& scene = GetScene(8);
+  const WindowKeyframe& kf = scene.truth.keyframes[3];
+  std::vector<Eigen::Vector3d> p_w, uvu;
+  std::vector<double> sigma;
+  for (const StereoObservation& o : scene.truth.observations) {
+    if (o.keyframe_id != kf.id || p_w.size() == 300) continue;
+    p_w.push_back(scene.truth.landmarks[o.landmark_id].p_w);
+    uvu.push_back(o.uvu);
+    sigma.push_back(o.sigma_px);
+  }
+  if (p_w.size() != 300) {
+    state.SkipWithError(("keyframe 3 has only " + std::to_string(p_w.size()) + " points").c_str());
+    return;
+  }
+  const Pose start = test::Perturb(kf.T_c_w, 0.1, 1.0, 5);
+  const PoseOnlyOptions options;
+  std::vector<bool> inlier;
+  for (auto _ : state) {
+    Pose T = start;
+    RefinePoseOnly(scene.camera, options, p_w, uvu, sigma, &T, &inlier);
+    benchmark::DoNotOptimize(T.data());
+  }
+  state.counters["points"] = static_cast<double>(p_w.size());
+}
+BENCHMARK(BM_RefinePoseOnly300)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace stereovo
+
+BENCHMARK_MAIN();
