@@ -126,7 +126,8 @@ bool Odometry::NeedKeyframe(const TrackingResult& tracking, const Pose& T_w_c) c
   const Keyframe& ref = keyframes_.back();
   const KeyframeOptions& k = options_.keyframes;
   const int tracked = static_cast<int>(tracking.inlier_matches.size());
-  const int frames_since = static_cast<int>(frames_.size()) - ref.frame_index;
+  // The current frame is already recorded: it is frames_.size() - 1.
+  const int frames_since = static_cast<int>(frames_.size()) - 1 - ref.frame_index;
   const double moved = (T_w_c.translation() - ref.T_w_c.translation()).norm();
   return tracked < k.min_tracked || tracked < k.min_tracked_ratio * ref.tracked_at_creation ||
          frames_since >= k.max_frames_between || moved >= k.max_distance_m;

@@ -15,7 +15,7 @@ class ConfigReader;
 struct KeyframeOptions {
   double min_tracked_ratio = 0.5;  // of the inliers the current reference had when created
   int min_tracked = 100;           // absolute floor of tracked inliers
-  int max_frames_between = 2;
+  int max_frames_between = 1;  // 1: every tracked frame (most accurate on KITTI 06 and synthetic)
   double max_distance_m = 5.0;  // distance travelled since the reference keyframe
 
   void Read(ConfigReader* config);

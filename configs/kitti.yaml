@@ -100,7 +100,7 @@ keyframes:
   # ... or fewer tracked inliers than this
   min_tracked: 100
   # ... or this many frames since the reference
-  max_frames_between: 2
+  max_frames_between: 1
   # ... or this far from the reference
   max_distance_m: 5.0
 
