@@ -6,7 +6,7 @@
 namespace stereovo {
 
 float ValueNoise1(double x, uint32_t seed) {
-  const double fx = std::floor(x);
+  const double fx = FastFloor(x);
   const int64_t ix = static_cast<int64_t>(fx);
   const float t = static_cast<float>(x - fx);
   const float s = t * t * (3.0f - 2.0f * t);
@@ -39,7 +39,7 @@ float FilteredFbm(double x, double y, double footprint, double base_wavelength, 
 
 namespace {
 double PulseIntegral(double x, double period, double on) {
-  const double k = std::floor(x / period);
+  const double k = FastFloor(x / period);
   const double r = x - k * period;
   return k * on + std::min(r, on);
 }

@@ -27,6 +27,13 @@ inline uint64_t HashU64(uint64_t a, uint64_t b) {
   return z ^ (z >> 31);
 }
 
+// floor(x) for finite |x| < 2^62, bit-identical to std::floor there but cheaper without SSE4.1
+// (no rounding instruction in baseline x86-64, where std::floor expands to a long sequence).
+inline double FastFloor(double x) {
+  const double t = static_cast<double>(static_cast<int64_t>(x));  // truncation towards zero
+  return t > x ? t - 1.0 : t;
+}
+
 // Hash of an integer lattice point to [0, 1].
 inline float LatticeValue01(int64_t ix, int64_t iy, uint32_t seed) {
   const uint32_t h = HashU32((static_cast<uint32_t>(ix) * 0x8da6b343U) ^
@@ -36,8 +43,8 @@ inline float LatticeValue01(int64_t ix, int64_t iy, uint32_t seed) {
 
 // Smooth 2D value noise in [-1, 1] with unit wavelength.
 inline float ValueNoise2(double x, double y, uint32_t seed) {
-  const double fx = std::floor(x);
-  const double fy = std::floor(y);
+  const double fx = FastFloor(x);
+  const double fy = FastFloor(y);
   const uint32_t ix = static_cast<uint32_t>(static_cast<int64_t>(fx));
   const uint32_t iy = static_cast<uint32_t>(static_cast<int64_t>(fy));
   const uint32_t ax = ix * 0x8da6b343U;

@@ -329,6 +329,15 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
       cell_top_[cell] = static_cast<float>(top - 1e-3);
     }
   }
+  // Squared radius of a vertical cylinder around each primitive (its x-z bounding circle),
+  // enlarged by 1e-6 relative plus 1e-9 m so that the ray's reject test in Trace is conservative.
+  bound_r2_.resize(primitives_.size());
+  for (size_t i = 0; i < primitives_.size(); ++i) {
+    const ScenePrimitive& p = primitives_[i];
+    const double r = p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
+    const double rb = r * (1.0 + 1e-6) + 1e-9;
+    bound_r2_[i] = rb * rb;
+  }
   bnx_ = (nx_ + kBlock - 1) / kBlock;
   bnz_ = (nz_ + kBlock - 1) / kBlock;
   block_top_.assign(bnx_ * bnz_, std::numeric_limits<float>::infinity());
@@ -495,7 +504,8 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   if (t0 <= t1) {
     const double oy = o.y(), dy = d.y();
     bool stop = false;
-    constexpr int kMailbox = 8;
+    const double dxz2 = d.x() * d.x() + d.z() * d.z();
+    constexpr int kMailbox = 8;  // a power of two
     uint32_t mailbox[kMailbox];
     std::fill(mailbox, mailbox + kMailbox, 0xffffffffU);
     int mailbox_next = 0;
@@ -536,7 +546,12 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         for (int k = 0; k < kMailbox; ++k) seen |= mailbox[k] == idx;
         if (seen) continue;
         mailbox[mailbox_next] = idx;
-        mailbox_next = (mailbox_next + 1) % kMailbox;
+        mailbox_next = (mailbox_next + 1) & (kMailbox - 1);
+        // Conservative reject: the x-z line of the ray passes outside the primitive's bounding
+        // circle (radius with a relative margin far above rounding, so no hit is lost).
+        const double ex = prim.center.x() - o.x(), ez = prim.center.z() - o.z();
+        const double cross = ex * d.z() - ez * d.x();
+        if (cross * cross > bound_r2_[idx] * dxz2) continue;
         const double t = prim.Intersect(o, d, t_min);
         if (t < best) {
           best = t;
