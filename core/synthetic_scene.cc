@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <string>
 
 #include "core/config_reader.h"
 #include "core/error.h"
+#include "core/procedural_texture.h"
 
 namespace stereovo {
 
@@ -25,8 +29,8 @@ void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double
                int iz_hi, Visit&& visit) {
   const double px = ox + dx * t0;
   const double pz = oz + dz * t0;
-  int ix = std::clamp(static_cast<int>(std::floor((px - gx) / cell)), ix_lo, ix_hi);
-  int iz = std::clamp(static_cast<int>(std::floor((pz - gz) / cell)), iz_lo, iz_hi);
+  int ix = std::clamp(static_cast<int>(FastFloor((px - gx) / cell)), ix_lo, ix_hi);
+  int iz = std::clamp(static_cast<int>(FastFloor((pz - gz) / cell)), iz_lo, iz_hi);
   const int sx = dx > 0 ? 1 : -1;
   const int sz = dz > 0 ? 1 : -1;
   const double tdx = dx != 0.0 ? cell * std::abs(inv_dx) : kInf;
@@ -475,8 +479,17 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   double best = t_max;
   int best_prim = SurfaceHit::kNone;
   bool best_dynamic = false;
+  const double dxz2 = d.x() * d.x() + d.z() * d.z();
   for (int i = 0; i < dynamic_count; ++i) {
-    const double t = dynamic[i].Intersect(o, d, t_min);
+    const ScenePrimitive& p = dynamic[i];
+    // The same conservative x-z bounding-circle reject as for the static primitives below.
+    const double r2 = p.kind == PrimitiveKind::kBox
+                          ? p.half.x() * p.half.x() + p.half.z() * p.half.z()
+                          : p.half.x() * p.half.x();
+    const double ex = p.center.x() - o.x(), ez = p.center.z() - o.z();
+    const double cross = ex * d.z() - ez * d.x();
+    if (cross * cross > r2 * (1.0 + 4e-6) * dxz2 + 1e-12) continue;
+    const double t = p.Intersect(o, d, t_min);
     if (t < best) {
       best = t;
       best_prim = i;
@@ -504,9 +517,8 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   if (t0 <= t1) {
     const double oy = o.y(), dy = d.y();
     bool stop = false;
-    const double dxz2 = d.x() * d.x() + d.z() * d.z();
     constexpr int kMailbox = 8;  // a power of two
-    uint32_t mailbox[kMailbox];
+    alignas(16) uint32_t mailbox[kMailbox];
     std::fill(mailbox, mailbox + kMailbox, 0xffffffffU);
     int mailbox_next = 0;
     auto visit_cell = [&](int ix, int iz, double ta, double tb) {
@@ -542,9 +554,18 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         // cell where it lies.
         if (ray_low < prim.TopY()) continue;
         // Primitives spanning several cells are tested once per ray.
+#if defined(__SSE2__)
+        const __m128i key = _mm_set1_epi32(static_cast<int>(idx));
+        const __m128i hit_lo =
+            _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(mailbox)), key);
+        const __m128i hit_hi =
+            _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(mailbox + 4)), key);
+        if (_mm_movemask_epi8(_mm_or_si128(hit_lo, hit_hi)) != 0) continue;
+#else
         bool seen = false;
         for (int k = 0; k < kMailbox; ++k) seen |= mailbox[k] == idx;
         if (seen) continue;
+#endif
         mailbox[mailbox_next] = idx;
         mailbox_next = (mailbox_next + 1) & (kMailbox - 1);
         // Conservative reject: the x-z line of the ray passes outside the primitive's bounding

@@ -109,30 +109,38 @@ SyntheticSequenceInfo WriteSyntheticSequence(const std::string& root,
   WriteFileAtomically(info.sequence_dir + "/times.txt", FormatKittiTimes(info.frames, interval));
 
   const auto start = std::chrono::steady_clock::now();
+  // Frame i's PNGs are encoded by a writer thread while frame i + 1 renders; the files are the
+  // same bytes as when written in turn. Errors of the writer are rethrown here, in frame order.
+  std::thread writer;
+  std::exception_ptr writer_error;
+  auto finish_writer = [&] {
+    if (writer.joinable()) writer.join();
+    if (writer_error) std::rethrow_exception(writer_error);
+  };
+  struct JoinOnExit {
+    std::thread* t;
+    ~JoinOnExit() {
+      if (t->joinable()) t->join();
+    }
+  } join_on_exit{&writer};
   for (int i = 0; i < info.frames; ++i) {
-    const StereoImages images = RenderStereoPair(world, options.camera, poses[i], i, options.image,
-                                                 i > 0 ? &poses[i - 1] : nullptr);
+    StereoImages images = RenderStereoPair(world, options.camera, poses[i], i, options.image,
+                                           i > 0 ? &poses[i - 1] : nullptr);
+    finish_writer();
+    if (progress && i > 0) progress(i, info.frames);
     char name[32];
     std::snprintf(name, sizeof(name), "/%06d.png", i);
-    // The two files are encoded in parallel.
-    std::exception_ptr error;
-    std::thread right([&] {
+    writer = std::thread([&, images = std::move(images), file = std::string(name)] {
       try {
-        WritePng(right_dir + name, images.right, options.png_compression);
+        WritePng(left_dir + file, images.left, options.png_compression);
+        WritePng(right_dir + file, images.right, options.png_compression);
       } catch (...) {
-        error = std::current_exception();
+        writer_error = std::current_exception();
       }
     });
-    try {
-      WritePng(left_dir + name, images.left, options.png_compression);
-    } catch (...) {
-      right.join();
-      throw;
-    }
-    right.join();
-    if (error) std::rethrow_exception(error);
-    if (progress) progress(i + 1, info.frames);
   }
+  finish_writer();
+  if (progress && info.frames > 0) progress(info.frames, info.frames);
   info.render_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Ground truth last, so that a complete poses file means a complete sequence.
