@@ -335,12 +335,12 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   }
   // Squared radius of a vertical cylinder around each primitive (its x-z bounding circle),
   // enlarged by 1e-6 relative plus 1e-9 m so that the ray's reject test in Trace is conservative.
-  bound_r2_.resize(primitives_.size());
+  cull_.resize(primitives_.size());
   for (size_t i = 0; i < primitives_.size(); ++i) {
     const ScenePrimitive& p = primitives_[i];
     const double r = p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
     const double rb = r * (1.0 + 1e-6) + 1e-9;
-    bound_r2_[i] = rb * rb;
+    cull_[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb};
   }
   bnx_ = (nx_ + kBlock - 1) / kBlock;
   bnz_ = (nz_ + kBlock - 1) / kBlock;
@@ -549,10 +549,15 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
       for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
         const uint32_t idx = cell_items_[j];
-        const ScenePrimitive& prim = primitives_[idx];
+        const CullInfo& cull = cull_[idx];
         // A hit inside this cell lies below the primitive's top; a hit elsewhere is found in the
         // cell where it lies.
-        if (ray_low < prim.TopY()) continue;
+        if (ray_low < cull.top_y) continue;
+        // Conservative reject: the x-z line of the ray passes outside the primitive's bounding
+        // circle (radius with a relative margin far above rounding, so no hit is lost).
+        const double ex = cull.cx - o.x(), ez = cull.cz - o.z();
+        const double cross = ex * d.z() - ez * d.x();
+        if (cross * cross > cull.r2 * dxz2) continue;
         // Primitives spanning several cells are tested once per ray.
 #if defined(__SSE2__)
         const __m128i key = _mm_set1_epi32(static_cast<int>(idx));
@@ -568,11 +573,7 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
 #endif
         mailbox[mailbox_next] = idx;
         mailbox_next = (mailbox_next + 1) & (kMailbox - 1);
-        // Conservative reject: the x-z line of the ray passes outside the primitive's bounding
-        // circle (radius with a relative margin far above rounding, so no hit is lost).
-        const double ex = prim.center.x() - o.x(), ez = prim.center.z() - o.z();
-        const double cross = ex * d.z() - ez * d.x();
-        if (cross * cross > bound_r2_[idx] * dxz2) continue;
+        const ScenePrimitive& prim = primitives_[idx];
         const double t = prim.Intersect(o, d, t_min);
         if (t < best) {
           best = t;
