@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <string>
 
 #include "core/config_reader.h"
 #include "core/error.h"
+#include "core/procedural_texture.h"
 
 namespace stereovo {
 
@@ -25,8 +29,8 @@ void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double
                int iz_hi, Visit&& visit) {
   const double px = ox + dx * t0;
   const double pz = oz + dz * t0;
-  int ix = std::clamp(static_cast<int>(std::floor((px - gx) / cell)), ix_lo, ix_hi);
-  int iz = std::clamp(static_cast<int>(std::floor((pz - gz) / cell)), iz_lo, iz_hi);
+  int ix = std::clamp(static_cast<int>(FastFloor((px - gx) / cell)), ix_lo, ix_hi);
+  int iz = std::clamp(static_cast<int>(FastFloor((pz - gz) / cell)), iz_lo, iz_hi);
   const int sx = dx > 0 ? 1 : -1;
   const int sz = dz > 0 ? 1 : -1;
   const double tdx = dx != 0.0 ? cell * std::abs(inv_dx) : kInf;
@@ -329,6 +333,15 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
       cell_top_[cell] = static_cast<float>(top - 1e-3);
     }
   }
+  // Squared radius of a vertical cylinder around each primitive (its x-z bounding circle),
+  // enlarged by 1e-6 relative plus 1e-9 m so that the ray's reject test in Trace is conservative.
+  cull_.resize(primitives_.size());
+  for (size_t i = 0; i < primitives_.size(); ++i) {
+    const ScenePrimitive& p = primitives_[i];
+    const double r = p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
+    const double rb = r * (1.0 + 1e-6) + 1e-9;
+    cull_[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb};
+  }
   bnx_ = (nx_ + kBlock - 1) / kBlock;
   bnz_ = (nz_ + kBlock - 1) / kBlock;
   block_top_.assign(bnx_ * bnz_, std::numeric_limits<float>::infinity());
@@ -466,8 +479,17 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   double best = t_max;
   int best_prim = SurfaceHit::kNone;
   bool best_dynamic = false;
+  const double dxz2 = d.x() * d.x() + d.z() * d.z();
   for (int i = 0; i < dynamic_count; ++i) {
-    const double t = dynamic[i].Intersect(o, d, t_min);
+    const ScenePrimitive& p = dynamic[i];
+    // The same conservative x-z bounding-circle reject as for the static primitives below.
+    const double r2 = p.kind == PrimitiveKind::kBox
+                          ? p.half.x() * p.half.x() + p.half.z() * p.half.z()
+                          : p.half.x() * p.half.x();
+    const double ex = p.center.x() - o.x(), ez = p.center.z() - o.z();
+    const double cross = ex * d.z() - ez * d.x();
+    if (cross * cross > r2 * (1.0 + 4e-6) * dxz2 + 1e-12) continue;
+    const double t = p.Intersect(o, d, t_min);
     if (t < best) {
       best = t;
       best_prim = i;
@@ -495,8 +517,8 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   if (t0 <= t1) {
     const double oy = o.y(), dy = d.y();
     bool stop = false;
-    constexpr int kMailbox = 8;
-    uint32_t mailbox[kMailbox];
+    constexpr int kMailbox = 8;  // a power of two
+    alignas(16) uint32_t mailbox[kMailbox];
     std::fill(mailbox, mailbox + kMailbox, 0xffffffffU);
     int mailbox_next = 0;
     auto visit_cell = [&](int ix, int iz, double ta, double tb) {
@@ -527,16 +549,31 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
       for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
         const uint32_t idx = cell_items_[j];
-        const ScenePrimitive& prim = primitives_[idx];
+        const CullInfo& cull = cull_[idx];
         // A hit inside this cell lies below the primitive's top; a hit elsewhere is found in the
         // cell where it lies.
-        if (ray_low < prim.TopY()) continue;
+        if (ray_low < cull.top_y) continue;
+        // Conservative reject: the x-z line of the ray passes outside the primitive's bounding
+        // circle (radius with a relative margin far above rounding, so no hit is lost).
+        const double ex = cull.cx - o.x(), ez = cull.cz - o.z();
+        const double cross = ex * d.z() - ez * d.x();
+        if (cross * cross > cull.r2 * dxz2) continue;
         // Primitives spanning several cells are tested once per ray.
+#if defined(__SSE2__)
+        const __m128i key = _mm_set1_epi32(static_cast<int>(idx));
+        const __m128i hit_lo =
+            _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(mailbox)), key);
+        const __m128i hit_hi =
+            _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(mailbox + 4)), key);
+        if (_mm_movemask_epi8(_mm_or_si128(hit_lo, hit_hi)) != 0) continue;
+#else
         bool seen = false;
         for (int k = 0; k < kMailbox; ++k) seen |= mailbox[k] == idx;
         if (seen) continue;
+#endif
         mailbox[mailbox_next] = idx;
-        mailbox_next = (mailbox_next + 1) % kMailbox;
+        mailbox_next = (mailbox_next + 1) & (kMailbox - 1);
+        const ScenePrimitive& prim = primitives_[idx];
         const double t = prim.Intersect(o, d, t_min);
         if (t < best) {
           best = t;
