@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/frame_prefetcher.h"
 
 namespace stereovo {
 
@@ -27,7 +28,10 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   const bool tty = ::isatty(STDERR_FILENO);
   const std::string prefix = settings.label.empty() ? "" : settings.label + " ";
   Stopwatch wall;
-  for (int i = settings.first; i <= last; ++i) {
+  // Decoding the next pair overlaps processing when two threads are allowed; "decode" then
+  // measures the time spent waiting for the pair.
+  FramePrefetcher frames(sequence, settings.first, last, options.frontend.threads > 1);
+  while (!frames.Done()) {
     if (g_stop_signal != 0) {
       result.interrupted_by = g_stop_signal;
       break;
@@ -35,7 +39,7 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
     Stopwatch decode;
     StereoFrame frame;
     try {
-      frame = sequence.Read(static_cast<size_t>(i));
+      frame = frames.Next();
     } catch (const InputError& e) {
       result.failure = e.what();
       break;
