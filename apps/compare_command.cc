@@ -50,14 +50,8 @@ int CompareCommand(int argc, char** argv) {
     throw InputError("--first/--last must select frames within [0, " +
                      std::to_string(seq.size() - 1) + "]");
   }
-  std::vector<Pose> gt = ReadKittiPoses(args.Require("gt"));
-  if (static_cast<int>(gt.size()) <= settings.last) {
-    throw InputError(args.Get("gt") + ": has " + std::to_string(gt.size()) +
-                     " poses, the sequence range needs " + std::to_string(settings.last + 1));
-  }
-  gt = std::vector<Pose>(gt.begin() + settings.first, gt.begin() + settings.last + 1);
-  const Pose inv0 = gt.front().inverse();
-  for (Pose& p : gt) p = inv0 * p;
+  const std::vector<Pose> gt =
+      ReadGroundTruthRange(args.Require("gt"), settings.first, settings.last);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());

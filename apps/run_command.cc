@@ -80,18 +80,7 @@ int RunCommand(int argc, char** argv) {
                      std::to_string(n - 1) + "]");
   }
   std::vector<Pose> gt;
-  if (args.Has("gt")) {
-    gt = ReadKittiPoses(args.Get("gt"));
-    if (static_cast<int>(gt.size()) < settings.last + 1) {
-      throw InputError(args.Get("gt") + ": has " + std::to_string(gt.size()) +
-                       " poses, the run needs " + std::to_string(settings.last + 1));
-    }
-    // Ground truth of the range, re-expressed relative to its first frame.
-    std::vector<Pose> range(gt.begin() + settings.first, gt.begin() + settings.last + 1);
-    const Pose inv0 = range.front().inverse();
-    for (Pose& p : range) p = inv0 * p;
-    gt = std::move(range);
-  }
+  if (args.Has("gt")) gt = ReadGroundTruthRange(args.Get("gt"), settings.first, settings.last);
   CheckWritable(output);
   if (args.Has("report")) CheckWritable(args.Get("report"));
 

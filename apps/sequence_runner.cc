@@ -76,6 +76,18 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   return result;
 }
 
+std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int last) {
+  const std::vector<Pose> all = ReadKittiPoses(path);
+  if (static_cast<int>(all.size()) < last + 1) {
+    throw InputError(path + ": has " + std::to_string(all.size()) + " poses, the run needs " +
+                     std::to_string(last + 1));
+  }
+  std::vector<Pose> range(all.begin() + first, all.begin() + last + 1);
+  const Pose inv0 = range.front().inverse();
+  for (Pose& p : range) p = inv0 * p;
+  return range;
+}
+
 JsonValue StageTimesToJson(const StageTimes& times) {
   JsonValue stages = JsonValue::Object();
   for (const char* stage :

@@ -38,6 +38,10 @@ struct RunResult {
 RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& options,
                       const RunSettings& settings);
 
+// Ground truth for frames [first, last] of a pose file, re-expressed relative to frame `first`
+// (which is where a run over that range starts). Throws InputError when the file is too short.
+std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int last);
+
 // Makes SIGINT and SIGTERM request a clean stop of RunOdometry instead of killing the process.
 void InstallStopSignals();
 
