@@ -51,22 +51,33 @@ std::vector<int> MaximumConsistentClique(const std::vector<Eigen::Vector3d>& poi
   for (int j = 0; j < n; ++j) {
     if (adj[static_cast<size_t>(seed) * n + j]) candidates.push_back(j);
   }
+  // links[c]: how many of the current candidates c is adjacent to, kept up to date as the
+  // candidate set shrinks (O(n^2) in all instead of O(n^2) per step).
+  std::vector<int> links(n, 0);
+  for (int c : candidates) {
+    const unsigned char* row = &adj[static_cast<size_t>(c) * n];
+    for (int o : candidates) links[c] += row[o];
+  }
   while (!candidates.empty()) {
-    int best = -1;
-    int best_links = -1;
+    int best = candidates.front();
     for (int c : candidates) {
-      int links = 0;
-      for (int o : candidates) links += adj[static_cast<size_t>(c) * n + o];
-      if (links > best_links) {
-        best_links = links;
-        best = c;
-      }
+      if (links[c] > links[best]) best = c;
     }
     clique.push_back(best);
+    const unsigned char* best_row = &adj[static_cast<size_t>(best) * n];
     std::vector<int> next;
     next.reserve(candidates.size());
+    std::vector<int> removed;
     for (int c : candidates) {
-      if (c != best && adj[static_cast<size_t>(best) * n + c]) next.push_back(c);
+      if (c != best && best_row[c]) {
+        next.push_back(c);
+      } else {
+        removed.push_back(c);
+      }
+    }
+    for (int r : removed) {
+      const unsigned char* row = &adj[static_cast<size_t>(r) * n];
+      for (int c : next) links[c] -= row[c];
     }
     candidates.swap(next);
   }

@@ -67,20 +67,28 @@ std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypo
     }
     return a < b;
   };
-  for (auto& m : cell_members) std::sort(m.begin(), m.end(), stronger);
-  const int quota = std::max(1, max_keypoints / cells);
+  // `stronger` is a strict total order, so the selected sets are unique: selecting with
+  // nth_element keeps exactly what full sorting would, at linear cost.
+  auto keep_strongest = [&](std::vector<int>* v, size_t count) {
+    if (v->size() <= count) return;
+    std::nth_element(v->begin(), v->begin() + static_cast<long>(count), v->end(), stronger);
+    v->resize(count);
+  };
+  const size_t quota = static_cast<size_t>(std::max(1, max_keypoints / cells));
   std::vector<int> kept;
   std::vector<int> rest;
-  for (const auto& m : cell_members) {
-    for (size_t j = 0; j < m.size(); ++j) (static_cast<int>(j) < quota ? kept : rest).push_back(m[j]);
+  for (auto& m : cell_members) {
+    if (m.size() > quota) {
+      std::nth_element(m.begin(), m.begin() + static_cast<long>(quota), m.end(), stronger);
+    }
+    for (size_t j = 0; j < m.size(); ++j) (j < quota ? kept : rest).push_back(m[j]);
   }
   if (static_cast<int>(kept.size()) > max_keypoints) {
-    std::sort(kept.begin(), kept.end(), stronger);
-    kept.resize(max_keypoints);
+    keep_strongest(&kept, static_cast<size_t>(max_keypoints));
   } else {
-    std::sort(rest.begin(), rest.end(), stronger);
     const size_t extra = std::min(rest.size(), static_cast<size_t>(max_keypoints) - kept.size());
-    kept.insert(kept.end(), rest.begin(), rest.begin() + static_cast<long>(extra));
+    keep_strongest(&rest, extra);
+    kept.insert(kept.end(), rest.begin(), rest.end());
   }
   std::sort(kept.begin(), kept.end());
   std::vector<cv::KeyPoint> out;
