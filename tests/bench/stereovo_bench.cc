@@ -141,6 +141,24 @@ BENCHMARK_CAPTURE(BM_Extract, fast_orb, std::string("fast_orb"))->Unit(benchmark
 BENCHMARK_CAPTURE(BM_Extract, orb, std::string("orb"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Extract, sift, std::string("sift"))->Unit(benchmark::kMillisecond);
 
+// Frontend::Extract of the pair of frame 0: left and right features (in parallel with
+// frontend.threads 2, the default, or one after the other with 1) plus stereo matching.
+void BM_ExtractPair(benchmark::State& state) {
+  const Clip* clip = ClipOrSkip(state);
+  if (!clip) return;
+  FrontendOptions options = clip->options;
+  options.threads = static_cast<int>(state.range(0));
+  const Frontend frontend(clip->seq->camera(), options);
+  int with_depth = 0;
+  for (auto _ : state) {
+    StereoFeatures out = frontend.Extract(clip->frame0);
+    with_depth = out.CountWithDepth();
+    benchmark::DoNotOptimize(out.points.data());
+  }
+  state.counters["with_depth"] = with_depth;
+}
+BENCHMARK(BM_ExtractPair)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // Stereo matching of frame 0 given its extracted (default fast_orb) features: sparse row search
 // with subpixel refinement, or a dense StereoBM / StereoSGBM disparity sampled at the keypoints.
 void BM_Stereo(benchmark::State& state, const std::string& method) {
