@@ -1,6 +1,7 @@
 #include "backend/odometry.h"
 
 #include <algorithm>
+#include <memory>
 #include <set>
 
 #include "backend/batch_refiner.h"
@@ -138,7 +139,9 @@ void Odometry::OptimizeWindow(StageTimes* times) {
   const int start = WindowStart();
   const int end = static_cast<int>(keyframes_.size());
   if (end - start < 2) return;
-  WindowProblem problem;
+  auto job = std::make_unique<WindowJob>();
+  job->start = start;
+  WindowProblem& problem = job->problem;
   for (int k = start; k < end; ++k) {
     WindowKeyframe wk;
     wk.id = k;
@@ -147,9 +150,22 @@ void Odometry::OptimizeWindow(StageTimes* times) {
     problem.keyframes.push_back(wk);
   }
   // Observation order: by landmark id, then as stored; kept to map the outlier flags back.
-  std::vector<std::pair<int, size_t>> refs;
+  // A landmark with a single stereo observation in the window is left out: its point alone
+  // absorbs that residual (its Schur complement adds nothing to the poses), so it only costs
+  // time. It moves rigidly with its keyframe instead, which is where the solve would put it.
   for (const auto& [id, lm] : landmarks_) {
-    bool in_window = false;
+    int in_window_count = 0;
+    const Observation* last = nullptr;
+    for (const Observation& o : lm.observations) {
+      if (o.keyframe < start) continue;
+      ++in_window_count;
+      last = &o;
+    }
+    if (in_window_count == 0) continue;
+    if (in_window_count == 1 && last->uvu.z() >= 0.0) {
+      job->riders.emplace_back(id, last->keyframe);
+      continue;
+    }
     for (size_t j = 0; j < lm.observations.size(); ++j) {
       const Observation& o = lm.observations[j];
       if (o.keyframe < start) continue;
@@ -159,16 +175,46 @@ void Odometry::OptimizeWindow(StageTimes* times) {
       so.uvu = o.uvu;
       so.sigma_px = o.sigma_px;
       problem.observations.push_back(so);
-      refs.emplace_back(id, j);
-      in_window = true;
+      job->refs.emplace_back(id, j);
     }
-    if (in_window) problem.landmarks.push_back({id, lm.p_w, false});
+    problem.landmarks.push_back({id, lm.p_w, false});
   }
-  const WindowSolveSummary summary = Optimize(camera_, options_.optimizer, &problem);
+  job->build_ms = watch.ElapsedMs();
+  // The solve reads and writes only the job. With two threads it runs while the next frame's
+  // features are extracted (which does not touch the map); ApplyWindowSolve() joins before the
+  // map is used again, so the result is the same, bit for bit, as solving inline.
+  WindowJob* raw = job.get();
+  auto solve = [this, raw] {
+    Stopwatch solve_watch;
+    raw->summary = Optimize(camera_, options_.optimizer, &raw->problem);
+    raw->solve_ms = solve_watch.ElapsedMs();
+  };
+  pending_window_ = std::move(job);
+  if (options_.frontend.threads > 1) {
+    pending_solve_ = std::async(std::launch::async, solve);
+  } else {
+    solve();
+    ApplyWindowSolve(times);
+  }
+}
+
+void Odometry::ApplyWindowSolve(StageTimes* times) {
+  if (!pending_window_) return;
+  Stopwatch wait;
+  if (pending_solve_.valid()) pending_solve_.get();  // rethrows what the solve threw
+  const double wait_ms = wait.ElapsedMs();
+  std::unique_ptr<WindowJob> job = std::move(pending_window_);
+  Stopwatch watch;
+  const WindowProblem& problem = job->problem;
   ++stats_.window_solves;
-  if (!summary.usable) {
+  if (!job->summary.usable) {
     ++stats_.failed_solves;
   } else {
+    for (const auto& [id, k] : job->riders) {
+      const WindowKeyframe& wk = problem.keyframes[static_cast<size_t>(k - job->start)];
+      Eigen::Vector3d& p_w = landmarks_[id].p_w;
+      p_w = wk.T_c_w.inverse() * (keyframes_[k].T_w_c.inverse() * p_w);
+    }
     for (const WindowKeyframe& wk : problem.keyframes) {
       keyframes_[wk.id].T_w_c = wk.T_c_w.inverse();
     }
@@ -176,15 +222,19 @@ void Odometry::OptimizeWindow(StageTimes* times) {
     // Drop outlier observations (from the back, so the stored indices stay valid).
     for (size_t i = problem.observations.size(); i-- > 0;) {
       if (!problem.observations[i].outlier) continue;
-      auto& obs = landmarks_[refs[i].first].observations;
-      obs.erase(obs.begin() + static_cast<long>(refs[i].second));
+      auto& obs = landmarks_[job->refs[i].first].observations;
+      obs.erase(obs.begin() + static_cast<long>(job->refs[i].second));
       ++stats_.outliers_removed;
     }
     for (auto it = landmarks_.begin(); it != landmarks_.end();) {
       it = it->second.observations.empty() ? landmarks_.erase(it) : std::next(it);
     }
   }
-  if (times) times->Add("backend", watch.ElapsedMs());
+  if (times) {
+    // backend: the work of the solve wherever it ran; backend_wait: how long the frame waited.
+    times->Add("backend", job->build_ms + job->solve_ms + watch.ElapsedMs());
+    times->Add("backend_wait", wait_ms);
+  }
 }
 
 void Odometry::SlideWindow() {
@@ -212,6 +262,7 @@ FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) 
   FrameStatus status;
   const int index = static_cast<int>(frames_.size());
   const StereoFeatures features = frontend_.Extract(frame, times);
+  ApplyWindowSolve(times);  // the previous keyframe's window solve, if still running
   const int min_points = options_.frontend.motion.min_inliers;
 
   if (keyframes_.empty()) {
@@ -263,6 +314,7 @@ FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) 
 }
 
 void Odometry::Finish() {
+  ApplyWindowSolve(nullptr);
   if (!ba() || !options_.refine || keyframes_.size() < 2) return;
   Stopwatch watch;
   WindowProblem problem;

@@ -1,10 +1,13 @@
 #pragma once
 
+#include <future>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "backend/odometry_options.h"
+#include "backend/sliding_window_optimizer.h"
 #include "backend/window_problem.h"
 #include "core/camera.h"
 #include "core/se3.h"
@@ -46,10 +49,11 @@ class Odometry {
   ~Odometry();
 
   FrameStatus ProcessFrame(const StereoFrame& frame, StageTimes* times = nullptr);
-  // Ends the run; with options.refine (ba), the batch bundle adjustment over all keyframes.
+  // Ends the run: waits for a window solve still running; with options.refine (ba), the batch
+  // bundle adjustment over all keyframes.
   void Finish();
 
-  // Poses T_w_c of every processed frame (the first is the identity).
+  // Poses T_w_c of every processed frame (the first is the identity); call after Finish().
   std::vector<Pose> Poses() const;
   size_t num_frames() const { return frames_.size(); }
   int lost_frames() const { return lost_frames_; }
@@ -76,6 +80,17 @@ class Odometry {
     int tracked_at_creation = 0;
     bool anchor = false;  // started after tracking loss: held fixed, it has no link to the past
   };
+  // One window solve: the problem built from the map, solved (possibly on a second thread),
+  // then applied to the map by ApplyWindowSolve().
+  struct WindowJob {
+    WindowProblem problem;
+    int start = 0;                             // first keyframe of the window
+    std::vector<std::pair<int, size_t>> refs;  // per observation: landmark id, index in it
+    std::vector<std::pair<int, int>> riders;   // left out, move with keyframe: (id, keyframe)
+    WindowSolveSummary summary;
+    double build_ms = 0.0;
+    double solve_ms = 0.0;
+  };
   struct FrameRecord {
     int keyframe = -1;  // reference keyframe, -1 before the first keyframe exists
     Pose T_kf_c = Pose::Identity();
@@ -89,6 +104,7 @@ class Odometry {
                    bool anchor);
   bool NeedKeyframe(const TrackingResult& tracking, const Pose& T_w_c) const;
   void OptimizeWindow(StageTimes* times);
+  void ApplyWindowSolve(StageTimes* times);
   void SlideWindow();
   void RecordPose(const Pose& T_w_c);
   Pose CurrentPose(size_t frame) const;
@@ -107,6 +123,8 @@ class Odometry {
   int lost_frames_ = 0;
   int next_landmark_id_ = 0;
   BackendStats stats_;
+  std::unique_ptr<WindowJob> pending_window_;
+  std::future<void> pending_solve_;  // declared last: destroyed (joined) before what it uses
 };
 
 }  // namespace stereovo
