@@ -12,7 +12,10 @@ class ConfigReader;
 
 // Options of the local (sliding-window) bundle adjustment; config keys "backend.<name>".
 struct WindowOptimizerOptions {
-  int max_iterations = 10;
+  // The window is warm-started (only the newest keyframe is new), so few iterations suffice.
+  // Measured, ba mode: 10 + 5 after culling against 4 + 2 gave KITTI 06 ATE 0.041 / 0.039 m and
+  // the 200-frame synthetic drive t_err 0.31 / 0.30 %, at 2/3 of the CPU time.
+  int max_iterations = 4;
   // Wall-time budget per Ceres solve; <= 0 disables it. When it triggers, the result depends on
   // machine load (summary.hit_time_limit tells); set 0 for bit-reproducible runs.
   double max_solver_time_s = 0.05;
@@ -32,7 +35,7 @@ struct WindowOptimizerOptions {
   double chi2_threshold = 7.815;       // stereo observations, 95 % with 3 dof
   double chi2_threshold_mono = 5.991;  // monocular observations (u_right < 0), 95 % with 2 dof
   int outlier_rounds = 1;
-  int refine_iterations_after_culling = 5;
+  int refine_iterations_after_culling = 2;
   int num_threads = 1;
   double min_landmark_depth = 0.1;    // metres; shallower observations are outliers
   double max_landmark_depth = 200.0;  // metres; deeper observations are outliers

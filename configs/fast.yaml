@@ -5,4 +5,4 @@ features:
 window:
   size: 4
 backend:
-  max_iterations: 6
+  max_iterations: 3

@@ -111,7 +111,8 @@ window:
   fixed_keyframes: 1
 
 backend:
-  max_iterations: 10
+  # per window solve (warm-started), then the re-solve after outlier culling
+  max_iterations: 4
   # <= 0: no time limit (a limit makes results load-dependent)
   max_solver_time_s: 0.0
   # huber | cauchy | none
@@ -126,7 +127,7 @@ backend:
   chi2_threshold: 7.815       # stereo observations: outlier above (95%, 3 dof)
   chi2_threshold_mono: 5.991  # monocular observations (95%, 2 dof)
   outlier_rounds: 1
-  refine_iterations_after_culling: 5
+  refine_iterations_after_culling: 2
   num_threads: 1
   min_landmark_depth: 0.1
   max_landmark_depth: 200.0
