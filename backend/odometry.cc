@@ -308,7 +308,10 @@ FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) 
     frames_.back().keyframe = static_cast<int>(keyframes_.size()) - 1;
     frames_.back().T_kf_c = Pose::Identity();
     status.keyframe = true;
-    if (ba()) OptimizeWindow(times);
+    if (ba() && (reinit || ++keyframes_since_solve_ >= options_.window.solve_every)) {
+      keyframes_since_solve_ = 0;
+      OptimizeWindow(times);
+    }
   }
   return status;
 }

@@ -122,6 +122,7 @@ class Odometry {
   Pose velocity_ = Pose::Identity();  // T_c(k)_c(k-1) of the last tracked step
   int lost_frames_ = 0;
   int next_landmark_id_ = 0;
+  int keyframes_since_solve_ = 0;
   BackendStats stats_;
   std::unique_ptr<WindowJob> pending_window_;
   std::future<void> pending_solve_;  // declared last: destroyed (joined) before what it uses

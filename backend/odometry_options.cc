@@ -16,7 +16,8 @@ void KeyframeOptions::Validate() const {
   if (!(min_tracked_ratio >= 0.0 && min_tracked_ratio <= 1.0)) {
     ThrowConfigError("keyframes.min_tracked_ratio", "must be in [0, 1]");
   }
-  if (min_tracked < 0 || min_tracked > 10000) ThrowConfigError("keyframes.min_tracked", "must be in [0, 10000]");
+  if (min_tracked < 0 || min_tracked > 10000)
+    ThrowConfigError("keyframes.min_tracked", "must be in [0, 10000]");
   if (max_frames_between < 1 || max_frames_between > 1000) {
     ThrowConfigError("keyframes.max_frames_between", "must be in [1, 1000]");
   }
@@ -28,12 +29,16 @@ void KeyframeOptions::Validate() const {
 void WindowOptions::Read(ConfigReader* config) {
   config->Get("window.size", &size);
   config->Get("window.fixed_keyframes", &fixed_keyframes);
+  config->Get("window.solve_every", &solve_every);
 }
 
 void WindowOptions::Validate() const {
   if (size < 2 || size > 50) ThrowConfigError("window.size", "must be in [2, 50]");
   if (fixed_keyframes < 1 || fixed_keyframes >= size) {
     ThrowConfigError("window.fixed_keyframes", "must be in [1, window.size - 1]");
+  }
+  if (solve_every < 1 || solve_every >= size) {
+    ThrowConfigError("window.solve_every", "must be in [1, window.size - 1]");
   }
 }
 

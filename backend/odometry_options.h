@@ -15,7 +15,7 @@ class ConfigReader;
 struct KeyframeOptions {
   double min_tracked_ratio = 0.5;  // of the inliers the current reference had when created
   int min_tracked = 100;           // absolute floor of tracked inliers
-  int max_frames_between = 1;  // 1: every tracked frame (most accurate on KITTI 06 and synthetic)
+  int max_frames_between = 1;   // 1: every tracked frame (most accurate on KITTI 06 and synthetic)
   double max_distance_m = 5.0;  // distance travelled since the reference keyframe
 
   void Read(ConfigReader* config);
@@ -24,8 +24,14 @@ struct KeyframeOptions {
 
 // The sliding window of the `ba` mode.
 struct WindowOptions {
-  int size = 6;  // keyframes optimized together
+  // Keyframes optimized together, and a window solve after every n-th keyframe (and after
+  // tracking loss). Each keyframe takes part in size / solve_every solves. Measured in ba mode
+  // (KITTI 06 ATE m; 200-frame synthetic drive t_err %, r_err deg/100 m; CPU s for KITTI 06):
+  //   size 6, every 1: 0.039; 0.30, 0.27; 3.1    size 8, every 4: 0.037; 0.26, 0.17; 2.4
+  //   size 6, every 3: 0.047; 0.27, 0.23; 2.4    size 10, every 5: 0.036; 0.27, 0.11; 2.5
+  int size = 8;
   int fixed_keyframes = 1;  // the oldest ones held constant (the gauge)
+  int solve_every = 4;
 
   void Read(ConfigReader* config);
   void Validate() const;

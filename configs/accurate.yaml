@@ -6,5 +6,6 @@ features:
   max_features: 3000
 window:
   size: 10
+  solve_every: 2
 backend:
   max_iterations: 20

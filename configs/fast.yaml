@@ -3,6 +3,7 @@
 features:
   max_features: 1200
 window:
-  size: 4
+  size: 6
+  solve_every: 3
 backend:
   max_iterations: 3

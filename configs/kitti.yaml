@@ -106,9 +106,11 @@ keyframes:
 
 window:
   # keyframes in the sliding window
-  size: 6
+  size: 8
   # the oldest ones held fixed (the gauge)
   fixed_keyframes: 1
+  # window solve after every n-th keyframe (and after tracking loss); below size
+  solve_every: 4
 
 backend:
   # per window solve (warm-started), then the re-solve after outlier culling

@@ -154,8 +154,8 @@ TEST_F(BadInputTest, CalibWithZeroFocalLength) {
 
 TEST_F(BadInputTest, CalibWithNonNegativeBaselineTerm) {
   for (const char* p13 : {"0", "3.79e+02"}) {
-    SetCalibLine(2, std::string("P1: 7.07e+02 0 6.01e+02 ") + p13 +
-                        " 0 7.07e+02 1.83e+02 0 0 0 1 0");
+    SetCalibLine(2,
+                 std::string("P1: 7.07e+02 0 6.01e+02 ") + p13 + " 0 7.07e+02 1.83e+02 0 0 0 1 0");
     ExpectRejected("", {seq_ + "/calib.txt:2", "P1[0,3] must be negative"});
   }
 }
@@ -226,6 +226,12 @@ TEST_F(BadInputTest, ConfigWithOutOfRangeValue) {
   ExpectRejected("--config " + config, {config, "frontend.threads", "must be 1 or 2"});
 }
 
+TEST_F(BadInputTest, ConfigWindowSolvedLessOftenThanItsSize) {
+  const std::string config = dir_ / "solve_every.yaml";
+  test::WriteFile(config, "window:\n  size: 4\n  solve_every: 4\n");
+  ExpectRejected("--config " + config, {config, "window.solve_every", "window.size - 1"});
+}
+
 TEST_F(BadInputTest, ConfigIntegerBeyondIntRange) {
   const std::string config = dir_ / "huge.yaml";
   test::WriteFile(config, "features:\n  max_features: 1.0e+12\n");
@@ -254,9 +260,9 @@ TEST_F(BadInputTest, ConfigThatIsNotYaml) {
 TEST_F(BadInputTest, UnwritableOutputFailsBeforeProcessing) {
   std::string out;
   const std::string output = "/nonexistent/dir/out.txt";
-  const int status = test::RunShell(test::StereovoBinary() + " run --sequence " + seq_ +
-                                        " --output " + output + " --mode pnp",
-                                    &out);
+  const int status = test::RunShell(
+      test::StereovoBinary() + " run --sequence " + seq_ + " --output " + output + " --mode pnp",
+      &out);
   ExpectOneLineError(status, "run", out, {output, "cannot write"});
   EXPECT_EQ(out.find("frames in"), std::string::npos) << "no frame may be processed\n" << out;
 }
@@ -270,9 +276,9 @@ TEST_F(BadInputTest, BadFrameRangeArguments) {
 
 TEST_F(BadInputTest, OutputPathIsAFolder) {
   std::string out;
-  const int status = test::RunShell(test::StereovoBinary() + " run --sequence " + seq_ +
-                                        " --output " + out_dir_ + " --mode pnp",
-                                    &out);
+  const int status = test::RunShell(
+      test::StereovoBinary() + " run --sequence " + seq_ + " --output " + out_dir_ + " --mode pnp",
+      &out);
   ExpectOneLineError(status, "run", out, {out_dir_, "directory"});
 }
 
