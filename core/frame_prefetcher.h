@@ -1,14 +1,16 @@
 #pragma once
 
+#include <deque>
 #include <future>
 
 #include "core/kitti_sequence.h"
 
 namespace stereovo {
 
-// Reads frames first..last of a sequence in order. With `prefetch`, the next pair is decoded on a
-// second thread while the caller processes the current one; the frames (and so the results) are
-// the same either way. Read errors (InputError) surface from Next() for the frame they belong to.
+// Reads frames first..last of a sequence in order. With `prefetch`, the next kAhead pairs are
+// decoded on other threads while the caller processes the current one (two in flight fill the
+// gaps the frontend leaves on the second core); the frames (and so the results) are the same
+// either way. Read errors (InputError) surface from Next() for the frame they belong to.
 class FramePrefetcher {
  public:
   FramePrefetcher(const KittiSequence& sequence, int first, int last, bool prefetch);
@@ -27,7 +29,9 @@ class FramePrefetcher {
   int next_;
   int last_;
   bool prefetch_;
-  std::future<StereoFrame> pending_;  // frame next_, when prefetching
+  static constexpr int kAhead = 2;
+  int launched_;                                  // next frame to launch a decode for
+  std::deque<std::future<StereoFrame>> pending_;  // frames next_, next_ + 1, ... in order
 };
 
 }  // namespace stereovo

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <mutex>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -123,6 +124,31 @@ std::vector<double> ReadTimes(const std::string& path) {
   return times;
 }
 
+namespace {
+
+// Silences std::cerr while at least one instance exists, on any thread: the first one saves
+// the stream buffer, the last one restores it (several frames may be decoding at once).
+class CerrSilencer {
+ public:
+  CerrSilencer() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (active_++ == 0) saved_ = std::cerr.rdbuf(nullptr);
+  }
+  ~CerrSilencer() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--active_ == 0) std::cerr.rdbuf(saved_);
+  }
+  CerrSilencer(const CerrSilencer&) = delete;
+  CerrSilencer& operator=(const CerrSilencer&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int active_ = 0;
+  static inline std::streambuf* saved_ = nullptr;
+};
+
+}  // namespace
+
 cv::Mat ReadGrayImage(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) ThrowInputError(path, 0, "image file is missing");
@@ -139,12 +165,9 @@ cv::Mat ReadGrayImage(const std::string& path) {
   cv::Mat img;
   try {
     // On bad data OpenCV's decoder prints "imdecode_(''): can't read data: ..." to std::cerr
-    // itself; the failure is reported below as one line instead. (Decoding runs on the calling
-    // thread while no frontend worker is active.)
-    struct CerrSilencer {
-      std::streambuf* saved = std::cerr.rdbuf(nullptr);
-      ~CerrSilencer() { std::cerr.rdbuf(saved); }
-    } silence_cerr;
+    // itself; the failure is reported below as one line instead. The project itself never
+    // writes to std::cerr, so silencing it while any decode runs loses nothing.
+    const CerrSilencer silence_cerr;
     img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     ThrowInputError(path, 0, "cannot decode image: " + e.err);  // what() ends in a newline
