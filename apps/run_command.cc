@@ -1,3 +1,5 @@
+#include <sys/resource.h>
+
 #include <cstdio>
 #include <string>
 
@@ -12,6 +14,13 @@
 namespace stereovo {
 
 namespace {
+
+// Peak resident set size of this process so far (Linux reports ru_maxrss in KiB).
+double PeakRssMegabytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
 
 const char* kUsage =
     "usage: stereovo run --sequence DIR --output FILE [options]\n"
@@ -106,6 +115,11 @@ int RunCommand(int argc, char** argv) {
   report.Set("lost_frames", run.lost_frames);
   report.Set("interrupted", run.interrupted_by != 0);
   report.Set("stages", StageTimesToJson(run.times));
+  // Per-frame wall time (ms, decode wait included), to check that it stays flat over a sequence.
+  if (run.times.samples().count("frame")) {
+    report.Set("frame_ms", JsonValue::ArrayOf(run.times.samples().at("frame")));
+  }
+  report.Set("peak_rss_mb", PeakRssMegabytes());
   report.Set("backend", BackendStatsToJson(run.backend));
   const bool complete = run.interrupted_by == 0;
   TrajectoryEvaluation evaluation;

@@ -90,8 +90,8 @@ std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int l
 
 JsonValue StageTimesToJson(const StageTimes& times) {
   JsonValue stages = JsonValue::Object();
-  for (const char* stage :
-       {"decode", "detect", "stereo", "associate", "pose", "backend", "frame", "finish"}) {
+  for (const char* stage : {"decode", "detect", "stereo", "associate", "pose", "backend",
+                            "backend_wait", "frame", "finish"}) {
     if (!times.samples().count(stage)) continue;
     JsonValue s = JsonValue::Object();
     s.Set("median_ms", times.Percentile(stage, 50));
