@@ -135,12 +135,16 @@ bool Odometry::NeedKeyframe(const TrackingResult& tracking, const Pose& T_w_c) c
 }
 
 void Odometry::OptimizeWindow(StageTimes* times) {
+  ApplyWindowSolve(times);  // the previous solve lands first: this one starts from its result
   Stopwatch watch;
   const int start = WindowStart();
   const int end = static_cast<int>(keyframes_.size());
   if (end - start < 2) return;
   auto job = std::make_unique<WindowJob>();
   job->start = start;
+  job->first_new_landmark = next_landmark_id_;
+  job->apply_at_frame =
+      frames_.size() - 1 + static_cast<size_t>(options_.window.apply_after_frames);
   WindowProblem& problem = job->problem;
   for (int k = start; k < end; ++k) {
     WindowKeyframe wk;
@@ -148,8 +152,8 @@ void Odometry::OptimizeWindow(StageTimes* times) {
     wk.T_c_w = keyframes_[k].T_w_c.inverse();
     wk.fixed = k < start + options_.window.fixed_keyframes || keyframes_[k].anchor;
     problem.keyframes.push_back(wk);
+    job->T_w_c_before.push_back(keyframes_[k].T_w_c);
   }
-  // Observation order: by landmark id, then as stored; kept to map the outlier flags back.
   // A landmark with a single stereo observation in the window is left out: its point alone
   // absorbs that residual (its Schur complement adds nothing to the poses), so it only costs
   // time. It moves rigidly with its keyframe instead, which is where the solve would put it.
@@ -166,8 +170,7 @@ void Odometry::OptimizeWindow(StageTimes* times) {
       job->riders.emplace_back(id, last->keyframe);
       continue;
     }
-    for (size_t j = 0; j < lm.observations.size(); ++j) {
-      const Observation& o = lm.observations[j];
+    for (const Observation& o : lm.observations) {
       if (o.keyframe < start) continue;
       StereoObservation so;
       so.keyframe_id = o.keyframe;
@@ -175,14 +178,14 @@ void Odometry::OptimizeWindow(StageTimes* times) {
       so.uvu = o.uvu;
       so.sigma_px = o.sigma_px;
       problem.observations.push_back(so);
-      job->refs.emplace_back(id, j);
     }
     problem.landmarks.push_back({id, lm.p_w, false});
   }
   job->build_ms = watch.ElapsedMs();
-  // The solve reads and writes only the job. With two threads it runs while the next frame's
-  // features are extracted (which does not touch the map); ApplyWindowSolve() joins before the
-  // map is used again, so the result is the same, bit for bit, as solving inline.
+  // The solve reads and writes only the job, so it can run on a second thread while the next
+  // frames are tracked against the map as it is. Its result is applied when the next solve is
+  // due (or at Finish()): a fixed point in the frame sequence, so the trajectory is the same,
+  // bit for bit, whether it ran there or inline (frontend.threads 1).
   WindowJob* raw = job.get();
   auto solve = [this, raw] {
     Stopwatch solve_watch;
@@ -194,7 +197,6 @@ void Odometry::OptimizeWindow(StageTimes* times) {
     pending_solve_ = std::async(std::launch::async, solve);
   } else {
     solve();
-    ApplyWindowSolve(times);
   }
 }
 
@@ -210,24 +212,49 @@ void Odometry::ApplyWindowSolve(StageTimes* times) {
   if (!job->summary.usable) {
     ++stats_.failed_solves;
   } else {
+    const int newest = job->start + static_cast<int>(problem.keyframes.size()) - 1;
+    // What the solve moved, per window keyframe: T_w_c(after) * T_w_c(before)^-1.
+    std::vector<Pose> moved;
+    for (size_t i = 0; i < problem.keyframes.size(); ++i) {
+      moved.push_back(problem.keyframes[i].T_c_w.inverse() * job->T_w_c_before[i].inverse());
+    }
     for (const auto& [id, k] : job->riders) {
-      const WindowKeyframe& wk = problem.keyframes[static_cast<size_t>(k - job->start)];
-      Eigen::Vector3d& p_w = landmarks_[id].p_w;
-      p_w = wk.T_c_w.inverse() * (keyframes_[k].T_w_c.inverse() * p_w);
+      auto it = landmarks_.find(id);
+      if (it != landmarks_.end())
+        it->second.p_w = moved[static_cast<size_t>(k - job->start)] * it->second.p_w;
     }
     for (const WindowKeyframe& wk : problem.keyframes) {
       keyframes_[wk.id].T_w_c = wk.T_c_w.inverse();
     }
-    for (const WindowLandmark& wl : problem.landmarks) landmarks_[wl.id].p_w = wl.p_w;
-    // Drop outlier observations (from the back, so the stored indices stay valid).
-    for (size_t i = problem.observations.size(); i-- > 0;) {
-      if (!problem.observations[i].outlier) continue;
-      auto& obs = landmarks_[job->refs[i].first].observations;
-      obs.erase(obs.begin() + static_cast<long>(job->refs[i].second));
-      ++stats_.outliers_removed;
+    // Keyframes and landmarks created while the solve ran hang off the newest solved keyframe:
+    // they follow it rigidly (the next solve refines them).
+    const Pose& follow = moved.back();
+    for (int k = newest + 1; k < static_cast<int>(keyframes_.size()); ++k) {
+      keyframes_[k].T_w_c = follow * keyframes_[k].T_w_c;
     }
-    for (auto it = landmarks_.begin(); it != landmarks_.end();) {
-      it = it->second.observations.empty() ? landmarks_.erase(it) : std::next(it);
+    for (auto it = landmarks_.lower_bound(job->first_new_landmark); it != landmarks_.end(); ++it) {
+      it->second.p_w = follow * it->second.p_w;
+    }
+    for (const WindowLandmark& wl : problem.landmarks) {
+      auto it = landmarks_.find(wl.id);
+      if (it != landmarks_.end()) {
+        it->second.p_w = wl.p_w;
+      } else if (auto a = archived_points_.find(wl.id); a != archived_points_.end()) {
+        a->second = wl.p_w;  // left the window since; refinement starts from the solved point
+      }
+    }
+    // Drop outlier observations still held (an observation is its landmark and keyframe).
+    for (const StereoObservation& o : problem.observations) {
+      if (!o.outlier) continue;
+      auto it = landmarks_.find(o.landmark_id);
+      if (it == landmarks_.end()) continue;
+      auto& obs = it->second.observations;
+      auto hit = std::find_if(obs.begin(), obs.end(),
+                              [&](const Observation& x) { return x.keyframe == o.keyframe_id; });
+      if (hit == obs.end()) continue;
+      obs.erase(hit);
+      ++stats_.outliers_removed;
+      if (obs.empty()) landmarks_.erase(it);
     }
   }
   if (times) {
@@ -262,7 +289,9 @@ FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) 
   FrameStatus status;
   const int index = static_cast<int>(frames_.size());
   const StereoFeatures features = frontend_.Extract(frame, times);
-  ApplyWindowSolve(times);  // the previous keyframe's window solve, if still running
+  if (pending_window_ && static_cast<size_t>(index) >= pending_window_->apply_at_frame) {
+    ApplyWindowSolve(times);
+  }
   const int min_points = options_.frontend.motion.min_inliers;
 
   if (keyframes_.empty()) {

@@ -84,9 +84,11 @@ class Odometry {
   // then applied to the map by ApplyWindowSolve().
   struct WindowJob {
     WindowProblem problem;
-    int start = 0;                             // first keyframe of the window
-    std::vector<std::pair<int, size_t>> refs;  // per observation: landmark id, index in it
-    std::vector<std::pair<int, int>> riders;   // left out, move with keyframe: (id, keyframe)
+    int start = 0;                            // first keyframe of the window
+    std::vector<Pose> T_w_c_before;           // window keyframe poses when the job was built
+    int first_new_landmark = 0;               // landmarks from this id on were created later
+    size_t apply_at_frame = 0;                // applied before tracking this frame at the latest
+    std::vector<std::pair<int, int>> riders;  // left out, move with keyframe: (id, keyframe)
     WindowSolveSummary summary;
     double build_ms = 0.0;
     double solve_ms = 0.0;

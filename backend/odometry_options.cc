@@ -30,6 +30,7 @@ void WindowOptions::Read(ConfigReader* config) {
   config->Get("window.size", &size);
   config->Get("window.fixed_keyframes", &fixed_keyframes);
   config->Get("window.solve_every", &solve_every);
+  config->Get("window.apply_after_frames", &apply_after_frames);
 }
 
 void WindowOptions::Validate() const {
@@ -39,6 +40,9 @@ void WindowOptions::Validate() const {
   }
   if (solve_every < 1 || solve_every >= size) {
     ThrowConfigError("window.solve_every", "must be in [1, window.size - 1]");
+  }
+  if (apply_after_frames < 1 || apply_after_frames > 100) {
+    ThrowConfigError("window.apply_after_frames", "must be in [1, 100]");
   }
 }
 

@@ -32,6 +32,12 @@ struct WindowOptions {
   int size = 8;
   int fixed_keyframes = 1;  // the oldest ones held constant (the gauge)
   int solve_every = 4;
+  // A solve runs on a second thread while the next frames are tracked; its result is applied
+  // before tracking the frame this many frames after the keyframe that started it (or when the
+  // next solve starts, if sooner). 1: before the very next frame. Deterministic for any value.
+  // KITTI 06 ba ATE over seeds 1-4: 1 -> 0.037-0.043 m, 2 -> 0.044-0.049, 3 -> 0.047-0.060;
+  // a longer lag lets the solve overlap more tracking (less waiting) at that cost.
+  int apply_after_frames = 1;
 
   void Read(ConfigReader* config);
   void Validate() const;

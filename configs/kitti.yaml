@@ -111,6 +111,9 @@ window:
   fixed_keyframes: 1
   # window solve after every n-th keyframe (and after tracking loss); below size
   solve_every: 4
+  # the solve runs while the next frames are tracked; applied before tracking the frame this
+  # many frames after its keyframe (1: the next one)
+  apply_after_frames: 1
 
 backend:
   # per window solve (warm-started), then the re-solve after outlier culling

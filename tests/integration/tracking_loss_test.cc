@@ -63,8 +63,7 @@ class TrackingLossTest : public ::testing::Test {
 
   std::string RunCommand(const std::string& seq, const std::string& output,
                          const std::string& extra) const {
-    return test::StereovoBinary() + " run --sequence " + seq + " --output " + output + " " +
-           extra;
+    return test::StereovoBinary() + " run --sequence " + seq + " --output " + output + " " + extra;
   }
 
   // Runs in pnp mode and checks the common outcome: exit 0, one complete finite pose per frame,
@@ -180,7 +179,7 @@ TEST_P(InterruptTest, WritesTheTrajectorySoFar) {
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
     const std::string bin = test::StereovoBinary();
-    std::vector<std::string> args = {bin,      "run",     "--sequence", seq_,
+    std::vector<std::string> args = {bin,        "run",   "--sequence", seq_,
                                      "--output", output_, "--mode",     "pnp"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
@@ -257,6 +256,24 @@ TEST_F(TrackingLossTest, DeterministicAcrossRunsAndThreadCounts) {
   }
   EXPECT_EQ(outputs[0], outputs[1]) << "two runs of the same input differ";
   EXPECT_EQ(outputs[0], outputs[2]) << "frontend.threads: 1 differs from the default (2)";
+}
+
+// A window solve applied three frames after it started overlaps the tracking of two frames
+// on the second thread; the result must still not depend on the thread count.
+TEST_F(TrackingLossTest, DelayedWindowSolveIsDeterministicAcrossThreadCounts) {
+  test::MakeSequence(seq_, test::Range(0, 12));
+  std::vector<std::string> outputs;
+  std::string out;
+  for (const char* threads : {"1", "2"}) {
+    const std::string config = dir_ / (std::string("lag_threads") + threads + ".yaml");
+    test::WriteFile(config, std::string("frontend:\n  threads: ") + threads +
+                                "\nwindow:\n  solve_every: 4\n  apply_after_frames: 3\n");
+    const std::string output = dir_ / (std::string("lag") + threads + ".txt");
+    ASSERT_EQ(test::RunShell(RunCommand(seq_, output, "--config " + config), &out), 0) << out;
+    EXPECT_EQ(test::ParsePoseFile(output).rows.size(), 12u);
+    outputs.push_back(test::ReadFile(output));
+  }
+  EXPECT_EQ(outputs[0], outputs[1]) << "frontend.threads: 1 and 2 differ with a delayed solve";
 }
 
 }  // namespace
