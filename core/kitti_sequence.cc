@@ -69,15 +69,33 @@ std::vector<std::string> ListNumberedImages(const fs::path& folder) {
 std::string PngDefect(const std::vector<uchar>& b) {
   static const char kSignature[] = "\x89PNG\r\n\x1a\n";
   if (b.size() < 8 || std::memcmp(b.data(), kSignature, 8) != 0) return "";
-  static const std::array<uint32_t, 256> kCrcTable = [] {
-    std::array<uint32_t, 256> t{};
+  // CRC-32 (the PNG/zlib polynomial), slicing by 8: table[k][n] is the CRC of byte n followed
+  // by k zero bytes, so eight input bytes are folded per step.
+  static const std::array<std::array<uint32_t, 256>, 8> kCrcTables = [] {
+    std::array<std::array<uint32_t, 256>, 8> t{};
     for (uint32_t n = 0; n < 256; ++n) {
       uint32_t c = n;
       for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[n] = c;
+      t[0][n] = c;
+    }
+    for (uint32_t n = 0; n < 256; ++n) {
+      for (int k = 1; k < 8; ++k) t[k][n] = (t[k - 1][n] >> 8) ^ t[0][t[k - 1][n] & 0xFFu];
     }
     return t;
   }();
+  const auto crc32 = [&](size_t from, size_t to) {
+    uint32_t crc = 0xFFFFFFFFu;
+    size_t i = from;
+    for (; i + 8 <= to; i += 8) {
+      const uint32_t lo = crc ^ (uint32_t{b[i]} | uint32_t{b[i + 1]} << 8 |
+                                 uint32_t{b[i + 2]} << 16 | uint32_t{b[i + 3]} << 24);
+      crc = kCrcTables[7][lo & 0xFFu] ^ kCrcTables[6][(lo >> 8) & 0xFFu] ^
+            kCrcTables[5][(lo >> 16) & 0xFFu] ^ kCrcTables[4][lo >> 24] ^ kCrcTables[3][b[i + 4]] ^
+            kCrcTables[2][b[i + 5]] ^ kCrcTables[1][b[i + 6]] ^ kCrcTables[0][b[i + 7]];
+    }
+    for (; i < to; ++i) crc = kCrcTables[0][(crc ^ b[i]) & 0xFFu] ^ (crc >> 8);
+    return crc ^ 0xFFFFFFFFu;
+  };
   const auto be32 = [&](size_t at) {
     return (uint32_t{b[at]} << 24) | (uint32_t{b[at + 1]} << 16) | (uint32_t{b[at + 2]} << 8) |
            uint32_t{b[at + 3]};
@@ -89,11 +107,7 @@ std::string PngDefect(const std::vector<uchar>& b) {
       return "truncated PNG (the file ends inside a chunk at byte " + std::to_string(pos) + ")";
     }
     const size_t length = be32(pos);
-    uint32_t crc = 0xFFFFFFFFu;
-    for (size_t i = pos + 4; i < pos + 8 + length; ++i) {
-      crc = kCrcTable[(crc ^ b[i]) & 0xFFu] ^ (crc >> 8);
-    }
-    if ((crc ^ 0xFFFFFFFFu) != be32(pos + 8 + length)) {
+    if (crc32(pos + 4, pos + 8 + length) != be32(pos + 8 + length)) {
       return "corrupt PNG (CRC mismatch in the chunk at byte " + std::to_string(pos) + ")";
     }
     const bool end = std::memcmp(&b[pos + 4], "IEND", 4) == 0;
