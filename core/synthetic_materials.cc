@@ -39,8 +39,8 @@ float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp
     const double tile = 0.5;
     const float joint =
         std::max(1.0f - FilteredPulse(s, tile, 0.93, fp), 1.0f - FilteredPulse(a, tile, 0.93, fp));
-    const float var = (LatticeValue01(static_cast<int64_t>(std::floor(s / tile)),
-                                      static_cast<int64_t>(std::floor(a / tile)), seed + 14) -
+    const float var = (LatticeValue01(static_cast<int64_t>(FastFloor(s / tile)),
+                                      static_cast<int64_t>(FastFloor(a / tile)), seed + 14) -
                        0.5f) *
                       0.14f * DetailWeight(tile, fp);
     return Clamp01((0.46f + var + 0.04f * grain + 0.06f * fine) * (1.0f - 0.45f * joint));
@@ -57,7 +57,7 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
   float wall = p.albedo * (1.0f + 0.22f * FilteredFbm(u, h, fp, 3.0, 7, 0.85f, p.seed));
   if (p.seed % 2 == 0) {  // brick
     const double row = 0.075;
-    const double shift = (static_cast<int64_t>(std::floor(h / row)) & 1) ? 0.125 : 0.0;
+    const double shift = (static_cast<int64_t>(FastFloor(h / row)) & 1) ? 0.125 : 0.0;
     const float mortar = std::max(1.0f - FilteredPulse(h, row, 0.85, fp),
                                   1.0f - FilteredPulse(u + shift, 0.25, 0.92, fp));
     wall *= 1.0f - 0.3f * mortar * DetailWeight(row, fp);
@@ -72,8 +72,8 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
   const float row = FilteredPulse(hg - 0.9, floor_h, 1.5 / floor_h, fp);
   const float window = col * row * in_band;
   const float index_var =
-      LatticeValue01(static_cast<int64_t>(std::floor(uc / spacing)),
-                     static_cast<int64_t>(std::floor((hg - 0.9) / floor_h)), p.seed + 2);
+      LatticeValue01(static_cast<int64_t>(FastFloor(uc / spacing)),
+                     static_cast<int64_t>(FastFloor((hg - 0.9) / floor_h)), p.seed + 2);
   const float glass = 0.1f + 0.28f * (Mix(0.5f, index_var, DetailWeight(spacing, fp))) +
                       0.06f * ValueNoise2(u / 2.0, h / 2.0, p.seed + 3);
   const float sill = col * FilteredPulse(hg - 0.78, floor_h, 0.12 / floor_h, fp) * in_band;
@@ -166,7 +166,7 @@ float BackgroundRadiance(const Eigen::Vector3d& dir, double angular_fp, uint32_t
     const double hill = 0.012 + (kHillMax - 0.012) * std::clamp(0.5 + 0.5 * hill_noise, 0.0, 1.0);
     // A distant skyline of blocks.
     const double bin = 0.011;
-    const int64_t idx = static_cast<int64_t>(std::floor(az / bin));
+    const int64_t idx = static_cast<int64_t>(FastFloor(az / bin));
     const float b = LatticeValue01(idx, 3, seed + 22);
     const double block = b > 0.45 ? 0.008 + 0.05 * (b - 0.45) : 0.0;
     if (el < std::max(hill, block)) {

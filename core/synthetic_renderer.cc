@@ -46,10 +46,14 @@ ScreenRect Project(const ScenePrimitive& p, const StereoCamera& cam, const Pose&
   return r;
 }
 
-float ShadeRay(const SyntheticWorld& world, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-               double inv_focal, const ScenePrimitive* dynamic, int dynamic_count) {
-  const SyntheticScene& scene = world.scene();
-  const uint32_t seed = static_cast<uint32_t>(HashU64(world.seed(), 0x74657874ULL));
+// Texture seed of the world's procedural materials.
+uint32_t TextureSeed(const SyntheticWorld& world) {
+  return static_cast<uint32_t>(HashU64(world.seed(), 0x74657874ULL));
+}
+
+float ShadeRay(const SyntheticScene& scene, uint32_t seed, const Eigen::Vector3d& o,
+               const Eigen::Vector3d& d, double inv_focal, const ScenePrimitive* dynamic,
+               int dynamic_count) {
   SurfaceHit hit;
   const double len = d.norm();
   if (!scene.Trace(o, d, kTMin, kTMax, dynamic, dynamic_count, &hit)) {
@@ -72,6 +76,7 @@ void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose
   const Eigen::Vector3d o = T_w_cam.translation();
   const Eigen::Vector3d col_x = R.col(0) / cam.fx;
   const double inv_focal = 1.0 / cam.fx;
+  const uint32_t seed = TextureSeed(world);
   constexpr int kChunk = 8;
   std::vector<ScenePrimitive> row_dynamic;
   std::vector<ScreenRect> row_rects;
@@ -93,10 +98,19 @@ void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose
     for (int u = 0; u < out->cols; ++u) {
       const Eigen::Vector3d d = row_base + u * col_x;
       const bool with_dynamic = !row_dynamic.empty() && u >= u_lo && u <= u_hi;
-      dst[u] = ShadeRay(world, o, d, inv_focal, with_dynamic ? row_dynamic.data() : nullptr,
+      dst[u] = ShadeRay(world.scene(), seed, o, d, inv_focal,
+                        with_dynamic ? row_dynamic.data() : nullptr,
                         with_dynamic ? static_cast<int>(row_dynamic.size()) : 0);
     }
   }
+}
+
+// std::clamp(std::lround(value), 0, 255) without the libm call: for 0 < value the sum in double
+// is exact and truncation rounds half away from zero like lround.
+inline uint8_t RoundToByte(float value) {
+  if (!(value > 0.0f)) return 0;
+  if (value >= 255.0f) return 255;
+  return static_cast<uint8_t>(static_cast<int>(static_cast<double>(value) + 0.5));
 }
 
 // Approximately Gaussian, zero mean, unit variance, from one 64-bit hash (sum of four 16-bit
@@ -117,7 +131,7 @@ cv::Mat FinishImage(const cv::Mat& radiance, double gain, double sigma, uint64_t
     for (int u = 0; u < radiance.cols; ++u) {
       float value = static_cast<float>(gain) * src[u];
       if (sigma > 0.0) value += static_cast<float>(sigma) * HashGaussian(HashU64(row_seed, u));
-      dst[u] = static_cast<uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+      dst[u] = RoundToByte(value);
     }
   }
   return out;

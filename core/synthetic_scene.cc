@@ -338,7 +338,8 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   cull_.resize(primitives_.size());
   for (size_t i = 0; i < primitives_.size(); ++i) {
     const ScenePrimitive& p = primitives_[i];
-    const double r = p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
+    const double r =
+        p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
     const double rb = r * (1.0 + 1e-6) + 1e-9;
     cull_[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb};
   }
@@ -433,8 +434,8 @@ void SyntheticScene::BuildGround(const GroundSpec& ground) {
 double SyntheticScene::GroundY(double x, double z) const {
   if (!ground_enabled_ || ground_.empty()) return default_ground_y_;
   const double c = options_.cell_size;
-  const int ix = static_cast<int>(std::floor((x - x0_) / c));
-  const int iz = static_cast<int>(std::floor((z - z0_) / c));
+  const int ix = static_cast<int>(FastFloor((x - x0_) / c));
+  const int iz = static_cast<int>(FastFloor((z - z0_) / c));
   if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_) return default_ground_y_;
   const double fx = (x - x0_) / c - ix, fz = (z - z0_) / c - iz;
   const double* p = ground_[CellIndex(ix, iz)].c[fx >= fz ? 0 : 1];
@@ -443,8 +444,8 @@ double SyntheticScene::GroundY(double x, double z) const {
 
 bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* arc_length) const {
   const double c = options_.cell_size;
-  const int ix = static_cast<int>(std::floor((x - x0_) / c));
-  const int iz = static_cast<int>(std::floor((z - z0_) / c));
+  const int ix = static_cast<int>(FastFloor((x - x0_) / c));
+  const int iz = static_cast<int>(FastFloor((z - z0_) / c));
   if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_ || road_start_.empty()) return false;
   const int cell = CellIndex(ix, iz);
   double best = kInf;
@@ -558,7 +559,7 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         const double ex = cull.cx - o.x(), ez = cull.cz - o.z();
         const double cross = ex * d.z() - ez * d.x();
         if (cross * cross > cull.r2 * dxz2) continue;
-        // Primitives spanning several cells are tested once per ray.
+          // Primitives spanning several cells are tested once per ray.
 #if defined(__SSE2__)
         const __m128i key = _mm_set1_epi32(static_cast<int>(idx));
         const __m128i hit_lo =
@@ -612,8 +613,8 @@ void SyntheticScene::FillGroundHit(const Eigen::Vector3d& o, const Eigen::Vector
                                    SurfaceHit* hit) const {
   hit->point = o + hit->t * d;
   const double c = options_.cell_size;
-  const int ix = std::clamp(static_cast<int>(std::floor((hit->point.x() - x0_) / c)), 0, nx_ - 1);
-  const int iz = std::clamp(static_cast<int>(std::floor((hit->point.z() - z0_) / c)), 0, nz_ - 1);
+  const int ix = std::clamp(static_cast<int>(FastFloor((hit->point.x() - x0_) / c)), 0, nx_ - 1);
+  const int iz = std::clamp(static_cast<int>(FastFloor((hit->point.z() - z0_) / c)), 0, nz_ - 1);
   const double fx = (hit->point.x() - x0_) / c - ix, fz = (hit->point.z() - z0_) / c - iz;
   const double* p = ground_[CellIndex(ix, iz)].c[fx >= fz ? 0 : 1];
   hit->normal = Eigen::Vector3d(p[1], -1.0, p[2]).normalized();
