@@ -22,15 +22,15 @@ constexpr double kEps = 1e-9;
 
 // Walks the cells of a uniform grid crossed by the x-z projection of a ray between t0 and t1.
 // visit(ix, iz, t_enter, t_exit) returns false to stop. Cells outside [lo, hi] end the walk.
-// inv_dx, inv_dz: 1 / dx, 1 / dz (infinite for a zero component).
+// inv_dx, inv_dz: 1 / dx, 1 / dz (infinite for a zero component); inv_cell: 1 / cell.
 template <class Visit>
 void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double inv_dz, double t0,
-               double t1, double gx, double gz, double cell, int ix_lo, int ix_hi, int iz_lo,
-               int iz_hi, Visit&& visit) {
+               double t1, double gx, double gz, double cell, double inv_cell, int ix_lo, int ix_hi,
+               int iz_lo, int iz_hi, Visit&& visit) {
   const double px = ox + dx * t0;
   const double pz = oz + dz * t0;
-  int ix = std::clamp(static_cast<int>(FastFloor((px - gx) / cell)), ix_lo, ix_hi);
-  int iz = std::clamp(static_cast<int>(FastFloor((pz - gz) / cell)), iz_lo, iz_hi);
+  int ix = std::clamp(static_cast<int>(FastFloor((px - gx) * inv_cell)), ix_lo, ix_hi);
+  int iz = std::clamp(static_cast<int>(FastFloor((pz - gz) * inv_cell)), iz_lo, iz_hi);
   const int sx = dx > 0 ? 1 : -1;
   const int sz = dz > 0 ? 1 : -1;
   const double tdx = dx != 0.0 ? cell * std::abs(inv_dx) : kInf;
@@ -240,6 +240,7 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   for (const auto& p : extra_points) include(p.x(), p.y());
   if (!std::isfinite(min_x)) include(0.0, 0.0);
   const double c = options_.cell_size;
+  inv_cell_ = 1.0 / c;
   x0_ = std::floor((min_x - options_.margin) / c) * c;
   z0_ = std::floor((min_z - options_.margin) / c) * c;
   nx_ = static_cast<int>(std::ceil((max_x + options_.margin - x0_) / c)) + 1;
@@ -433,19 +434,17 @@ void SyntheticScene::BuildGround(const GroundSpec& ground) {
 
 double SyntheticScene::GroundY(double x, double z) const {
   if (!ground_enabled_ || ground_.empty()) return default_ground_y_;
-  const double c = options_.cell_size;
-  const int ix = static_cast<int>(FastFloor((x - x0_) / c));
-  const int iz = static_cast<int>(FastFloor((z - z0_) / c));
+  const int ix = static_cast<int>(FastFloor((x - x0_) * inv_cell_));
+  const int iz = static_cast<int>(FastFloor((z - z0_) * inv_cell_));
   if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_) return default_ground_y_;
-  const double fx = (x - x0_) / c - ix, fz = (z - z0_) / c - iz;
+  const double fx = (x - x0_) * inv_cell_ - ix, fz = (z - z0_) * inv_cell_ - iz;
   const double* p = ground_[CellIndex(ix, iz)].c[fx >= fz ? 0 : 1];
   return p[0] + p[1] * x + p[2] * z;
 }
 
 bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* arc_length) const {
-  const double c = options_.cell_size;
-  const int ix = static_cast<int>(FastFloor((x - x0_) / c));
-  const int iz = static_cast<int>(FastFloor((z - z0_) / c));
+  const int ix = static_cast<int>(FastFloor((x - x0_) * inv_cell_));
+  const int iz = static_cast<int>(FastFloor((z - z0_) * inv_cell_));
   if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_ || road_start_.empty()) return false;
   const int cell = CellIndex(ix, iz);
   double best = kInf;
@@ -538,8 +537,8 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
           if (std::abs(den) < 1e-15) continue;
           const double t = (p[0] + p[1] * o.x() + p[2] * o.z() - oy) / den;
           if (t <= t_min || t >= best || t < ta - 1e-6 || t > tb + 1e-6) continue;
-          const double fx = (o.x() + t * d.x() - x0_) / c - ix;
-          const double fz = (o.z() + t * d.z() - z0_) / c - iz;
+          const double fx = (o.x() + t * d.x() - x0_) * inv_cell_ - ix;
+          const double fz = (o.z() + t * d.z() - z0_) * inv_cell_ - iz;
           if ((k == 0) == (fx >= fz)) {
             best = t;
             best_prim = SurfaceHit::kGround;
@@ -590,12 +589,12 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       if (dy <= 0.0 && ya < global_top_) return false;  // rising above everything
       if (std::max(ya, yb) < block_top_[bz * bnx_ + bx]) return true;
       const int ix0 = bx * kBlock, iz0 = bz * kBlock;
-      WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, ta, tb, x0_, z0_, c, ix0,
+      WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, ta, tb, x0_, z0_, c, inv_cell_, ix0,
                 std::min(ix0 + kBlock, nx_) - 1, iz0, std::min(iz0 + kBlock, nz_) - 1, visit_cell);
       return !stop;
     };
-    WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock, 0, bnx_ - 1,
-              0, bnz_ - 1, visit_block);
+    WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock,
+              inv_cell_ / kBlock, 0, bnx_ - 1, 0, bnz_ - 1, visit_block);
   }
   if (best_prim == SurfaceHit::kNone) return false;
   hit->t = best;
@@ -612,10 +611,12 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
 void SyntheticScene::FillGroundHit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                    SurfaceHit* hit) const {
   hit->point = o + hit->t * d;
-  const double c = options_.cell_size;
-  const int ix = std::clamp(static_cast<int>(FastFloor((hit->point.x() - x0_) / c)), 0, nx_ - 1);
-  const int iz = std::clamp(static_cast<int>(FastFloor((hit->point.z() - z0_) / c)), 0, nz_ - 1);
-  const double fx = (hit->point.x() - x0_) / c - ix, fz = (hit->point.z() - z0_) / c - iz;
+  const int ix =
+      std::clamp(static_cast<int>(FastFloor((hit->point.x() - x0_) * inv_cell_)), 0, nx_ - 1);
+  const int iz =
+      std::clamp(static_cast<int>(FastFloor((hit->point.z() - z0_) * inv_cell_)), 0, nz_ - 1);
+  const double fx = (hit->point.x() - x0_) * inv_cell_ - ix;
+  const double fz = (hit->point.z() - z0_) * inv_cell_ - iz;
   const double* p = ground_[CellIndex(ix, iz)].c[fx >= fz ? 0 : 1];
   hit->normal = Eigen::Vector3d(p[1], -1.0, p[2]).normalized();
   if (hit->normal.dot(d) > 0) hit->normal = -hit->normal;

@@ -135,9 +135,10 @@ class SyntheticScene {
   SceneGridOptions options_;
   bool ground_enabled_ = false;
   double default_ground_y_ = 1.65;
-  double x0_ = 0.0, z0_ = 0.0;  // grid origin
-  int nx_ = 0, nz_ = 0;         // cells
-  int bnx_ = 0, bnz_ = 0;       // blocks of kBlock x kBlock cells
+  double inv_cell_ = 1.0 / 8.0;  // 1 / cell_size (exact for a power-of-two cell size)
+  double x0_ = 0.0, z0_ = 0.0;   // grid origin
+  int nx_ = 0, nz_ = 0;          // cells
+  int bnx_ = 0, bnz_ = 0;        // blocks of kBlock x kBlock cells
   static constexpr int kBlock = 8;
   std::vector<uint32_t> cell_start_, cell_items_;
   std::vector<uint32_t> road_start_, road_items_;
@@ -148,8 +149,8 @@ class SyntheticScene {
     double top_y, cx, cz, r2;
   };
   std::vector<CullInfo> cull_;
-  std::vector<float> ground_top_;            // smallest ground y in the cell
-  std::vector<double> vertex_y_;             // (nx + 1) * (nz + 1) ground heights
+  std::vector<float> ground_top_;  // smallest ground y in the cell
+  std::vector<double> vertex_y_;   // (nx + 1) * (nz + 1) ground heights
   std::vector<GroundCell> ground_;
   double global_top_ = 0.0;
 };
