@@ -24,9 +24,10 @@ float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp
   if (a < RoadProfile::kCurb) {
     float asphalt = 0.27f + 0.10f * grain + 0.04f * ValueNoise2(x / 7.0, z / 7.0, seed + 13);
     if (a > RoadProfile::kEdgeLine + 0.1) asphalt += 0.03f;
-    const float dashed =
-        FilteredBox(a, RoadProfile::kLaneLine - 0.06, RoadProfile::kLaneLine + 0.06, fp) *
-        FilteredPulse(s, 8.0, 0.4, fp);
+    // Products with a zero box factor skip their pulse (the same value, 0).
+    const float lane =
+        FilteredBox(a, RoadProfile::kLaneLine - 0.06, RoadProfile::kLaneLine + 0.06, fp);
+    const float dashed = lane > 0.0f ? lane * FilteredPulse(s, 8.0, 0.4, fp) : 0.0f;
     const float edge =
         FilteredBox(a, RoadProfile::kEdgeLine - 0.075, RoadProfile::kEdgeLine + 0.075, fp);
     const float mark = std::min(1.0f, dashed + edge) * (0.85f + 0.15f * grain);
@@ -55,12 +56,15 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
     return Clamp01(0.22f + 0.06f * FilteredFbm(u, h, fp, 3.0, 6, 0.6f, p.seed));
   }
   float wall = p.albedo * (1.0f + 0.22f * FilteredFbm(u, h, fp, 3.0, 7, 0.85f, p.seed));
-  if (p.seed % 2 == 0) {  // brick
-    const double row = 0.075;
-    const double shift = (static_cast<int64_t>(FastFloor(h / row)) & 1) ? 0.125 : 0.0;
-    const float mortar = std::max(1.0f - FilteredPulse(h, row, 0.85, fp),
+  // Terms whose weight is exactly 0 are skipped below: Mix(v, x, 0) == v and x * 0 == 0 for the
+  // finite values here, so the result is the same as evaluating everything.
+  const double brick_row = 0.075;
+  const float brick_weight = DetailWeight(brick_row, fp);
+  if (p.seed % 2 == 0 && brick_weight > 0.0f) {  // brick
+    const double shift = (static_cast<int64_t>(FastFloor(h / brick_row)) & 1) ? 0.125 : 0.0;
+    const float mortar = std::max(1.0f - FilteredPulse(h, brick_row, 0.85, fp),
                                   1.0f - FilteredPulse(u + shift, 0.25, 0.92, fp));
-    wall *= 1.0f - 0.3f * mortar * DetailWeight(row, fp);
+    wall *= 1.0f - 0.3f * mortar * brick_weight;
   }
   const double spacing = std::max(1.5f, p.param0);
   const double floor_h = std::max(2.5f, p.param1);
@@ -68,28 +72,35 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
   const double hg = h - 1.0;
   const double uc = u + 0.25 * spacing;
   const float in_band = FilteredBox(hg, floor_h, height - 0.9, fp);
-  const float col = FilteredPulse(uc, spacing, 0.5, fp);
-  const float row = FilteredPulse(hg - 0.9, floor_h, 1.5 / floor_h, fp);
-  const float window = col * row * in_band;
   const float index_var =
       LatticeValue01(static_cast<int64_t>(FastFloor(uc / spacing)),
                      static_cast<int64_t>(FastFloor((hg - 0.9) / floor_h)), p.seed + 2);
-  const float glass = 0.1f + 0.28f * (Mix(0.5f, index_var, DetailWeight(spacing, fp))) +
-                      0.06f * ValueNoise2(u / 2.0, h / 2.0, p.seed + 3);
-  const float sill = col * FilteredPulse(hg - 0.78, floor_h, 0.12 / floor_h, fp) * in_band;
+  float v = wall;
+  if (in_band > 0.0f) {
+    const float col = FilteredPulse(uc, spacing, 0.5, fp);
+    const float row = FilteredPulse(hg - 0.9, floor_h, 1.5 / floor_h, fp);
+    const float window = col * row * in_band;
+    const float sill = col * FilteredPulse(hg - 0.78, floor_h, 0.12 / floor_h, fp) * in_band;
+    // A light frame around each window.
+    const float frame = FilteredPulse(uc + 0.12, spacing, 0.5 + 0.24 / spacing, fp) *
+                        FilteredPulse(hg - 0.78, floor_h, (1.5 + 0.24) / floor_h, fp) * in_band;
+    v = Mix(v, 0.8f, 0.8f * frame);
+    if (window > 0.0f) {
+      const float glass = 0.1f + 0.28f * (Mix(0.5f, index_var, DetailWeight(spacing, fp))) +
+                          0.06f * ValueNoise2(u / 2.0, h / 2.0, p.seed + 3);
+      v = Mix(v, glass, window);
+    }
+    // A storey band under each row of windows.
+    v = Mix(v, 0.75f * p.albedo,
+            0.8f * FilteredPulse(hg - 0.2, floor_h, 0.2 / floor_h, fp) * in_band);
+    v = Mix(v, 0.85f, 0.7f * sill);
+  }
   // Ground floor: doors and shop windows.
-  const float shop =
-      FilteredPulse(uc, 2.0 * spacing, 0.45, fp) * FilteredBox(hg, 0.05, floor_h - 0.5, fp);
-  // A light frame around each window.
-  const float frame = FilteredPulse(uc + 0.12, spacing, 0.5 + 0.24 / spacing, fp) *
-                      FilteredPulse(hg - 0.78, floor_h, (1.5 + 0.24) / floor_h, fp) * in_band;
-  float v = Mix(wall, 0.8f, 0.8f * frame);
-  v = Mix(v, glass, window);
-  // A storey band under each row of windows.
-  v = Mix(v, 0.75f * p.albedo,
-          0.8f * FilteredPulse(hg - 0.2, floor_h, 0.2 / floor_h, fp) * in_band);
-  v = Mix(v, 0.85f, 0.7f * sill);
-  v = Mix(v, 0.12f + 0.1f * index_var, shop);
+  const float shop_band = FilteredBox(hg, 0.05, floor_h - 0.5, fp);
+  if (shop_band > 0.0f) {
+    const float shop = FilteredPulse(uc, 2.0 * spacing, 0.45, fp) * shop_band;
+    v = Mix(v, 0.12f + 0.1f * index_var, shop);
+  }
   // A cornice under the roof line.
   v = Mix(v, 0.6f * p.albedo, FilteredBox(hg, height - 0.5, height, fp));
   return Clamp01(v);
