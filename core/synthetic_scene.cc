@@ -428,6 +428,8 @@ void SyntheticScene::BuildGround(const GroundSpec& ground) {
       g.c[1][0] = h00 - b1 * xa - b2 * za;
       g.c[1][1] = b1;
       g.c[1][2] = b2;
+      for (int k = 0; k < 2; ++k)
+        g.normal[k] = Eigen::Vector3d(g.c[k][1], -1.0, g.c[k][2]).normalized();
     }
   }
 }
@@ -617,8 +619,7 @@ void SyntheticScene::FillGroundHit(const Eigen::Vector3d& o, const Eigen::Vector
       std::clamp(static_cast<int>(FastFloor((hit->point.z() - z0_) * inv_cell_)), 0, nz_ - 1);
   const double fx = (hit->point.x() - x0_) * inv_cell_ - ix;
   const double fz = (hit->point.z() - z0_) * inv_cell_ - iz;
-  const double* p = ground_[CellIndex(ix, iz)].c[fx >= fz ? 0 : 1];
-  hit->normal = Eigen::Vector3d(p[1], -1.0, p[2]).normalized();
+  hit->normal = ground_[CellIndex(ix, iz)].normal[fx >= fz ? 0 : 1];
   if (hit->normal.dot(d) > 0) hit->normal = -hit->normal;
   hit->uv = {hit->point.x(), hit->point.z()};
   hit->face = 2;

@@ -123,6 +123,7 @@ class SyntheticScene {
   struct GroundCell {
     // Two triangles, each the plane y = c0 + cx * x + cz * z. Triangle 0: local fx >= fz.
     double c[2][3];
+    Eigen::Vector3d normal[2];  // unit (cx, -1, cz) of each triangle
   };
   int CellIndex(int ix, int iz) const { return iz * nx_ + ix; }
   void BuildGround(const GroundSpec& ground);
