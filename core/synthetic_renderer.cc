@@ -213,12 +213,26 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
   const double drift =
       options.exposure_jitter * ValueNoise1(frame_index / 20.0, static_cast<uint32_t>(seed));
   StereoImages images;
-  for (int cam = 0; cam < 2; ++cam) {
+  auto finish = [&](int cam) {
     const double mismatch = (cam == 0 ? -0.5 : 0.5) * options.gain_mismatch;
     const double gain = options.brightness * (1.0 + drift) * (1.0 + mismatch) / samples;
     const uint64_t noise_seed = HashU64(HashU64(seed, static_cast<uint64_t>(frame_index)), cam);
     (cam == 0 ? images.left : images.right) =
         FinishImage(radiance[cam], gain, options.noise_sigma, noise_seed);
+  };
+  // The noise is a hash of the pixel, so finishing both images at once gives the same bytes.
+  if (options.threads > 1) {
+    std::thread left(finish, 0);
+    try {
+      finish(1);
+    } catch (...) {
+      left.join();
+      throw;
+    }
+    left.join();
+  } else {
+    finish(0);
+    finish(1);
   }
   return images;
 }
