@@ -336,14 +336,16 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   }
   // Squared radius of a vertical cylinder around each primitive (its x-z bounding circle),
   // enlarged by 1e-6 relative plus 1e-9 m so that the ray's reject test in Trace is conservative.
-  cull_.resize(primitives_.size());
+  std::vector<CullInfo> cull(primitives_.size());
   for (size_t i = 0; i < primitives_.size(); ++i) {
     const ScenePrimitive& p = primitives_[i];
     const double r =
         p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
     const double rb = r * (1.0 + 1e-6) + 1e-9;
-    cull_[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb};
+    cull[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb, static_cast<uint32_t>(i)};
   }
+  cell_cull_.resize(cell_items_.size());
+  for (size_t j = 0; j < cell_items_.size(); ++j) cell_cull_[j] = cull[cell_items_[j]];
   bnx_ = (nx_ + kBlock - 1) / kBlock;
   bnz_ = (nz_ + kBlock - 1) / kBlock;
   block_top_.assign(bnx_ * bnz_, std::numeric_limits<float>::infinity());
@@ -550,8 +552,7 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       }
       const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
       for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
-        const uint32_t idx = cell_items_[j];
-        const CullInfo& cull = cull_[idx];
+        const CullInfo& cull = cell_cull_[j];
         // A hit inside this cell lies below the primitive's top; a hit elsewhere is found in the
         // cell where it lies.
         if (ray_low < cull.top_y) continue;
@@ -560,7 +561,8 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         const double ex = cull.cx - o.x(), ez = cull.cz - o.z();
         const double cross = ex * d.z() - ez * d.x();
         if (cross * cross > cull.r2 * dxz2) continue;
-          // Primitives spanning several cells are tested once per ray.
+        const uint32_t idx = cull.index;
+        // Primitives spanning several cells are tested once per ray.
 #if defined(__SSE2__)
         const __m128i key = _mm_set1_epi32(static_cast<int>(idx));
         const __m128i hit_lo =

@@ -144,12 +144,14 @@ class SyntheticScene {
   std::vector<uint32_t> cell_start_, cell_items_;
   std::vector<uint32_t> road_start_, road_items_;
   std::vector<float> cell_top_, block_top_;  // smallest y of anything in the cell / block
-  // Per primitive, packed for the ray walk: top (smallest y), x-z centre and squared x-z
-  // bounding radius (with a margin, for a conservative reject).
+  // Per entry of cell_items_, packed for the ray walk (read in order, no indirection): the
+  // primitive's top (smallest y), x-z centre and squared x-z bounding radius (with a margin,
+  // for a conservative reject), and its index.
   struct CullInfo {
     double top_y, cx, cz, r2;
+    uint32_t index;
   };
-  std::vector<CullInfo> cull_;
+  std::vector<CullInfo> cell_cull_;
   std::vector<float> ground_top_;  // smallest ground y in the cell
   std::vector<double> vertex_y_;   // (nx + 1) * (nz + 1) ground heights
   std::vector<GroundCell> ground_;
