@@ -15,28 +15,6 @@ float ValueNoise1(double x, uint32_t seed) {
   return 2.0f * (a + (b - a) * s) - 1.0f;
 }
 
-float FilteredFbm(double x, double y, double footprint, double base_wavelength, int max_octaves,
-                  float gain, uint32_t seed) {
-  // ratio = wavelength / (2 footprints); octaves with ratio <= 1 are dropped, those between 1 and
-  // 2 faded in linearly.
-  double ratio = base_wavelength / (2.0 * std::max(footprint, 1e-9));
-  const double f = 1.0 / base_wavelength;
-  double px = x * f, py = y * f;  // lattice coordinates of the current octave
-  float sum = 0.0f;
-  float amplitude = 1.0f;
-  for (int i = 0; i < max_octaves && ratio > 1.0; ++i) {
-    const float weight = ratio >= 2.0 ? 1.0f : static_cast<float>(ratio - 1.0);
-    sum += amplitude * weight * ValueNoise2(px + 17.31 * i, py - 7.97 * i, seed + 101U * i);
-    // Next octave: twice the frequency, lattice rotated by about 37 degrees to hide its axes.
-    const double qx = 1.6 * px - 1.2 * py;
-    py = 1.2 * px + 1.6 * py;
-    px = qx;
-    amplitude *= gain;
-    ratio *= 0.5;
-  }
-  return sum;
-}
-
 namespace {
 double PulseIntegral(double x, double period, double on) {
   const double k = FastFloor(x / period);
