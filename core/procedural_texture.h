@@ -96,16 +96,40 @@ inline float FilteredFbm(double x, double y, double footprint, double base_wavel
   return sum;
 }
 
+// Integral of the pulse train over (-inf, x], up to a constant (for FilteredPulse).
+inline double PulseIntegral(double x, double period, double on) {
+  const double k = FastFloor(x / period);
+  const double r = x - k * period;
+  return k * on + std::min(r, on);
+}
+
 // Box-filtered pulse train: the fraction of [x - width/2, x + width/2] covered by the pulses
 // [k * period, k * period + duty * period). Exact for any width; tends to `duty` when the
 // filter is wide, so periodic patterns fade to their mean instead of aliasing.
-float FilteredPulse(double x, double period, double duty, double width);
+inline float FilteredPulse(double x, double period, double duty, double width) {
+  if (width > 8.0 * period) return static_cast<float>(duty);
+  width = std::max(width, 1e-6 * period);
+  const double on = duty * period;
+  return static_cast<float>(
+      (PulseIntegral(x + 0.5 * width, period, on) - PulseIntegral(x - 0.5 * width, period, on)) /
+      width);
+}
 
 // Fraction of [x - width/2, x + width/2] inside [a, b].
-float FilteredBox(double x, double a, double b, double width);
+inline float FilteredBox(double x, double a, double b, double width) {
+  width = std::max(width, 1e-9);
+  const double lo = std::max(a, x - 0.5 * width);
+  const double hi = std::min(b, x + 0.5 * width);
+  return hi > lo ? static_cast<float>((hi - lo) / width) : 0.0f;
+}
 
 // Smoothstep-like weight that fades per-cell random variation of a pattern with the given cell
 // size as the footprint approaches it: 1 when the cells are well resolved, 0 when not.
-float DetailWeight(double cell_size, double footprint);
+inline float DetailWeight(double cell_size, double footprint) {
+  const double r = cell_size / std::max(footprint, 1e-9);  // pixels per cell
+  if (r >= 4.0) return 1.0f;
+  if (r <= 1.0) return 0.0f;
+  return static_cast<float>((r - 1.0) / 3.0);
+}
 
 }  // namespace stereovo
