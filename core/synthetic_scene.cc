@@ -251,6 +251,8 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
                         std::to_string(nz_) + " cells); use a larger synth.cell_size");
   }
   const int cells = nx_ * nz_;
+  std::vector<uint32_t> cell_start, cell_items;  // primitives per cell (compressed rows)
+  std::vector<float> cell_top, ground_top;       // smallest y of anything / the ground
   auto cell_range = [&](double lo, double hi, double origin, int n, int* a, int* b) {
     *a = std::clamp(static_cast<int>(std::floor((lo - origin) / c)), 0, n - 1);
     *b = std::clamp(static_cast<int>(std::floor((hi - origin) / c)), 0, n - 1);
@@ -270,15 +272,15 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
           if (pass == 0) {
             ++counts[cell + 1];
           } else {
-            cell_items_[counts[cell]++] = static_cast<uint32_t>(i);
+            cell_items[counts[cell]++] = static_cast<uint32_t>(i);
           }
         }
       }
     }
     if (pass == 0) {
       for (int k = 0; k < cells; ++k) counts[k + 1] += counts[k];
-      cell_start_ = counts;
-      cell_items_.assign(counts[cells], 0);
+      cell_start = counts;
+      cell_items.assign(counts[cells], 0);
     }
   }
 
@@ -316,8 +318,8 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   BuildGround(ground);
 
   // Tops (smallest y) per cell and per block, for skipping the cells a ray passes above.
-  cell_top_.assign(cells, std::numeric_limits<float>::infinity());
-  ground_top_.assign(cells, std::numeric_limits<float>::infinity());
+  cell_top.assign(cells, std::numeric_limits<float>::infinity());
+  ground_top.assign(cells, std::numeric_limits<float>::infinity());
   for (int iz = 0; iz < nz_; ++iz) {
     for (int ix = 0; ix < nx_; ++ix) {
       const int cell = CellIndex(ix, iz);
@@ -326,12 +328,12 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
         for (int k = 0; k < 4; ++k) {
           top = std::min(top, vertex_y_[(iz + k / 2) * (nx_ + 1) + ix + k % 2]);
         }
-        ground_top_[cell] = static_cast<float>(top - 1e-3);
+        ground_top[cell] = static_cast<float>(top - 1e-3);
       }
-      for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
-        top = std::min(top, primitives_[cell_items_[j]].TopY());
+      for (uint32_t j = cell_start[cell]; j < cell_start[cell + 1]; ++j) {
+        top = std::min(top, primitives_[cell_items[j]].TopY());
       }
-      cell_top_[cell] = static_cast<float>(top - 1e-3);
+      cell_top[cell] = static_cast<float>(top - 1e-3);
     }
   }
   // Squared radius of a vertical cylinder around each primitive (its x-z bounding circle),
@@ -344,8 +346,8 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
     const double rb = r * (1.0 + 1e-6) + 1e-9;
     cull[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb, static_cast<uint32_t>(i)};
   }
-  cell_cull_.resize(cell_items_.size());
-  for (size_t j = 0; j < cell_items_.size(); ++j) cell_cull_[j] = cull[cell_items_[j]];
+  cell_cull_.resize(cell_items.size());
+  for (size_t j = 0; j < cell_items.size(); ++j) cell_cull_[j] = cull[cell_items[j]];
   bnx_ = (nx_ + kBlock - 1) / kBlock;
   bnz_ = (nz_ + kBlock - 1) / kBlock;
   block_top_.assign(bnx_ * bnz_, std::numeric_limits<float>::infinity());
@@ -353,9 +355,13 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   for (int iz = 0; iz < nz_; ++iz) {
     for (int ix = 0; ix < nx_; ++ix) {
       float& b = block_top_[(iz / kBlock) * bnx_ + ix / kBlock];
-      b = std::min(b, cell_top_[CellIndex(ix, iz)]);
-      global_top_ = std::min(global_top_, static_cast<double>(cell_top_[CellIndex(ix, iz)]));
+      b = std::min(b, cell_top[CellIndex(ix, iz)]);
+      global_top_ = std::min(global_top_, static_cast<double>(cell_top[CellIndex(ix, iz)]));
     }
+  }
+  walk_cells_.resize(cells);
+  for (int cell = 0; cell < cells; ++cell) {
+    walk_cells_[cell] = {cell_top[cell], ground_top[cell], cell_start[cell], cell_start[cell + 1]};
   }
 }
 
@@ -532,8 +538,9 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       }
       const int cell = CellIndex(ix, iz);
       const double ya = oy + dy * ta, yb = oy + dy * std::min(tb, best);
-      if (std::max(ya, yb) < cell_top_[cell]) return true;  // passes above everything here
-      if (ground_enabled_ && std::max(ya, yb) >= ground_top_[cell]) {
+      const WalkCell& wc = walk_cells_[cell];
+      if (std::max(ya, yb) < wc.top) return true;  // passes above everything here
+      if (ground_enabled_ && std::max(ya, yb) >= wc.ground_top) {
         const GroundCell& g = ground_[cell];
         for (int k = 0; k < 2; ++k) {
           const double* p = g.c[k];
@@ -551,7 +558,7 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         }
       }
       const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
-      for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
+      for (uint32_t j = wc.items_begin; j < wc.items_end; ++j) {
         const CullInfo& cull = cell_cull_[j];
         // A hit inside this cell lies below the primitive's top; a hit elsewhere is found in the
         // cell where it lies.

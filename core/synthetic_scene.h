@@ -141,10 +141,9 @@ class SyntheticScene {
   int nx_ = 0, nz_ = 0;          // cells
   int bnx_ = 0, bnz_ = 0;        // blocks of kBlock x kBlock cells
   static constexpr int kBlock = 8;
-  std::vector<uint32_t> cell_start_, cell_items_;
   std::vector<uint32_t> road_start_, road_items_;
-  std::vector<float> cell_top_, block_top_;  // smallest y of anything in the cell / block
-  // Per entry of cell_items_, packed for the ray walk (read in order, no indirection): the
+  std::vector<float> block_top_;  // smallest y of anything in the block
+  // Per primitive listed in a cell, in cell order, packed for the ray walk (no indirection): the
   // primitive's top (smallest y), x-z centre and squared x-z bounding radius (with a margin,
   // for a conservative reject), and its index.
   struct CullInfo {
@@ -152,8 +151,14 @@ class SyntheticScene {
     uint32_t index;
   };
   std::vector<CullInfo> cell_cull_;
-  std::vector<float> ground_top_;  // smallest ground y in the cell
-  std::vector<double> vertex_y_;   // (nx + 1) * (nz + 1) ground heights
+  // What the ray walk reads of a cell: the smallest y of anything in it and of its ground, and
+  // the range of its entries in cell_cull_.
+  struct WalkCell {
+    float top, ground_top;
+    uint32_t items_begin, items_end;
+  };
+  std::vector<WalkCell> walk_cells_;
+  std::vector<double> vertex_y_;  // (nx + 1) * (nz + 1) ground heights
   std::vector<GroundCell> ground_;
   double global_top_ = 0.0;
 };
