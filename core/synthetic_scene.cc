@@ -22,15 +22,15 @@ constexpr double kEps = 1e-9;
 
 // Walks the cells of a uniform grid crossed by the x-z projection of a ray between t0 and t1.
 // visit(ix, iz, t_enter, t_exit) returns false to stop. Cells outside [lo, hi] end the walk.
-// inv_dx, inv_dz: 1 / dx, 1 / dz (infinite for a zero component).
+// inv_dx, inv_dz: 1 / dx, 1 / dz (infinite for a zero component); inv_cell: 1 / cell.
 template <class Visit>
 void WalkCells(double ox, double oz, double dx, double dz, double inv_dx, double inv_dz, double t0,
-               double t1, double gx, double gz, double cell, int ix_lo, int ix_hi, int iz_lo,
-               int iz_hi, Visit&& visit) {
+               double t1, double gx, double gz, double cell, double inv_cell, int ix_lo, int ix_hi,
+               int iz_lo, int iz_hi, Visit&& visit) {
   const double px = ox + dx * t0;
   const double pz = oz + dz * t0;
-  int ix = std::clamp(static_cast<int>(FastFloor((px - gx) / cell)), ix_lo, ix_hi);
-  int iz = std::clamp(static_cast<int>(FastFloor((pz - gz) / cell)), iz_lo, iz_hi);
+  int ix = std::clamp(static_cast<int>(FastFloor((px - gx) * inv_cell)), ix_lo, ix_hi);
+  int iz = std::clamp(static_cast<int>(FastFloor((pz - gz) * inv_cell)), iz_lo, iz_hi);
   const int sx = dx > 0 ? 1 : -1;
   const int sz = dz > 0 ? 1 : -1;
   const double tdx = dx != 0.0 ? cell * std::abs(inv_dx) : kInf;
@@ -240,6 +240,7 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   for (const auto& p : extra_points) include(p.x(), p.y());
   if (!std::isfinite(min_x)) include(0.0, 0.0);
   const double c = options_.cell_size;
+  inv_cell_ = 1.0 / c;
   x0_ = std::floor((min_x - options_.margin) / c) * c;
   z0_ = std::floor((min_z - options_.margin) / c) * c;
   nx_ = static_cast<int>(std::ceil((max_x + options_.margin - x0_) / c)) + 1;
@@ -250,6 +251,8 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
                         std::to_string(nz_) + " cells); use a larger synth.cell_size");
   }
   const int cells = nx_ * nz_;
+  std::vector<uint32_t> cell_start, cell_items;  // primitives per cell (compressed rows)
+  std::vector<float> cell_top, ground_top;       // smallest y of anything / the ground
   auto cell_range = [&](double lo, double hi, double origin, int n, int* a, int* b) {
     *a = std::clamp(static_cast<int>(std::floor((lo - origin) / c)), 0, n - 1);
     *b = std::clamp(static_cast<int>(std::floor((hi - origin) / c)), 0, n - 1);
@@ -269,15 +272,15 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
           if (pass == 0) {
             ++counts[cell + 1];
           } else {
-            cell_items_[counts[cell]++] = static_cast<uint32_t>(i);
+            cell_items[counts[cell]++] = static_cast<uint32_t>(i);
           }
         }
       }
     }
     if (pass == 0) {
       for (int k = 0; k < cells; ++k) counts[k + 1] += counts[k];
-      cell_start_ = counts;
-      cell_items_.assign(counts[cells], 0);
+      cell_start = counts;
+      cell_items.assign(counts[cells], 0);
     }
   }
 
@@ -315,8 +318,8 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   BuildGround(ground);
 
   // Tops (smallest y) per cell and per block, for skipping the cells a ray passes above.
-  cell_top_.assign(cells, std::numeric_limits<float>::infinity());
-  ground_top_.assign(cells, std::numeric_limits<float>::infinity());
+  cell_top.assign(cells, std::numeric_limits<float>::infinity());
+  ground_top.assign(cells, std::numeric_limits<float>::infinity());
   for (int iz = 0; iz < nz_; ++iz) {
     for (int ix = 0; ix < nx_; ++ix) {
       const int cell = CellIndex(ix, iz);
@@ -325,23 +328,26 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
         for (int k = 0; k < 4; ++k) {
           top = std::min(top, vertex_y_[(iz + k / 2) * (nx_ + 1) + ix + k % 2]);
         }
-        ground_top_[cell] = static_cast<float>(top - 1e-3);
+        ground_top[cell] = static_cast<float>(top - 1e-3);
       }
-      for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
-        top = std::min(top, primitives_[cell_items_[j]].TopY());
+      for (uint32_t j = cell_start[cell]; j < cell_start[cell + 1]; ++j) {
+        top = std::min(top, primitives_[cell_items[j]].TopY());
       }
-      cell_top_[cell] = static_cast<float>(top - 1e-3);
+      cell_top[cell] = static_cast<float>(top - 1e-3);
     }
   }
   // Squared radius of a vertical cylinder around each primitive (its x-z bounding circle),
   // enlarged by 1e-6 relative plus 1e-9 m so that the ray's reject test in Trace is conservative.
-  cull_.resize(primitives_.size());
+  std::vector<CullInfo> cull(primitives_.size());
   for (size_t i = 0; i < primitives_.size(); ++i) {
     const ScenePrimitive& p = primitives_[i];
-    const double r = p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
+    const double r =
+        p.kind == PrimitiveKind::kBox ? std::hypot(p.half.x(), p.half.z()) : p.half.x();
     const double rb = r * (1.0 + 1e-6) + 1e-9;
-    cull_[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb};
+    cull[i] = {p.TopY(), p.center.x(), p.center.z(), rb * rb, static_cast<uint32_t>(i)};
   }
+  cell_cull_.resize(cell_items.size());
+  for (size_t j = 0; j < cell_items.size(); ++j) cell_cull_[j] = cull[cell_items[j]];
   bnx_ = (nx_ + kBlock - 1) / kBlock;
   bnz_ = (nz_ + kBlock - 1) / kBlock;
   block_top_.assign(bnx_ * bnz_, std::numeric_limits<float>::infinity());
@@ -349,9 +355,13 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   for (int iz = 0; iz < nz_; ++iz) {
     for (int ix = 0; ix < nx_; ++ix) {
       float& b = block_top_[(iz / kBlock) * bnx_ + ix / kBlock];
-      b = std::min(b, cell_top_[CellIndex(ix, iz)]);
-      global_top_ = std::min(global_top_, static_cast<double>(cell_top_[CellIndex(ix, iz)]));
+      b = std::min(b, cell_top[CellIndex(ix, iz)]);
+      global_top_ = std::min(global_top_, static_cast<double>(cell_top[CellIndex(ix, iz)]));
     }
+  }
+  walk_cells_.resize(cells);
+  for (int cell = 0; cell < cells; ++cell) {
+    walk_cells_[cell] = {cell_top[cell], ground_top[cell], cell_start[cell], cell_start[cell + 1]};
   }
 }
 
@@ -426,25 +436,25 @@ void SyntheticScene::BuildGround(const GroundSpec& ground) {
       g.c[1][0] = h00 - b1 * xa - b2 * za;
       g.c[1][1] = b1;
       g.c[1][2] = b2;
+      for (int k = 0; k < 2; ++k)
+        g.normal[k] = Eigen::Vector3d(g.c[k][1], -1.0, g.c[k][2]).normalized();
     }
   }
 }
 
 double SyntheticScene::GroundY(double x, double z) const {
   if (!ground_enabled_ || ground_.empty()) return default_ground_y_;
-  const double c = options_.cell_size;
-  const int ix = static_cast<int>(std::floor((x - x0_) / c));
-  const int iz = static_cast<int>(std::floor((z - z0_) / c));
+  const int ix = static_cast<int>(FastFloor((x - x0_) * inv_cell_));
+  const int iz = static_cast<int>(FastFloor((z - z0_) * inv_cell_));
   if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_) return default_ground_y_;
-  const double fx = (x - x0_) / c - ix, fz = (z - z0_) / c - iz;
+  const double fx = (x - x0_) * inv_cell_ - ix, fz = (z - z0_) * inv_cell_ - iz;
   const double* p = ground_[CellIndex(ix, iz)].c[fx >= fz ? 0 : 1];
   return p[0] + p[1] * x + p[2] * z;
 }
 
 bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* arc_length) const {
-  const double c = options_.cell_size;
-  const int ix = static_cast<int>(std::floor((x - x0_) / c));
-  const int iz = static_cast<int>(std::floor((z - z0_) / c));
+  const int ix = static_cast<int>(FastFloor((x - x0_) * inv_cell_));
+  const int iz = static_cast<int>(FastFloor((z - z0_) * inv_cell_));
   if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_ || road_start_.empty()) return false;
   const int cell = CellIndex(ix, iz);
   double best = kInf;
@@ -528,8 +538,9 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       }
       const int cell = CellIndex(ix, iz);
       const double ya = oy + dy * ta, yb = oy + dy * std::min(tb, best);
-      if (std::max(ya, yb) < cell_top_[cell]) return true;  // passes above everything here
-      if (ground_enabled_ && std::max(ya, yb) >= ground_top_[cell]) {
+      const WalkCell& wc = walk_cells_[cell];
+      if (std::max(ya, yb) < wc.top) return true;  // passes above everything here
+      if (ground_enabled_ && std::max(ya, yb) >= wc.ground_top) {
         const GroundCell& g = ground_[cell];
         for (int k = 0; k < 2; ++k) {
           const double* p = g.c[k];
@@ -537,8 +548,8 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
           if (std::abs(den) < 1e-15) continue;
           const double t = (p[0] + p[1] * o.x() + p[2] * o.z() - oy) / den;
           if (t <= t_min || t >= best || t < ta - 1e-6 || t > tb + 1e-6) continue;
-          const double fx = (o.x() + t * d.x() - x0_) / c - ix;
-          const double fz = (o.z() + t * d.z() - z0_) / c - iz;
+          const double fx = (o.x() + t * d.x() - x0_) * inv_cell_ - ix;
+          const double fz = (o.z() + t * d.z() - z0_) * inv_cell_ - iz;
           if ((k == 0) == (fx >= fz)) {
             best = t;
             best_prim = SurfaceHit::kGround;
@@ -547,9 +558,8 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         }
       }
       const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
-      for (uint32_t j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j) {
-        const uint32_t idx = cell_items_[j];
-        const CullInfo& cull = cull_[idx];
+      for (uint32_t j = wc.items_begin; j < wc.items_end; ++j) {
+        const CullInfo& cull = cell_cull_[j];
         // A hit inside this cell lies below the primitive's top; a hit elsewhere is found in the
         // cell where it lies.
         if (ray_low < cull.top_y) continue;
@@ -558,6 +568,7 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         const double ex = cull.cx - o.x(), ez = cull.cz - o.z();
         const double cross = ex * d.z() - ez * d.x();
         if (cross * cross > cull.r2 * dxz2) continue;
+        const uint32_t idx = cull.index;
         // Primitives spanning several cells are tested once per ray.
 #if defined(__SSE2__)
         const __m128i key = _mm_set1_epi32(static_cast<int>(idx));
@@ -589,12 +600,12 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       if (dy <= 0.0 && ya < global_top_) return false;  // rising above everything
       if (std::max(ya, yb) < block_top_[bz * bnx_ + bx]) return true;
       const int ix0 = bx * kBlock, iz0 = bz * kBlock;
-      WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, ta, tb, x0_, z0_, c, ix0,
+      WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, ta, tb, x0_, z0_, c, inv_cell_, ix0,
                 std::min(ix0 + kBlock, nx_) - 1, iz0, std::min(iz0 + kBlock, nz_) - 1, visit_cell);
       return !stop;
     };
-    WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock, 0, bnx_ - 1,
-              0, bnz_ - 1, visit_block);
+    WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock,
+              inv_cell_ / kBlock, 0, bnx_ - 1, 0, bnz_ - 1, visit_block);
   }
   if (best_prim == SurfaceHit::kNone) return false;
   hit->t = best;
@@ -611,12 +622,13 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
 void SyntheticScene::FillGroundHit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                    SurfaceHit* hit) const {
   hit->point = o + hit->t * d;
-  const double c = options_.cell_size;
-  const int ix = std::clamp(static_cast<int>(std::floor((hit->point.x() - x0_) / c)), 0, nx_ - 1);
-  const int iz = std::clamp(static_cast<int>(std::floor((hit->point.z() - z0_) / c)), 0, nz_ - 1);
-  const double fx = (hit->point.x() - x0_) / c - ix, fz = (hit->point.z() - z0_) / c - iz;
-  const double* p = ground_[CellIndex(ix, iz)].c[fx >= fz ? 0 : 1];
-  hit->normal = Eigen::Vector3d(p[1], -1.0, p[2]).normalized();
+  const int ix =
+      std::clamp(static_cast<int>(FastFloor((hit->point.x() - x0_) * inv_cell_)), 0, nx_ - 1);
+  const int iz =
+      std::clamp(static_cast<int>(FastFloor((hit->point.z() - z0_) * inv_cell_)), 0, nz_ - 1);
+  const double fx = (hit->point.x() - x0_) * inv_cell_ - ix;
+  const double fz = (hit->point.z() - z0_) * inv_cell_ - iz;
+  hit->normal = ground_[CellIndex(ix, iz)].normal[fx >= fz ? 0 : 1];
   if (hit->normal.dot(d) > 0) hit->normal = -hit->normal;
   hit->uv = {hit->point.x(), hit->point.z()};
   hit->face = 2;

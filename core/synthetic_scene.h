@@ -123,6 +123,7 @@ class SyntheticScene {
   struct GroundCell {
     // Two triangles, each the plane y = c0 + cx * x + cz * z. Triangle 0: local fx >= fz.
     double c[2][3];
+    Eigen::Vector3d normal[2];  // unit (cx, -1, cz) of each triangle
   };
   int CellIndex(int ix, int iz) const { return iz * nx_ + ix; }
   void BuildGround(const GroundSpec& ground);
@@ -135,21 +136,29 @@ class SyntheticScene {
   SceneGridOptions options_;
   bool ground_enabled_ = false;
   double default_ground_y_ = 1.65;
-  double x0_ = 0.0, z0_ = 0.0;  // grid origin
-  int nx_ = 0, nz_ = 0;         // cells
-  int bnx_ = 0, bnz_ = 0;       // blocks of kBlock x kBlock cells
+  double inv_cell_ = 1.0 / 8.0;  // 1 / cell_size (exact for a power-of-two cell size)
+  double x0_ = 0.0, z0_ = 0.0;   // grid origin
+  int nx_ = 0, nz_ = 0;          // cells
+  int bnx_ = 0, bnz_ = 0;        // blocks of kBlock x kBlock cells
   static constexpr int kBlock = 8;
-  std::vector<uint32_t> cell_start_, cell_items_;
   std::vector<uint32_t> road_start_, road_items_;
-  std::vector<float> cell_top_, block_top_;  // smallest y of anything in the cell / block
-  // Per primitive, packed for the ray walk: top (smallest y), x-z centre and squared x-z
-  // bounding radius (with a margin, for a conservative reject).
+  std::vector<float> block_top_;  // smallest y of anything in the block
+  // Per primitive listed in a cell, in cell order, packed for the ray walk (no indirection): the
+  // primitive's top (smallest y), x-z centre and squared x-z bounding radius (with a margin,
+  // for a conservative reject), and its index.
   struct CullInfo {
     double top_y, cx, cz, r2;
+    uint32_t index;
   };
-  std::vector<CullInfo> cull_;
-  std::vector<float> ground_top_;            // smallest ground y in the cell
-  std::vector<double> vertex_y_;             // (nx + 1) * (nz + 1) ground heights
+  std::vector<CullInfo> cell_cull_;
+  // What the ray walk reads of a cell: the smallest y of anything in it and of its ground, and
+  // the range of its entries in cell_cull_.
+  struct WalkCell {
+    float top, ground_top;
+    uint32_t items_begin, items_end;
+  };
+  std::vector<WalkCell> walk_cells_;
+  std::vector<double> vertex_y_;  // (nx + 1) * (nz + 1) ground heights
   std::vector<GroundCell> ground_;
   double global_top_ = 0.0;
 };
