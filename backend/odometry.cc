@@ -102,6 +102,7 @@ void Odometry::AddKeyframe(int frame_index, const Pose& T_w_c, const StereoFeatu
       auto it = landmarks_.find(map[m.first].id);
       if (it == landmarks_.end()) continue;
       const size_t f = static_cast<size_t>(m.second);
+      ++it->second.track_length;
       it->second.observations.push_back(
           {k, Measurement(features, f), frontend_.Sigma(features.left.keypoints[f].octave)});
       it->second.descriptor = features.left.descriptors.row(m.second);  // latest appearance
@@ -266,18 +267,20 @@ void Odometry::ApplyWindowSolve(StageTimes* times) {
 
 void Odometry::SlideWindow() {
   // Observations of keyframes leaving the window go, and so do landmarks left without any;
-  // with refinement on, both are archived for the batch adjustment.
+  // with refinement on, both are archived for the batch adjustment, except landmarks seen by a
+  // single keyframe: they cannot constrain any pose (their point absorbs the residual).
   const int start = std::max(0, static_cast<int>(keyframes_.size()) + 1 - options_.window.size);
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     auto& obs = it->second.observations;
     auto keep = std::stable_partition(obs.begin(), obs.end(),
                                       [&](const Observation& o) { return o.keyframe >= start; });
-    if (options_.refine) {
+    const bool single = it->second.track_length < 2;
+    if (options_.refine && !single) {
       for (auto o = keep; o != obs.end(); ++o) archived_observations_.emplace_back(it->first, *o);
     }
     obs.erase(keep, obs.end());
     if (obs.empty()) {
-      if (options_.refine) archived_points_[it->first] = it->second.p_w;
+      if (options_.refine && !single) archived_points_[it->first] = it->second.p_w;
       it = landmarks_.erase(it);
     } else {
       ++it;
@@ -364,6 +367,7 @@ void Odometry::Finish() {
   for (const auto& [id, o] : archived_observations_) add_observation(id, o);
   for (const auto& [id, p_w] : archived_points_) problem.landmarks.push_back({id, p_w, false});
   for (const auto& [id, lm] : landmarks_) {
+    if (lm.track_length < 2) continue;  // seen by one keyframe: constrains no pose
     for (const Observation& o : lm.observations) add_observation(id, o);
     problem.landmarks.push_back({id, lm.p_w, false});
   }

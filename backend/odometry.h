@@ -72,7 +72,8 @@ class Odometry {
     Eigen::Vector3d p_w;
     cv::Mat descriptor;
     int octave = 0;
-    std::vector<Observation> observations;  // in the window (all of them when refining)
+    std::vector<Observation> observations;  // in the window
+    int track_length = 1;                   // observations ever added (outliers included)
   };
   struct Keyframe {
     int frame_index = 0;
