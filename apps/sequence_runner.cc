@@ -5,11 +5,13 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "core/frame_prefetcher.h"
+#include "core/ordered_prefetcher.h"
 
 namespace stereovo {
 
 namespace {
+// Frames decoded and extracted ahead of the one being tracked, with two threads allowed.
+constexpr int kFramesAhead = 2;
 volatile std::sig_atomic_t g_stop_signal = 0;
 void OnStopSignal(int sig) { g_stop_signal = sig; }
 }  // namespace
@@ -28,25 +30,41 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   const bool tty = ::isatty(STDERR_FILENO);
   const std::string prefix = settings.label.empty() ? "" : settings.label + " ";
   Stopwatch wall;
-  // Decoding the next pair overlaps processing when two threads are allowed; "decode" then
-  // measures the time spent waiting for the pair.
-  FramePrefetcher frames(sequence, settings.first, last, options.frontend.threads > 1);
+  // With two threads allowed, the next pairs are decoded and their features extracted ahead
+  // (on other threads) while the current frame is tracked and the window solved: extraction
+  // depends on the frame alone, so the results are the same. "decode" then measures the time
+  // spent waiting for the next extracted pair.
+  struct Prepared {
+    StereoFrame frame;
+    StereoFeatures features;
+    StageTimes times;
+  };
+  const Frontend& frontend = odometry.frontend();
+  OrderedPrefetcher<Prepared> frames(
+      settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, [&](int index) {
+        Prepared p;
+        p.frame = sequence.Read(static_cast<size_t>(index));
+        p.features = frontend.Extract(p.frame, &p.times);
+        return p;
+      });
   while (!frames.Done()) {
     if (g_stop_signal != 0) {
       result.interrupted_by = g_stop_signal;
       break;
     }
     Stopwatch decode;
-    StereoFrame frame;
+    Prepared prepared;
     try {
-      frame = frames.Next();
+      prepared = frames.Next();
     } catch (const InputError& e) {
       result.failure = e.what();
       break;
     }
+    const StereoFrame& frame = prepared.frame;
     result.times.Add("decode", decode.ElapsedMs());
+    result.times.Merge(prepared.times);
     Stopwatch step;
-    odometry.ProcessFrame(frame, &result.times);
+    odometry.ProcessFeatures(prepared.features, &result.times);
     result.times.Add("frame", step.ElapsedMs() + result.times.samples().at("decode").back());
     result.trajectory.timestamps.push_back(frame.timestamp);
     ++result.frames;

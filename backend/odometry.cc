@@ -289,9 +289,12 @@ void Odometry::SlideWindow() {
 }
 
 FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) {
+  return ProcessFeatures(frontend_.Extract(frame, times), times);
+}
+
+FrameStatus Odometry::ProcessFeatures(const StereoFeatures& features, StageTimes* times) {
   FrameStatus status;
   const int index = static_cast<int>(frames_.size());
-  const StereoFeatures features = frontend_.Extract(frame, times);
   if (pending_window_ && static_cast<size_t>(index) >= pending_window_->apply_at_frame) {
     ApplyWindowSolve(times);
   }

@@ -49,6 +49,10 @@ class Odometry {
   ~Odometry();
 
   FrameStatus ProcessFrame(const StereoFrame& frame, StageTimes* times = nullptr);
+  // The same for a frame whose features were already extracted with frontend().Extract()
+  // (which may run ahead, on other threads: it depends on the frame only).
+  FrameStatus ProcessFeatures(const StereoFeatures& features, StageTimes* times = nullptr);
+  const Frontend& frontend() const { return frontend_; }
   // Ends the run: waits for a window solve still running; with options.refine (ba), the batch
   // bundle adjustment over all keyframes.
   void Finish();

@@ -11,6 +11,13 @@ namespace stereovo {
 class StageTimes {
  public:
   void Add(const std::string& stage, double ms) { samples_[stage].push_back(ms); }
+  // Appends every sample of `other`, stage by stage.
+  void Merge(const StageTimes& other) {
+    for (const auto& [stage, values] : other.samples_) {
+      auto& mine = samples_[stage];
+      mine.insert(mine.end(), values.begin(), values.end());
+    }
+  }
   // Percentile (0..100) of the stage's samples, by linear interpolation; 0 when none.
   double Percentile(const std::string& stage, double pct) const;
   const std::map<std::string, std::vector<double>>& samples() const { return samples_; }
