@@ -184,9 +184,10 @@ void Odometry::OptimizeWindow(StageTimes* times) {
   }
   job->build_ms = watch.ElapsedMs();
   // The solve reads and writes only the job, so it can run on a second thread while the next
-  // frames are tracked against the map as it is. Its result is applied when the next solve is
-  // due (or at Finish()): a fixed point in the frame sequence, so the trajectory is the same,
-  // bit for bit, whether it ran there or inline (frontend.threads 1).
+  // frames are tracked against the map as it is. Its result is applied before tracking frame
+  // apply_at_frame, or when the next solve starts, or at Finish(), whichever comes first: fixed
+  // points in the frame sequence, so the trajectory is the same, bit for bit, whether it ran
+  // there or inline (frontend.threads 1).
   WindowJob* raw = job.get();
   auto solve = [this, raw] {
     Stopwatch solve_watch;
@@ -255,7 +256,11 @@ void Odometry::ApplyWindowSolve(StageTimes* times) {
       if (hit == obs.end()) continue;
       obs.erase(hit);
       ++stats_.outliers_removed;
-      if (obs.empty()) landmarks_.erase(it);
+      if (!obs.empty()) continue;
+      // Observations archived before still need the point in the batch refinement.
+      if (options_.refine && it->second.track_length > 1)
+        archived_points_[it->first] = it->second.p_w;
+      landmarks_.erase(it);
     }
   }
   if (times) {
