@@ -64,7 +64,7 @@ association:
   # retried when the narrow search finds too few matches
   wide_search_radius_px: 60.0
   # below: widen, then match descriptors over the whole image
-  min_guided_matches: 40
+  min_guided_matches: 200
   # Lowe's ratio test
   ratio: 0.8
   # binary descriptors

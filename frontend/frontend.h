@@ -24,7 +24,11 @@ struct AssociationOptions {
   std::string consistency = "both";  // ransac | clique | both
   double search_radius_px = 15.0;    // around the constant-velocity prediction
   double wide_search_radius_px = 60.0;  // retried when the narrow search finds too few
-  int min_guided_matches = 40;          // below: widen, then unguided descriptor matching
+  // Below: widen, then unguided descriptor matching. A prediction 40 px off still finds ~90
+  // coarse matches on the top octaves (the radius scales with 1.2^octave), which gave a pose
+  // ~10 cm / 0.6 deg off with 40; 200 widens then. Unchanged on KITTI 06 and the synthetic
+  // drives, where the narrow search finds more.
+  int min_guided_matches = 200;
   MatcherOptions matcher;
   CliqueOptions clique;
 

@@ -120,9 +120,9 @@ TEST_P(FrontendTrack, RecoversTranslation) {
 
 INSTANTIATE_TEST_SUITE_P(EstimatorsAndMotions, FrontendTrack,
                          // At 0.8 m the narrow search (15 px * 1.2^octave) only reaches
-                         // octaves >= 6; with the default threshold of 40 guided matches
-                         // those ~90 coarse matches are accepted without widening and give a
-                         // ~10 cm / 0.6 deg pose. 200 forces the wide search being tested.
+                         // octaves >= 6; with a threshold of 40 guided matches those ~90
+                         // coarse matches are accepted without widening and give a ~10 cm /
+                         // 0.6 deg pose. 200 (the default) forces the wide search.
                          ::testing::Values(TrackCase{"pnp", 0.2, 40},
                                            TrackCase{"alignment", 0.2, 40},
                                            TrackCase{"pnp", 0.8, 200}),
