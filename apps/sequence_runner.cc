@@ -35,16 +35,17 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   // depends on the frame alone, so the results are the same. "decode" then measures the time
   // spent waiting for the next extracted pair.
   struct Prepared {
-    StereoFrame frame;
-    StereoFeatures features;
+    double timestamp = 0.0;
+    StereoFeatures features;  // the images are not needed after extraction
     StageTimes times;
   };
   const Frontend& frontend = odometry.frontend();
   OrderedPrefetcher<Prepared> frames(
       settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, [&](int index) {
+        const StereoFrame frame = sequence.Read(static_cast<size_t>(index));
         Prepared p;
-        p.frame = sequence.Read(static_cast<size_t>(index));
-        p.features = frontend.Extract(p.frame, &p.times);
+        p.timestamp = frame.timestamp;
+        p.features = frontend.Extract(frame, &p.times);
         return p;
       });
   while (!frames.Done()) {
@@ -60,13 +61,12 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
       result.failure = e.what();
       break;
     }
-    const StereoFrame& frame = prepared.frame;
     result.times.Add("decode", decode.ElapsedMs());
     result.times.Merge(prepared.times);
     Stopwatch step;
     odometry.ProcessFeatures(prepared.features, &result.times);
     result.times.Add("frame", step.ElapsedMs() + result.times.samples().at("decode").back());
-    result.trajectory.timestamps.push_back(frame.timestamp);
+    result.trajectory.timestamps.push_back(prepared.timestamp);
     ++result.frames;
     if (settings.progress) {
       const double fps = result.frames / std::max(1e-9, wall.ElapsedMs() / 1000.0);
