@@ -67,42 +67,51 @@ bool ProjectStereoPoint(const StereoIntrinsics& k, const Eigen::Vector3d& p_c, E
   return true;
 }
 
+namespace {
+
+// The landmark (parameters: q, t, p) moved into the camera and projected into both images,
+// with the Jacobians when `want_jacobians`; false when it is not in front of the camera.
+struct StereoPrediction {
+  Eigen::Vector3d uvu;
+  Eigen::Matrix3d dproj;   // d uvu / d p_c
+  Eigen::Matrix3d dpc_dp;  // d p_c / d p
+  Matrix34d dpc_dq;        // d p_c / d q
+};
+
+bool PredictStereo(const StereoIntrinsics& k, double const* const* parameters, bool want_jacobians,
+                   StereoPrediction* out) {
+  Eigen::Vector3d p_c;
+  TransformPoint(parameters[0], parameters[1], parameters[2], &p_c,
+                 want_jacobians ? &out->dpc_dp : nullptr, want_jacobians ? &out->dpc_dq : nullptr);
+  return ProjectStereoPoint(k, p_c, &out->uvu, want_jacobians ? &out->dproj : nullptr);
+}
+
+}  // namespace
+
 bool StereoReprojectionError::Evaluate(double const* const* parameters, double* residuals,
                                        double** jacobians) const {
-  Eigen::Vector3d p_c;
-  Eigen::Matrix3d dpc_dp;
-  Matrix34d dpc_dq;
   const bool want_jacobians = jacobians != nullptr;
-  TransformPoint(parameters[0], parameters[1], parameters[2], &p_c,
-                 want_jacobians ? &dpc_dp : nullptr, want_jacobians ? &dpc_dq : nullptr);
-  Eigen::Vector3d predicted;
-  Eigen::Matrix3d dproj;
-  if (!ProjectStereoPoint(k_, p_c, &predicted, want_jacobians ? &dproj : nullptr)) return false;
-  Eigen::Map<Eigen::Vector3d>{residuals} = (uvu_ - predicted) * inv_sigma_;
+  StereoPrediction f;
+  if (!PredictStereo(k_, parameters, want_jacobians, &f)) return false;
+  Eigen::Map<Eigen::Vector3d>{residuals} = (uvu_ - f.uvu) * inv_sigma_;
   if (want_jacobians) {
-    const Eigen::Matrix3d dr_dpc = -inv_sigma_ * dproj;
-    ChainPoseAndPoint<3>(dr_dpc, dpc_dq, dpc_dp, jacobians, true);
+    const Eigen::Matrix3d dr_dpc = -inv_sigma_ * f.dproj;
+    ChainPoseAndPoint<3>(dr_dpc, f.dpc_dq, f.dpc_dp, jacobians, true);
   }
   return true;
 }
 
 bool MonoReprojectionError::Evaluate(double const* const* parameters, double* residuals,
                                      double** jacobians) const {
-  Eigen::Vector3d p_c;
-  Eigen::Matrix3d dpc_dp;
-  Matrix34d dpc_dq;
   const bool want_jacobians = jacobians != nullptr;
-  TransformPoint(parameters[0], parameters[1], parameters[2], &p_c,
-                 want_jacobians ? &dpc_dp : nullptr, want_jacobians ? &dpc_dq : nullptr);
-  Eigen::Vector3d predicted;
-  Eigen::Matrix3d dproj;
-  if (!ProjectStereoPoint(k_, p_c, &predicted, want_jacobians ? &dproj : nullptr)) return false;
-  Eigen::Map<Eigen::Vector2d>{residuals} = (uv_ - predicted.head<2>()) * inv_sigma_;
+  StereoPrediction f;
+  if (!PredictStereo(k_, parameters, want_jacobians, &f)) return false;
+  Eigen::Map<Eigen::Vector2d>{residuals} = (uv_ - f.uvu.head<2>()) * inv_sigma_;
   residuals[2] = 0.0;
   if (want_jacobians) {
-    Eigen::Matrix3d dr_dpc = -inv_sigma_ * dproj;
+    Eigen::Matrix3d dr_dpc = -inv_sigma_ * f.dproj;
     dr_dpc.row(2).setZero();
-    ChainPoseAndPoint<3>(dr_dpc, dpc_dq, dpc_dp, jacobians, true);
+    ChainPoseAndPoint<3>(dr_dpc, f.dpc_dq, f.dpc_dp, jacobians, true);
   }
   return true;
 }
