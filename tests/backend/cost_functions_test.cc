@@ -17,18 +17,6 @@ namespace {
 
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-StereoCamera KittiLikeCamera() {
-  StereoCamera cam;
-  cam.fx = 718.856;
-  cam.fy = 718.856;
-  cam.cx = 607.1928;
-  cam.cy = 185.2157;
-  cam.baseline = 0.5372;
-  cam.width = 1241;
-  cam.height = 376;
-  return cam;
-}
-
 // A random pose (q in Eigen order, t) and a world point that lies 2-50 m in front of it.
 struct RandomState {
   Eigen::Vector4d q;
@@ -132,7 +120,7 @@ void ExpectJacobiansMatch(const ceres::CostFunction& analytic, const ceres::Cost
 }
 
 TEST(StereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
-  const StereoCamera cam = KittiLikeCamera();
+  const StereoCamera cam = test::TestCamera();
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 2.0);
   for (int trial = 0; trial < 20; ++trial) {
@@ -147,7 +135,7 @@ TEST(StereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
 }
 
 TEST(MonoReprojectionError, JacobiansMatchNumericAndAutodiff) {
-  const StereoCamera cam = KittiLikeCamera();
+  const StereoCamera cam = test::TestCamera();
   std::mt19937 rng(8);
   for (int trial = 0; trial < 20; ++trial) {
     RandomState s = MakeState(&rng);
@@ -160,7 +148,7 @@ TEST(MonoReprojectionError, JacobiansMatchNumericAndAutodiff) {
 }
 
 TEST(PoseOnlyStereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
-  const StereoCamera cam = KittiLikeCamera();
+  const StereoCamera cam = test::TestCamera();
   std::mt19937 rng(9);
   for (int trial = 0; trial < 20; ++trial) {
     RandomState s = MakeState(&rng);
@@ -173,7 +161,7 @@ TEST(PoseOnlyStereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
 }
 
 TEST(StereoAlignmentError, JacobiansMatchNumericAndAutodiff) {
-  const StereoCamera cam = KittiLikeCamera();
+  const StereoCamera cam = test::TestCamera();
   std::mt19937 rng(10);
   for (int trial = 0; trial < 20; ++trial) {
     RandomState s = MakeState(&rng);
@@ -188,7 +176,7 @@ TEST(StereoAlignmentError, JacobiansMatchNumericAndAutodiff) {
 }
 
 TEST(CostFunctions, ResidualsVanishAtTheTruth) {
-  const StereoCamera cam = KittiLikeCamera();
+  const StereoCamera cam = test::TestCamera();
   std::mt19937 rng(11);
   for (int trial = 0; trial < 10; ++trial) {
     RandomState s = MakeState(&rng);
@@ -213,7 +201,7 @@ TEST(CostFunctions, ResidualsVanishAtTheTruth) {
 }
 
 TEST(CostFunctions, PointBehindTheCameraIsRejectedNotNaN) {
-  const StereoCamera cam = KittiLikeCamera();
+  const StereoCamera cam = test::TestCamera();
   Eigen::Vector4d q(0, 0, 0, 1);
   Eigen::Vector3d t(0, 0, 0);
   Eigen::Vector3d p(1.0, 0.5, -3.0);
@@ -231,7 +219,7 @@ TEST(CostFunctions, PointBehindTheCameraIsRejectedNotNaN) {
 }
 
 TEST(TriangulateStereoObservation, CovarianceFollowsStereoGeometry) {
-  const StereoCamera cam = KittiLikeCamera();
+  const StereoCamera cam = test::TestCamera();
   const double sigma = 0.5;
   const Eigen::Vector3d p_c(2.0, -1.0, 30.0);
   TriangulatedPoint tp;
