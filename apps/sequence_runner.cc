@@ -10,8 +10,11 @@
 namespace stereovo {
 
 namespace {
-// Frames decoded and extracted ahead of the one being tracked, with two threads allowed.
-constexpr int kFramesAhead = 2;
+// With two threads allowed: frames decoded and extracted ahead of the one being tracked, and
+// the threads doing it (each also extracts its right image on a thread of its own). The depth
+// lets extraction run on while tracking waits for a window solve.
+constexpr int kFramesAhead = 6;
+constexpr int kPrefetchWorkers = 2;
 volatile std::sig_atomic_t g_stop_signal = 0;
 void OnStopSignal(int sig) { g_stop_signal = sig; }
 }  // namespace
@@ -41,7 +44,8 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   };
   const Frontend& frontend = odometry.frontend();
   OrderedPrefetcher<Prepared> frames(
-      settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, [&](int index) {
+      settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, kPrefetchWorkers,
+      [&](int index) {
         const StereoFrame frame = sequence.Read(static_cast<size_t>(index));
         Prepared p;
         p.timestamp = frame.timestamp;
