@@ -1,4 +1,6 @@
 // stereovo: one command line with subcommands.
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -59,6 +61,12 @@ std::string OneLine(const char* text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every frame allocates and frees buffers of the same large sizes (images, pyramids, the
+  // window solve's Jacobian, on short-lived threads too). By default glibc maps many of them
+  // afresh and hands freed memory back, so each frame faults its pages in again; keeping
+  // them in the heap cut a ba run's page faults from 28 k to 13 k and its CPU time by 7 %.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // OpenCV would otherwise print its own error banners; the library reports errors itself.
   cv::redirectError([](int, const char*, const char*, const char*, int, void*) { return 0; });
   if (argc < 2) {
