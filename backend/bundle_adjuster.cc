@@ -174,6 +174,9 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // The blocks come from SelectObservations() (finite, in front of the camera) and each is
+  // added once: Ceres's own checks per AddResidualBlock() cost 5 % of a window solve.
+  problem_options.disable_all_safety_checks = true;
   ceres::Problem cp(problem_options);
   for (const ActiveObservation& a : active_) {
     const StereoObservation& o = problem_->observations[a.obs];
