@@ -51,7 +51,8 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
         p.timestamp = frame.timestamp;
         p.features = frontend.Extract(frame, &p.times);
         return p;
-      });
+      },
+      "extract-frames");
   while (!frames.Done()) {
     if (g_stop_signal != 0) {
       result.interrupted_by = g_stop_signal;

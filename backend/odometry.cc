@@ -6,6 +6,7 @@
 
 #include "backend/batch_refiner.h"
 #include "backend/sliding_window_optimizer.h"
+#include "core/thread_attributes.h"
 
 namespace stereovo {
 
@@ -196,7 +197,10 @@ void Odometry::OptimizeWindow(StageTimes* times) {
   };
   pending_window_ = std::move(job);
   if (options_.frontend.threads > 1) {
-    pending_solve_ = std::async(std::launch::async, solve);
+    pending_solve_ = std::async(std::launch::async, [solve] {
+      NameCurrentThread("window-solve");
+      solve();
+    });
   } else {
     solve();
   }
@@ -397,3 +401,4 @@ void Odometry::Finish() {
 }
 
 }  // namespace stereovo
+

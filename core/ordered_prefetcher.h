@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/thread_priority.h"
+#include "core/thread_attributes.h"
 
 namespace stereovo {
 
@@ -28,8 +28,14 @@ namespace stereovo {
 template <typename Item>
 class OrderedPrefetcher {
  public:
-  OrderedPrefetcher(int first, int last, int ahead, int workers, std::function<Item(int)> produce)
-      : next_(first), launched_(first), last_(last), ahead_(ahead), produce_(std::move(produce)) {
+  OrderedPrefetcher(int first, int last, int ahead, int workers, std::function<Item(int)> produce,
+                    const char* worker_name = "prefetch")
+      : next_(first),
+        launched_(first),
+        last_(last),
+        ahead_(ahead),
+        produce_(std::move(produce)),
+        worker_name_(worker_name) {
     if (ahead_ <= 0) return;
     for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this] { Work(); });
   }
@@ -69,6 +75,7 @@ class OrderedPrefetcher {
   };
 
   void Work() {
+    NameCurrentThread(worker_name_);
     LowerCurrentThreadPriority(kWorkerNice);
     while (true) {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -95,6 +102,7 @@ class OrderedPrefetcher {
   const int last_;
   const int ahead_;
   std::function<Item(int)> produce_;
+  const char* worker_name_;
   std::mutex mutex_;
   std::condition_variable ready_cv_;  // an item was stored in ready_
   std::condition_variable space_;     // the caller took an item, or stop_

@@ -5,6 +5,7 @@
 #include <future>
 
 #include "core/config_reader.h"
+#include "core/thread_attributes.h"
 #include "frontend/rigid_alignment.h"
 
 namespace stereovo {
@@ -120,8 +121,10 @@ StereoFeatures Frontend::Extract(const StereoFrame& frame, StageTimes* times) co
   FeatureSet left, right;
   const bool need_right = options_.stereo.method == "sparse";
   if (options_.threads > 1 && need_right) {
-    auto right_job = std::async(std::launch::async,
-                                [&] { return extractor_.Extract(frame.right, CameraSide::kRight); });
+    auto right_job = std::async(std::launch::async, [&] {
+      NameCurrentThread("extract-right");
+      return extractor_.Extract(frame.right, CameraSide::kRight);
+    });
     left = extractor_.Extract(frame.left, CameraSide::kLeft);
     right = right_job.get();
   } else {

@@ -7,4 +7,7 @@ namespace stereovo {
 // scheduling hint: results never depend on it, and a failure is ignored.
 void LowerCurrentThreadPriority(int increment);
 
+// Names the calling thread (at most 15 characters are kept) for top -H, perf and debuggers.
+void NameCurrentThread(const char* name);
+
 }  // namespace stereovo

@@ -1,4 +1,6 @@
-#include "core/thread_priority.h"
+#include "core/thread_attributes.h"
+
+#include <pthread.h>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -13,6 +15,12 @@ void LowerCurrentThreadPriority(int increment) {
   const int current = ::getpriority(PRIO_PROCESS, tid);
   if (current == -1 && errno != 0) return;
   ::setpriority(PRIO_PROCESS, tid, current + increment);
+}
+
+void NameCurrentThread(const char* name) {
+  char truncated[16] = {};
+  for (int i = 0; i < 15 && name[i] != '\0'; ++i) truncated[i] = name[i];
+  ::pthread_setname_np(::pthread_self(), truncated);
 }
 
 }  // namespace stereovo
