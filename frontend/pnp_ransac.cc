@@ -11,19 +11,29 @@ namespace stereovo {
 
 namespace {
 
+// Inliers of T. With `must_beat` >= 0 the count stops, returning -1, as soon as it can no longer
+// exceed `must_beat`: the hypothesis would be rejected anyway.
 int CountInliers(const StereoCamera& cam, const std::vector<Eigen::Vector3d>& p_w,
                  const std::vector<Eigen::Vector2d>& uv, const std::vector<double>& sigma,
-                 double threshold, const Pose& T, std::vector<bool>* inliers) {
+                 double threshold, const Pose& T, std::vector<bool>* inliers, int must_beat = -1) {
   int count = 0;
   const double t2 = threshold * threshold;
   if (inliers) inliers->assign(p_w.size(), false);
-  for (size_t i = 0; i < p_w.size(); ++i) {
+  const int n = static_cast<int>(p_w.size());
+  // Misses allowed before even all remaining points could not lift the count above must_beat.
+  int misses_left = must_beat >= 0 ? n - must_beat - 1 : n;
+  for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = T * p_w[i];
-    if (p.z() <= 1e-3) continue;
-    const Eigen::Vector2d e = cam.Project(p) - uv[i];
-    if (e.squaredNorm() <= t2 * sigma[i] * sigma[i]) {
+    bool in = false;
+    if (p.z() > 1e-3) {
+      const Eigen::Vector2d e = cam.Project(p) - uv[i];
+      in = e.squaredNorm() <= t2 * sigma[i] * sigma[i];
+    }
+    if (in) {
       ++count;
       if (inliers) (*inliers)[i] = true;
+    } else if (--misses_left < 0) {
+      return -1;
     }
   }
   return count;
@@ -43,8 +53,8 @@ PnpResult SolvePnpRansac(const StereoCamera& camera, const std::vector<Eigen::Ve
   int best_count = -1;
   Pose best = Pose::Identity();
   if (prior) {
-    best_count = CountInliers(camera, p_w, uv, sigma, options.reprojection_threshold_px, *prior,
-                              nullptr);
+    best_count =
+        CountInliers(camera, p_w, uv, sigma, options.reprojection_threshold_px, *prior, nullptr);
     best = *prior;
   }
   int needed = options.max_iterations;
@@ -54,8 +64,10 @@ PnpResult SolvePnpRansac(const StereoCamera& camera, const std::vector<Eigen::Ve
   for (; it < needed && it < options.max_iterations; ++it) {
     int idx[3];
     idx[0] = pick(rng);
-    do idx[1] = pick(rng); while (idx[1] == idx[0]);
-    do idx[2] = pick(rng); while (idx[2] == idx[0] || idx[2] == idx[1]);
+    do idx[1] = pick(rng);
+    while (idx[1] == idx[0]);
+    do idx[2] = pick(rng);
+    while (idx[2] == idx[0] || idx[2] == idx[1]);
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d& P = p_w[idx[k]];
       obj[k] = cv::Point3d(P.x(), P.y(), P.z());
@@ -75,11 +87,11 @@ PnpResult SolvePnpRansac(const StereoCamera& camera, const std::vector<Eigen::Ve
       cv::cv2eigen(cv::Mat(Rcv), R);
       Pose T = Pose::Identity();
       T.linear() = R;
-      T.translation() = Eigen::Vector3d(tvecs[s].at<double>(0), tvecs[s].at<double>(1),
-                                        tvecs[s].at<double>(2));
+      T.translation() =
+          Eigen::Vector3d(tvecs[s].at<double>(0), tvecs[s].at<double>(1), tvecs[s].at<double>(2));
       if (!T.matrix().allFinite()) continue;
       const int count = CountInliers(camera, p_w, uv, sigma, options.reprojection_threshold_px, T,
-                                     nullptr);
+                                     nullptr, std::max(best_count, 0));
       if (count > best_count) {
         best_count = count;
         best = T;
@@ -95,8 +107,8 @@ PnpResult SolvePnpRansac(const StereoCamera& camera, const std::vector<Eigen::Ve
   result.iterations = it;
   if (best_count < options.min_inliers) return result;
   result.T_c_w = best;
-  result.num_inliers = CountInliers(camera, p_w, uv, sigma, options.reprojection_threshold_px,
-                                    best, &result.inliers);
+  result.num_inliers = CountInliers(camera, p_w, uv, sigma, options.reprojection_threshold_px, best,
+                                    &result.inliers);
   result.ok = true;
   return result;
 }
