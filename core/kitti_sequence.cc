@@ -1,20 +1,16 @@
 #include "core/kitti_sequence.h"
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
-#include <iterator>
-#include <mutex>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/png_decoder.h"
+#include "core/pnm_decoder.h"
 #include "core/text_parsing.h"
 
 namespace stereovo {
@@ -23,9 +19,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+const char kNoJpeg[] = "JPEG images are not supported; convert the sequence to PNG";
+
+bool IsJpegName(const std::string& name) {
+  const std::string ext = fs::path(name).extension().string();
+  return ext == ".jpg" || ext == ".jpeg";
+}
+
+// JPEG files are listed too, so that a JPEG sequence is rejected with kNoJpeg.
 bool IsImageName(const std::string& name) {
   const std::string ext = fs::path(name).extension().string();
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pgm" || ext == ".ppm";
+  return ext == ".png" || ext == ".pgm" || ext == ".ppm" || IsJpegName(name);
 }
 
 // Lists the images of one folder, sorted, and checks that they are numbered 0, 1, 2, ...
@@ -62,60 +66,6 @@ std::vector<std::string> ListNumberedImages(const fs::path& folder) {
   return paths;
 }
 
-// libpng (inside OpenCV) prints its own "libpng error: ..." line to stderr on a cut-off or
-// corrupt PNG, and OpenCV offers no way to silence it. So the chunk structure is checked first:
-// every chunk complete, every CRC right, IEND reached. Returns "" when the file is sound or not
-// a PNG at all (other formats are left to the decoder), else what is wrong.
-std::string PngDefect(const std::vector<uchar>& b) {
-  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
-  if (b.size() < 8 || std::memcmp(b.data(), kSignature, 8) != 0) return "";
-  // CRC-32 (the PNG/zlib polynomial), slicing by 8: table[k][n] is the CRC of byte n followed
-  // by k zero bytes, so eight input bytes are folded per step.
-  static const std::array<std::array<uint32_t, 256>, 8> kCrcTables = [] {
-    std::array<std::array<uint32_t, 256>, 8> t{};
-    for (uint32_t n = 0; n < 256; ++n) {
-      uint32_t c = n;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[0][n] = c;
-    }
-    for (uint32_t n = 0; n < 256; ++n) {
-      for (int k = 1; k < 8; ++k) t[k][n] = (t[k - 1][n] >> 8) ^ t[0][t[k - 1][n] & 0xFFu];
-    }
-    return t;
-  }();
-  const auto crc32 = [&](size_t from, size_t to) {
-    uint32_t crc = 0xFFFFFFFFu;
-    size_t i = from;
-    for (; i + 8 <= to; i += 8) {
-      const uint32_t lo = crc ^ (uint32_t{b[i]} | uint32_t{b[i + 1]} << 8 |
-                                 uint32_t{b[i + 2]} << 16 | uint32_t{b[i + 3]} << 24);
-      crc = kCrcTables[7][lo & 0xFFu] ^ kCrcTables[6][(lo >> 8) & 0xFFu] ^
-            kCrcTables[5][(lo >> 16) & 0xFFu] ^ kCrcTables[4][lo >> 24] ^ kCrcTables[3][b[i + 4]] ^
-            kCrcTables[2][b[i + 5]] ^ kCrcTables[1][b[i + 6]] ^ kCrcTables[0][b[i + 7]];
-    }
-    for (; i < to; ++i) crc = kCrcTables[0][(crc ^ b[i]) & 0xFFu] ^ (crc >> 8);
-    return crc ^ 0xFFFFFFFFu;
-  };
-  const auto be32 = [&](size_t at) {
-    return (uint32_t{b[at]} << 24) | (uint32_t{b[at + 1]} << 16) | (uint32_t{b[at + 2]} << 8) |
-           uint32_t{b[at + 3]};
-  };
-  size_t pos = 8;
-  while (true) {
-    // A chunk: 4-byte length, 4-byte type, data, 4-byte CRC of type and data.
-    if (b.size() - pos < 12 || be32(pos) > b.size() - pos - 12) {
-      return "truncated PNG (the file ends inside a chunk at byte " + std::to_string(pos) + ")";
-    }
-    const size_t length = be32(pos);
-    if (crc32(pos + 4, pos + 8 + length) != be32(pos + 8 + length)) {
-      return "corrupt PNG (CRC mismatch in the chunk at byte " + std::to_string(pos) + ")";
-    }
-    const bool end = std::memcmp(&b[pos + 4], "IEND", 4) == 0;
-    pos += 12 + length;
-    if (end) return "";
-  }
-}
-
 }  // namespace
 
 std::vector<double> ReadTimes(const std::string& path) {
@@ -138,55 +88,30 @@ std::vector<double> ReadTimes(const std::string& path) {
   return times;
 }
 
-namespace {
-
-// Silences std::cerr while at least one instance exists, on any thread: the first one saves
-// the stream buffer, the last one restores it (several frames may be decoding at once).
-class CerrSilencer {
- public:
-  CerrSilencer() {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (active_++ == 0) saved_ = std::cerr.rdbuf(nullptr);
-  }
-  ~CerrSilencer() {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (--active_ == 0) std::cerr.rdbuf(saved_);
-  }
-  CerrSilencer(const CerrSilencer&) = delete;
-  CerrSilencer& operator=(const CerrSilencer&) = delete;
-
- private:
-  static inline std::mutex mutex_;
-  static inline int active_ = 0;
-  static inline std::streambuf* saved_ = nullptr;
-};
-
-}  // namespace
-
 cv::Mat ReadGrayImage(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) ThrowInputError(path, 0, "image file is missing");
   const uintmax_t size = fs::file_size(path, ec);
   if (ec) ThrowInputError(path, 0, "cannot read image file: " + ec.message());
   if (size == 0) ThrowInputError(path, 0, "image file is empty (0 bytes)");
-  std::vector<uchar> bytes(size);
+  if (IsJpegName(path)) ThrowInputError(path, 0, kNoJpeg);
+  std::vector<uint8_t> bytes(size);
   std::ifstream in(path, std::ios::binary);
   if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
     ThrowInputError(path, 0, "cannot read image file");
   }
-  const std::string defect = PngDefect(bytes);
-  if (!defect.empty()) ThrowInputError(path, 0, "cannot decode image: " + defect);
   cv::Mat img;
-  try {
-    // On bad data OpenCV's decoder prints "imdecode_(''): can't read data: ..." to std::cerr
-    // itself; the failure is reported below as one line instead. The project itself never
-    // writes to std::cerr, so silencing it while any decode runs loses nothing.
-    const CerrSilencer silence_cerr;
-    img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    ThrowInputError(path, 0, "cannot decode image: " + e.err);  // what() ends in a newline
+  std::string why;
+  if (HasPngSignature(bytes.data(), bytes.size())) {
+    img = DecodePng(bytes.data(), bytes.size(), &why);
+  } else if (HasPnmSignature(bytes.data(), bytes.size())) {
+    img = DecodePnm(bytes.data(), bytes.size(), &why);
+  } else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
+    ThrowInputError(path, 0, kNoJpeg);
+  } else {
+    why = "not a PNG, PGM or PPM file";
   }
-  if (img.empty()) ThrowInputError(path, 0, "cannot decode image (corrupt or truncated)");
+  if (img.empty()) ThrowInputError(path, 0, "cannot decode image: " + why);
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 256.0);
   if (img.depth() != CV_8U) ThrowInputError(path, 0, "unsupported pixel depth (need 8 bits)");
   if (img.channels() == 3) {

@@ -1,5 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The tests read and write images with OpenCV's codecs too (fixtures, and the cross-checks of
+# core/png_*.cc and core/inflate.cc against libpng and zlib); the libraries do not link them.
+find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
+find_package(ZLIB REQUIRED)
 
 # One test executable per area; each file in the folder is one component's tests.
 function(stereovo_test_suite name folder)
@@ -9,7 +13,8 @@ function(stereovo_test_suite name folder)
   endif()
   add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE stereovo_backend GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE stereovo_backend opencv_imgcodecs ZLIB::ZLIB GTest::gtest
+                        GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     STEREOVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEREOVO_BINARY="$<TARGET_FILE:stereovo>")

@@ -186,10 +186,19 @@ TEST_F(BadInputTest, CorruptPngInTheMiddle) {
 }
 
 TEST_F(BadInputTest, UndecodableImageInTheMiddle) {
-  // A PGM header with no pixels under a .png name: OpenCV's decoder fails (and would print its
-  // own message to std::cerr).
+  // A PGM header with no pixels under a .png name: the PGM reader finds no pixels.
   test::WriteFile(LeftPath(seq_, 7), "P5\n10 10\n255\n");
   ExpectStopsAt(7, LeftPath(seq_, 7), "cannot decode");
+}
+
+TEST_F(BadInputTest, JpegImageInTheMiddle) {
+  // JPEG is not read (the project has no JPEG decoder): a frame stored as JPEG stops the run.
+  const cv::Mat left = cv::imread(LeftPath(seq_, 3), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(left.empty());
+  const std::string jpeg = seq_ + "/image_0/000003.jpg";
+  ASSERT_TRUE(cv::imwrite(jpeg, left));
+  fs::remove(LeftPath(seq_, 3));
+  ExpectStopsAt(3, jpeg, "JPEG images are not supported; convert the sequence to PNG");
 }
 
 TEST_F(BadInputTest, LeftRightSizeMismatchInFirstPair) {
