@@ -151,3 +151,10 @@ backend:
     num_threads: 1
     min_landmark_depth: 0.1
     max_landmark_depth: 200.0
+
+# `stereovo synth --config FILE` reads synth.* keys instead; `run` rejects them, so they are not
+# listed above. The one about the image files, with its default:
+# synth:
+#   # 0: PNGs stored (no filtering, no compression) | 1-9, all the same: each row filtered and
+#   # Huffman-coded without string matching (about 220 KB per 1241x376 frame)
+#   png_compression: 1

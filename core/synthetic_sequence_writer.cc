@@ -5,10 +5,9 @@
 #include <filesystem>
 #include <thread>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/png_encoder.h"
 #include "core/synthetic_renderer.h"
 #include "core/synthetic_trajectory.h"
 #include "core/synthetic_world.h"
@@ -25,18 +24,9 @@ void MakeDirs(const std::string& dir) {
 }
 
 void WritePng(const std::string& path, const cv::Mat& image, int compression) {
-  bool ok = false;
-  try {
-    // Huffman coding only: the rendered texture and noise leave deflate's string matching
-    // little to find. On a 1241x376 frame at level 1: 8 ms and 224 KB against 21 ms and
-    // 264 KB with the default strategy, and faster to decode (same pixels either way).
-    ok = cv::imwrite(path, image,
-                     {cv::IMWRITE_PNG_COMPRESSION, compression, cv::IMWRITE_PNG_STRATEGY,
-                      cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY});
-  } catch (const cv::Exception& e) {
-    ThrowInputError(path, 0, "cannot write image: " + e.msg);
-  }
-  if (!ok) ThrowInputError(path, 0, "cannot write image");
+  // Huffman coding only (see EncodePng): the rendered texture and noise leave deflate's string
+  // matching little to find.
+  WriteFileAtomically(path, EncodePng(image, compression));
 }
 
 }  // namespace

@@ -1,17 +1,17 @@
 #include "core/trajectory_plot.h"
 
-#include <unistd.h>
-
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/png_encoder.h"
 
 namespace stereovo {
 
@@ -359,24 +359,15 @@ cv::Mat RenderTrajectoryPlot(const std::vector<Pose>& gt, const std::vector<Plot
 }
 
 void WritePlotImage(const std::string& path, const cv::Mat& image) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext.empty()) ThrowInputError(path, 0, "plot file needs an image extension such as .png");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + ext;
-  bool ok = false;
-  try {
-    ok = cv::imwrite(tmp, image);
-  } catch (const cv::Exception& e) {
-    std::remove(tmp.c_str());
-    ThrowInputError(path, 0, "cannot write image (unsupported extension '" + ext + "'?)");
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png") {
+    ThrowInputError(path, 0,
+                    ext.empty() ? "plot file needs the extension .png"
+                                : "plot files are written as PNG: use the extension .png, not '" +
+                                      std::filesystem::path(path).extension().string() + "'");
   }
-  if (!ok) {
-    std::remove(tmp.c_str());
-    ThrowInputError(path, 0, "cannot write image");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    ThrowInputError(path, 0, "cannot rename image into place");
-  }
+  WriteFileAtomically(path, EncodePng(image, 1));
 }
 
 }  // namespace stereovo

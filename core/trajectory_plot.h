@@ -32,8 +32,9 @@ struct TrajectoryPlotOptions {
 cv::Mat RenderTrajectoryPlot(const std::vector<Pose>& gt, const std::vector<PlotSeries>& estimates,
                              const TrajectoryPlotOptions& options);
 
-// Writes the image through a temporary file with the same extension and renames it into place.
-// Throws InputError naming `path` when the extension is unknown or the write fails.
+// Writes the image as a PNG file (EncodePng) through a temporary file renamed into place
+// (WriteFileAtomically). Throws InputError naming `path` when it does not end in .png or the
+// write fails.
 void WritePlotImage(const std::string& path, const cv::Mat& image);
 
 // Colour (BGR) of the i-th estimate: red first, then other distinct colours.

@@ -1,5 +1,6 @@
 // Runs the built `stereovo eval` binary on trajectory files written by the tests.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -129,6 +130,10 @@ TEST_F(EvalCommandTest, WritesValidPlot) {
   EXPECT_EQ(img.cols, 1600);
   EXPECT_EQ(img.rows, 800);
   EXPECT_NE(Eval("--gt " + Gt() + " --est " + Est() + " --plot " + (dir_ / "noext"), &out), 0);
+  // Plots are written as PNG only.
+  EXPECT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --plot " + (dir_ / "plot.jpg"), &out), 2);
+  EXPECT_NE(out.find("use the extension .png, not '.jpg'"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "plot.jpg"));
 }
 
 TEST_F(EvalCommandTest, TooShortClipReportsZeroSegments) {
