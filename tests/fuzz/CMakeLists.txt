@@ -1,4 +1,4 @@
-# libFuzzer targets for the text parsers (STEREOVO_BUILD_FUZZERS=ON, clang only).
+# libFuzzer targets for the text parsers and the PNG decoder (STEREOVO_BUILD_FUZZERS=ON, clang only).
 # The libraries get -fsanitize=fuzzer-no-link so their code is coverage-instrumented too.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "STEREOVO_BUILD_FUZZERS needs clang: configure with CC=clang CXX=clang++")
@@ -11,7 +11,7 @@ foreach(lib stereovo_core stereovo_frontend stereovo_backend)
     -fno-sanitize-recover=undefined)
 endforeach()
 
-foreach(name calib poses times config)
+foreach(name calib poses times config png)
   add_executable(${name}_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzzer.cc)
   target_compile_options(${name}_fuzzer PRIVATE
     -fsanitize=fuzzer,${STEREOVO_FUZZ_SANITIZERS} -fno-omit-frame-pointer

@@ -1,0 +1,60 @@
+// libFuzzer target for the image decoders behind ReadGrayImage: DecodePng, DecodePnm and the
+// zlib decoder. Every input must give an image or an error, never a crash. The PNG decoder
+// also sees a copy of the input with every chunk's CRC recomputed, so that mutated chunk data
+// gets past the CRC check into the header, palette, zlib and filter code.
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/crc32.h"
+#include "core/inflate.h"
+#include "core/png_decoder.h"
+#include "core/pnm_decoder.h"
+
+namespace {
+
+void CheckResult(const cv::Mat& image, const std::string& error) {
+  if (image.empty() == error.empty()) __builtin_trap();  // exactly one of image and error
+  if (!image.empty() &&
+      (image.rows <= 0 || image.cols <= 0 || (image.depth() != CV_8U && image.depth() != CV_16U))) {
+    __builtin_trap();
+  }
+}
+
+// The input with the CRC of every complete chunk recomputed.
+std::vector<uint8_t> WithFixedCrcs(const uint8_t* data, size_t size) {
+  std::vector<uint8_t> b(data, data + size);
+  size_t pos = 8;
+  while (size >= 8 && size - pos >= 12) {
+    const uint32_t length = uint32_t{b[pos]} << 24 | uint32_t{b[pos + 1]} << 16 |
+                            uint32_t{b[pos + 2]} << 8 | b[pos + 3];
+    if (length > size - pos - 12) break;
+    const uint32_t crc = stereovo::Crc32(&b[pos + 4], length + 4);
+    for (int i = 0; i < 4; ++i) b[pos + 8 + length + i] = static_cast<uint8_t>(crc >> (24 - 8 * i));
+    pos += 12 + length;
+  }
+  return b;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  std::string error;
+  cv::Mat image = stereovo::DecodePng(data, size, &error);
+  CheckResult(image, error);
+  const std::vector<uint8_t> fixed = WithFixedCrcs(data, size);
+  image = stereovo::DecodePng(fixed.data(), fixed.size(), &error);
+  CheckResult(image, error);
+  image = stereovo::DecodePnm(data, size, &error);
+  CheckResult(image, error);
+  // The zlib decoder on its own: the first two bytes give the output size.
+  if (size >= 2) {
+    std::vector<uint8_t> out(size_t{data[0]} << 8 | data[1]);
+    stereovo::ZlibInflate(data + 2, size - 2, out.data(), out.size());
+  }
+  return 0;
+}
