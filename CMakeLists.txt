@@ -26,7 +26,12 @@ if(STEREOVO_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+# No imgcodecs: PNG and PGM/PPM files are read and written by core/ itself, which keeps the
+# ~130 shared libraries behind opencv_imgcodecs out of the process start-up. Only the tests and
+# benchmarks link it (tests/CMakeLists.txt), to check the project's codecs against it.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d)
+# flann comes in as a dependency of features2d.
+set(STEREOVO_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
 find_package(Ceres 2.0 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -49,7 +54,7 @@ function(stereovo_library name folder)
 endfunction()
 
 stereovo_library(stereovo_core core)
-target_link_libraries(stereovo_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
+target_link_libraries(stereovo_core PUBLIC Eigen3::Eigen ${STEREOVO_OPENCV_LIBS} Threads::Threads)
 target_include_directories(stereovo_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 stereovo_library(stereovo_frontend frontend)
