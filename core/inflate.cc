@@ -243,7 +243,7 @@ const char* Inflater::StoredBlock() {
   if ((len ^ 0xFFFFu) != nlen) return "stored block length check failed";
   if (in_size - pos - 4 < len) return kTruncated;
   if (static_cast<size_t>(out_end_ - out_) < len) return kOverflow;
-  std::memcpy(out_, p + 4, len);
+  if (len > 0) std::memcpy(out_, p + 4, len);  // out_ may be null for an empty output
   out_ += len;
   Seek(pos + 4 + len);
   return nullptr;
