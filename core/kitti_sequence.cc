@@ -168,6 +168,11 @@ KittiSequence KittiSequence::Open(const std::string& dir) {
   seq.camera_.width = left.cols;
   seq.camera_.height = left.rows;
   seq.camera_.Validate(calib);
+  // Kept for the first Read(0), which most runs start with: decoding it twice would delay the
+  // first frame.
+  seq.first_pair_ = std::make_shared<DecodedPair>();
+  seq.first_pair_->left = left;
+  seq.first_pair_->right = right;
   return seq;
 }
 
@@ -175,8 +180,13 @@ StereoFrame KittiSequence::Read(size_t i) const {
   StereoFrame frame;
   frame.index = static_cast<int>(i);
   frame.timestamp = timestamps_[i];
-  frame.left = ReadGrayImage(left_paths_[i]);
-  frame.right = ReadGrayImage(right_paths_[i]);
+  if (i == 0 && first_pair_) {
+    const std::lock_guard<std::mutex> lock(first_pair_->mutex);
+    frame.left = std::move(first_pair_->left);  // taken once; later reads decode again
+    frame.right = std::move(first_pair_->right);
+  }
+  if (frame.left.empty()) frame.left = ReadGrayImage(left_paths_[i]);
+  if (frame.right.empty()) frame.right = ReadGrayImage(right_paths_[i]);
   for (const auto* p : {&left_paths_[i], &right_paths_[i]}) {
     const cv::Mat& img = (p == &left_paths_[i]) ? frame.left : frame.right;
     if (img.cols != camera_.width || img.rows != camera_.height) {

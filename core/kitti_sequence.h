@@ -1,5 +1,7 @@
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,12 +32,18 @@ class KittiSequence {
   StereoFrame Read(size_t i) const;
 
  private:
+  struct DecodedPair {
+    std::mutex mutex;
+    cv::Mat left, right;
+  };
+
   std::string dir_;
   StereoCamera camera_;
   std::vector<std::string> left_paths_;
   std::vector<std::string> right_paths_;
   std::vector<double> timestamps_;
   bool has_times_file_ = false;
+  std::shared_ptr<DecodedPair> first_pair_;  // decoded by Open(), handed to the first Read(0)
 };
 
 // Reads times.txt: one finite, non-decreasing number a line. Throws InputError with the line.
