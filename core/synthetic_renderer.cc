@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/procedural_texture.h"
 #include "core/synthetic_materials.h"
+#include "core/synthetic_view_bins.h"
 
 namespace stereovo {
 
@@ -19,46 +20,16 @@ namespace {
 constexpr double kTMin = 0.05;
 constexpr double kTMax = 2000.0;
 
-// Pixel rectangle covered by a dynamic primitive (whole image when it is behind the camera).
-struct ScreenRect {
-  double u0, v0, u1, v1;
-};
-
-ScreenRect Project(const ScenePrimitive& p, const StereoCamera& cam, const Pose& T_cam_w) {
-  ScreenRect r{1e300, 1e300, -1e300, -1e300};
-  const double ext = std::max({p.half.x(), p.half.z()}) * 1.5;
-  for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d corner =
-        p.center + Eigen::Vector3d((k & 1) ? ext : -ext, (k & 2) ? p.half.y() : -p.half.y(),
-                                   (k & 4) ? ext : -ext);
-    const Eigen::Vector3d c = T_cam_w * corner;
-    if (c.z() < 0.1) return {-1e300, -1e300, 1e300, 1e300};
-    const Eigen::Vector2d uv = cam.Project(c);
-    r.u0 = std::min(r.u0, uv.x());
-    r.v0 = std::min(r.v0, uv.y());
-    r.u1 = std::max(r.u1, uv.x());
-    r.v1 = std::max(r.v1, uv.y());
-  }
-  r.u0 -= 2;
-  r.v0 -= 2;
-  r.u1 += 2;
-  r.v1 += 2;
-  return r;
-}
-
 // Texture seed of the world's procedural materials.
 uint32_t TextureSeed(const SyntheticWorld& world) {
   return static_cast<uint32_t>(HashU64(world.seed(), 0x74657874ULL));
 }
 
-float ShadeRay(const SyntheticScene& scene, uint32_t seed, const Eigen::Vector3d& o,
-               const Eigen::Vector3d& d, double inv_focal, const ScenePrimitive* dynamic,
-               int dynamic_count) {
+float ShadeRay(const SyntheticScene& scene, const SceneViewBins& bins, uint32_t seed, int u, int v,
+               const Eigen::Vector3d& d, double inv_focal, const ScenePrimitive* dynamic) {
   SurfaceHit hit;
   const double len = d.norm();
-  if (!scene.Trace(o, d, kTMin, kTMax, dynamic, dynamic_count, &hit)) {
-    return BackgroundRadiance(d / len, inv_focal, seed);
-  }
+  if (!bins.Trace(u, v, d, &hit)) return BackgroundRadiance(d / len, inv_focal, seed);
   const double distance = hit.t * len;
   const double cosine = std::max(std::abs(hit.normal.dot(d)) / len, 0.05);
   const double footprint = distance * inv_focal / std::sqrt(cosine);
@@ -70,37 +41,22 @@ float ShadeRay(const SyntheticScene& scene, uint32_t seed, const Eigen::Vector3d
 }
 
 void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose& T_w_cam,
-                const std::vector<ScenePrimitive>& dynamic, const std::vector<ScreenRect>& rects,
-                int thread, int threads, cv::Mat* out) {
+                const std::vector<ScenePrimitive>& dynamic, const SceneViewBins& bins, int thread,
+                int threads, cv::Mat* out) {
   const Eigen::Matrix3d R = T_w_cam.linear();
-  const Eigen::Vector3d o = T_w_cam.translation();
   const Eigen::Vector3d col_x = R.col(0) / cam.fx;
   const double inv_focal = 1.0 / cam.fx;
   const uint32_t seed = TextureSeed(world);
   constexpr int kChunk = 8;
-  std::vector<ScenePrimitive> row_dynamic;
-  std::vector<ScreenRect> row_rects;
   for (int v = 0; v < out->rows; ++v) {
     if ((v / kChunk) % threads != thread) continue;
     // Ray of pixel (u, v): R * ((u - cx) / fx, (v - cy) / fy, 1); its parameter is the depth.
     const Eigen::Vector3d row_base =
         R * Eigen::Vector3d(-cam.cx / cam.fx, (v - cam.cy) / cam.fy, 1.0);
-    row_dynamic.clear();
-    row_rects.clear();
-    double u_lo = 1e300, u_hi = -1e300;
-    for (size_t k = 0; k < dynamic.size(); ++k) {
-      if (v < rects[k].v0 || v > rects[k].v1) continue;
-      row_dynamic.push_back(dynamic[k]);
-      u_lo = std::min(u_lo, rects[k].u0);
-      u_hi = std::max(u_hi, rects[k].u1);
-    }
     float* dst = out->ptr<float>(v);
     for (int u = 0; u < out->cols; ++u) {
       const Eigen::Vector3d d = row_base + u * col_x;
-      const bool with_dynamic = !row_dynamic.empty() && u >= u_lo && u <= u_hi;
-      dst[u] = ShadeRay(world.scene(), seed, o, d, inv_focal,
-                        with_dynamic ? row_dynamic.data() : nullptr,
-                        with_dynamic ? static_cast<int>(row_dynamic.size()) : 0);
+      dst[u] = ShadeRay(world.scene(), bins, seed, u, v, d, inv_focal, dynamic.data());
     }
   }
 }
@@ -173,16 +129,15 @@ cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, 
   }
   cv::Mat out(camera.height, camera.width, CV_32FC1);
   const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
-  const Pose T_cam_w = T_w_cam.inverse();
-  std::vector<ScreenRect> rects;
-  for (const ScenePrimitive& p : dynamic) rects.push_back(Project(p, camera, T_cam_w));
+  const SceneViewBins bins(world.scene(), camera, T_w_cam, dynamic.data(),
+                           static_cast<int>(dynamic.size()), kTMin, kTMax);
   threads = std::max(1, threads);
   std::vector<std::thread> pool;
   for (int k = 1; k < threads; ++k) {
     pool.emplace_back(RenderRows, std::cref(world), std::cref(camera), std::cref(T_w_cam),
-                      std::cref(dynamic), std::cref(rects), k, threads, &out);
+                      std::cref(dynamic), std::cref(bins), k, threads, &out);
   }
-  RenderRows(world, camera, T_w_cam, dynamic, rects, 0, threads, &out);
+  RenderRows(world, camera, T_w_cam, dynamic, bins, 0, threads, &out);
   for (std::thread& t : pool) t.join();
   return out;
 }

@@ -540,22 +540,10 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       const double ya = oy + dy * ta, yb = oy + dy * std::min(tb, best);
       const WalkCell& wc = walk_cells_[cell];
       if (std::max(ya, yb) < wc.top) return true;  // passes above everything here
-      if (ground_enabled_ && std::max(ya, yb) >= wc.ground_top) {
-        const GroundCell& g = ground_[cell];
-        for (int k = 0; k < 2; ++k) {
-          const double* p = g.c[k];
-          const double den = dy - p[1] * d.x() - p[2] * d.z();
-          if (std::abs(den) < 1e-15) continue;
-          const double t = (p[0] + p[1] * o.x() + p[2] * o.z() - oy) / den;
-          if (t <= t_min || t >= best || t < ta - 1e-6 || t > tb + 1e-6) continue;
-          const double fx = (o.x() + t * d.x() - x0_) * inv_cell_ - ix;
-          const double fz = (o.z() + t * d.z() - z0_) * inv_cell_ - iz;
-          if ((k == 0) == (fx >= fz)) {
-            best = t;
-            best_prim = SurfaceHit::kGround;
-            best_dynamic = false;
-          }
-        }
+      if (ground_enabled_ && std::max(ya, yb) >= wc.ground_top &&
+          GroundCellHit(ix, iz, o, d, t_min, ta, tb, &best)) {
+        best_prim = SurfaceHit::kGround;
+        best_dynamic = false;
       }
       const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
       for (uint32_t j = wc.items_begin; j < wc.items_end; ++j) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -125,7 +126,30 @@ class SyntheticScene {
     double c[2][3];
     Eigen::Vector3d normal[2];  // unit (cx, -1, cz) of each triangle
   };
+  friend class SceneViewBins;
   int CellIndex(int ix, int iz) const { return iz * nx_ + ix; }
+  // The ground part of the ray walk's visit of cell (ix, iz), which the ray crosses for t in
+  // [ta, tb]: a triangle of the cell hit at t in (t_min, *best), within 1e-6 of [ta, tb], lowers
+  // *best. Shared by Trace and SceneViewBins, so that both compute the same t.
+  bool GroundCellHit(int ix, int iz, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                     double t_min, double ta, double tb, double* best) const {
+    const GroundCell& g = ground_[CellIndex(ix, iz)];
+    bool found = false;
+    for (int k = 0; k < 2; ++k) {
+      const double* p = g.c[k];
+      const double den = d.y() - p[1] * d.x() - p[2] * d.z();
+      if (std::abs(den) < 1e-15) continue;
+      const double t = (p[0] + p[1] * o.x() + p[2] * o.z() - o.y()) / den;
+      if (t <= t_min || t >= *best || t < ta - 1e-6 || t > tb + 1e-6) continue;
+      const double fx = (o.x() + t * d.x() - x0_) * inv_cell_ - ix;
+      const double fz = (o.z() + t * d.z() - z0_) * inv_cell_ - iz;
+      if ((k == 0) == (fx >= fz)) {
+        *best = t;
+        found = true;
+      }
+    }
+    return found;
+  }
   void BuildGround(const GroundSpec& ground);
   void FillHit(const ScenePrimitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                SurfaceHit* hit) const;
