@@ -74,8 +74,8 @@ float ValueNoise1(double x, uint32_t seed);
 // amplitude. Octaves whose wavelength is below two pixel footprints are dropped (faded out
 // between four and two footprints), so the texture does not alias at distance. Returns roughly
 // [-1.5, 1.5]; 0 on average.
-inline float FilteredFbm(double x, double y, double footprint, double base_wavelength,
-                         int max_octaves, float gain, uint32_t seed) {
+inline float FilteredFbmScalar(double x, double y, double footprint, double base_wavelength,
+                               int max_octaves, float gain, uint32_t seed) {
   // ratio = wavelength / (2 footprints); octaves with ratio <= 1 are dropped, those between 1 and
   // 2 faded in linearly.
   double ratio = base_wavelength / (2.0 * std::max(footprint, 1e-9));
@@ -95,6 +95,15 @@ inline float FilteredFbm(double x, double y, double footprint, double base_wavel
   }
   return sum;
 }
+
+// FilteredFbmScalar, bit for bit; with AVX2 (checked at run time) the noise of up to eight
+// octaves is evaluated at once in vector lanes with the same operations on every value and the
+// sum taken in the same order.
+float FilteredFbm(double x, double y, double footprint, double base_wavelength, int max_octaves,
+                  float gain, uint32_t seed);
+
+// Whether FilteredFbm uses its AVX2 path on this machine.
+bool FilteredFbmUsesAvx2();
 
 // Integral of the pulse train over (-inf, x], up to a constant (for FilteredPulse).
 inline double PulseIntegral(double x, double period, double on) {
