@@ -25,38 +25,54 @@ uint32_t TextureSeed(const SyntheticWorld& world) {
   return static_cast<uint32_t>(HashU64(world.seed(), 0x74657874ULL));
 }
 
-float ShadeRay(const SyntheticScene& scene, const SceneViewBins& bins, uint32_t seed, int u, int v,
-               const Eigen::Vector3d& d, double inv_focal, const ScenePrimitive* dynamic) {
-  SurfaceHit hit;
-  const double len = d.norm();
-  if (!bins.Trace(u, v, d, &hit)) return BackgroundRadiance(d / len, inv_focal, seed);
-  const double distance = hit.t * len;
-  const double cosine = std::max(std::abs(hit.normal.dot(d)) / len, 0.05);
-  const double footprint = distance * inv_focal / std::sqrt(cosine);
-  const ScenePrimitive* prim = nullptr;
-  if (hit.primitive >= 0)
-    prim = hit.dynamic ? &dynamic[hit.primitive] : &scene.primitives()[hit.primitive];
-  const float albedo = SurfaceAlbedo(scene, prim, hit, footprint, seed);
-  return albedo * SunShading(hit.normal);
-}
-
 void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose& T_w_cam,
                 const std::vector<ScenePrimitive>& dynamic, const SceneViewBins& bins, int thread,
                 int threads, cv::Mat* out) {
+  const SyntheticScene& scene = world.scene();
   const Eigen::Matrix3d R = T_w_cam.linear();
   const Eigen::Vector3d col_x = R.col(0) / cam.fx;
   const double inv_focal = 1.0 / cam.fx;
   const uint32_t seed = TextureSeed(world);
   constexpr int kChunk = 8;
+  // A row is done in runs of pixels: all rays traced, then the footprints (independent
+  // divisions and square roots that overlap in the pipeline), then the shading.
+  constexpr int kRun = 64;
+  SurfaceHit hits[kRun];
+  bool seen[kRun];
+  double lens[kRun], footprints[kRun];
   for (int v = 0; v < out->rows; ++v) {
     if ((v / kChunk) % threads != thread) continue;
     // Ray of pixel (u, v): R * ((u - cx) / fx, (v - cy) / fy, 1); its parameter is the depth.
     const Eigen::Vector3d row_base =
         R * Eigen::Vector3d(-cam.cx / cam.fx, (v - cam.cy) / cam.fy, 1.0);
     float* dst = out->ptr<float>(v);
-    for (int u = 0; u < out->cols; ++u) {
-      const Eigen::Vector3d d = row_base + u * col_x;
-      dst[u] = ShadeRay(world.scene(), bins, seed, u, v, d, inv_focal, dynamic.data());
+    for (int u0 = 0; u0 < out->cols; u0 += kRun) {
+      const int n = std::min(kRun, out->cols - u0);
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector3d d = row_base + (u0 + k) * col_x;
+        lens[k] = d.norm();
+        seen[k] = bins.Trace(u0 + k, v, d, &hits[k]);
+      }
+      for (int k = 0; k < n; ++k) {
+        if (!seen[k]) continue;
+        const Eigen::Vector3d d = row_base + (u0 + k) * col_x;
+        const double distance = hits[k].t * lens[k];
+        const double cosine = std::max(std::abs(hits[k].normal.dot(d)) / lens[k], 0.05);
+        footprints[k] = distance * inv_focal / std::sqrt(cosine);
+      }
+      for (int k = 0; k < n; ++k) {
+        if (!seen[k]) {
+          const Eigen::Vector3d d = row_base + (u0 + k) * col_x;
+          dst[u0 + k] = BackgroundRadiance(d / lens[k], inv_focal, seed);
+          continue;
+        }
+        const SurfaceHit& hit = hits[k];
+        const ScenePrimitive* prim = nullptr;
+        if (hit.primitive >= 0) {
+          prim = hit.dynamic ? &dynamic[hit.primitive] : &scene.primitives()[hit.primitive];
+        }
+        dst[u0 + k] = SurfaceAlbedo(scene, prim, hit, footprints[k], seed) * SunShading(hit.normal);
+      }
     }
   }
 }
