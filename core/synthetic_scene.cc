@@ -285,6 +285,7 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   }
 
   // Road segments per cell: those within road_reach of the cell.
+  std::vector<uint32_t> road_start, road_items;
   counts.assign(cells + 1, 0);
   const double reach = options_.road_reach;
   for (int pass = 0; pass < 2; ++pass) {
@@ -303,15 +304,51 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
           if (pass == 0) {
             ++counts[cell + 1];
           } else {
-            road_items_[counts[cell]++] = static_cast<uint32_t>(i);
+            road_items[counts[cell]++] = static_cast<uint32_t>(i);
           }
         }
       }
     }
     if (pass == 0) {
       for (int k = 0; k < cells; ++k) counts[k + 1] += counts[k];
-      road_start_ = counts;
-      road_items_.assign(counts[cells], 0);
+      road_start = counts;
+      road_items.assign(counts[cells], 0);
+    }
+  }
+  // What NearestRoad searches: per sub-cell, the cell's segments (in the same order) that can
+  // be the nearest to a point of it. A segment farther from the whole sub-cell than another
+  // segment is from any of its points (by more than 1e-6 m, far above rounding) is never the
+  // nearest nor tied with it there, so the search finds the same segment.
+  road_sub_base_.assign(cells, kNoRoad);
+  road_sub_start_.assign(1, 0);
+  road_sub_items_.clear();
+  const double sub = c / kRoadSub;
+  for (int cell = 0; cell < cells; ++cell) {
+    if (road_start[cell] == road_start[cell + 1]) continue;
+    road_sub_base_[cell] = static_cast<uint32_t>(road_sub_start_.size() - 1);
+    const int ix = cell % nx_, iz = cell / nx_;
+    for (int sz = 0; sz < kRoadSub; ++sz) {
+      for (int sx = 0; sx < kRoadSub; ++sx) {
+        const Eigen::Vector2d lo(x0_ + ix * c + sx * sub, z0_ + iz * c + sz * sub);
+        const Eigen::Vector2d hi = lo + Eigen::Vector2d(sub, sub);
+        const Eigen::Vector2d corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+        // Upper bound of the distance from any point of the sub-cell to the nearest segment:
+        // the distance to a segment is convex, so its largest value is at a corner.
+        double reach_all = kInf;
+        for (uint32_t j = road_start[cell]; j < road_start[cell + 1]; ++j) {
+          const RoadSegment& s = road_[road_items[j]];
+          double far = 0.0;
+          for (const Eigen::Vector2d& q : corners) far = std::max(far, Dist2ToSegment(q, s.a, s.b));
+          reach_all = std::min(reach_all, std::sqrt(far));
+        }
+        for (uint32_t j = road_start[cell]; j < road_start[cell + 1]; ++j) {
+          const RoadSegment& s = road_[road_items[j]];
+          if (SegmentRectDistance(s.a, s.b, lo, hi) <= reach_all + 1e-6) {
+            road_sub_items_.push_back(road_items[j]);
+          }
+        }
+        road_sub_start_.push_back(static_cast<uint32_t>(road_sub_items_.size()));
+      }
     }
   }
 
@@ -453,15 +490,20 @@ double SyntheticScene::GroundY(double x, double z) const {
 }
 
 bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* arc_length) const {
-  const int ix = static_cast<int>(FastFloor((x - x0_) * inv_cell_));
-  const int iz = static_cast<int>(FastFloor((z - z0_) * inv_cell_));
-  if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_ || road_start_.empty()) return false;
-  const int cell = CellIndex(ix, iz);
+  const double gx = (x - x0_) * inv_cell_, gz = (z - z0_) * inv_cell_;
+  const int ix = static_cast<int>(FastFloor(gx));
+  const int iz = static_cast<int>(FastFloor(gz));
+  if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_ || road_sub_base_.empty()) return false;
+  const uint32_t base = road_sub_base_[CellIndex(ix, iz)];
+  if (base == kNoRoad) return false;
+  const int sx = std::clamp(static_cast<int>((gx - ix) * kRoadSub), 0, kRoadSub - 1);
+  const int sz = std::clamp(static_cast<int>((gz - iz) * kRoadSub), 0, kRoadSub - 1);
+  const uint32_t range = base + sz * kRoadSub + sx;
   double best = kInf;
   const RoadSegment* nearest = nullptr;
   double nearest_u = 0.0;
-  for (uint32_t j = road_start_[cell]; j < road_start_[cell + 1]; ++j) {
-    const RoadSegment& s = road_[road_items_[j]];
+  for (uint32_t j = road_sub_start_[range]; j < road_sub_start_[range + 1]; ++j) {
+    const RoadSegment& s = road_[road_sub_items_[j]];
     const double abx = s.b.x() - s.a.x(), abz = s.b.y() - s.a.y();
     const double px = x - s.a.x(), pz = z - s.a.y();
     const double u = std::clamp((px * abx + pz * abz) * s.inv_length2, 0.0, 1.0);

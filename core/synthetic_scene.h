@@ -165,7 +165,12 @@ class SyntheticScene {
   int nx_ = 0, nz_ = 0;          // cells
   int bnx_ = 0, bnz_ = 0;        // blocks of kBlock x kBlock cells
   static constexpr int kBlock = 8;
-  std::vector<uint32_t> road_start_, road_items_;
+  // Road segments for NearestRoad, per sub-cell (kRoadSub x kRoadSub per cell, x fastest): the
+  // cell's first sub-cell range in road_sub_start_ (kNoRoad: no road near the cell).
+  static constexpr int kRoadSub = 4;
+  static constexpr uint32_t kNoRoad = 0xffffffffU;
+  std::vector<uint32_t> road_sub_base_;
+  std::vector<uint32_t> road_sub_start_, road_sub_items_;
   std::vector<float> block_top_;  // smallest y of anything in the block
   // Per primitive listed in a cell, in cell order, packed for the ray walk (no indirection): the
   // primitive's top (smallest y), x-z centre and squared x-z bounding radius (with a margin,
