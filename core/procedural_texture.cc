@@ -118,7 +118,7 @@ __attribute__((target("avx2"))) inline int InRange(__m256d v) {
   return _mm256_movemask_pd(_mm256_cmp_pd(magnitude, _mm256_set1_pd(1073741824.0), _CMP_LT_OQ));
 }
 
-// Octaves that FilteredFbmScalar evaluates: the k < max_octaves with ratio / 2^k > 1 (the
+// Octaves that FilteredFbmLatticeScalar evaluates: the k < max_octaves with ratio / 2^k > 1 (the
 // halvings are exact), read off the exponent of ratio.
 inline int OctaveCount(double ratio, int max_octaves) {
   if (!(ratio > 1.0)) return 0;
@@ -129,7 +129,7 @@ inline int OctaveCount(double ratio, int max_octaves) {
   return std::min(count, max_octaves);
 }
 
-// The inputs of `n` octaves (at most 8) of FilteredFbmScalar, from octave i0 on: the lattice
+// The inputs of `n` octaves (at most 8) of FilteredFbmLatticeScalar, from octave i0 on: the lattice
 // point and seed of each, and amplitude times weight; advances px, py, amplitude and ratio.
 template <int kMax>
 inline void OctaveInputs(int i0, int n, double* px, double* py, float* amplitude, double* ratio,
@@ -153,14 +153,11 @@ inline void OctaveInputs(int i0, int n, double* px, double* py, float* amplitude
   }
 }
 
-// FilteredFbmScalar with the noise of four or eight octaves at a time (no FMA: the target has
-// none, so every product and sum is rounded as in the scalar code).
-__attribute__((target("avx2"))) float FilteredFbmAvx2(double x, double y, double footprint,
-                                                      double base_wavelength, int max_octaves,
-                                                      float gain, uint32_t seed) {
-  double ratio = base_wavelength / (2.0 * std::max(footprint, 1e-9));
-  const double f = 1.0 / base_wavelength;
-  double px = x * f, py = y * f;
+// FilteredFbmLatticeScalar with the noise of four or eight octaves at a time (no FMA: the target
+// has none, so every product and sum is rounded as in the scalar code).
+__attribute__((target("avx2"))) float FilteredFbmLatticeAvx2(double px, double py, double ratio,
+                                                             int max_octaves, float gain,
+                                                             uint32_t seed) {
   const int octaves = OctaveCount(ratio, max_octaves);
   float sum = 0.0f;
   float amplitude = 1.0f;
@@ -218,21 +215,19 @@ const bool kHaveAvx2 = DetectAvx2();
 
 }  // namespace
 
-float FilteredFbm(double x, double y, double footprint, double base_wavelength, int max_octaves,
-                  float gain, uint32_t seed) {
-  if (kHaveAvx2) {
-    return FilteredFbmAvx2(x, y, footprint, base_wavelength, max_octaves, gain, seed);
-  }
-  return FilteredFbmScalar(x, y, footprint, base_wavelength, max_octaves, gain, seed);
+float FilteredFbmLattice(double px, double py, double ratio, int max_octaves, float gain,
+                         uint32_t seed) {
+  if (kHaveAvx2) return FilteredFbmLatticeAvx2(px, py, ratio, max_octaves, gain, seed);
+  return FilteredFbmLatticeScalar(px, py, ratio, max_octaves, gain, seed);
 }
 
 bool FilteredFbmUsesAvx2() { return kHaveAvx2; }
 
 #else
 
-float FilteredFbm(double x, double y, double footprint, double base_wavelength, int max_octaves,
-                  float gain, uint32_t seed) {
-  return FilteredFbmScalar(x, y, footprint, base_wavelength, max_octaves, gain, seed);
+float FilteredFbmLattice(double px, double py, double ratio, int max_octaves, float gain,
+                         uint32_t seed) {
+  return FilteredFbmLatticeScalar(px, py, ratio, max_octaves, gain, seed);
 }
 
 bool FilteredFbmUsesAvx2() { return false; }

@@ -69,20 +69,13 @@ inline float ValueNoise2(double x, double y, uint32_t seed) {
 // Smooth 1D value noise in [-1, 1] with unit wavelength.
 float ValueNoise1(double x, uint32_t seed);
 
-// Band-limited fractal noise: octaves of ValueNoise2 starting at `base_wavelength` (metres or
-// whatever unit x, y use), each half the wavelength of the previous one and `gain` times its
-// amplitude. Octaves whose wavelength is below two pixel footprints are dropped (faded out
-// between four and two footprints), so the texture does not alias at distance. Returns roughly
-// [-1.5, 1.5]; 0 on average.
-inline float FilteredFbmScalar(double x, double y, double footprint, double base_wavelength,
-                               int max_octaves, float gain, uint32_t seed) {
-  // ratio = wavelength / (2 footprints); octaves with ratio <= 1 are dropped, those between 1 and
-  // 2 faded in linearly.
-  double ratio = base_wavelength / (2.0 * std::max(footprint, 1e-9));
-  const double f = 1.0 / base_wavelength;
-  double px = x * f, py = y * f;  // lattice coordinates of the current octave
+// The octave loop of FilteredFbmScalar below, from the lattice coordinates px, py and the
+// ratio = wavelength / (2 footprints) of the first octave.
+inline float FilteredFbmLatticeScalar(double px, double py, double ratio, int max_octaves,
+                                      float gain, uint32_t seed) {
   float sum = 0.0f;
   float amplitude = 1.0f;
+  // Octaves with ratio <= 1 are dropped, those between 1 and 2 faded in linearly.
   for (int i = 0; i < max_octaves && ratio > 1.0; ++i) {
     const float weight = ratio >= 2.0 ? 1.0f : static_cast<float>(ratio - 1.0);
     sum += amplitude * weight * ValueNoise2(px + 17.31 * i, py - 7.97 * i, seed + 101U * i);
@@ -96,13 +89,34 @@ inline float FilteredFbmScalar(double x, double y, double footprint, double base
   return sum;
 }
 
-// FilteredFbmScalar, bit for bit; with AVX2 (checked at run time) the noise of up to eight
-// octaves is evaluated at once in vector lanes with the same operations on every value and the
-// sum taken in the same order.
-float FilteredFbm(double x, double y, double footprint, double base_wavelength, int max_octaves,
-                  float gain, uint32_t seed);
+// Band-limited fractal noise: octaves of ValueNoise2 starting at `base_wavelength` (metres or
+// whatever unit x, y use), each half the wavelength of the previous one and `gain` times its
+// amplitude. Octaves whose wavelength is below two pixel footprints are dropped (faded out
+// between four and two footprints), so the texture does not alias at distance. Returns roughly
+// [-1.5, 1.5]; 0 on average.
+inline float FilteredFbmScalar(double x, double y, double footprint, double base_wavelength,
+                               int max_octaves, float gain, uint32_t seed) {
+  const double f = 1.0 / base_wavelength;
+  return FilteredFbmLatticeScalar(x * f, y * f, base_wavelength / (2.0 * std::max(footprint, 1e-9)),
+                                  max_octaves, gain, seed);
+}
 
-// Whether FilteredFbm uses its AVX2 path on this machine.
+// FilteredFbmLatticeScalar, bit for bit; with AVX2 (checked at run time) the noise of four or
+// eight octaves is evaluated at once in vector lanes with the same operations on every value
+// and the sum taken in the same order.
+float FilteredFbmLattice(double px, double py, double ratio, int max_octaves, float gain,
+                         uint32_t seed);
+
+// FilteredFbmScalar, bit for bit (the same lattice coordinates and ratio, then
+// FilteredFbmLattice).
+inline float FilteredFbm(double x, double y, double footprint, double base_wavelength,
+                         int max_octaves, float gain, uint32_t seed) {
+  const double f = 1.0 / base_wavelength;  // folds to a constant for a constant wavelength
+  return FilteredFbmLattice(x * f, y * f, base_wavelength / (2.0 * std::max(footprint, 1e-9)),
+                            max_octaves, gain, seed);
+}
+
+// Whether FilteredFbmLattice uses its AVX2 path on this machine.
 bool FilteredFbmUsesAvx2();
 
 // Integral of the pulse train over (-inf, x], up to a constant (for FilteredPulse).
