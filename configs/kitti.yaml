@@ -156,5 +156,5 @@ backend:
 # listed above. The one about the image files, with its default:
 # synth:
 #   # 0: PNGs stored (no filtering, no compression) | 1-9, all the same: each row filtered and
-#   # Huffman-coded without string matching (about 220 KB per 1241x376 frame)
+#   # Huffman-coded with run-length matches only (about 220 KB per 1241x376 frame)
 #   png_compression: 1

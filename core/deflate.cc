@@ -6,6 +6,10 @@
 #include <stdexcept>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/crc32.h"
 
 namespace stereovo {
@@ -211,7 +215,7 @@ struct DynamicHeader {
   }
 };
 
-// Codes data[0, n) with the literal codes and ends the block.
+// Codes data[0, n) with the literal codes.
 void WriteLiterals(const uint8_t* data, size_t n, const uint16_t* codes, const uint8_t* lengths,
                    BitWriter* w) {
   // Three codes of at most 15 bits fit beside the up to 7 pending bits between flushes.
@@ -242,7 +246,6 @@ void WriteLiterals(const uint8_t* data, size_t n, const uint16_t* codes, const u
   w->bits() = bits;
   w->count() = count;
   w->SkipTo(out);
-  w->PutFlush(codes[256], lengths[256]);
 }
 
 void WriteStored(const uint8_t* data, size_t n, bool final_block, BitWriter* w) {
@@ -266,41 +269,217 @@ void WriteStored(const uint8_t* data, size_t n, bool final_block, BitWriter* w) 
 // Bits of data coded as stored blocks, counting the worst-case padding.
 uint64_t StoredBits(size_t n) { return (n / 65535 + 1) * (3 + 7 + 32) + 8 * uint64_t{n}; }
 
-void WriteHuffmanBlock(const uint8_t* data, size_t n, bool final_block, BitWriter* w) {
-  uint32_t freq[286] = {};
-  for (size_t i = 0; i < n; ++i) ++freq[data[i]];
-  freq[256] = 1;
-  uint8_t lengths[286];
-  HuffmanCodeLengths(freq, 286, 15, lengths);
-  const uint8_t dist_lengths[2] = {1, 1};  // no matches; two one-bit codes keep it complete
-  DynamicHeader header;
-  header.Build(lengths, dist_lengths);
-  uint64_t dynamic_bits = 3 + header.bits;
-  uint64_t fixed_bits = 3 + 7;
-  for (int s = 0; s < 256; ++s) {
-    dynamic_bits += uint64_t{freq[s]} * lengths[s];
-    fixed_bits += uint64_t{freq[s]} * (s < 144 ? 8 : 9);
+constexpr uint16_t kLengthBase[29] = {3,  4,  5,  6,   7,   8,   9,   10,  11, 13,
+                                      15, 17, 19, 23,  27,  31,  35,  43,  51, 59,
+                                      67, 83, 99, 115, 131, 163, 195, 227, 258};
+constexpr uint8_t kLengthExtra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                      2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+constexpr int kMinMatch = 3;
+constexpr int kMaxMatch = 258;
+
+// The literal/length symbol (257-285) of a match length, with its extra bits.
+struct LengthCode {
+  uint16_t symbol;
+  uint8_t extra_bits;
+  uint16_t extra;
+};
+
+constexpr std::array<LengthCode, kMaxMatch + 1> MakeLengthCodes() {
+  std::array<LengthCode, kMaxMatch + 1> codes{};
+  for (int s = 0; s < 29; ++s) {
+    for (int e = 0; e < (1 << kLengthExtra[s]); ++e) {
+      // 284 with extra bits 31 would be 258 too, which has its own symbol 285.
+      const int length = kLengthBase[s] + e;
+      if (length < kMaxMatch || s == 28) {
+        codes[length] = {static_cast<uint16_t>(257 + s), kLengthExtra[s], static_cast<uint16_t>(e)};
+      }
+    }
   }
-  dynamic_bits += lengths[256];
-  const uint64_t stored_bits = StoredBits(n);
-  if (stored_bits < dynamic_bits && stored_bits < fixed_bits) {
-    WriteStored(data, n, final_block, w);
+  return codes;
+}
+constexpr std::array<LengthCode, kMaxMatch + 1> kLengthCodes = MakeLengthCodes();
+
+uint64_t Load64(const uint8_t* p) {
+  uint64_t v;
+  std::memcpy(&v, p, 8);
+  return v;
+}
+
+// How many of the bytes p[0, limit) repeat the byte before them, up to the first that does not.
+size_t RunLength(const uint8_t* p, size_t limit) {
+  size_t n = 0;
+  for (; n + 8 <= limit; n += 8) {
+    const uint64_t x = Load64(p + n) ^ Load64(p + n - 1);
+    if (x != 0) return n + (static_cast<size_t>(__builtin_ctzll(x)) >> 3);
+  }
+  while (n < limit && p[n] == p[n - 1]) ++n;
+  return n;
+}
+
+// A match of distance 1: block[start, start + length) repeats the byte before it.
+struct Run {
+  uint32_t start;  // in the block
+  uint32_t length;
+};
+
+// The runs of data[begin, end), found greedily in one scan: at the first position where the next
+// kMinMatch or more bytes repeat the byte before them, as many of them as there are up to
+// kMaxMatch and the end, then on after them. A run may start at `begin`, repeating the last byte
+// of the previous block, but not at data[0].
+void FindRuns(const uint8_t* data, size_t begin, size_t end, std::vector<Run>* runs) {
+  runs->clear();
+  // The run at i, if any; how far to move on.
+  const auto take = [&](size_t i) -> size_t {
+    const size_t length = RunLength(data + i, std::min<size_t>(kMaxMatch, end - i));
+    if (length < kMinMatch) return 1;
+    runs->push_back({static_cast<uint32_t>(i - begin), static_cast<uint32_t>(length)});
+    return length;
+  };
+  size_t i = begin == 0 ? 1 : begin;
+  // Many positions at once, skipping to where three bytes in a row equal their predecessors.
+#if defined(__SSE2__)
+  while (i + 32 <= end) {
+    const __m128i* p = reinterpret_cast<const __m128i*>(data + i);
+    const __m128i* q = reinterpret_cast<const __m128i*>(data + i - 1);
+    const uint32_t lo = static_cast<uint32_t>(
+        _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(p), _mm_loadu_si128(q))));
+    const uint32_t hi = static_cast<uint32_t>(
+        _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(p + 1), _mm_loadu_si128(q + 1))));
+    const uint32_t equal = lo | hi << 16;                          // bit k: byte i + k
+    const uint32_t triples = equal & (equal >> 1) & (equal >> 2);  // positions 0-29 tested
+    if (triples == 0) {
+      i += 30;
+      continue;
+    }
+    i += static_cast<size_t>(__builtin_ctz(triples));
+    i += take(i);
+  }
+#else
+  while (i + 8 <= end) {
+    constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7Full;
+    const uint64_t x = Load64(data + i) ^ Load64(data + i - 1);
+    const uint64_t zero = ~(((x & kLow7) + kLow7) | x | kLow7);  // high bit of each 0 byte
+    const uint64_t triples = zero & (zero >> 8) & (zero >> 16);  // positions 0-5 tested
+    if (triples == 0) {
+      i += 6;
+      continue;
+    }
+    i += static_cast<size_t>(__builtin_ctzll(triples)) >> 3;
+    i += take(i);
+  }
+#endif
+  while (i + kMinMatch <= end) i += take(i);
+}
+
+int FixedLitLenBits(int s) { return s < 144 ? 8 : s < 256 ? 9 : s < 280 ? 7 : 8; }
+
+// The distance code of the dynamic blocks. Every run has distance 1, distance code 0, which
+// gets the one-bit code 0 (in the fixed code five 0 bits); a second one-bit code completes the
+// code, as blocks without runs need too.
+constexpr uint8_t kDistLengths[2] = {1, 1};
+
+// A block's literal/length code fitted to its token frequencies, and the block's size with it
+// and with the fixed codes.
+struct BlockCode {
+  uint8_t lengths[286];
+  DynamicHeader header;
+  uint64_t dynamic_bits = 0;
+  uint64_t fixed_bits = 0;
+
+  // freq: of the literals, the end of block and the length symbols; runs: how many;
+  // extra_bits: their length extra bits.
+  void Fit(const uint32_t* freq, uint64_t runs, uint64_t extra_bits) {
+    HuffmanCodeLengths(freq, 286, 15, lengths);
+    header.Build(lengths, kDistLengths);
+    dynamic_bits = 3 + header.bits + extra_bits + runs * kDistLengths[0];
+    fixed_bits = 3 + extra_bits + runs * 5;
+    for (int s = 0; s < 286; ++s) {
+      dynamic_bits += uint64_t{freq[s]} * lengths[s];
+      fixed_bits += uint64_t{freq[s]} * FixedLitLenBits(s);
+    }
+  }
+};
+
+// Codes block[0, n) as literals and the runs, each its length and distance 1 (dist_bits zero
+// bits: distance code 0), and ends the block.
+void WriteTokens(const uint8_t* block, size_t n, const Run* runs, size_t run_count,
+                 const uint16_t* codes, const uint8_t* lengths, int dist_bits, BitWriter* w) {
+  size_t pos = 0;
+  for (size_t r = 0; r < run_count; ++r) {
+    const Run& run = runs[r];
+    WriteLiterals(block + pos, run.start - pos, codes, lengths, w);
+    // At most 15 + 5 + 5 bits beside the up to 7 pending.
+    const LengthCode& len = kLengthCodes[run.length];
+    w->Put(codes[len.symbol], lengths[len.symbol]);
+    w->Put(len.extra, len.extra_bits);
+    w->PutFlush(0, dist_bits);
+    pos = run.start + run.length;
+  }
+  WriteLiterals(block + pos, n - pos, codes, lengths, w);
+  w->PutFlush(codes[256], lengths[256]);
+}
+
+// Codes data[begin, begin + n) as one block (or stored blocks) in the smallest of: a fitted
+// or the fixed code, each with the runs (when there are any) or only literals, or stored.
+void WriteBlock(const uint8_t* data, size_t begin, size_t n, bool final_block,
+                std::vector<Run>* runs, BitWriter* w) {
+  const uint8_t* block = data + begin;
+  uint32_t freq[286] = {};
+  for (size_t i = 0; i < n; ++i) ++freq[block[i]];
+  freq[256] = 1;
+  BlockCode plain;
+  plain.Fit(freq, 0, 0);
+  FindRuns(data, begin, begin + n, runs);
+  BlockCode matched;
+  if (!runs->empty()) {
+    uint64_t extra_bits = 0;
+    for (const Run& run : *runs) {
+      freq[block[run.start]] -= run.length;
+      const LengthCode& len = kLengthCodes[run.length];
+      ++freq[len.symbol];
+      extra_bits += len.extra_bits;
+    }
+    matched.Fit(freq, runs->size(), extra_bits);
+  }
+  // 0 stored, 1 fixed, 2 dynamic. On a tie: dynamic before fixed before stored, and literals
+  // only before runs.
+  uint64_t best_bits = plain.dynamic_bits;
+  int best = 2;
+  bool use_runs = false;
+  const auto consider = [&](uint64_t bits, int type, bool with_runs) {
+    if (bits < best_bits) {
+      best_bits = bits;
+      best = type;
+      use_runs = with_runs;
+    }
+  };
+  consider(plain.fixed_bits, 1, false);
+  consider(StoredBits(n), 0, false);
+  if (!runs->empty()) {
+    consider(matched.dynamic_bits, 2, true);
+    consider(matched.fixed_bits, 1, true);
+  }
+  if (best == 0) {
+    WriteStored(block, n, final_block, w);
     return;
   }
+  const Run* run_data = use_runs ? runs->data() : nullptr;
+  const size_t run_count = use_runs ? runs->size() : 0;
   uint16_t codes[288];
   w->PutFlush(final_block ? 1u : 0u, 1);
-  if (fixed_bits < dynamic_bits) {
+  if (best == 1) {
     uint8_t fixed[288];
-    for (int s = 0; s < 288; ++s) fixed[s] = s < 144 ? 8 : s < 256 ? 9 : s < 280 ? 7 : 8;
+    for (int s = 0; s < 288; ++s) fixed[s] = static_cast<uint8_t>(FixedLitLenBits(s));
     CanonicalCodes(fixed, 288, codes);
     w->PutFlush(1, 2);
-    WriteLiterals(data, n, codes, fixed, w);
+    WriteTokens(block, n, run_data, run_count, codes, fixed, 5, w);
     return;
   }
-  CanonicalCodes(lengths, 286, codes);
+  const BlockCode& code = use_runs ? matched : plain;
+  CanonicalCodes(code.lengths, 286, codes);
   w->PutFlush(2, 2);
-  header.Write(w);
-  WriteLiterals(data, n, codes, lengths, w);
+  code.header.Write(w);
+  WriteTokens(block, n, run_data, run_count, codes, code.lengths, kDistLengths[0], w);
 }
 
 }  // namespace
@@ -310,9 +489,9 @@ void ZlibCompress(const uint8_t* data, size_t size, int level, std::string* out)
     throw std::invalid_argument("zlib compression level must be within [0, 9], got " +
                                 std::to_string(level));
   }
-  // Every block is written in the smallest of the three forms, so its stored size (two stored
-  // blocks of 5 header bytes and up to one padding byte) bounds it; plus the zlib header, the
-  // Adler-32 and the slack of the 8-byte flushes.
+  // Every block is written in the smallest of its forms, so its stored size (two stored blocks
+  // of 5 header bytes and up to one padding byte) bounds it; plus the zlib header, the Adler-32
+  // and the slack of the 8-byte flushes.
   const size_t blocks = size / kDeflateBlockBytes + 1;
   const size_t bound = size + blocks * 2 * 6 + 2 + 4 + 64;
   const size_t start = out->size();
@@ -324,10 +503,11 @@ void ZlibCompress(const uint8_t* data, size_t size, int level, std::string* out)
   if (level == 0) {
     WriteStored(data, size, true, &w);
   } else {
+    std::vector<Run> runs;
     size_t pos = 0;
     do {
       const size_t n = std::min(size - pos, kDeflateBlockBytes);
-      WriteHuffmanBlock(data + pos, n, pos + n == size, &w);
+      WriteBlock(data, pos, n, pos + n == size, &runs, &w);
       pos += n;
     } while (pos < size);
   }

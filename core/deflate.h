@@ -7,11 +7,16 @@
 namespace stereovo {
 
 // Appends the zlib stream (RFC 1950) of data[0, size) to *out. Level 0 stores the data
-// (stored blocks of up to 65535 bytes). Levels 1-9 all do the same: no string matching
-// (rendered texture and sensor noise leave it little to find), the input cut into blocks of
-// kDeflateBlockBytes, each coded with a Huffman code fitted to its own byte frequencies
-// (length-limited to 15 bits, the code length code to 7) or, when that comes out smaller, the
-// fixed code or a stored block. Throws std::invalid_argument for a level outside [0, 9].
+// (stored blocks of up to 65535 bytes). Levels 1-9 all do the same: the input cut into blocks of
+// kDeflateBlockBytes; in each, one greedy scan takes every run of 3 or more bytes equal to the
+// byte before them (at a block's start, the previous block's last byte) as matches of distance
+// 1, lengths 3-258, like zlib's Z_RLE; there is no other string matching (rendered texture and
+// sensor noise leave it little to find). Each block is coded in the smallest of: a Huffman code
+// fitted to its token frequencies (length-limited to 15 bits, the code length code to 7) or the
+// fixed code, each either with those matches or with literals only, or stored. So a block never
+// comes out bigger than without the runs (then it is the same), only smaller: white plot
+// backgrounds (long runs of zero bytes once filtered) shrink, noisy camera images do not.
+// Deterministic. Throws std::invalid_argument for a level outside [0, 9].
 void ZlibCompress(const uint8_t* data, size_t size, int level, std::string* out);
 
 constexpr size_t kDeflateBlockBytes = 1u << 16;

@@ -20,8 +20,8 @@ struct SyntheticSequenceOptions {
   std::string name = "00";      // sequence folder name (and poses/NAME.txt)
   std::string trajectory_path;  // KITTI pose file to replay; empty: built-in drive
   // synth.png_compression, 0..9: 0 stores the PNGs (no filtering, no compression); 1-9, which
-  // all do the same, filter each row and Huffman-code the result without string matching
-  // (EncodePng; about 220 KB per 1241x376 frame).
+  // all do the same, filter each row and Huffman-code the result with run-length matches only,
+  // which these frames are too noisy to use (EncodePng; about 220 KB per 1241x376 frame).
   int png_compression = 1;
   StereoCamera camera = DefaultCamera();
   SyntheticWorldOptions world;  // world.seed is the seed of everything

@@ -24,8 +24,8 @@ void MakeDirs(const std::string& dir) {
 }
 
 void WritePng(const std::string& path, const cv::Mat& image, int compression) {
-  // Huffman coding only (see EncodePng): the rendered texture and noise leave deflate's string
-  // matching little to find.
+  // Huffman coding with run-length matches only (see EncodePng): the rendered texture and noise
+  // leave deflate's string matching little to find, and the runs too few to be worth coding.
   WriteFileAtomically(path, EncodePng(image, compression));
 }
 

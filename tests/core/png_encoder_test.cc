@@ -1,9 +1,11 @@
 // EncodePng: files that libpng (cv::imdecode) and DecodePng read back to the same pixels, the
-// same filtered rows as libpng's own filter heuristic, and sizes like zlib's Huffman-only mode.
+// same filtered rows as libpng's own filter heuristic, and sizes like zlib's Huffman-only mode
+// for camera images and like its run-length mode for plots.
 #include "core/png_encoder.h"
 
 #include <zlib.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -15,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/png_decoder.h"
+#include "core/trajectory_plot.h"
 #include "png_test_util.h"
 
 namespace stereovo {
@@ -158,6 +161,43 @@ TEST(PngEncoder, AboutAsSmallAsLibpngHuffmanOnly) {
     const double ours = static_cast<double>(Encode(image, 1).size());
     EXPECT_LT(ours, 1.02 * static_cast<double>(buf.size())) << ours << " vs " << buf.size();
   }
+}
+
+// A trajectory plot, mostly white: its filtered rows are mostly runs of zero bytes, which the
+// matches of distance 1 shrink far below Huffman coding only, to about libpng's size with zlib's
+// run-length mode.
+TEST(PngEncoder, PlotsAboutAsSmallAsLibpngRle) {
+  std::vector<Pose> gt, estimate;
+  for (int i = 0; i < 500; ++i) {
+    Pose pose = Pose::Identity();
+    const double a = 0.01 * i;
+    pose.translation() << 80.0 * std::sin(a), 0.0, 60.0 * (1.0 - std::cos(a)) + 0.1 * i;
+    gt.push_back(pose);
+    pose.translation() *= 1.0 + 0.0002 * i;
+    estimate.push_back(pose);
+  }
+  const cv::Mat plot =
+      RenderTrajectoryPlot(gt, {PlotSeries{"estimate", estimate, {}}}, TrajectoryPlotOptions());
+  ASSERT_EQ(plot.type(), CV_8UC3);
+  const std::string png = Encode(plot, 1);
+  const cv::Mat by_libpng =
+      cv::imdecode(std::vector<uchar>(png.begin(), png.end()), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(by_libpng.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(by_libpng, plot, cv::NORM_INF), 0);
+  std::string error;
+  const cv::Mat by_us = DecodePng(reinterpret_cast<const uint8_t*>(png.data()), png.size(), &error);
+  ASSERT_EQ(error, "");
+  EXPECT_EQ(cv::norm(by_us, plot, cv::NORM_INF), 0);
+  const auto libpng_size = [&](int strategy) {
+    std::vector<uchar> buf;
+    EXPECT_TRUE(cv::imencode(".png", plot, buf,
+                             {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, strategy}));
+    return static_cast<double>(buf.size());
+  };
+  const double ours = static_cast<double>(png.size());
+  const double rle = libpng_size(cv::IMWRITE_PNG_STRATEGY_RLE);
+  EXPECT_LT(ours, 1.02 * rle) << ours << " vs " << rle;
+  EXPECT_LT(ours, 0.3 * libpng_size(cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY));
 }
 
 TEST(PngEncoder, RejectsWhatItCannotWrite) {
