@@ -40,29 +40,24 @@ void FeatureOptions::Validate() const {
   if (min_fast_threshold < 1 || min_fast_threshold > fast_threshold) {
     ThrowConfigError("features.min_fast_threshold", "must be in [1, features.fast_threshold]");
   }
-  if (grid_cols < 1 || grid_cols > 100)
-    ThrowConfigError("features.grid_cols", "must be in [1, 100]");
-  if (grid_rows < 1 || grid_rows > 100)
-    ThrowConfigError("features.grid_rows", "must be in [1, 100]");
-  if (border_px < 0 || border_px > 200)
-    ThrowConfigError("features.border_px", "must be in [0, 200]");
+  if (grid_cols < 1 || grid_cols > 100) ThrowConfigError("features.grid_cols", "must be in [1, 100]");
+  if (grid_rows < 1 || grid_rows > 100) ThrowConfigError("features.grid_rows", "must be in [1, 100]");
+  if (border_px < 0 || border_px > 200) ThrowConfigError("features.border_px", "must be in [0, 200]");
   if (overlap_margin_px < 0 || overlap_margin_px > 1000) {
     ThrowConfigError("features.overlap_margin_px", "must be in [0, 1000]");
   }
 }
 
 std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypoints,
-                                          const cv::Size& image_size, int grid_cols, int grid_rows,
-                                          int max_keypoints) {
+                                          const cv::Size& image_size, int grid_cols,
+                                          int grid_rows, int max_keypoints) {
   if (static_cast<int>(keypoints.size()) <= max_keypoints) return keypoints;
   const int cells = grid_cols * grid_rows;
   std::vector<std::vector<int>> cell_members(cells);
   for (int i = 0; i < static_cast<int>(keypoints.size()); ++i) {
     const cv::Point2f& p = keypoints[i].pt;
-    const int cx =
-        std::clamp(static_cast<int>(p.x * grid_cols / image_size.width), 0, grid_cols - 1);
-    const int cy =
-        std::clamp(static_cast<int>(p.y * grid_rows / image_size.height), 0, grid_rows - 1);
+    const int cx = std::clamp(static_cast<int>(p.x * grid_cols / image_size.width), 0, grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(p.y * grid_rows / image_size.height), 0, grid_rows - 1);
     cell_members[cy * grid_cols + cx].push_back(i);
   }
   // Strongest first within each cell; ties broken by index for determinism.
@@ -118,33 +113,16 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(opt
   }
 }
 
-namespace {
-
-// `r` grown by FAST's 3 px circle radius on every side, clipped to the image: FAST then tests
-// exactly the pixels of `r` (and those of the clipped-off border it cannot test anyway).
-cv::Rect PadForFast(const cv::Rect& r, const cv::Size& size) {
-  const int x0 = std::max(0, r.x - 3), y0 = std::max(0, r.y - 3);
-  return {x0, y0, std::min(size.width, r.br().x + 3) - x0,
-          std::min(size.height, r.br().y + 3) - y0};
-}
-
-// Bounds of grid cell `g` of `n` along [start, start + length).
-int CellStart(int start, int length, int g, int n) { return start + g * length / n; }
-
-}  // namespace
-
 std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& image,
                                                               const cv::Rect& roi) const {
-  // FAST on each pyramid level, then again with a lower threshold in the grid cells the first
-  // pass left empty; keypoints carry octave and size so ORB descriptors can be computed on them.
-  // The first pass runs over the whole level at once: per cell it cost 40 % more, and its
-  // non-maximum suppression then also works across cell borders.
+  // FAST on each pyramid level, cell by cell, with a lower threshold where a cell is empty;
+  // keypoints carry octave, size and angle so ORB descriptors can be computed on them.
   std::vector<cv::KeyPoint> all;
   cv::Mat level_img = image;
   double scale = 1.0;
   const int levels = options_.levels;
-  std::vector<std::vector<cv::KeyPoint>> cells;
-  std::vector<cv::KeyPoint> found;
+  const int per_level_cells_x = options_.grid_cols;
+  const int per_level_cells_y = options_.grid_rows;
   for (int level = 0; level < levels; ++level) {
     if (level > 0) {
       scale *= options_.scale_factor;
@@ -155,51 +133,36 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
     const cv::Rect level_roi(cvRound(roi.x / scale), cvRound(roi.y / scale),
                              cvRound(roi.width / scale), cvRound(roi.height / scale));
     if (level_roi.width < 32 || level_roi.height < 32) break;
-    const int cx = std::max(1, options_.grid_cols >> level);
-    const int cy = std::max(1, options_.grid_rows >> (level / 2));
-    // Keypoints of the level, by cell, each cell in FAST's row-major order.
-    cells.assign(static_cast<size_t>(cx) * cy, {});
-    const auto collect = [&](const cv::Rect& area, int threshold, const cv::Rect& keep) {
-      const cv::Rect padded = PadForFast(area, level_img.size());
-      found.clear();
-      cv::FAST(level_img(padded), found, threshold, true);
-      for (cv::KeyPoint& kp : found) {
-        const int x = static_cast<int>(kp.pt.x) + padded.x;
-        const int y = static_cast<int>(kp.pt.y) + padded.y;
-        if (!keep.contains(cv::Point(x, y))) continue;
-        int gx = (x - level_roi.x) * cx / level_roi.width;
-        int gy = (y - level_roi.y) * cy / level_roi.height;
-        while (x >= CellStart(level_roi.x, level_roi.width, gx + 1, cx)) ++gx;
-        while (x < CellStart(level_roi.x, level_roi.width, gx, cx)) --gx;
-        while (y >= CellStart(level_roi.y, level_roi.height, gy + 1, cy)) ++gy;
-        while (y < CellStart(level_roi.y, level_roi.height, gy, cy)) --gy;
-        kp.pt = cv::Point2f(static_cast<float>(x), static_cast<float>(y));
-        cells[static_cast<size_t>(gy) * cx + gx].push_back(kp);
-      }
-    };
-    collect(level_roi, options_.fast_threshold, level_roi);
+    const int cx = std::max(1, per_level_cells_x >> level);
+    const int cy = std::max(1, per_level_cells_y >> (level / 2));
     for (int gy = 0; gy < cy; ++gy) {
       for (int gx = 0; gx < cx; ++gx) {
-        if (!cells[static_cast<size_t>(gy) * cx + gx].empty()) continue;
-        const int x0 = CellStart(level_roi.x, level_roi.width, gx, cx);
-        const int y0 = CellStart(level_roi.y, level_roi.height, gy, cy);
-        const cv::Rect cell(x0, y0, CellStart(level_roi.x, level_roi.width, gx + 1, cx) - x0,
-                            CellStart(level_roi.y, level_roi.height, gy + 1, cy) - y0);
-        collect(cell, options_.min_fast_threshold, cell);
-      }
-    }
-    for (std::vector<cv::KeyPoint>& cell : cells) {
-      for (cv::KeyPoint& kp : cell) {
-        // Pixel centres: level pixel x covers full-resolution [x s, (x + 1) s).
-        kp.pt = cv::Point2f(static_cast<float>((kp.pt.x + 0.5) * scale - 0.5),
-                            static_cast<float>((kp.pt.y + 0.5) * scale - 0.5));
-        // The rounded level ROI can reach ~scale/2 px past the full-resolution ROI (the mask).
-        if (kp.pt.x < roi.x || kp.pt.x >= roi.br().x || kp.pt.y < roi.y || kp.pt.y >= roi.br().y) {
-          continue;
+        const int x0 = level_roi.x + gx * level_roi.width / cx;
+        const int x1 = level_roi.x + (gx + 1) * level_roi.width / cx;
+        const int y0 = level_roi.y + gy * level_roi.height / cy;
+        const int y1 = level_roi.y + (gy + 1) * level_roi.height / cy;
+        // Pad by 3 px so FAST's circle sees the neighbours at the cell border.
+        const cv::Rect cell(std::max(0, x0 - 3), std::max(0, y0 - 3),
+                            std::min(level_img.cols, x1 + 3) - std::max(0, x0 - 3),
+                            std::min(level_img.rows, y1 + 3) - std::max(0, y0 - 3));
+        std::vector<cv::KeyPoint> kps;
+        cv::FAST(level_img(cell), kps, options_.fast_threshold, true);
+        if (kps.empty()) cv::FAST(level_img(cell), kps, options_.min_fast_threshold, true);
+        for (cv::KeyPoint& kp : kps) {
+          const float x = kp.pt.x + static_cast<float>(cell.x);
+          const float y = kp.pt.y + static_cast<float>(cell.y);
+          if (x < x0 || x >= x1 || y < y0 || y >= y1) continue;
+          // Pixel centres: level pixel x covers full-resolution [x s, (x + 1) s).
+          kp.pt = cv::Point2f(static_cast<float>((x + 0.5) * scale - 0.5),
+                              static_cast<float>((y + 0.5) * scale - 0.5));
+          // The rounded level ROI can reach ~scale/2 px past the full-resolution ROI (the mask).
+          if (kp.pt.x < roi.x || kp.pt.x >= roi.br().x || kp.pt.y < roi.y || kp.pt.y >= roi.br().y) {
+            continue;
+          }
+          kp.octave = level;
+          kp.size = static_cast<float>(31.0 * scale);
+          all.push_back(kp);
         }
-        kp.octave = level;
-        kp.size = static_cast<float>(31.0 * scale);
-        all.push_back(kp);
       }
     }
   }
