@@ -8,6 +8,7 @@
 
 #include "apps/args.h"
 #include "apps/commands.h"
+#include "apps/sequence_runner.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/evaluation_json.h"
@@ -122,9 +123,16 @@ JsonValue EstimateJson(const std::string& gt_path, const Estimate& e) {
 }
 
 JsonValue ReportJson(const std::string& gt_path, size_t gt_frames, const EvaluationOptions& options,
-                     const std::vector<Estimate>& estimates) {
+                     const std::vector<Estimate>& estimates,
+                     const std::vector<FrameRange>& interpolated) {
   JsonValue report = EstimateJson(gt_path, estimates.front());
   report.Set("gt_file_frames", gt_frames);
+  // Stretches of the ground truth with a constant rotation rate (see ground_truth_check.h).
+  JsonValue stretches = JsonValue::Array();
+  for (const FrameRange& r : interpolated) {
+    stretches.Append(JsonValue::ArrayOf(std::vector<int>{r.first, r.last}));
+  }
+  report.Set("gt_constant_rate_frames", std::move(stretches));
   report.Set("lengths_m", JsonValue::ArrayOf(options.kitti.lengths_m));
   report.Set("step_frames", options.kitti.step_frames);
   report.Set("kitti_precision",
@@ -164,6 +172,7 @@ int EvalCommand(int argc, char** argv) {
   if (args.Has("plot")) CheckWritable(args.Get("plot"));
 
   const std::vector<Pose> gt = ReadTrajectory(gt_path).poses;
+  const std::vector<FrameRange> interpolated = WarnAboutGroundTruth(gt_path, gt, 0);
   std::vector<Estimate> estimates;
   for (size_t i = 0; i < est_paths.size(); ++i) {
     Estimate e;
@@ -201,7 +210,7 @@ int EvalCommand(int argc, char** argv) {
 
   if (args.Has("json")) {
     WriteFileAtomically(args.Get("json"),
-                        ReportJson(gt_path, gt.size(), options, estimates).Dump());
+                        ReportJson(gt_path, gt.size(), options, estimates, interpolated).Dump());
   }
   if (args.Has("plot")) {
     std::vector<PlotSeries> series;

@@ -99,6 +99,24 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   return result;
 }
 
+std::vector<FrameRange> WarnAboutGroundTruth(const std::string& path, const std::vector<Pose>& gt,
+                                             int first_frame) {
+  std::vector<FrameRange> stretches = FindConstantRateStretches(gt);
+  for (FrameRange& r : stretches) {
+    r.first += first_frame;
+    r.last += first_frame;
+  }
+  if (!stretches.empty()) {
+    std::fprintf(stderr,
+                 "warning: %s: %s: the rotation rate is constant to %.0e rad per frame, which "
+                 "a car's is not (interpolated ground truth?); errors there measure the ground "
+                 "truth as much as the estimate\n",
+                 path.c_str(), FormatFrameRanges(stretches).c_str(),
+                 GroundTruthCheckOptions().max_rate_change_rad);
+  }
+  return stretches;
+}
+
 std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int last) {
   const std::vector<Pose> all = ReadKittiPoses(path);
   if (static_cast<int>(all.size()) < last + 1) {
@@ -106,6 +124,7 @@ std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int l
                      std::to_string(last + 1));
   }
   std::vector<Pose> range(all.begin() + first, all.begin() + last + 1);
+  WarnAboutGroundTruth(path, range, first);
   const Pose inv0 = range.front().inverse();
   for (Pose& p : range) p = inv0 * p;
   return range;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "backend/odometry.h"
+#include "core/ground_truth_check.h"
 #include "core/json_writer.h"
 #include "core/kitti_sequence.h"
 #include "core/stage_timer.h"
@@ -41,6 +42,11 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
 // Ground truth for frames [first, last] of a pose file, re-expressed relative to frame `first`
 // (which is where a run over that range starts). Throws InputError when the file is too short.
 std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int last);
+
+// Warns on stderr about stretches of `gt` (pose 0 = frame first_frame) that look interpolated
+// (FindConstantRateStretches); returns them in frame numbers.
+std::vector<FrameRange> WarnAboutGroundTruth(const std::string& path, const std::vector<Pose>& gt,
+                                             int first_frame);
 
 // Makes SIGINT and SIGTERM request a clean stop of RunOdometry instead of killing the process.
 void InstallStopSignals();

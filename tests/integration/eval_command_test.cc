@@ -1,4 +1,5 @@
 // Runs the built `stereovo eval` binary on trajectory files written by the tests.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -65,6 +66,27 @@ TEST_F(EvalCommandTest, WritesJsonWithAllKeys) {
   }
   EXPECT_EQ(text.find("estimates"), std::string::npos);
   EXPECT_NE(text.find("\"frames\": 300"), std::string::npos) << text;
+}
+
+TEST_F(EvalCommandTest, WarnsAboutInterpolatedGroundTruth) {
+  // The shared clip's ground truth turns at one constant rate over frames 0-11.
+  const std::string gt = test::SharedDataDir() + "/kitti/poses/06.txt";
+  STEREOVO_REQUIRE_SHARED_DATA(gt);
+  std::string out;
+  const std::string json = dir_ / "w.json";
+  ASSERT_EQ(Eval("--gt " + gt + " --est " + gt + " --lengths 10,20 --json " + json, &out), 0)
+      << out;
+  EXPECT_NE(out.find("frames 0-11: the rotation rate is constant"), std::string::npos) << out;
+  const std::string text = ReadAll(json);
+  const size_t key = text.find("\"gt_constant_rate_frames\"");
+  ASSERT_NE(key, std::string::npos) << text;
+  const std::string field = text.substr(key, text.find("\"lengths_m\"", key) - key);
+  EXPECT_NE(field.find("[0, 11]"), std::string::npos) << field;
+  EXPECT_EQ(std::count(field.begin(), field.end(), '['), 2) << field;  // that one stretch only
+  // The smooth synthetic drive of the other tests turns at a constant rate by design: no warning.
+  ASSERT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --lengths 50 --json " + json, &out), 0);
+  EXPECT_EQ(out.find("rotation rate"), std::string::npos) << out;
+  EXPECT_NE(ReadAll(json).find("\"gt_constant_rate_frames\": []"), std::string::npos);
 }
 
 TEST_F(EvalCommandTest, SeveralEstimatesKeepFirstAtTopLevel) {
