@@ -113,6 +113,12 @@ FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(opt
   }
 }
 
+cv::Point2f LevelToImage(float x, float y, const cv::Size& level, const cv::Size& image) {
+  const double sx = static_cast<double>(image.width) / level.width;
+  const double sy = static_cast<double>(image.height) / level.height;
+  return {static_cast<float>((x + 0.5) * sx - 0.5), static_cast<float>((y + 0.5) * sy - 0.5)};
+}
+
 std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& image,
                                                               const cv::Rect& roi) const {
   // FAST on each pyramid level, cell by cell, with a lower threshold where a cell is empty;
@@ -130,8 +136,12 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
                  cv::Size(cvRound(image.cols / scale), cvRound(image.rows / scale)), 0, 0,
                  cv::INTER_LINEAR);
     }
-    const cv::Rect level_roi(cvRound(roi.x / scale), cvRound(roi.y / scale),
-                             cvRound(roi.width / scale), cvRound(roi.height / scale));
+    // The level's own ratios, not `scale`: its size is rounded (up to 0.25 % apart, 1.2 px at
+    // the far edge of a KITTI image on level 6).
+    const double sx = static_cast<double>(image.cols) / level_img.cols;
+    const double sy = static_cast<double>(image.rows) / level_img.rows;
+    const cv::Rect level_roi(cvRound(roi.x / sx), cvRound(roi.y / sy), cvRound(roi.width / sx),
+                             cvRound(roi.height / sy));
     if (level_roi.width < 32 || level_roi.height < 32) break;
     const int cx = std::max(1, per_level_cells_x >> level);
     const int cy = std::max(1, per_level_cells_y >> (level / 2));
@@ -152,9 +162,7 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
           const float x = kp.pt.x + static_cast<float>(cell.x);
           const float y = kp.pt.y + static_cast<float>(cell.y);
           if (x < x0 || x >= x1 || y < y0 || y >= y1) continue;
-          // Pixel centres: level pixel x covers full-resolution [x s, (x + 1) s).
-          kp.pt = cv::Point2f(static_cast<float>((x + 0.5) * scale - 0.5),
-                              static_cast<float>((y + 0.5) * scale - 0.5));
+          kp.pt = LevelToImage(x, y, level_img.size(), image.size());
           // The rounded level ROI can reach ~scale/2 px past the full-resolution ROI (the mask).
           if (kp.pt.x < roi.x || kp.pt.x >= roi.br().x || kp.pt.y < roi.y || kp.pt.y >= roi.br().y) {
             continue;

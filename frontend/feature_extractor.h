@@ -53,6 +53,11 @@ class FeatureExtractor {
   cv::Ptr<cv::Feature2D> describer_;
 };
 
+// Full-resolution position of pixel (x, y) of a pyramid level of size `level` that cv::resize
+// made from an image of size `image`: level pixel x covers [x sx, (x + 1) sx) with the level's
+// own ratio sx = image.width / level.width (not the nominal scale: the level size is rounded).
+cv::Point2f LevelToImage(float x, float y, const cv::Size& level, const cv::Size& image);
+
 // Keeps the strongest keypoints spread over a grid: each cell keeps its best ones, the global
 // quota `max_keypoints` is shared evenly, unused quota goes to the strongest of the rest.
 std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypoints,

@@ -1,10 +1,13 @@
 #include "frontend/feature_extractor.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "synthetic_scene.h"
@@ -239,6 +242,38 @@ TEST(FeatureExtractor, FastOrbUsesPyramidLevels) {
   for (const cv::KeyPoint& kp : f.keypoints) octaves.insert(kp.octave);
   EXPECT_GE(octaves.size(), 3u);
   EXPECT_EQ(*octaves.begin(), 0);
+}
+
+TEST(LevelToImage, MatchesWhereCvResizeSamples) {
+  // cv::resize interpolates a ramp exactly, so each level pixel holds the full-resolution
+  // coordinate it was sampled at. KITTI's image size, whose rounded level sizes make the
+  // nominal 1.2^level ratio wrong by up to 1.2 px at the far edge.
+  const cv::Size image(1226, 370);
+  cv::Mat ramp_x(image, CV_32F), ramp_y(image, CV_32F);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      ramp_x.at<float>(y, x) = static_cast<float>(x);
+      ramp_y.at<float>(y, x) = static_cast<float>(y);
+    }
+  }
+  double scale = 1.0;
+  double worst_nominal = 0.0;
+  for (int level = 1; level < 8; ++level) {
+    scale *= 1.2;
+    const cv::Size size(cvRound(image.width / scale), cvRound(image.height / scale));
+    cv::Mat lx, ly;
+    cv::resize(ramp_x, lx, size, 0, 0, cv::INTER_LINEAR);
+    cv::resize(ramp_y, ly, size, 0, 0, cv::INTER_LINEAR);
+    for (int y = 0; y < size.height; y += 7) {
+      for (int x = 0; x < size.width; x += 5) {
+        const cv::Point2f p = LevelToImage(static_cast<float>(x), static_cast<float>(y), size, image);
+        ASSERT_NEAR(p.x, lx.at<float>(y, x), 2e-3) << "level " << level << " x " << x;
+        ASSERT_NEAR(p.y, ly.at<float>(y, x), 2e-3) << "level " << level << " y " << y;
+        worst_nominal = std::max(worst_nominal, std::abs((x + 0.5) * scale - 0.5 - lx.at<float>(y, x)));
+      }
+    }
+  }
+  EXPECT_GT(worst_nominal, 1.0);  // what the nominal ratio would have got wrong
 }
 
 TEST(FeatureExtractor, TinyImageGivesNoFeatures) {
