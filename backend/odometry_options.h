@@ -45,11 +45,24 @@ struct WindowOptions {
 
 struct OdometryOptions {
   // Deterministic by default: a solver time budget would make results depend on machine load.
-  // The 3D alignment residual is on: on KITTI 06 it lowers the BA ATE from 0.051 to 0.038 m.
+  // The 3D alignment residual is on at half weight. It is whitened by the covariance of the
+  // *measured* point, which pulls landmarks towards the camera under disparity noise and
+  // shrinks the trajectory: on a 150-frame synthetic drive (exact calibration, 1.5 grey-level
+  // noise) the scale error is -0.04 % without it and -0.12 % with weight 1 (+0.01 % without
+  // image noise).
+  // On KITTI 06 that shrink offsets part of the +0.37 % scale that an unbiased estimate shows
+  // against the ground truth there (calibration), so the clip prefers weight 1. Measured, ba,
+  // with the rematch of association.rematch_radius_px (clip ATE over seeds 1-4; 100-frame
+  // synthetic drive seed 7, t_err at 10-40 m, pnp 0.164 %; 1000-frame replay of kitti-gt/00):
+  //   weight 1:   0.035 m; 0.224 % (worse than pnp); t_err 0.185 %, ATE 0.277 m
+  //   weight 0.5: 0.046 m; 0.147 %;                  t_err 0.145 %, ATE 0.237 m
+  //   off:        0.053 m; 0.114 %
   OdometryOptions() {
     optimizer.max_solver_time_s = 0.0;
     optimizer.use_alignment_residual = true;
+    optimizer.alignment_weight = 0.5;
     batch.use_alignment_residual = true;
+    batch.alignment_weight = 0.5;
   }
 
   std::string mode = "ba";  // pnp (frontend only) | ba (with the sliding-window backend)

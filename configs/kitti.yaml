@@ -65,6 +65,9 @@ association:
   wide_search_radius_px: 60.0
   # below: widen, then match descriptors over the whole image
   min_guided_matches: 200
+  # then the map again around its projections with the estimated pose (scaled by 1.2^octave);
+  # kept when its refinement keeps more inliers. 0: off
+  rematch_radius_px: 5.0
   # Lowe's ratio test
   ratio: 0.8
   # binary descriptors
@@ -127,7 +130,7 @@ backend:
   # 3D alignment residual, whitened by the stereo covariance; used only for points within the
   # trusted depth (disparity >= fx / stereo.max_depth_baselines, and >= the value below)
   use_alignment_residual: true
-  alignment_weight: 1.0
+  alignment_weight: 0.5
   alignment_min_disparity_px: 1.0
   chi2_threshold: 7.815       # stereo observations: outlier above (95%, 3 dof)
   chi2_threshold_mono: 5.991  # monocular observations (95%, 2 dof)
@@ -142,7 +145,7 @@ backend:
     loss: huber
     loss_scale: 2.7955
     use_alignment_residual: true
-    alignment_weight: 1.0
+    alignment_weight: 0.5
     alignment_min_disparity_px: 1.0
     chi2_threshold: 7.815
     chi2_threshold_mono: 5.991

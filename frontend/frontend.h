@@ -29,6 +29,11 @@ struct AssociationOptions {
   // ~10 cm / 0.6 deg off with 40; 200 widens then. Unchanged on KITTI 06 and the synthetic
   // drives, where the narrow search finds more.
   int min_guided_matches = 200;
+  // Then a second guided search around the map's projections with the estimated pose, in
+  // px (scaled by 1.2^octave; 0: off). KITTI 06 ba ATE over seeds 1-4: 0.042-0.056 m
+  // without, 0.034-0.035 with (alignment weight 1). Eight fast synthetic drives (every 2nd
+  // or 3rd frame of kitti-gt 00-09, 10 moving cars), geometric-mean ATE: pnp 0.368 -> 0.234 m.
+  double rematch_radius_px = 5.0;
   MatcherOptions matcher;
   CliqueOptions clique;
 

@@ -1,6 +1,7 @@
 #include "frontend/frontend.h"
 
 #include <cmath>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -130,6 +131,35 @@ INSTANTIATE_TEST_SUITE_P(EstimatorsAndMotions, FrontendTrack,
                            return info.param.estimator + "_" +
                                   std::to_string(static_cast<int>(info.param.tx * 100)) + "cm";
                          });
+
+TEST_F(FrontendPlane, RematchWithTheEstimatedPoseRecoversTheMissedMatches) {
+  // The prediction is 0.5 m (25 px) off, beyond the narrow search on the fine octaves; with
+  // only 40 guided matches asked for, the coarse-octave matches are accepted without widening.
+  // The second search around the estimated pose then finds the fine-octave matches too.
+  FrontendOptions with;
+  with.association.min_guided_matches = 40;
+  FrontendOptions without = with;
+  without.association.rematch_radius_px = 0.0;
+  const double tx = 0.5;
+  const Frontend frontend(cam_, with);
+  const StereoFeatures a = frontend.Extract(RenderPlane(cam_, texture_, 0.0, 0));
+  const StereoFeatures b = frontend.Extract(RenderPlane(cam_, texture_, tx, 1));
+  const std::vector<MapPoint> map = MapFromFrame(a);
+  const TrackingResult r = frontend.Track(b, map, Pose::Identity(), 7);
+  const TrackingResult r0 = Frontend(cam_, without).Track(b, map, Pose::Identity(), 7);
+  ASSERT_TRUE(r.ok) << r.failure;
+  ASSERT_TRUE(r0.ok) << r0.failure;
+  auto octaves = [&](const TrackingResult& t) {
+    std::set<int> o;
+    for (const Match& m : t.inlier_matches) o.insert(b.left.keypoints[m.second].octave);
+    return o;
+  };
+  EXPECT_GT(r.inlier_matches.size(), 2 * r0.inlier_matches.size());
+  EXPECT_EQ(*octaves(r).begin(), 0);
+  EXPECT_GT(*octaves(r0).begin(), 0);
+  EXPECT_NEAR(r.T_c_w.translation().x(), -tx, 0.005);
+  EXPECT_LT(test::RotationErrorDeg(r.T_c_w, Pose::Identity()), 0.2);
+}
 
 TEST_F(FrontendPlane, TrackFailsWithoutMap) {
   const Frontend frontend(cam_, FrontendOptions());

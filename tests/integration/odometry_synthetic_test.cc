@@ -15,8 +15,8 @@ namespace {
 
 // A 100-frame drive (about 100 m, one turn) rendered with seed 7: both modes stay accurate and
 // the bundle adjustment beats the frontend alone. Measured with the default configuration
-// (--lengths 10,20,30,40): pnp t_err 0.165 %, ATE 0.040 m; ba t_err 0.131 %, ATE 0.033 m
-// (seed 5: pnp 0.245 % / 0.055 m, ba 0.190 % / 0.046 m).
+// (--lengths 10,20,30,40): pnp t_err 0.164 %, ATE 0.047 m; ba t_err 0.147 %, ATE 0.039 m
+// (seed 5: pnp 0.246 % / 0.055 m, ba 0.123 % / 0.026 m).
 TEST(SyntheticOdometry, BundleAdjustmentBeatsPnpOnExactGroundTruth) {
   test::TempDir dir;
   SyntheticSequenceOptions synth;
