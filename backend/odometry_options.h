@@ -50,8 +50,8 @@ struct OdometryOptions {
   // shrinks the trajectory: on a 150-frame synthetic drive (exact calibration, 1.5 grey-level
   // noise) the scale error is -0.04 % without it and -0.12 % with weight 1 (+0.01 % without
   // image noise).
-  // On KITTI 06 that shrink offsets part of the +0.37 % scale that an unbiased estimate shows
-  // against the ground truth there (calibration), so the clip prefers weight 1. Measured, ba,
+  // On KITTI 06 that shrink offsets part of the +0.3 to +0.4 % scale that pnp and ba without
+  // it show against the ground truth there (calibration), so the clip prefers weight 1. Measured, ba,
   // with the rematch of association.rematch_radius_px (clip ATE over seeds 1-4; 100-frame
   // synthetic drive seed 7, t_err at 10-40 m, pnp 0.164 %; 1000-frame replay of kitti-gt/00):
   //   weight 1:   0.035 m; 0.224 % (worse than pnp); t_err 0.185 %, ATE 0.277 m
