@@ -9,6 +9,7 @@
 
 #include "apps/args.h"
 #include "apps/commands.h"
+#include "apps/sequence_runner.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/evaluation_json.h"
@@ -156,6 +157,7 @@ int BenchmarkCommand(int argc, char** argv) {
       continue;
     }
     const std::vector<Pose> gt = ReadKittiPoses(gt_path);
+    WarnAboutGroundTruth(gt_path, gt, 0);
     const std::vector<Pose> est = ReadKittiPoses(est_path);
     if (gt.size() != est.size()) {
       throw InputError(gt_path + ": has " + std::to_string(gt.size()) + " poses, " + est_path +
