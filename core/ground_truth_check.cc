@@ -32,15 +32,18 @@ std::vector<FrameRange> FindConstantRateStretches(const std::vector<Pose>& gt,
     rate[i] = LogSO3(d.linear());
     step[i] = d.translation().norm();
   }
+  // change[k]: how much the rotation rate changes from motion k to motion k + 1.
+  std::vector<double> change(n - 2);
+  for (int k = 0; k + 1 < n - 1; ++k) change[k] = (rate[k + 1] - rate[k]).norm();
   // A ground truth that is smooth throughout (synthetic, or filtered) has constant rates by
   // design: only stretches that stand out from a jittery rest are flagged.
-  std::vector<double> change;
+  std::vector<double> moving;
   for (int k = 0; k + 1 < n - 1; ++k) {
-    if (step[k] >= options.min_step_m) change.push_back((rate[k + 1] - rate[k]).norm());
+    if (step[k] >= options.min_step_m) moving.push_back(change[k]);
   }
-  if (change.empty()) return out;
-  std::nth_element(change.begin(), change.begin() + change.size() / 2, change.end());
-  if (change[change.size() / 2] < options.min_median_change_factor * options.max_rate_change_rad) {
+  if (moving.empty()) return out;
+  std::nth_element(moving.begin(), moving.begin() + moving.size() / 2, moving.end());
+  if (moving[moving.size() / 2] < options.min_median_change_factor * options.max_rate_change_rad) {
     return out;
   }
   // Motion k and k + 1 alike: poses k .. k + 2 lie on one constant-rate arc.
@@ -52,8 +55,8 @@ std::vector<FrameRange> FindConstantRateStretches(const std::vector<Pose>& gt,
     run_start = -1;
   };
   for (int k = 0; k + 1 < n - 1; ++k) {
-    const bool alike = (rate[k + 1] - rate[k]).norm() <= options.max_rate_change_rad &&
-                       step[k] >= options.min_step_m && step[k + 1] >= options.min_step_m;
+    const bool alike = change[k] <= options.max_rate_change_rad && step[k] >= options.min_step_m &&
+                       step[k + 1] >= options.min_step_m;
     if (alike && run_start < 0) run_start = k;
     if (!alike && run_start >= 0) close_run(k);
   }

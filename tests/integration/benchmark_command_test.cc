@@ -49,6 +49,17 @@ class BenchmarkCommandTest : public ::testing::Test {
   int Stereovo(const std::string& args, std::string* out) {
     return test::RunShell(test::StereovoBinary() + " " + args, out);
   }
+  // The trajectory file of a plain `stereovo run --mode ba` on sequence 90.
+  std::string PlainBaRun90() {
+    std::string log;
+    const std::string out = dir_ / "direct90.txt";
+    EXPECT_EQ(
+        Stereovo("run --quiet --mode ba --sequence " + Root("sequences/90") + " --output " + out,
+                 &log),
+        0)
+        << log;
+    return test::ReadFile(out);
+  }
   std::string Root(const std::string& sub = "") const {
     return sub.empty() ? root_dir_->path() : *root_dir_ / sub;
   }
@@ -92,13 +103,7 @@ TEST_F(BenchmarkCommandTest, RunsEachSequenceAndPoolsTheSegments) {
   const std::vector<Pose> est90 = ReadKittiPoses(results + "/90.txt");
   ASSERT_EQ(est06.size(), 51u);
   ASSERT_EQ(est90.size(), 40u);
-  std::string log;
-  ASSERT_EQ(Stereovo("run --quiet --mode ba --sequence " + Root("sequences/90") + " --output " +
-                         (dir_ / "direct90.txt"),
-                     &log),
-            0)
-      << log;
-  EXPECT_EQ(test::ReadFile(dir_ / "direct90.txt"), test::ReadFile(results + "/90.txt"));
+  EXPECT_EQ(PlainBaRun90(), test::ReadFile(results + "/90.txt"));
   EXPECT_TRUE(fs::is_regular_file(results + "/benchmark.json"));
   EXPECT_TRUE(fs::is_regular_file(results + "/06.json"));  // the run reports
 
@@ -161,13 +166,7 @@ TEST_F(BenchmarkCommandTest, CompareWritesThreeVariantsTableJsonAndPlot) {
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
   // ba is the same trajectory as a plain run in ba mode.
-  std::string log;
-  ASSERT_EQ(Stereovo("run --quiet --mode ba --sequence " + Root("sequences/90") + " --output " +
-                         (dir_ / "direct90.txt"),
-                     &log),
-            0)
-      << log;
-  EXPECT_EQ(test::ReadFile(dir_ / "direct90.txt"), test::ReadFile(cmp + "/ba.txt"));
+  EXPECT_EQ(PlainBaRun90(), test::ReadFile(cmp + "/ba.txt"));
 }
 
 }  // namespace
