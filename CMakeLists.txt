@@ -53,22 +53,45 @@ function(stereovo_library name folder)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-stereovo_library(stereovo_core core)
-target_link_libraries(stereovo_core PUBLIC Eigen3::Eigen ${STEREOVO_OPENCV_LIBS} Threads::Threads)
-target_include_directories(stereovo_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# core/ is one library per concern; stereovo_core gathers the four the odometry stands on.
+# The synthetic world (core/synth) is a library of its own that the odometry libraries never
+# link: only the command line and the tests do.
+stereovo_library(stereovo_util core/util)
+target_link_libraries(stereovo_util PUBLIC Threads::Threads)
+
+stereovo_library(stereovo_geometry core/geometry)
+target_link_libraries(stereovo_geometry PUBLIC stereovo_util Eigen3::Eigen)
+
+stereovo_library(stereovo_io core/io)
+target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS})
+target_include_directories(stereovo_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+stereovo_library(stereovo_eval core/eval)
+target_link_libraries(stereovo_eval PUBLIC stereovo_io)
+
+add_library(stereovo_core INTERFACE)
+add_library(stereovo::stereovo_core ALIAS stereovo_core)
+target_link_libraries(stereovo_core INTERFACE stereovo_util stereovo_geometry stereovo_io
+                      stereovo_eval)
+install(TARGETS stereovo_core EXPORT stereovoTargets)
+
+stereovo_library(stereovo_synth core/synth)
+target_link_libraries(stereovo_synth PUBLIC stereovo_io)
 
 stereovo_library(stereovo_frontend frontend)
-target_link_libraries(stereovo_frontend PUBLIC stereovo_core)
+target_link_libraries(stereovo_frontend PUBLIC stereovo_geometry stereovo_io)
 
 stereovo_library(stereovo_backend backend)
 target_link_libraries(stereovo_backend PUBLIC stereovo_frontend Ceres::ceres)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 add_executable(stereovo ${app_srcs})
-target_link_libraries(stereovo PRIVATE stereovo_backend)
+target_link_libraries(stereovo PRIVATE stereovo_backend stereovo_eval stereovo_synth)
 install(TARGETS stereovo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Installable CMake package: find_package(stereovo) gives stereovo::stereovo_core etc.
+# Installable CMake package: find_package(stereovo) gives stereovo::stereovo_core (util,
+# geometry, io, eval), stereovo::stereovo_synth, stereovo::stereovo_frontend and
+# stereovo::stereovo_backend.
 include(CMakePackageConfigHelpers)
 install(EXPORT stereovoTargets NAMESPACE stereovo:: DESTINATION ${STEREOVO_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/stereovoConfig.cmake.in

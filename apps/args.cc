@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "core/error.h"
-#include "core/text_parsing.h"
+#include "core/io/text_parsing.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 

@@ -10,12 +10,12 @@
 #include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/evaluation_json.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
 #include "backend/odometry_options.h"
+#include "core/eval/evaluation_json.h"
+#include "core/eval/trajectory_metrics.h"
+#include "core/io/atomic_file.h"
+#include "core/io/trajectory_io.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 

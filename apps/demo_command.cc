@@ -6,13 +6,13 @@
 #include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/evaluation_json.h"
-#include "core/synthetic_options.h"
-#include "core/synthetic_sequence_writer.h"
-#include "core/trajectory_metrics.h"
-#include "core/trajectory_plot.h"
+#include "core/eval/evaluation_json.h"
+#include "core/eval/trajectory_metrics.h"
+#include "core/eval/trajectory_plot.h"
+#include "core/io/atomic_file.h"
+#include "core/synth/options.h"
+#include "core/synth/sequence_writer.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 

@@ -9,14 +9,14 @@
 #include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "core/evaluation_json.h"
-#include "core/json_writer.h"
-#include "core/text_parsing.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
-#include "core/trajectory_plot.h"
+#include "core/eval/evaluation_json.h"
+#include "core/eval/json_writer.h"
+#include "core/eval/trajectory_metrics.h"
+#include "core/eval/trajectory_plot.h"
+#include "core/io/atomic_file.h"
+#include "core/io/text_parsing.h"
+#include "core/io/trajectory_io.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 

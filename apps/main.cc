@@ -10,7 +10,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "apps/commands.h"
-#include "core/error.h"
+#include "core/util/error.h"
 
 namespace {
 

@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "core/error.h"
-#include "core/ordered_prefetcher.h"
+#include "core/util/error.h"
+#include "core/util/ordered_prefetcher.h"
 
 namespace stereovo {
 

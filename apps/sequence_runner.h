@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "backend/odometry.h"
-#include "core/ground_truth_check.h"
-#include "core/json_writer.h"
-#include "core/kitti_sequence.h"
-#include "core/stage_timer.h"
-#include "core/trajectory_io.h"
+#include "core/eval/ground_truth_check.h"
+#include "core/eval/json_writer.h"
+#include "core/io/kitti_sequence.h"
+#include "core/io/trajectory_io.h"
+#include "core/util/stage_timer.h"
 
 namespace stereovo {
 

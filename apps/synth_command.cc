@@ -4,9 +4,9 @@
 
 #include "apps/args.h"
 #include "apps/commands.h"
-#include "core/config_reader.h"
-#include "core/error.h"
-#include "core/synthetic_sequence_writer.h"
+#include "core/io/config_reader.h"
+#include "core/synth/sequence_writer.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 

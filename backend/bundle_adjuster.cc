@@ -15,7 +15,7 @@
 
 #include "backend/cost_functions.h"
 #include "backend/robust_loss.h"
-#include "backend/stereo_triangulation.h"
+#include "core/geometry/stereo_triangulation.h"
 
 namespace stereovo {
 namespace {

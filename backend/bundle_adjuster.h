@@ -3,7 +3,7 @@
 #include <string>
 
 #include "backend/window_problem.h"
-#include "core/camera.h"
+#include "core/geometry/camera.h"
 
 namespace stereovo {
 

@@ -5,7 +5,7 @@
 
 #include "backend/bundle_adjuster.h"
 #include "backend/robust_loss.h"
-#include "core/config_reader.h"
+#include "core/io/config_reader.h"
 
 namespace stereovo {
 

@@ -3,7 +3,7 @@
 #include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
 
-#include "core/camera.h"
+#include "core/geometry/camera.h"
 
 namespace stereovo {
 

@@ -6,7 +6,7 @@
 
 #include "backend/batch_refiner.h"
 #include "backend/sliding_window_optimizer.h"
-#include "core/thread_attributes.h"
+#include "core/util/thread_attributes.h"
 
 namespace stereovo {
 

@@ -9,10 +9,10 @@
 #include "backend/odometry_options.h"
 #include "backend/sliding_window_optimizer.h"
 #include "backend/window_problem.h"
-#include "core/camera.h"
-#include "core/se3.h"
-#include "core/stage_timer.h"
-#include "core/stereo_frame.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
+#include "core/io/stereo_frame.h"
+#include "core/util/stage_timer.h"
 #include "frontend/frontend.h"
 
 namespace stereovo {

@@ -1,7 +1,7 @@
 #include "backend/odometry_options.h"
 
-#include "core/config_reader.h"
-#include "core/error.h"
+#include "core/io/config_reader.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 

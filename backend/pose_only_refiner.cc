@@ -7,7 +7,7 @@
 
 #include "backend/cost_functions.h"
 #include "backend/robust_loss.h"
-#include "core/config_reader.h"
+#include "core/io/config_reader.h"
 
 namespace stereovo {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "core/camera.h"
-#include "core/se3.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
 
 namespace stereovo {
 

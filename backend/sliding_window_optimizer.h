@@ -4,7 +4,7 @@
 
 #include "backend/bundle_adjuster.h"
 #include "backend/window_problem.h"
-#include "core/camera.h"
+#include "core/geometry/camera.h"
 
 namespace stereovo {
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "core/se3.h"
+#include "core/geometry/se3.h"
 
 namespace stereovo {
 

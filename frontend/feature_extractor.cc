@@ -6,7 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "core/config_reader.h"
+#include "core/io/config_reader.h"
 
 namespace stereovo {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <future>
 
-#include "core/config_reader.h"
-#include "core/thread_attributes.h"
+#include "core/io/config_reader.h"
+#include "core/util/thread_attributes.h"
 #include "frontend/rigid_alignment.h"
 
 namespace stereovo {

@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/se3.h"
-#include "core/stage_timer.h"
-#include "core/stereo_frame.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
+#include "core/io/stereo_frame.h"
+#include "core/util/stage_timer.h"
 #include "frontend/correspondence_graph.h"
 #include "frontend/feature_extractor.h"
 #include "frontend/map_matcher.h"

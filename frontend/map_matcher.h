@@ -3,8 +3,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/se3.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
 #include "frontend/map_point.h"
 #include "frontend/stereo_matcher.h"
 

@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "core/camera.h"
-#include "core/se3.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
 
 namespace stereovo {
 

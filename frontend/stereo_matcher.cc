@@ -8,7 +8,7 @@
 #include <opencv2/core/hal/hal.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/config_reader.h"
+#include "core/io/config_reader.h"
 
 namespace stereovo {
 

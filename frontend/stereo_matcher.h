@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "core/camera.h"
+#include "core/geometry/camera.h"
 #include "frontend/feature_extractor.h"
 
 namespace stereovo {

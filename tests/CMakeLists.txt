@@ -5,15 +5,17 @@ include(GoogleTest)
 find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
 find_package(ZLIB REQUIRED)
 
-# One test executable per area; each file in the folder is one component's tests.
+# One test executable per area; each file below the folder is one component's tests, in
+# sub-folders that mirror the sources (tests/core/io/kitti_sequence_test.cc tests
+# core/io/kitti_sequence.cc).
 function(stereovo_test_suite name folder)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
   if(NOT srcs)
     return()
   endif()
   add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE stereovo_backend opencv_imgcodecs ZLIB::ZLIB GTest::gtest
+  target_link_libraries(${name} PRIVATE stereovo_backend stereovo_eval stereovo_synth opencv_imgcodecs ZLIB::ZLIB GTest::gtest
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     STEREOVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -5,8 +5,8 @@
 #include "backend/batch_refiner.h"
 #include "backend/pose_only_refiner.h"
 #include "backend/sliding_window_optimizer.h"
-#include "core/config_reader.h"
-#include "core/error.h"
+#include "core/io/config_reader.h"
+#include "core/util/error.h"
 #include "test_support.h"
 
 namespace stereovo {

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "backend/autodiff_cost_functors.h"
-#include "backend/stereo_triangulation.h"
+#include "core/geometry/stereo_triangulation.h"
 #include "synthetic_scene.h"
 
 namespace stereovo {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/se3.h"
+#include "core/geometry/se3.h"
 
 namespace stereovo::test {
 namespace {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "backend/window_problem.h"
-#include "core/camera.h"
+#include "core/geometry/camera.h"
 
 namespace stereovo::test {
 

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/se3.h"
+#include "core/geometry/se3.h"
 
 namespace stereovo {
 namespace {

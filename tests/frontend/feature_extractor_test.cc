@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "core/error.h"
+#include "core/util/error.h"
 #include "synthetic_scene.h"
 
 namespace stereovo {

@@ -10,8 +10,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/camera.h"
-#include "core/se3.h"
+#include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
 
 namespace stereovo::test {
 

@@ -5,7 +5,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(STEREOVO_FUZZ_SANITIZERS address,undefined)
-foreach(lib stereovo_core stereovo_frontend stereovo_backend)
+foreach(lib stereovo_util stereovo_geometry stereovo_io stereovo_eval stereovo_synth stereovo_frontend stereovo_backend)
   target_compile_options(${lib} PRIVATE
     -fsanitize=fuzzer-no-link,${STEREOVO_FUZZ_SANITIZERS} -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
@@ -17,5 +17,5 @@ foreach(name calib poses times config png)
     -fsanitize=fuzzer,${STEREOVO_FUZZ_SANITIZERS} -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,${STEREOVO_FUZZ_SANITIZERS})
-  target_link_libraries(${name}_fuzzer PRIVATE stereovo_backend)
+  target_link_libraries(${name}_fuzzer PRIVATE stereovo_backend stereovo_eval)
 endforeach()

@@ -3,7 +3,7 @@
 #include <cstdint>
 
 #include "backend/odometry_options.h"
-#include "core/error.h"
+#include "core/util/error.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -10,10 +10,10 @@
 
 #include <opencv2/core.hpp>
 
-#include "core/crc32.h"
-#include "core/inflate.h"
-#include "core/png_decoder.h"
-#include "core/pnm_decoder.h"
+#include "core/io/crc32.h"
+#include "core/io/inflate.h"
+#include "core/io/png_decoder.h"
+#include "core/io/pnm_decoder.h"
 
 namespace {
 

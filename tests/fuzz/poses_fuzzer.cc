@@ -3,8 +3,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/error.h"
-#include "core/trajectory_io.h"
+#include "core/io/trajectory_io.h"
+#include "core/util/error.h"
 #include "fuzz_support.h"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/trajectory_io.h"
+#include "core/io/trajectory_io.h"
 #include "test_support.h"
 
 namespace stereovo {

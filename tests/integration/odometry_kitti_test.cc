@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "core/eval/trajectory_metrics.h"
+#include "core/io/trajectory_io.h"
 #include "test_support.h"
 
 namespace stereovo {

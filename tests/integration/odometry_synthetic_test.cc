@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include "core/synthetic_options.h"
-#include "core/synthetic_sequence_writer.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "core/eval/trajectory_metrics.h"
+#include "core/io/trajectory_io.h"
+#include "core/synth/options.h"
+#include "core/synth/sequence_writer.h"
 #include "test_support.h"
 
 namespace stereovo {

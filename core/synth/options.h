@@ -1,0 +1,41 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/geometry/camera.h"
+#include "core/synth/renderer.h"
+#include "core/synth/trajectory.h"
+#include "core/synth/world.h"
+
+namespace stereovo {
+
+class ConfigReader;
+
+// Everything that defines a synthetic sequence. Same options (and seed) => bit-identical output.
+struct SyntheticSequenceOptions {
+  static constexpr int kDefaultFrames = 300;
+  // Frames to render; -1: kDefaultFrames, or the whole trajectory file when one is given.
+  int frames = -1;
+  std::string name = "00";      // sequence folder name (and poses/NAME.txt)
+  std::string trajectory_path;  // KITTI pose file to replay; empty: built-in drive
+  // synth.png_compression, 0..9: 0 stores the PNGs (no filtering, no compression); 1-9, which
+  // all do the same, filter each row and Huffman-code the result with run-length matches only,
+  // which these frames are too noisy to use (EncodePng; about 220 KB per 1241x376 frame).
+  int png_compression = 1;
+  StereoCamera camera = DefaultCamera();
+  SyntheticWorldOptions world;  // world.seed is the seed of everything
+  SyntheticImageOptions image;
+  SyntheticTrajectoryOptions trajectory;
+
+  // KITTI 00-like: 1241x376, f = 718.856, principal point (607.1928, 185.2157), b = 0.54 m.
+  static StereoCamera DefaultCamera();
+  // Throws InputError naming the key of the bad field.
+  void Validate() const;
+};
+
+// Reads the synth.* keys (synth.width, synth.fx, synth.baseline, synth.noise_sigma,
+// synth.moving_objects, ...) over the defaults in *options.
+void ReadSyntheticOptions(ConfigReader* config, SyntheticSequenceOptions* options);
+
+}  // namespace stereovo

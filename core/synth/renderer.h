@@ -1,0 +1,48 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
+#include "core/synth/world.h"
+
+namespace stereovo {
+
+// Sensor effects applied to the rendered radiance. Noise and exposure are drawn from hashes of
+// (world seed, frame index, camera, pixel), so a frame renders the same whatever the order of
+// frames or the number of threads.
+struct SyntheticImageOptions {
+  double noise_sigma = 1.5;       // Gaussian pixel noise, grey levels (synth.noise_sigma)
+  double exposure_jitter = 0.03;  // smooth per-frame gain drift amplitude (synth.exposure_jitter)
+  double gain_mismatch = 0.02;    // right / left gain difference (synth.gain_mismatch)
+  bool motion_blur = false;       // average sub-frame renders along the motion (synth.motion_blur)
+  int motion_blur_samples = 3;    // (synth.motion_blur_samples)
+  double brightness = 215.0;      // grey level of a white surface in full sun (synth.brightness)
+  int threads = 2;                // render threads over image rows (synth.threads)
+  // Throws InputError naming the synth.* key of the bad field.
+  void Validate() const;
+};
+
+struct StereoImages {
+  cv::Mat left;   // CV_8UC1
+  cv::Mat right;  // CV_8UC1
+};
+
+// Renders the pair seen by `camera` with the left camera at T_w_c at the time of
+// `frame_index`. With motion blur on and `T_w_c_previous` given, the exposure spans the second
+// half of the interval from the previous pose.
+StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
+                              const Pose& T_w_c, int frame_index,
+                              const SyntheticImageOptions& options = {},
+                              const Pose* T_w_c_previous = nullptr);
+
+// Noise-free radiance (CV_32FC1, 1 = white surface in full sun) of one pinhole camera at T_w_cam.
+cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_cam,
+                       int frame_index, int threads);
+
+// Exact depth (z in the left camera frame) of the surface seen through left pixel (u, v);
+// +infinity for the background.
+double RenderDepth(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_c,
+                   double u, double v, int frame_index);
+
+}  // namespace stereovo

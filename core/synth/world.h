@@ -1,0 +1,89 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/se3.h"
+#include "core/synth/scene.h"
+
+namespace stereovo {
+
+// Layout of the synthetic street around a camera path: the road under the path (and beyond
+// both of its ends), building facades, walls, trees, poles and parked cars beside it, and a
+// few cars driving on it. All of it is drawn from the seed; nothing is random at render time.
+struct SyntheticWorldOptions {
+  uint64_t seed = 1;
+  double camera_height = 1.65;          // metres above the road (synth.camera_height)
+  int moving_objects = 2;               // cars driving on the road (synth.moving_objects)
+  double road_extension = 120.0;        // road continues this far beyond the path's ends
+  double object_clearance = 4.0;        // nothing static closer than this to any part of the path
+  double building_probability = 0.6;    // share of the roadside lots with a building
+  double parked_car_probability = 0.3;  // per 6 m parking slot
+  SceneGridOptions grid;
+  // Throws InputError naming the synth.* key of the bad field.
+  void Validate() const;
+};
+
+// Road layout across the centre line (lateral offsets in metres, both sides alike).
+struct RoadProfile {
+  static constexpr double kLaneLine = 1.8;  // dashed lines at +-1.8
+  static constexpr double kEdgeLine = 3.6;  // solid lines
+  static constexpr double kCurb = 6.0;      // end of the parking strip
+  static constexpr double kSidewalk = 6.3;  // start of the sidewalk
+  static constexpr double kSidewalkEnd = 9.0;
+};
+
+// A polyline of ground points with arc length.
+class RoadPath {
+ public:
+  RoadPath() = default;
+  explicit RoadPath(std::vector<Eigen::Vector3d> points);
+  double length() const { return arc_.empty() ? 0.0 : arc_.back(); }
+  Eigen::Vector3d PointAt(double s) const;    // clamped to the ends
+  Eigen::Vector2d TangentAt(double s) const;  // unit, in (x, z)
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  const std::vector<double>& arc() const { return arc_; }
+
+ private:
+  size_t SegmentAt(double s) const;
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<double> arc_;
+};
+
+class SyntheticWorld {
+ public:
+  SyntheticWorld() = default;
+
+  // The street world around the camera path (T_world_camera of every frame, world = first
+  // camera). Throws InputError for bad options or an empty path.
+  static SyntheticWorld AlongPath(const std::vector<Pose>& T_w_c,
+                                  const SyntheticWorldOptions& options);
+
+  // A world made of the given primitives only (tests); the ground is optional.
+  static SyntheticWorld FromPrimitives(std::vector<ScenePrimitive> primitives,
+                                       const GroundSpec& ground, uint64_t seed);
+
+  const SyntheticScene& scene() const { return scene_; }
+  const RoadPath& road() const { return road_; }
+  uint64_t seed() const { return seed_; }
+
+  // The moving cars (boxes) at the time of frame `frame_index` (10 Hz).
+  std::vector<ScenePrimitive> DynamicPrimitives(int frame_index) const;
+
+ private:
+  struct Mover {
+    double s0 = 0.0;
+    double speed = 0.0;  // m/s, along -s (oncoming)
+    double lateral = 0.0;
+    float albedo = 0.5f;
+    uint32_t seed = 0;
+  };
+  SyntheticScene scene_;
+  RoadPath road_;
+  std::vector<Mover> movers_;
+  uint64_t seed_ = 1;
+};
+
+}  // namespace stereovo

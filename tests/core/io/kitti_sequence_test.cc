@@ -1,0 +1,178 @@
+// ReadGrayImage gives exactly the pixels of the OpenCV pipeline it replaced (cv::imdecode with
+// IMREAD_UNCHANGED, 16 bits to 8 with convertTo(CV_8U, 1 / 256.), BGR/BGRA to gray with
+// cvtColor) on PNG files of every color type and bit depth and on PGM/PPM files; JPEG files
+// are rejected with a message naming them.
+#include "core/io/kitti_sequence.h"
+
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/synth/options.h"
+#include "core/synth/sequence_writer.h"
+#include "core/util/error.h"
+#include "png_test_util.h"
+#include "test_support.h"
+
+namespace stereovo {
+namespace {
+
+// The decoding of ReadGrayImage before the project had its own codecs.
+cv::Mat OpenCvGray(const std::string& bytes) {
+  const test::QuietStderr quiet;  // libpng warns about a tRNS longer than a short palette
+  cv::Mat img = cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_UNCHANGED);
+  if (img.empty()) return img;
+  if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 256.0);
+  if (img.channels() == 3) {
+    cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
+  } else if (img.channels() == 4) {
+    cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
+  }
+  return img;
+}
+
+void ExpectSameGray(const std::string& bytes, const std::string& path, const std::string& what) {
+  test::WriteFileBytes(path, bytes);
+  const cv::Mat expected = OpenCvGray(bytes);
+  ASSERT_FALSE(expected.empty()) << what;
+  const cv::Mat ours = ReadGrayImage(path);
+  ASSERT_EQ(ours.type(), CV_8UC1) << what;
+  ASSERT_EQ(ours.size(), expected.size()) << what;
+  ASSERT_EQ(cv::norm(ours, expected, cv::NORM_INF), 0) << what;
+}
+
+TEST(ReadGrayImage, SamePixelsAsTheOpenCvPipeline) {
+  test::TempDir dir;
+  std::mt19937 rng(1);
+  cv::setRNGSeed(1);
+  int files = 0;
+  // Files OpenCV writes: every depth and channel count; random and smooth content, the full
+  // 16-bit range (so that v / 256 lands on halves: round half to even).
+  for (int type : {CV_8UC1, CV_16UC1, CV_8UC3, CV_16UC3, CV_8UC4, CV_16UC4}) {
+    for (const cv::Size& size : {cv::Size(1, 1), cv::Size(3, 5), cv::Size(1241, 30)}) {
+      for (int content = 0; content < 3; ++content) {
+        cv::Mat image(size, type);
+        if (content == 0) {
+          cv::randu(image, 0, CV_MAT_DEPTH(type) == CV_16U ? 65536 : 256);
+        } else {
+          // Every 16-bit value in turn (and its 8-bit truncation).
+          for (int y = 0; y < image.rows; ++y) {
+            for (int i = 0; i < image.cols * image.channels(); ++i) {
+              const int v = (y * image.cols * image.channels() + i) * (content == 1 ? 1 : 127);
+              if (CV_MAT_DEPTH(type) == CV_16U) {
+                image.ptr<uint16_t>(y)[i] = static_cast<uint16_t>(v);
+              } else {
+                image.ptr<uint8_t>(y)[i] = static_cast<uint8_t>(v);
+              }
+            }
+          }
+        }
+        std::vector<uchar> buf;
+        ASSERT_TRUE(cv::imencode(".png", image, buf));
+        ExpectSameGray(std::string(buf.begin(), buf.end()), dir / "a.png",
+                       "type " + std::to_string(type));
+        ++files;
+      }
+    }
+  }
+  // Hand-made PNGs: palettes, tRNS, low bit depths, gray + alpha, interlacing.
+  const std::vector<std::pair<int, std::vector<int>>> combos = {
+      {0, {1, 2, 4, 8, 16}}, {2, {8, 16}}, {3, {1, 2, 4, 8}}, {4, {8, 16}}, {6, {8, 16}}};
+  for (const auto& [color, depths] : combos) {
+    for (int depth : depths) {
+      for (bool interlaced : {false, true}) {
+        test::PngSpec s;
+        s.width = 29;
+        s.height = 13;
+        s.depth = depth;
+        s.color = color;
+        s.interlaced = interlaced;
+        if (color == 3) {
+          s.palette = test::RandomBytes(3 * std::max(1, (1 << depth) - 1), &rng);
+          s.trns = "\x10\x80";
+        }
+        if (color == 2) s.trns = std::string("\0\1\0\0\0\1", 6);
+        ExpectSameGray(test::BuildPng(s, &rng, color == 2 ? 0x01 : 0xFF), dir / "b.png",
+                       "color " + std::to_string(color) + " depth " + std::to_string(depth));
+        ++files;
+      }
+    }
+  }
+  // PGM and PPM.
+  for (const char* header :
+       {"P5\n31 7\n255\n", "P5\n31 7\n65535\n", "P6\n31 7\n255\n", "P6\n31 7\n4095\n"}) {
+    const std::string h = header;
+    const size_t samples =
+        31 * 7 * (h[1] == '6' ? 3 : 1) * (h.find("\n255\n") != std::string::npos ? 1 : 2);
+    ExpectSameGray(h + test::RandomBytes(samples, &rng), dir / "c.pgm", header);
+    ++files;
+  }
+  EXPECT_EQ(files, 6 * 3 * 3 + 15 * 2 + 4);
+}
+
+std::string ErrorOf(const std::string& path) {
+  try {
+    ReadGrayImage(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReadGrayImage, RejectsJpegNamingTheFile) {
+  test::TempDir dir;
+  const cv::Mat image(20, 30, CV_8UC1, cv::Scalar(128));
+  std::vector<uchar> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", image, jpeg));
+  const std::string bytes(jpeg.begin(), jpeg.end());
+  const std::string message = "JPEG images are not supported; convert the sequence to PNG";
+  for (const char* name : {"000000.jpg", "000000.jpeg", "disguised.png"}) {
+    test::WriteFileBytes(dir / name, bytes);
+    const std::string error = ErrorOf(dir / name);
+    EXPECT_NE(error.find(dir / name), std::string::npos) << error;
+    EXPECT_NE(error.find(message), std::string::npos) << error;
+  }
+  // A sequence of JPEG files fails when it is opened, naming the first image.
+  const std::string seq = dir / "seq";
+  std::filesystem::create_directories(seq + "/image_0");
+  std::filesystem::create_directories(seq + "/image_1");
+  test::WriteFileBytes(seq + "/calib.txt",
+                       FormatKittiCalib(SyntheticSequenceOptions::DefaultCamera()));
+  for (const char* side : {"/image_0/", "/image_1/"}) {
+    for (const char* frame : {"000000.jpg", "000001.jpg"}) {
+      test::WriteFileBytes(seq + side + frame, bytes);
+    }
+  }
+  try {
+    KittiSequence::Open(seq);
+    ADD_FAILURE() << "a JPEG sequence opened";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(seq + "/image_0/000000.jpg"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReadGrayImage, OtherErrorsNameTheFile) {
+  test::TempDir dir;
+  test::WriteFileBytes(dir / "a.png", "GIF89a");
+  EXPECT_EQ(ErrorOf(dir / "a.png"),
+            (dir / "a.png") + ": cannot decode image: not a PNG, PGM or PPM file");
+  test::WriteFileBytes(dir / "b.png", "P5\n10 10\n255\n");
+  EXPECT_EQ(
+      ErrorOf(dir / "b.png"),
+      (dir / "b.png") + ": cannot decode image: truncated PGM (0 bytes of pixels, 100 needed)");
+  test::WriteFileBytes(dir / "c.png", std::string("\x89PNG\r\n\x1a\n\0\0", 10));
+  EXPECT_EQ(ErrorOf(dir / "c.png"),
+            (dir / "c.png") +
+                ": cannot decode image: truncated PNG (the file ends inside a chunk at byte 8)");
+}
+
+}  // namespace
+}  // namespace stereovo
