@@ -17,10 +17,4 @@ bool IsKnownLossName(const std::string& name);  // "huber", "cauchy" or "none"
 // Throws std::invalid_argument for an unknown name; Validate() the options first.
 std::unique_ptr<ceres::LossFunction> MakeLossFunction(const std::string& name, double scale);
 
-// Robust weight w(s) = rho'(s) of the same losses, for the own Gauss-Newton in
-// pose_only_refiner.cc (iteratively reweighted least squares). `squared_norm` is s = |r|^2.
-double RobustWeight(const std::string& name, double scale, double squared_norm);
-// rho(s) itself, matching the Ceres losses above (rho(s) = s for "none").
-double RobustRho(const std::string& name, double scale, double squared_norm);
-
 }  // namespace stereovo

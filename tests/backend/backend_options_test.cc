@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "backend/batch_refiner.h"
-#include "backend/pose_only_refiner.h"
+#include "backend/odometry_options.h"
 #include "backend/sliding_window_optimizer.h"
 #include "core/io/config_reader.h"
 #include "core/util/error.h"
@@ -21,16 +21,12 @@ TEST(BackendOptions, ReadFromYaml) {
                                    "  use_alignment_residual: true\n"
                                    "  max_solver_time_s: 0\n"
                                    "  batch:\n"
-                                   "    max_iterations: 50\n"
-                                   "  pose_only:\n"
-                                   "    rounds: 3\n";
+                                   "    max_iterations: 50\n";
   ConfigReader config = ConfigReader::FromFile(dir / "c.yaml");
   WindowOptimizerOptions window;
   BatchRefinerOptions batch;
-  PoseOnlyOptions pose_only;
   window.Read(&config);
   batch.Read(&config);
-  pose_only.Read(&config);
   EXPECT_NO_THROW(config.RejectUnknownKeys());
   EXPECT_EQ(window.max_iterations, 7);
   EXPECT_EQ(window.loss, "cauchy");
@@ -38,7 +34,21 @@ TEST(BackendOptions, ReadFromYaml) {
   EXPECT_EQ(window.max_solver_time_s, 0.0);
   EXPECT_EQ(window.chi2_threshold, 7.815);  // absent: default kept
   EXPECT_EQ(batch.max_iterations, 50);
-  EXPECT_EQ(pose_only.rounds, 3);
+}
+
+// What the binary accepts: every key of the documented configuration, and no key of the
+// pose-only refiner that was removed.
+TEST(BackendOptions, BinaryAcceptsTheDocumentedKeysOnly) {
+  EXPECT_NO_THROW(LoadOdometryOptions(test::SourceDir() + "/configs/kitti.yaml"));
+  test::TempDir dir;
+  std::ofstream(dir / "c.yaml") << "%YAML:1.0\nbackend:\n  pose_only:\n    rounds: 3\n";
+  try {
+    LoadOdometryOptions(dir / "c.yaml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("backend.pose_only.rounds"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(BackendOptions, ReadRejectsInvalidValuesByKey) {

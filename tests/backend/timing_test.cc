@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include "backend/batch_refiner.h"
-#include "backend/pose_only_refiner.h"
 #include "backend/sliding_window_optimizer.h"
 #include "synthetic_scene.h"
 
@@ -36,7 +35,7 @@ double MedianMs(int runs, F&& f) {
   return ms[ms.size() / 2];
 }
 
-TEST(DISABLED_Timing, WindowPoseOnlyAndBatch) {
+TEST(DISABLED_Timing, WindowAndBatch) {
   const test::Scene scene = test::MakeScene(test::SceneSpec{});
   for (const char* solver : {"auto", "sparse_schur", "dense_schur"}) {
     for (bool align : {false, true}) {
@@ -60,24 +59,6 @@ TEST(DISABLED_Timing, WindowPoseOnlyAndBatch) {
     });
     std::printf("Optimize() with default options: median %.2f ms\n", ms);
   }
-
-  // RefinePoseOnly on 300 points of one keyframe of the scene, perturbed by 0.1 m / 1 deg.
-  const WindowKeyframe& kf = scene.truth.keyframes[3];
-  std::vector<Eigen::Vector3d> p_w, uvu;
-  std::vector<double> sigma;
-  for (const StereoObservation& o : scene.truth.observations) {
-    if (o.keyframe_id != kf.id || p_w.size() == 300) continue;
-    p_w.push_back(scene.truth.landmarks[o.landmark_id].p_w);
-    uvu.push_back(o.uvu);
-    sigma.push_back(o.sigma_px);
-  }
-  const Pose start = test::Perturb(kf.T_c_w, 0.1, 1.0, 5);
-  std::vector<bool> inlier;
-  const double ms = MedianMs(201, [&] {
-    Pose T = start;
-    RefinePoseOnly(scene.camera, PoseOnlyOptions(), p_w, uvu, sigma, &T, &inlier);
-  });
-  std::printf("RefinePoseOnly %zu points: median %.3f ms\n", p_w.size(), ms);
 
   test::SceneSpec spec;
   spec.keyframes = 30;

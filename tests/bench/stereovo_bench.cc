@@ -20,7 +20,6 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "backend/pose_only_refiner.h"
 #include "backend/sliding_window_optimizer.h"
 #include "backend/synthetic_scene.h"
 #include "core/io/kitti_sequence.h"
@@ -408,35 +407,6 @@ void BM_WindowSolve(benchmark::State& state) {
   state.counters["iterations"] = iterations;
 }
 BENCHMARK(BM_WindowSolve)->Arg(6)->Arg(8)->ArgName("keyframes")->Unit(benchmark::kMillisecond);
-
-// RefinePoseOnly on 300 points of keyframe 3 of the 8-keyframe window, started 0.1 m / 1 deg
-// off the truth.
-void BM_RefinePoseOnly300(benchmark::State& state) {
-  const test::Scene& scene = GetScene(8);
-  const WindowKeyframe& kf = scene.truth.keyframes[3];
-  std::vector<Eigen::Vector3d> p_w, uvu;
-  std::vector<double> sigma;
-  for (const StereoObservation& o : scene.truth.observations) {
-    if (o.keyframe_id != kf.id || p_w.size() == 300) continue;
-    p_w.push_back(scene.truth.landmarks[o.landmark_id].p_w);
-    uvu.push_back(o.uvu);
-    sigma.push_back(o.sigma_px);
-  }
-  if (p_w.size() != 300) {
-    state.SkipWithError(("keyframe 3 has only " + std::to_string(p_w.size()) + " points").c_str());
-    return;
-  }
-  const Pose start = test::Perturb(kf.T_c_w, 0.1, 1.0, 5);
-  const PoseOnlyOptions options;
-  std::vector<bool> inlier;
-  for (auto _ : state) {
-    Pose T = start;
-    RefinePoseOnly(scene.camera, options, p_w, uvu, sigma, &T, &inlier);
-    benchmark::DoNotOptimize(T.data());
-  }
-  state.counters["points"] = static_cast<double>(p_w.size());
-}
-BENCHMARK(BM_RefinePoseOnly300)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace stereovo
