@@ -47,19 +47,6 @@ struct MonoReprojectionFunctor {
   }
 };
 
-struct PoseOnlyStereoReprojectionFunctor {
-  StereoIntrinsics k;
-  Eigen::Vector3d p_w;
-  Eigen::Vector3d uvu;
-  double sigma_px = 1.0;
-
-  template <typename T>
-  bool operator()(const T* q, const T* t, T* residuals) const {
-    const Eigen::Matrix<T, 3, 1> p = p_w.cast<T>();
-    return StereoReprojectionFunctor{k, uvu, sigma_px}(q, t, p.data(), residuals);
-  }
-};
-
 struct StereoAlignmentFunctor {
   Eigen::Vector3d p_c_measured;
   Eigen::Matrix3d sqrt_information;

@@ -116,24 +116,6 @@ bool MonoReprojectionError::Evaluate(double const* const* parameters, double* re
   return true;
 }
 
-bool PoseOnlyStereoReprojectionError::Evaluate(double const* const* parameters, double* residuals,
-                                               double** jacobians) const {
-  Eigen::Vector3d p_c;
-  Matrix34d dpc_dq;
-  const bool want_jacobians = jacobians != nullptr;
-  TransformPoint(parameters[0], parameters[1], p_w_.data(), &p_c, nullptr,
-                 want_jacobians ? &dpc_dq : nullptr);
-  Eigen::Vector3d predicted;
-  Eigen::Matrix3d dproj;
-  if (!ProjectStereoPoint(k_, p_c, &predicted, want_jacobians ? &dproj : nullptr)) return false;
-  Eigen::Map<Eigen::Vector3d>{residuals} = (uvu_ - predicted) * inv_sigma_;
-  if (want_jacobians) {
-    const Eigen::Matrix3d dr_dpc = -inv_sigma_ * dproj;
-    ChainPoseAndPoint<3>(dr_dpc, dpc_dq, Eigen::Matrix3d::Zero(), jacobians, false);
-  }
-  return true;
-}
-
 bool StereoAlignmentError::Evaluate(double const* const* parameters, double* residuals,
                                     double** jacobians) const {
   Eigen::Vector3d p_c;

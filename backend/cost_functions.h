@@ -7,7 +7,7 @@
 
 namespace stereovo {
 
-// Analytic-Jacobian cost functions for the window, batch and pose-only problems.
+// Analytic-Jacobian cost functions for the window and batch problems.
 //
 // Parameter blocks: the world -> camera rotation as a unit quaternion in Eigen memory order
 // (x, y, z, w; use ceres::EigenQuaternionManifold), the translation t (3) and, where present,
@@ -62,23 +62,6 @@ class MonoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3, 3> 
  private:
   StereoIntrinsics k_;
   Eigen::Vector2d uv_;
-  double inv_sigma_;
-};
-
-// StereoReprojectionError with the landmark held constant (motion-only refinement).
-// Parameters: q (4), t (3).
-class PoseOnlyStereoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3> {
- public:
-  PoseOnlyStereoReprojectionError(const StereoCamera& camera, const Eigen::Vector3d& p_w,
-                                  const Eigen::Vector3d& uvu, double sigma_px)
-      : k_(StereoIntrinsics::From(camera)), p_w_(p_w), uvu_(uvu), inv_sigma_(1.0 / sigma_px) {}
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
-
- private:
-  StereoIntrinsics k_;
-  Eigen::Vector3d p_w_;
-  Eigen::Vector3d uvu_;
   double inv_sigma_;
 };
 

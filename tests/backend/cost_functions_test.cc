@@ -147,19 +147,6 @@ TEST(MonoReprojectionError, JacobiansMatchNumericAndAutodiff) {
   }
 }
 
-TEST(PoseOnlyStereoReprojectionError, JacobiansMatchNumericAndAutodiff) {
-  const StereoCamera cam = test::TestCamera();
-  std::mt19937 rng(9);
-  for (int trial = 0; trial < 20; ++trial) {
-    RandomState s = MakeState(&rng);
-    const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c) + Eigen::Vector3d(0.3, -2.0, 1.0);
-    PoseOnlyStereoReprojectionError analytic(cam, s.p_w, uvu, 0.8);
-    ceres::AutoDiffCostFunction<PoseOnlyStereoReprojectionFunctor, 3, 4, 3> autodiff(
-        new PoseOnlyStereoReprojectionFunctor{StereoIntrinsics::From(cam), s.p_w, uvu, 0.8});
-    ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data()});
-  }
-}
-
 TEST(StereoAlignmentError, JacobiansMatchNumericAndAutodiff) {
   const StereoCamera cam = test::TestCamera();
   std::mt19937 rng(10);
@@ -187,9 +174,6 @@ TEST(CostFunctions, ResidualsVanishAtTheTruth) {
     EXPECT_LT(r3.norm(), 1e-8);
     ASSERT_TRUE(
         MonoReprojectionError(cam, uvu.head<2>(), 1.0).Evaluate(params.data(), r3.data(), nullptr));
-    EXPECT_LT(r3.norm(), 1e-8);
-    ASSERT_TRUE(PoseOnlyStereoReprojectionError(cam, s.p_w, uvu, 1.0)
-                    .Evaluate(params.data(), r3.data(), nullptr));
     EXPECT_LT(r3.norm(), 1e-8);
     TriangulatedPoint tp;
     ASSERT_TRUE(TriangulateStereoObservation(cam, uvu, 1.0, 0.1, &tp));
