@@ -1,14 +1,14 @@
 #pragma once
 
-#include <future>
-#include <map>
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "backend/frame_trajectory.h"
+#include "backend/keyframe_policy.h"
+#include "backend/motion_model.h"
 #include "backend/odometry_options.h"
-#include "backend/sliding_window_optimizer.h"
-#include "backend/window_problem.h"
+#include "backend/window_map.h"
+#include "backend/window_scheduler.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
 #include "core/io/stereo_frame.h"
@@ -58,81 +58,33 @@ class Odometry {
   void Finish();
 
   // Poses T_w_c of every processed frame (the first is the identity); call after Finish().
-  std::vector<Pose> Poses() const;
-  size_t num_frames() const { return frames_.size(); }
+  std::vector<Pose> Poses() const { return trajectory_.Poses(map_); }
+  size_t num_frames() const { return trajectory_.size(); }
   int lost_frames() const { return lost_frames_; }
-  int num_keyframes() const { return static_cast<int>(keyframes_.size()); }
-  size_t num_landmarks() const { return landmarks_.size(); }
+  int num_keyframes() const { return map_.num_keyframes(); }
+  size_t num_landmarks() const { return map_.num_landmarks(); }
   const BackendStats& backend_stats() const { return stats_; }
   const OdometryOptions& options() const { return options_; }
 
  private:
-  struct Observation {
-    int keyframe = 0;
-    Eigen::Vector3d uvu;  // u_left, v, u_right (< 0: no stereo match)
-    double sigma_px = 1.0;
-  };
-  struct Landmark {
-    Eigen::Vector3d p_w;
-    cv::Mat descriptor;
-    int octave = 0;
-    std::vector<Observation> observations;  // in the window
-    int track_length = 1;                   // observations ever added (outliers included)
-  };
-  struct Keyframe {
-    int frame_index = 0;
-    Pose T_w_c = Pose::Identity();
-    int tracked_at_creation = 0;
-    bool anchor = false;  // started after tracking loss: held fixed, it has no link to the past
-  };
-  // One window solve: the problem built from the map, solved (possibly on a second thread),
-  // then applied to the map by ApplyWindowSolve().
-  struct WindowJob {
-    WindowProblem problem;
-    int start = 0;                            // first keyframe of the window
-    std::vector<Pose> T_w_c_before;           // window keyframe poses when the job was built
-    int first_new_landmark = 0;               // landmarks from this id on were created later
-    size_t apply_at_frame = 0;                // applied before tracking this frame at the latest
-    std::vector<std::pair<int, int>> riders;  // left out, move with keyframe: (id, keyframe)
-    WindowSolveSummary summary;
-    double build_ms = 0.0;
-    double solve_ms = 0.0;
-  };
-  struct FrameRecord {
-    int keyframe = -1;  // reference keyframe, -1 before the first keyframe exists
-    Pose T_kf_c = Pose::Identity();
-    Pose T_w_c_fallback = Pose::Identity();  // used when keyframe < 0
-  };
-
   bool ba() const { return options_.mode == "ba"; }
-  std::vector<MapPoint> TrackingMap() const;
-  void AddKeyframe(int frame_index, const Pose& T_w_c, const StereoFeatures& features,
-                   const std::vector<Match>& tracked, const std::vector<MapPoint>& map,
-                   bool anchor);
-  bool NeedKeyframe(const TrackingResult& tracking, const Pose& T_w_c) const;
-  void OptimizeWindow(StageTimes* times);
-  void ApplyWindowSolve(StageTimes* times);
-  void SlideWindow();
-  void RecordPose(const Pose& T_w_c);
-  Pose CurrentPose(size_t frame) const;
-  int WindowStart() const;
+  FrameStatus StartMap(int index, const StereoFeatures& features);
+  void AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& features,
+                   const std::vector<WindowMap::Track>& tracks, bool anchor);
+  void StartWindowSolve(int index, StageTimes* times);
+  void LandWindowSolve(StageTimes* times);
 
   StereoCamera camera_;
   OdometryOptions options_;
   Frontend frontend_;
-  std::vector<Keyframe> keyframes_;
-  std::map<int, Landmark> landmarks_;  // ordered: iteration order (and so results) deterministic
-  // With options.refine: what left the window, kept for the batch adjustment.
-  std::map<int, Eigen::Vector3d> archived_points_;
-  std::vector<std::pair<int, Observation>> archived_observations_;
-  std::vector<FrameRecord> frames_;
-  Pose velocity_ = Pose::Identity();  // T_c(k)_c(k-1) of the last tracked step
+  WindowMap map_;
+  FrameTrajectory trajectory_;
+  ConstantVelocityModel motion_;
+  KeyframePolicy keyframe_policy_;
   int lost_frames_ = 0;
-  int next_landmark_id_ = 0;
   int keyframes_since_solve_ = 0;
   BackendStats stats_;
-  std::unique_ptr<WindowJob> pending_window_;
-  std::future<void> pending_solve_;  // declared last: destroyed (joined) before what it uses
+  WindowScheduler window_scheduler_;  // declared last: joins a running solve before the rest goes
 };
 
 }  // namespace stereovo
