@@ -51,11 +51,8 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
           [this](WindowProblem* problem) { return Optimize(camera_, options_.optimizer, problem); },
           options_.frontend.threads > 1) {
   options_.Validate();
-  // The 3D alignment residual repeats the stereo measurement in 3D, linearised: it is used only
-  // for points within the depth trusted for translation (z <= max_depth_baselines * b, i.e.
-  // disparity >= fx / max_depth_baselines), where that linearisation holds. Measured on the
-  // synthetic drive (exact ground truth): all depths t_err 0.40 %, trusted only 0.30 %, none
-  // 0.20 %; on KITTI 06 ATE 0.038 / 0.044 / 0.052 m.
+  // The 3D alignment residual linearises the stereo measurement, which holds only within the
+  // depth trusted for translation: disparity >= fx / max_depth_baselines.
   const double trusted_disparity = camera.fx / options_.frontend.stereo.max_depth_baselines;
   for (double* d : {&options_.optimizer.alignment_min_disparity_px,
                     &options_.batch.alignment_min_disparity_px}) {
