@@ -5,9 +5,9 @@
 
 namespace stereovo {
 
-std::vector<int> MaximumConsistentClique(const std::vector<Eigen::Vector3d>& points_a,
-                                         const std::vector<Eigen::Vector3d>& points_b,
-                                         const CliqueOptions& options) {
+std::vector<int> GreedyConsistentClique(const std::vector<Eigen::Vector3d>& points_a,
+                                        const std::vector<Eigen::Vector3d>& points_b,
+                                        const CliqueOptions& options) {
   const int total = static_cast<int>(std::min(points_a.size(), points_b.size()));
   if (total == 0) return {};
   // Keep the nearest candidates when there are too many: they carry the most information.

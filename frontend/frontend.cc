@@ -179,7 +179,7 @@ std::vector<Match> Frontend::CheckConsistency(const StereoFeatures& current,
     }
   }
   if (with_depth.size() < 8) return matches;
-  for (int k : MaximumConsistentClique(a, b, options_.association.clique)) {
+  for (int k : GreedyConsistentClique(a, b, options_.association.clique)) {
     out.push_back(matches[with_depth[k]]);
   }
   std::sort(out.begin(), out.end());

@@ -301,7 +301,7 @@ BENCHMARK_CAPTURE(BM_Track, identity_prediction, false)->Unit(benchmark::kMillis
 BENCHMARK_CAPTURE(BM_Track, gt_prediction, true)->Unit(benchmark::kMillisecond);
 
 // The association part alone: guided matching by projection (15 px) from the ground-truth
-// prediction, then the maximum-clique consistency check on the matches with depth.
+// prediction, then the greedy-clique consistency check on the matches with depth.
 void BM_AssociateGuided(benchmark::State& state) {
   const Clip* clip = ClipOrSkip(state);
   if (!clip) return;
@@ -317,7 +317,7 @@ void BM_AssociateGuided(benchmark::State& state) {
       pa.push_back(clip->gt_T_c1_w * clip->map[x.first].p_w);
       pb.push_back(clip->features1.points[x.second]);
     }
-    const std::vector<int> c = MaximumConsistentClique(pa, pb, a.clique);
+    const std::vector<int> c = GreedyConsistentClique(pa, pb, a.clique);
     matches = m.size();
     clique = c.size();
     benchmark::DoNotOptimize(c.data());

@@ -57,12 +57,12 @@ Candidates MakeCandidates(uint64_t seed) {
   return s;
 }
 
-TEST(MaximumConsistentClique, KeepsInliersRejectsOutliers) {
+TEST(GreedyConsistentClique, KeepsInliersRejectsOutliers) {
   const Candidates c = MakeCandidates(31);
   CliqueOptions o;
   o.abs_tolerance_m = 0.05;          // 1 cm noise per coordinate: distance noise well below this
   o.depth_tolerance_per_m2 = 0.0;    // the noise here does not grow with depth
-  const std::vector<int> clique = MaximumConsistentClique(c.a, c.b, o);
+  const std::vector<int> clique = GreedyConsistentClique(c.a, c.b, o);
   int inliers = 0, outliers = 0;
   for (int k : clique) (c.is_inlier[k] ? inliers : outliers)++;
   EXPECT_EQ(outliers, 0);
@@ -79,7 +79,7 @@ TEST(MaximumConsistentClique, KeepsInliersRejectsOutliers) {
   }
 }
 
-TEST(MaximumConsistentClique, DepthToleranceKeepsNoisyFarPoints) {
+TEST(GreedyConsistentClique, DepthToleranceKeepsNoisyFarPoints) {
   // Stereo depth noise grows with z^2: sigma_z = 0.0005 z^2 (0.8 m at 40 m) along the ray.
   std::mt19937_64 rng(32);
   std::uniform_real_distribution<double> depth(5.0, 40.0);
@@ -93,31 +93,31 @@ TEST(MaximumConsistentClique, DepthToleranceKeepsNoisyFarPoints) {
     b.push_back(p * (1.0 + 0.0005 * z * unit(rng)));  // identity motion, independent noise
   }
   CliqueOptions o;  // defaults: 0.002 per m^2, about 2.8 sigma per point
-  const size_t with_depth_term = MaximumConsistentClique(a, b, o).size();
+  const size_t with_depth_term = GreedyConsistentClique(a, b, o).size();
   o.depth_tolerance_per_m2 = 0.0;
-  const size_t without = MaximumConsistentClique(a, b, o).size();
+  const size_t without = GreedyConsistentClique(a, b, o).size();
   EXPECT_GE(with_depth_term, 76u);
   EXPECT_LT(without, with_depth_term);
 }
 
-TEST(MaximumConsistentClique, EmptyInput) {
-  EXPECT_TRUE(MaximumConsistentClique({}, {}, CliqueOptions()).empty());
+TEST(GreedyConsistentClique, EmptyInput) {
+  EXPECT_TRUE(GreedyConsistentClique({}, {}, CliqueOptions()).empty());
   // Mismatched sizes use the common prefix; one empty side gives nothing.
-  EXPECT_TRUE(MaximumConsistentClique({Eigen::Vector3d(0, 0, 5)}, {}, CliqueOptions()).empty());
+  EXPECT_TRUE(GreedyConsistentClique({Eigen::Vector3d(0, 0, 5)}, {}, CliqueOptions()).empty());
 }
 
-TEST(MaximumConsistentClique, SinglePointIsItsOwnClique) {
-  const std::vector<int> c =
-      MaximumConsistentClique({Eigen::Vector3d(0, 0, 5)}, {Eigen::Vector3d(1, 0, 6)}, CliqueOptions());
+TEST(GreedyConsistentClique, SinglePointIsItsOwnClique) {
+  const std::vector<int> c = GreedyConsistentClique({Eigen::Vector3d(0, 0, 5)},
+                                                    {Eigen::Vector3d(1, 0, 6)}, CliqueOptions());
   EXPECT_EQ(c, std::vector<int>({0}));
 }
 
-TEST(MaximumConsistentClique, MaxNodesKeepsTheNearest) {
+TEST(GreedyConsistentClique, MaxNodesKeepsTheNearest) {
   const Candidates c = MakeCandidates(33);
   CliqueOptions o;
   o.depth_tolerance_per_m2 = 0.0;
   o.max_nodes = 40;
-  const std::vector<int> clique = MaximumConsistentClique(c.a, c.b, o);
+  const std::vector<int> clique = GreedyConsistentClique(c.a, c.b, o);
   EXPECT_LE(clique.size(), 40u);
   EXPECT_GE(clique.size(), 20u);  // about 3/4 of the 40 nearest are inliers
   // Only the 40 nearest candidates (by depth in the second set) take part.
