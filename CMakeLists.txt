@@ -34,6 +34,9 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d)
 set(STEREOVO_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
 find_package(Ceres 2.0 REQUIRED)
 find_package(Threads REQUIRED)
+# Report files (run --report, eval --json, ...) are written with nlohmann's JSON library; it is
+# header-only and in core/eval's public headers, so the installed package asks for it too.
+find_package(nlohmann_json 3 REQUIRED)
 
 include(GNUInstallDirs)
 set(STEREOVO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/stereovo)
@@ -67,7 +70,7 @@ target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIB
 target_include_directories(stereovo_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 stereovo_library(stereovo_eval core/eval)
-target_link_libraries(stereovo_eval PUBLIC stereovo_io)
+target_link_libraries(stereovo_eval PUBLIC stereovo_io nlohmann_json::nlohmann_json)
 
 add_library(stereovo_core INTERFACE)
 add_library(stereovo::stereovo_core ALIAS stereovo_core)

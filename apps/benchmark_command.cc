@@ -142,7 +142,7 @@ int BenchmarkCommand(int argc, char** argv) {
   std::printf("%-6s %7s %10s %9s %12s %9s %9s\n", "seq", "frames", "length m", "t_err %",
               "r_err", "ATE m", "drift %");
   std::vector<TrajectoryEvaluation> evaluations;
-  JsonValue per_sequence = JsonValue::Array();
+  nlohmann::ordered_json per_sequence = nlohmann::ordered_json::array();
   bool all_ok = true;
   for (size_t i = 0; i < names.size(); ++i) {
     const std::string est_path = out_dir + "/" + names[i] + ".txt";
@@ -167,24 +167,22 @@ int BenchmarkCommand(int argc, char** argv) {
     std::printf("%-6s %7d %10.1f %9.3f %12.4f %9.3f %9.3f\n", names[i].c_str(), e.frames,
                 e.path_length_m, e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(), e.ate.rmse_m,
                 e.drift_pct);
-    JsonValue entry = EvaluationToJson(e);
-    entry.Set("sequence", names[i]);
-    per_sequence.Append(std::move(entry));
+    nlohmann::ordered_json entry = EvaluationToJson(e);
+    entry["sequence"] = names[i];
+    per_sequence.push_back(std::move(entry));
     evaluations.push_back(e);
   }
-  JsonValue report = JsonValue::Object();
-  report.Set("mode", mode);
-  report.Set("sequences", std::move(per_sequence));
+  nlohmann::ordered_json report = {{"mode", mode}, {"sequences", std::move(per_sequence)}};
   if (!evaluations.empty()) {
     const KittiMetricResult pooled = PoolKittiMetric(evaluations, eval_options);
     std::printf("%-6s %7s %10s %9.3f %12.4f   (%d segments pooled)\n", "all", "", "",
                 pooled.t_err_pct(), pooled.r_err_deg_per_100m(), pooled.segment_count());
-    report.Set("t_err_pct", pooled.t_err_pct());
-    report.Set("r_err_deg_per_100m", pooled.r_err_deg_per_100m());
-    report.Set("segments", pooled.segment_count());
+    report["t_err_pct"] = pooled.t_err_pct();
+    report["r_err_deg_per_100m"] = pooled.r_err_deg_per_100m();
+    report["segments"] = pooled.segment_count();
   }
   std::printf("(r_err in deg/100 m)\n");
-  WriteFileAtomically(out_dir + "/benchmark.json", report.Dump() + "\n");
+  WriteFileAtomically(out_dir + "/benchmark.json", JsonReportText(report));
   return all_ok ? kExitOk : kExitFailure;
 }
 

@@ -59,8 +59,7 @@ int CompareCommand(int argc, char** argv) {
   InstallStopSignals();
   const Variant variants[] = {{"pnp", "pnp", false}, {"ba", "ba", false}, {"ba_refine", "ba", true}};
   std::vector<PlotSeries> series;
-  JsonValue report = JsonValue::Object();
-  JsonValue runs = JsonValue::Array();
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::printf("%-10s %8s %9s %9s %12s %8s %7s %5s\n", "variant", "frames", "ATE [m]", "drift %",
               "t_err %", "r_err", "fps", "lost");
   for (const Variant& v : variants) {
@@ -77,21 +76,20 @@ int CompareCommand(int argc, char** argv) {
     std::printf("%-10s %8d %9.4f %9.3f %12.3f %8.4f %7.1f %5d\n", v.name, run.frames, e.ate.rmse_m,
                 e.drift_pct, e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(), run.fps(),
                 run.lost_frames);
-    JsonValue entry = EvaluationToJson(e);
-    entry.Set("variant", v.name);
-    entry.Set("trajectory", path);
-    entry.Set("fps", run.fps());
-    entry.Set("seconds", run.seconds);
-    entry.Set("keyframes", run.keyframes);
-    entry.Set("lost_frames", run.lost_frames);
-    entry.Set("backend", BackendStatsToJson(run.backend));
-    runs.Append(std::move(entry));
+    nlohmann::ordered_json entry = EvaluationToJson(e);
+    entry["variant"] = v.name;
+    entry["trajectory"] = path;
+    entry["fps"] = run.fps();
+    entry["seconds"] = run.seconds;
+    entry["keyframes"] = run.keyframes;
+    entry["lost_frames"] = run.lost_frames;
+    entry["backend"] = BackendStatsToJson(run.backend);
+    runs.push_back(std::move(entry));
     series.push_back({v.name, run.trajectory.poses, e.kitti.per_length});
   }
   std::printf("(r_err in deg/100 m; KITTI segment lengths as given by --lengths)\n");
-  report.Set("sequence", seq.dir());
-  report.Set("runs", std::move(runs));
-  WriteFileAtomically(out_dir + "/compare.json", report.Dump() + "\n");
+  const nlohmann::ordered_json report = {{"sequence", seq.dir()}, {"runs", std::move(runs)}};
+  WriteFileAtomically(out_dir + "/compare.json", JsonReportText(report));
   TrajectoryPlotOptions plot;
   plot.title = "pnp vs ba vs ba+refine: " + seq.dir();
   WritePlotImage(out_dir + "/compare.png", RenderTrajectoryPlot(gt, series, plot));

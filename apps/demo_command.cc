@@ -58,7 +58,7 @@ int DemoCommand(int argc, char** argv) {
   EvaluationOptions eval_options;
   eval_options.kitti.lengths_m = {25, 50, 75, 100, 150, 200};  // the drive is a few hundred m
   std::vector<PlotSeries> series;
-  JsonValue runs = JsonValue::Array();
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::vector<std::string> lines;
   for (const char* mode : {"pnp", "ba"}) {
     OdometryOptions options = base;
@@ -76,14 +76,14 @@ int DemoCommand(int argc, char** argv) {
                   run.frames, run.fps(), e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(),
                   e.ate.rmse_m, e.drift_pct, run.lost_frames);
     lines.push_back(line);
-    JsonValue entry = EvaluationToJson(e);
-    entry.Set("mode", mode);
-    entry.Set("trajectory", path);
-    entry.Set("fps", run.fps());
-    entry.Set("keyframes", run.keyframes);
-    entry.Set("lost_frames", run.lost_frames);
-    entry.Set("stages", StageTimesToJson(run.times));
-    runs.Append(std::move(entry));
+    nlohmann::ordered_json entry = EvaluationToJson(e);
+    entry["mode"] = mode;
+    entry["trajectory"] = path;
+    entry["fps"] = run.fps();
+    entry["keyframes"] = run.keyframes;
+    entry["lost_frames"] = run.lost_frames;
+    entry["stages"] = StageTimesToJson(run.times);
+    runs.push_back(std::move(entry));
     series.push_back({mode, run.trajectory.poses, e.kitti.per_length});
   }
   std::printf("\n%-5s %7s %7s %9s %12s %9s %9s %5s\n", "mode", "frames", "fps", "t_err %",
@@ -92,12 +92,11 @@ int DemoCommand(int argc, char** argv) {
   std::printf("(synthetic drive of %.0f m; t_err/r_err over %s m segments; r_err in deg/100 m)\n",
               EvaluateTrajectory(gt, gt, eval_options).path_length_m, "25-200");
 
-  JsonValue report = JsonValue::Object();
-  report.Set("sequence", info.sequence_dir);
-  report.Set("ground_truth", info.poses_path);
-  report.Set("render_seconds", info.render_seconds);
-  report.Set("runs", std::move(runs));
-  WriteFileAtomically(out_dir + "/report.json", report.Dump() + "\n");
+  const nlohmann::ordered_json report = {{"sequence", info.sequence_dir},
+                                         {"ground_truth", info.poses_path},
+                                         {"render_seconds", info.render_seconds},
+                                         {"runs", std::move(runs)}};
+  WriteFileAtomically(out_dir + "/report.json", JsonReportText(report));
   TrajectoryPlotOptions plot;
   plot.title = "StereoVO demo: synthetic drive, exact ground truth";
   WritePlotImage(out_dir + "/top_view.png", RenderTrajectoryPlot(gt, series, plot));

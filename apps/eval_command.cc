@@ -10,7 +10,6 @@
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "core/eval/evaluation_json.h"
-#include "core/eval/json_writer.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
@@ -110,37 +109,34 @@ void PrintTable(const std::string& gt_path, size_t gt_frames, const EvaluationOp
   }
 }
 
-JsonValue EstimateJson(const std::string& gt_path, const Estimate& e) {
-  JsonValue out = JsonValue::Object();
-  out.Set("label", e.label);
-  out.Set("gt", gt_path);
-  out.Set("est", e.path);
-  out.Set("est_file_frames", e.file_frames);
-  out.Set("truncated", e.truncated);
-  const JsonValue metrics = EvaluationToJson(e.evaluation);
-  for (const auto& [key, value] : metrics.members()) out.Set(key, value);
+nlohmann::ordered_json EstimateJson(const std::string& gt_path, const Estimate& e) {
+  nlohmann::ordered_json out = {{"label", e.label},
+                                {"gt", gt_path},
+                                {"est", e.path},
+                                {"est_file_frames", e.file_frames},
+                                {"truncated", e.truncated}};
+  out.update(EvaluationToJson(e.evaluation));
   return out;
 }
 
-JsonValue ReportJson(const std::string& gt_path, size_t gt_frames, const EvaluationOptions& options,
-                     const std::vector<Estimate>& estimates,
-                     const std::vector<FrameRange>& interpolated) {
-  JsonValue report = EstimateJson(gt_path, estimates.front());
-  report.Set("gt_file_frames", gt_frames);
+nlohmann::ordered_json ReportJson(const std::string& gt_path, size_t gt_frames,
+                                  const EvaluationOptions& options,
+                                  const std::vector<Estimate>& estimates,
+                                  const std::vector<FrameRange>& interpolated) {
+  nlohmann::ordered_json report = EstimateJson(gt_path, estimates.front());
+  report["gt_file_frames"] = gt_frames;
   // Stretches of the ground truth with a constant rotation rate (see ground_truth_check.h).
-  JsonValue stretches = JsonValue::Array();
-  for (const FrameRange& r : interpolated) {
-    stretches.Append(JsonValue::ArrayOf(std::vector<int>{r.first, r.last}));
-  }
-  report.Set("gt_constant_rate_frames", std::move(stretches));
-  report.Set("lengths_m", JsonValue::ArrayOf(options.kitti.lengths_m));
-  report.Set("step_frames", options.kitti.step_frames);
-  report.Set("kitti_precision",
-             options.kitti.precision == KittiPrecision::kDevkitFloat ? "devkit_float" : "double");
+  nlohmann::ordered_json stretches = nlohmann::ordered_json::array();
+  for (const FrameRange& r : interpolated) stretches.push_back({r.first, r.last});
+  report["gt_constant_rate_frames"] = std::move(stretches);
+  report["lengths_m"] = options.kitti.lengths_m;
+  report["step_frames"] = options.kitti.step_frames;
+  report["kitti_precision"] =
+      options.kitti.precision == KittiPrecision::kDevkitFloat ? "devkit_float" : "double";
   if (estimates.size() > 1) {
-    JsonValue list = JsonValue::Array();
-    for (const Estimate& e : estimates) list.Append(EstimateJson(gt_path, e));
-    report.Set("estimates", std::move(list));
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const Estimate& e : estimates) list.push_back(EstimateJson(gt_path, e));
+    report["estimates"] = std::move(list);
   }
   return report;
 }
@@ -209,8 +205,8 @@ int EvalCommand(int argc, char** argv) {
   PrintTable(gt_path, gt.size(), options, estimates);
 
   if (args.Has("json")) {
-    WriteFileAtomically(args.Get("json"),
-                        ReportJson(gt_path, gt.size(), options, estimates, interpolated).Dump());
+    WriteFileAtomically(args.Get("json"), JsonReportText(ReportJson(gt_path, gt.size(), options,
+                                                                    estimates, interpolated)));
   }
   if (args.Has("plot")) {
     std::vector<PlotSeries> series;

@@ -101,33 +101,32 @@ int RunCommand(int argc, char** argv) {
                      " poses before it are in " + output + ")");
   }
 
-  JsonValue report = JsonValue::Object();
-  report.Set("sequence", sequence_dir);
-  report.Set("output", output);
-  report.Set("mode", options.mode);
-  report.Set("refine", options.refine);
-  report.Set("config", config_path.empty() ? JsonValue() : JsonValue(config_path));
-  report.Set("seed", static_cast<int64_t>(options.seed));
-  report.Set("frames", run.frames);
-  report.Set("seconds", run.seconds);
-  report.Set("fps", run.fps());
-  report.Set("keyframes", run.keyframes);
-  report.Set("lost_frames", run.lost_frames);
-  report.Set("interrupted", run.interrupted_by != 0);
-  report.Set("stages", StageTimesToJson(run.times));
+  nlohmann::ordered_json report;
+  report["sequence"] = sequence_dir;
+  report["output"] = output;
+  report["mode"] = options.mode;
+  report["refine"] = options.refine;
+  report["config"] =
+      config_path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(config_path);
+  report["seed"] = options.seed;
+  report["frames"] = run.frames;
+  report["seconds"] = run.seconds;
+  report["fps"] = run.fps();
+  report["keyframes"] = run.keyframes;
+  report["lost_frames"] = run.lost_frames;
+  report["interrupted"] = run.interrupted_by != 0;
+  report["stages"] = StageTimesToJson(run.times);
   // Per-frame wall time (ms, decode wait included), to check that it stays flat over a sequence.
-  if (run.times.samples().count("frame")) {
-    report.Set("frame_ms", JsonValue::ArrayOf(run.times.samples().at("frame")));
-  }
-  report.Set("peak_rss_mb", PeakRssMegabytes());
-  report.Set("backend", BackendStatsToJson(run.backend));
+  if (run.times.samples().count("frame")) report["frame_ms"] = run.times.samples().at("frame");
+  report["peak_rss_mb"] = PeakRssMegabytes();
+  report["backend"] = BackendStatsToJson(run.backend);
   const bool complete = run.interrupted_by == 0;
   TrajectoryEvaluation evaluation;
   if (!gt.empty() && complete) {
     evaluation = EvaluateTrajectory(gt, run.trajectory.poses, eval_options);
-    report.Set("evaluation", EvaluationToJson(evaluation));
+    report["evaluation"] = EvaluationToJson(evaluation);
   }
-  if (args.Has("report")) WriteFileAtomically(args.Get("report"), report.Dump() + "\n");
+  if (args.Has("report")) WriteFileAtomically(args.Get("report"), JsonReportText(report));
 
   if (!complete) {
     std::fprintf(stderr, "interrupted by signal %d after %d frames: %s holds their poses\n",

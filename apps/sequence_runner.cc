@@ -130,33 +130,28 @@ std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int l
   return range;
 }
 
-JsonValue StageTimesToJson(const StageTimes& times) {
-  JsonValue stages = JsonValue::Object();
+nlohmann::ordered_json StageTimesToJson(const StageTimes& times) {
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const char* stage : {"decode", "detect", "stereo", "associate", "pose", "backend",
                             "backend_wait", "frame", "finish"}) {
     if (!times.samples().count(stage)) continue;
-    JsonValue s = JsonValue::Object();
-    s.Set("median_ms", times.Percentile(stage, 50));
-    s.Set("p95_ms", times.Percentile(stage, 95));
-    s.Set("samples", static_cast<int64_t>(times.samples().at(stage).size()));
-    stages.Set(stage, std::move(s));
+    stages[stage] = {{"median_ms", times.Percentile(stage, 50)},
+                     {"p95_ms", times.Percentile(stage, 95)},
+                     {"samples", times.samples().at(stage).size()}};
   }
   return stages;
 }
 
-JsonValue BackendStatsToJson(const BackendStats& stats) {
-  JsonValue b = JsonValue::Object();
-  b.Set("window_solves", stats.window_solves);
-  b.Set("failed_solves", stats.failed_solves);
-  b.Set("outliers_removed", stats.outliers_removed);
+nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
+  nlohmann::ordered_json b = {{"window_solves", stats.window_solves},
+                              {"failed_solves", stats.failed_solves},
+                              {"outliers_removed", stats.outliers_removed}};
   if (stats.refined) {
-    JsonValue r = JsonValue::Object();
-    r.Set("keyframes", stats.refine_keyframes);
-    r.Set("landmarks", stats.refine_landmarks);
-    r.Set("initial_cost", stats.refine_initial_cost);
-    r.Set("final_cost", stats.refine_final_cost);
-    r.Set("seconds", stats.refine_seconds);
-    b.Set("refine", std::move(r));
+    b["refine"] = {{"keyframes", stats.refine_keyframes},
+                   {"landmarks", stats.refine_landmarks},
+                   {"initial_cost", stats.refine_initial_cost},
+                   {"final_cost", stats.refine_final_cost},
+                   {"seconds", stats.refine_seconds}};
   }
   return b;
 }

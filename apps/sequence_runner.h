@@ -4,9 +4,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "backend/odometry.h"
 #include "core/eval/ground_truth_check.h"
-#include "core/eval/json_writer.h"
 #include "core/io/kitti_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/stage_timer.h"
@@ -52,9 +53,9 @@ std::vector<FrameRange> WarnAboutGroundTruth(const std::string& path, const std:
 void InstallStopSignals();
 
 // Median and 95th percentile time per stage, and the frame totals, as JSON.
-JsonValue StageTimesToJson(const StageTimes& times);
+nlohmann::ordered_json StageTimesToJson(const StageTimes& times);
 
 // Window solve counts and the offline refinement's cost before/after and time, as JSON.
-JsonValue BackendStatsToJson(const BackendStats& stats);
+nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats);
 
 }  // namespace stereovo

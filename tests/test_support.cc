@@ -7,7 +7,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <random>
+
+#include <gtest/gtest.h>
 
 namespace stereovo::test {
 
@@ -60,6 +63,27 @@ int RunShell(const std::string& command, std::string* output) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
+}
+
+nlohmann::ordered_json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    ADD_FAILURE() << path << ": cannot open the JSON file";
+    return nullptr;
+  }
+  try {
+    return nlohmann::ordered_json::parse(in);
+  } catch (const nlohmann::ordered_json::parse_error& e) {
+    ADD_FAILURE() << path << ": not valid JSON: " << e.what();
+    return nullptr;
+  }
+}
+
+std::vector<std::string> JsonKeys(const nlohmann::ordered_json& object) {
+  std::vector<std::string> keys;
+  if (!object.is_object()) return keys;
+  for (const auto& item : object.items()) keys.push_back(item.key());
+  return keys;
 }
 
 }  // namespace stereovo::test

@@ -1,6 +1,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace stereovo::test {
 
@@ -31,6 +34,13 @@ class TempDir {
 
 // Runs a shell command line; returns the exit status and fills the combined stdout+stderr.
 int RunShell(const std::string& command, std::string* output);
+
+// The JSON document in file `path`, keys in file order. A missing file or a parse error fails
+// the calling test (naming the file and the parser's message) and gives null.
+nlohmann::ordered_json ReadJsonFile(const std::string& path);
+
+// The keys of a JSON object in their order (empty for anything else).
+std::vector<std::string> JsonKeys(const nlohmann::ordered_json& object);
 
 }  // namespace stereovo::test
 

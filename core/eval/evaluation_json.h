@@ -1,6 +1,9 @@
 #pragma once
 
-#include "core/eval/json_writer.h"
+#include <string>
+
+#include <nlohmann/json.hpp>
+
 #include "core/eval/trajectory_metrics.h"
 
 namespace stereovo {
@@ -8,7 +11,13 @@ namespace stereovo {
 // The metrics of one evaluation as a flat JSON object: frames, path_length_m, segments,
 // t_err_pct, r_err_deg_per_100m, ate_rmse_m, ate_mean_m, ate_max_m, rpe_pairs, rpe_trans_rmse_m,
 // rpe_rot_rmse_deg, endpoint_error_m, drift_pct and per_length (an array of {length_m, segments,
-// t_err_pct, r_err_deg_per_100m}). Undefined values (no segments) are null.
-JsonValue EvaluationToJson(const TrajectoryEvaluation& evaluation);
+// t_err_pct, r_err_deg_per_100m}). Keys keep this order. Undefined values (no segments) are NaN
+// in the object and null in the text of JsonReportText.
+nlohmann::ordered_json EvaluationToJson(const TrajectoryEvaluation& evaluation);
+
+// The text of a report file: 2-space indentation, a final newline, non-finite numbers as null,
+// doubles in the shortest form that reads back to the same value, and bytes that are not UTF-8
+// (a file name in another encoding) replaced by U+FFFD, so the file is always valid JSON.
+std::string JsonReportText(const nlohmann::ordered_json& report);
 
 }  // namespace stereovo

@@ -104,8 +104,11 @@ TEST_F(BenchmarkCommandTest, RunsEachSequenceAndPoolsTheSegments) {
   ASSERT_EQ(est06.size(), 51u);
   ASSERT_EQ(est90.size(), 40u);
   EXPECT_EQ(PlainBaRun90(), test::ReadFile(results + "/90.txt"));
-  EXPECT_TRUE(fs::is_regular_file(results + "/benchmark.json"));
-  EXPECT_TRUE(fs::is_regular_file(results + "/06.json"));  // the run reports
+  nlohmann::ordered_json run06 = test::ReadJsonFile(results + "/06.json");  // the run reports
+  EXPECT_EQ(run06["frames"], 51);
+  EXPECT_EQ(run06["mode"], "ba");
+  EXPECT_EQ(run06["output"], results + "/06.txt");
+  EXPECT_EQ(test::ReadJsonFile(results + "/90.json")["frames"], 40);
 
   // Per-sequence rows and the pooled row match the metrics computed here.
   EvaluationOptions options;
@@ -130,6 +133,22 @@ TEST_F(BenchmarkCommandTest, RunsEachSequenceAndPoolsTheSegments) {
   // Pooled over segments: between the two sequences' own values.
   EXPECT_GT(all[0], std::min(row06[2], row90[2]));
   EXPECT_LT(all[0], std::max(row06[2], row90[2]));
+  // benchmark.json: the same numbers, per sequence in the order given and pooled.
+  nlohmann::ordered_json report = test::ReadJsonFile(results + "/benchmark.json");
+  EXPECT_EQ(report["mode"], "ba");
+  ASSERT_EQ(report["sequences"].size(), 2u) << report.dump(2);
+  for (size_t i = 0; i < 2; ++i) {
+    nlohmann::ordered_json entry = report["sequences"][i];
+    EXPECT_EQ(entry["sequence"], i == 0 ? "06" : "90");
+    EXPECT_EQ(entry["frames"], ev[i].frames);
+    EXPECT_EQ(entry["segments"], ev[i].kitti.segment_count());
+    EXPECT_NEAR(entry["t_err_pct"].get<double>(), ev[i].kitti.t_err_pct(), 1e-9);
+    EXPECT_NEAR(entry["ate_rmse_m"].get<double>(), ev[i].ate.rmse_m, 1e-9);
+    EXPECT_EQ(entry["per_length"].size(), 3u);
+  }
+  EXPECT_EQ(report["segments"], pooled.segment_count());
+  EXPECT_NEAR(report["t_err_pct"].get<double>(), pooled.t_err_pct(), 1e-9);
+  EXPECT_NEAR(report["r_err_deg_per_100m"].get<double>(), pooled.r_err_deg_per_100m(), 1e-9);
   // The clip's ground truth is flagged (frames 0-11 interpolated), the synthetic one is not.
   EXPECT_NE(out.find("06.txt: frames 0-11"), std::string::npos) << out;
   EXPECT_EQ(out.find("90.txt: frames"), std::string::npos) << out;
@@ -158,9 +177,20 @@ TEST_F(BenchmarkCommandTest, CompareWritesThreeVariantsTableJsonAndPlot) {
     EXPECT_EQ(ReadKittiPoses(cmp + "/" + variant + ".txt").size(), 40u) << variant;
     EXPECT_EQ(RowNumbers(out, variant).size() >= 5, true) << variant << "\n" << out;
   }
-  const std::string json = test::ReadFile(cmp + "/compare.json");
-  for (const char* key : {"\"pnp\"", "\"ba\"", "\"ba_refine\"", "ate_rmse_m", "t_err_pct"}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  nlohmann::ordered_json report = test::ReadJsonFile(cmp + "/compare.json");
+  EXPECT_EQ(report["sequence"], Root("sequences/90"));
+  ASSERT_EQ(report["runs"].size(), 3u) << report.dump(2);
+  const std::vector<std::string> variants = {"pnp", "ba", "ba_refine"};
+  for (size_t i = 0; i < variants.size(); ++i) {
+    nlohmann::ordered_json run = report["runs"][i];
+    EXPECT_EQ(run["variant"], variants[i]);
+    EXPECT_EQ(run["trajectory"], cmp + "/" + variants[i] + ".txt");
+    EXPECT_EQ(run["frames"], 40);
+    EXPECT_TRUE(run["ate_rmse_m"].is_number()) << run.dump(2);
+    EXPECT_TRUE(run["t_err_pct"].is_number()) << run.dump(2);
+    EXPECT_TRUE(run["backend"].is_object()) << run.dump(2);
+    // Only the refined variant reports the offline refinement.
+    EXPECT_EQ(run["backend"].contains("refine"), variants[i] == "ba_refine") << run.dump(2);
   }
   const std::string png = test::ReadFile(cmp + "/compare.png");
   ASSERT_GT(png.size(), 8u);

@@ -3,7 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -27,11 +28,11 @@ std::vector<Pose> Drive(int frames, double scale) {
   return poses;
 }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// The position of `key` among the object's keys, or -1.
+int KeyIndex(const nlohmann::ordered_json& object, const std::string& key) {
+  const std::vector<std::string> keys = test::JsonKeys(object);
+  const auto it = std::find(keys.begin(), keys.end(), key);
+  return it == keys.end() ? -1 : static_cast<int>(it - keys.begin());
 }
 
 class EvalCommandTest : public ::testing::Test {
@@ -57,15 +58,53 @@ TEST_F(EvalCommandTest, WritesJsonWithAllKeys) {
   ASSERT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --lengths 50,100 --json " + json, &out), 0)
       << out;
   EXPECT_NE(out.find("t_err [%]"), std::string::npos) << out;
-  const std::string text = ReadAll(json);
-  for (const char* key :
-       {"t_err_pct", "r_err_deg_per_100m", "segments", "ate_rmse_m", "rpe_trans_rmse_m",
-        "rpe_rot_rmse_deg", "endpoint_error_m", "drift_pct", "path_length_m", "frames",
-        "per_length", "length_m", "\"gt\"", "\"est\""}) {
-    EXPECT_NE(text.find(key), std::string::npos) << key << "\n" << text;
+  nlohmann::ordered_json j = test::ReadJsonFile(json);
+  // The first estimate's fields and metrics, then the settings of the evaluation.
+  const std::vector<std::string> keys = {"label",
+                                         "gt",
+                                         "est",
+                                         "est_file_frames",
+                                         "truncated",
+                                         "frames",
+                                         "path_length_m",
+                                         "segments",
+                                         "t_err_pct",
+                                         "r_err_deg_per_100m",
+                                         "ate_rmse_m",
+                                         "ate_mean_m",
+                                         "ate_max_m",
+                                         "rpe_pairs",
+                                         "rpe_trans_rmse_m",
+                                         "rpe_rot_rmse_deg",
+                                         "endpoint_error_m",
+                                         "drift_pct",
+                                         "per_length",
+                                         "gt_file_frames",
+                                         "gt_constant_rate_frames",
+                                         "lengths_m",
+                                         "step_frames",
+                                         "kitti_precision"};
+  EXPECT_EQ(test::JsonKeys(j), keys) << j.dump(2);
+  EXPECT_FALSE(j.contains("estimates"));
+  EXPECT_EQ(j["label"], "est");
+  EXPECT_EQ(j["gt"], Gt());
+  EXPECT_EQ(j["est"], Est());
+  EXPECT_EQ(j["frames"], 300);
+  EXPECT_EQ(j["est_file_frames"], 300);
+  EXPECT_EQ(j["gt_file_frames"], 300);
+  EXPECT_EQ(j["truncated"], false);
+  EXPECT_EQ(j["lengths_m"], nlohmann::ordered_json({50.0, 100.0}));
+  for (const char* key : {"t_err_pct", "r_err_deg_per_100m", "ate_rmse_m", "rpe_trans_rmse_m",
+                          "rpe_rot_rmse_deg", "endpoint_error_m", "drift_pct", "path_length_m"}) {
+    EXPECT_TRUE(j[key].is_number()) << key << ": " << j[key];
   }
-  EXPECT_EQ(text.find("estimates"), std::string::npos);
-  EXPECT_NE(text.find("\"frames\": 300"), std::string::npos) << text;
+  EXPECT_GT(j["t_err_pct"].get<double>(), 1.0);  // the estimate is 2 % longer
+  EXPECT_GT(j["segments"].get<int>(), 0);
+  ASSERT_EQ(j["per_length"].size(), 2u);
+  EXPECT_EQ(j["per_length"][0]["length_m"], 50.0);
+  EXPECT_EQ(j["per_length"][1]["length_m"], 100.0);
+  EXPECT_EQ(j["per_length"][0]["segments"].get<int>() + j["per_length"][1]["segments"].get<int>(),
+            j["segments"].get<int>());
 }
 
 TEST_F(EvalCommandTest, WarnsAboutInterpolatedGroundTruth) {
@@ -77,16 +116,15 @@ TEST_F(EvalCommandTest, WarnsAboutInterpolatedGroundTruth) {
   ASSERT_EQ(Eval("--gt " + gt + " --est " + gt + " --lengths 10,20 --json " + json, &out), 0)
       << out;
   EXPECT_NE(out.find("frames 0-11: the rotation rate is constant"), std::string::npos) << out;
-  const std::string text = ReadAll(json);
-  const size_t key = text.find("\"gt_constant_rate_frames\"");
-  ASSERT_NE(key, std::string::npos) << text;
-  const std::string field = text.substr(key, text.find("\"lengths_m\"", key) - key);
-  EXPECT_NE(field.find("[0, 11]"), std::string::npos) << field;
-  EXPECT_EQ(std::count(field.begin(), field.end(), '['), 2) << field;  // that one stretch only
+  // That one stretch only.
+  EXPECT_EQ(test::ReadJsonFile(json)["gt_constant_rate_frames"],
+            nlohmann::ordered_json::parse("[[0, 11]]"));
   // The smooth synthetic drive of the other tests turns at a constant rate by design: no warning.
   ASSERT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --lengths 50 --json " + json, &out), 0);
   EXPECT_EQ(out.find("rotation rate"), std::string::npos) << out;
-  EXPECT_NE(ReadAll(json).find("\"gt_constant_rate_frames\": []"), std::string::npos);
+  nlohmann::ordered_json smooth = test::ReadJsonFile(json);
+  ASSERT_TRUE(smooth.contains("gt_constant_rate_frames")) << smooth.dump(2);
+  EXPECT_EQ(smooth["gt_constant_rate_frames"], nlohmann::ordered_json::array());
 }
 
 TEST_F(EvalCommandTest, SeveralEstimatesKeepFirstAtTopLevel) {
@@ -100,10 +138,18 @@ TEST_F(EvalCommandTest, SeveralEstimatesKeepFirstAtTopLevel) {
       << out;
   EXPECT_NE(out.find("first"), std::string::npos);
   EXPECT_NE(out.find("second"), std::string::npos);
-  const std::string text = ReadAll(json);
-  EXPECT_NE(text.find("\"estimates\""), std::string::npos);
-  EXPECT_LT(text.find("\"t_err_pct\""), text.find("\"estimates\"")) << text;
-  EXPECT_NE(text.find("\"label\": \"second\""), std::string::npos);
+  nlohmann::ordered_json j = test::ReadJsonFile(json);
+  // The first estimate's metrics at the top level, then the list of all estimates.
+  EXPECT_EQ(j["label"], "first");
+  EXPECT_GE(KeyIndex(j, "t_err_pct"), 0) << j.dump(2);
+  EXPECT_LT(KeyIndex(j, "t_err_pct"), KeyIndex(j, "estimates")) << j.dump(2);
+  const nlohmann::ordered_json& list = j["estimates"];
+  ASSERT_EQ(list.size(), 2u) << j.dump(2);
+  EXPECT_EQ(list[0]["label"], "first");
+  EXPECT_EQ(list[1]["label"], "second");
+  EXPECT_EQ(list[1]["est"], dir_ / "est2.txt");
+  EXPECT_EQ(list[0]["t_err_pct"], j["t_err_pct"]);
+  EXPECT_NE(list[1]["t_err_pct"], j["t_err_pct"]);
   EXPECT_NE(Eval("--gt " + Gt() + " --est " + Est() + " --label a --label b", &out), 0);
 }
 
@@ -123,9 +169,11 @@ TEST_F(EvalCommandTest, FrameCountMismatchIsBadInputUnlessTruncating) {
             0)
       << out;
   EXPECT_NE(out.find("first 250 frames"), std::string::npos) << out;
-  const std::string text = ReadAll(json);
-  EXPECT_NE(text.find("\"frames\": 250"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"truncated\": true"), std::string::npos) << text;
+  nlohmann::ordered_json j = test::ReadJsonFile(json);
+  EXPECT_EQ(j["frames"], 250);
+  EXPECT_EQ(j["truncated"], true);
+  EXPECT_EQ(j["est_file_frames"], 250);
+  EXPECT_EQ(j["gt_file_frames"], 300);
 }
 
 TEST_F(EvalCommandTest, MalformedPoseFileNamesFileAndLine) {
@@ -164,9 +212,15 @@ TEST_F(EvalCommandTest, TooShortClipReportsZeroSegments) {
   ASSERT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --lengths 400,800 --json " + json, &out), 0)
       << out;
   EXPECT_NE(out.find("no KITTI segments"), std::string::npos) << out;
-  const std::string text = ReadAll(json);
-  EXPECT_NE(text.find("\"segments\": 0"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"t_err_pct\": null"), std::string::npos) << text;
+  nlohmann::ordered_json j = test::ReadJsonFile(json);
+  EXPECT_EQ(j["segments"], 0);
+  ASSERT_TRUE(j.contains("t_err_pct")) << j.dump(2);
+  EXPECT_TRUE(j["t_err_pct"].is_null()) << j["t_err_pct"];
+  EXPECT_TRUE(j["r_err_deg_per_100m"].is_null()) << j["r_err_deg_per_100m"];
+  ASSERT_EQ(j["per_length"].size(), 2u);
+  EXPECT_EQ(j["per_length"][1]["segments"], 0);
+  EXPECT_TRUE(j["per_length"][1]["t_err_pct"].is_null());
+  EXPECT_TRUE(j["ate_rmse_m"].is_number());
 }
 
 TEST_F(EvalCommandTest, ReadsTumFiles) {

@@ -1,7 +1,6 @@
 // End-to-end accuracy on the shared real clip (KITTI 06, frames 0-50) with the default config.
-#include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -67,11 +66,22 @@ TEST_F(KittiClipTest, RefinementKeepsAccuracyAndReportsCost) {
   test::TempDir dir;
   const ClipResult refined = RunClip("--mode ba --refine --report " + (dir / "r.json"), dir);
   EXPECT_LE(refined.evaluation.ate.rmse_m, 0.05);
-  std::ifstream in(dir / "r.json");
-  std::stringstream json;
-  json << in.rdbuf();
-  EXPECT_NE(json.str().find("\"refine\""), std::string::npos) << json.str();
-  EXPECT_NE(json.str().find("\"final_cost\""), std::string::npos);
+  nlohmann::ordered_json report = test::ReadJsonFile(dir / "r.json");
+  EXPECT_EQ(
+      test::JsonKeys(report),
+      (std::vector<std::string>{"sequence", "output", "mode", "refine", "config", "seed", "frames",
+                                "seconds", "fps", "keyframes", "lost_frames", "interrupted",
+                                "stages", "frame_ms", "peak_rss_mb", "backend"}));
+  EXPECT_EQ(report["mode"], "ba");
+  EXPECT_EQ(report["refine"], true);
+  EXPECT_TRUE(report["config"].is_null());
+  EXPECT_EQ(report["frames"], 51);
+  EXPECT_EQ(report["frame_ms"].size(), 51u);
+  EXPECT_EQ(report["stages"]["frame"]["samples"], 51);
+  nlohmann::ordered_json refine = report["backend"]["refine"];
+  ASSERT_TRUE(refine.is_object()) << report.dump(2);
+  EXPECT_GT(refine["keyframes"].get<int>(), 0);
+  EXPECT_LE(refine["final_cost"].get<double>(), refine["initial_cost"].get<double>());
 }
 
 TEST_F(KittiClipTest, DocumentedConfigIsTheDefault) {
