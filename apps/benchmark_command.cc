@@ -94,7 +94,7 @@ int BenchmarkCommand(int argc, char** argv) {
   const std::string root = args.Require("dataset");
   const std::vector<std::string> names = ParseSequences(args.Get("sequences", "00-10"));
   const std::string mode = args.Get("mode", "ba");
-  if (mode != "pnp" && mode != "ba") throw InputError("--mode must be 'pnp' or 'ba'");
+  if (OdometryMode m; !FromName(mode, &m)) throw InputError("--mode must be 'pnp' or 'ba'");
   const int jobs = args.GetInt("jobs", 1);
   if (jobs < 1 || jobs > 64) throw InputError("--jobs must be in [1, 64]");
   const std::string out_dir = args.Get("out", "benchmark_output");

@@ -24,7 +24,7 @@ const char* kUsage =
 
 struct Variant {
   const char* name;
-  const char* mode;
+  OdometryMode mode;
   bool refine;
 };
 
@@ -57,7 +57,9 @@ int CompareCommand(int argc, char** argv) {
   if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
 
   InstallStopSignals();
-  const Variant variants[] = {{"pnp", "pnp", false}, {"ba", "ba", false}, {"ba_refine", "ba", true}};
+  const Variant variants[] = {{"pnp", OdometryMode::kPnp, false},
+                              {"ba", OdometryMode::kBa, false},
+                              {"ba_refine", OdometryMode::kBa, true}};
   std::vector<PlotSeries> series;
   JsonValue report = JsonValue::Object();
   JsonValue runs = JsonValue::Array();

@@ -60,9 +60,10 @@ int DemoCommand(int argc, char** argv) {
   std::vector<PlotSeries> series;
   JsonValue runs = JsonValue::Array();
   std::vector<std::string> lines;
-  for (const char* mode : {"pnp", "ba"}) {
+  for (const OdometryMode m : {OdometryMode::kPnp, OdometryMode::kBa}) {
+    const char* mode = ToName(m);
     OdometryOptions options = base;
-    options.mode = mode;
+    options.mode = m;
     RunSettings settings;
     settings.label = mode;
     const RunResult run = RunOdometry(seq, options, settings);

@@ -54,13 +54,15 @@ int RunCommand(int argc, char** argv) {
   const std::string config_path = args.Get("config");
   OdometryOptions options = LoadOdometryOptions(config_path);
   if (args.Has("mode")) {
-    options.mode = args.Get("mode");
-    if (options.mode != "pnp" && options.mode != "ba") {
-      throw InputError("--mode must be 'pnp' or 'ba', got '" + options.mode + "'");
+    const std::string mode = args.Get("mode");
+    if (!FromName(mode, &options.mode)) {
+      throw InputError("--mode must be 'pnp' or 'ba', got '" + mode + "'");
     }
   }
   if (args.Switch("refine")) options.refine = true;
-  if (options.refine && options.mode != "ba") throw InputError("--refine needs --mode ba");
+  if (options.refine && options.mode != OdometryMode::kBa) {
+    throw InputError("--refine needs --mode ba");
+  }
   if (args.Has("seed")) {
     const int seed = args.GetInt("seed", 1);
     if (seed < 0) throw InputError("--seed must be >= 0");
@@ -104,7 +106,7 @@ int RunCommand(int argc, char** argv) {
   JsonValue report = JsonValue::Object();
   report.Set("sequence", sequence_dir);
   report.Set("output", output);
-  report.Set("mode", options.mode);
+  report.Set("mode", ToName(options.mode));
   report.Set("refine", options.refine);
   report.Set("config", config_path.empty() ? JsonValue() : JsonValue(config_path));
   report.Set("seed", static_cast<int64_t>(options.seed));
@@ -136,7 +138,7 @@ int RunCommand(int argc, char** argv) {
   }
   if (!quiet) {
     std::fprintf(stderr, "%d frames in %.2f s (%.1f fps), mode %s%s, %d keyframes, %d lost -> %s\n",
-                 run.frames, run.seconds, run.fps(), options.mode.c_str(),
+                 run.frames, run.seconds, run.fps(), ToName(options.mode),
                  options.refine ? "+refine" : "", run.keyframes, run.lost_frames, output.c_str());
     std::string stages;
     for (const char* stage : {"decode", "detect", "stereo", "associate", "pose", "backend"}) {

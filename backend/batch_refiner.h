@@ -14,7 +14,7 @@ class ConfigReader;
 // result is bit-reproducible with num_threads = 1.
 struct BatchRefinerOptions {
   int max_iterations = 100;
-  std::string loss = "huber";  // huber | cauchy | none
+  RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.7955;  // sigma units, sqrt(7.815)
   // Off by default, by measurement (tests/backend synthetic 8-keyframe windows, 3 seeds): the
   // alignment term re-uses the information of the reprojection term it accompanies and its

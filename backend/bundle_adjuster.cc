@@ -227,8 +227,9 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   options.minimizer_progress_to_stdout = false;
   if (num_free_points > 0 && num_free_poses > 0) {
     // Schur elimination needs both a non-empty landmark group and something left to solve.
-    const bool dense = s_.linear_solver == "dense_schur" ||
-                       (s_.linear_solver == "auto" && num_free_poses <= s_.dense_schur_max_poses);
+    const bool dense =
+        s_.linear_solver == SchurSolver::kDenseSchur ||
+        (s_.linear_solver == SchurSolver::kAuto && num_free_poses <= s_.dense_schur_max_poses);
     if (dense) {
       options.linear_solver_type = ceres::DENSE_SCHUR;
     } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {

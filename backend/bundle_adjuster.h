@@ -1,11 +1,22 @@
 #pragma once
 
+#include <array>
 #include <string>
 
+#include "backend/robust_loss.h"
 #include "backend/window_problem.h"
 #include "core/geometry/camera.h"
+#include "core/util/enum_names.h"
 
 namespace stereovo {
+
+// The linear solver of the reduced camera system (landmarks eliminated by the Schur complement).
+enum class SchurSolver { kAuto, kSparseSchur, kDenseSchur };
+constexpr std::array<EnumName<SchurSolver>, 3> EnumNames(SchurSolver) {
+  return {{{SchurSolver::kAuto, "auto"},
+           {SchurSolver::kSparseSchur, "sparse_schur"},
+           {SchurSolver::kDenseSchur, "dense_schur"}}};
+}
 
 // The machinery shared by the sliding-window optimizer and the batch refiner: one stereo bundle
 // adjustment over a WindowProblem with robust losses, optional 3D alignment residuals, Schur
@@ -14,7 +25,7 @@ namespace stereovo {
 struct BundleSettings {
   int max_iterations = 10;
   double max_solver_time_s = 0.0;  // <= 0: no time limit (the only bit-reproducible choice)
-  std::string loss = "huber";
+  RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.7955;  // sigma units
   bool use_alignment_residual = false;
   double alignment_weight = 1.0;
@@ -29,12 +40,12 @@ struct BundleSettings {
   // When no keyframe with observations is marked fixed, hold the first such keyframe constant:
   // a bundle adjustment without a fixed pose has a free 6-dof gauge.
   bool fix_first_keyframe = false;  // hold the first keyframe (vector order) fixed regardless
-  // "auto", "sparse_schur" or "dense_schur". Auto: DENSE_SCHUR for up to
+  // kAuto: DENSE_SCHUR for up to
   // dense_schur_max_poses free keyframes (a small reduced camera system, where the sparse
   // factorisation's set-up dominates), else SPARSE_SCHUR (SuiteSparse, else Eigen sparse).
   // Measured (median, loaded 2-core machine): 7 free keyframes / 2.9k observations dense 25 ms
   // vs sparse 43 ms; 29 free keyframes / 34k observations dense 1.21 s vs sparse 1.00 s.
-  std::string linear_solver = "auto";
+  SchurSolver linear_solver = SchurSolver::kAuto;
   int dense_schur_max_poses = 20;
 };
 

@@ -16,7 +16,7 @@ namespace stereovo {
 template <typename Options>
 void ReadBundleOptions(ConfigReader* config, const std::string& prefix, Options* o) {
   config->Get(prefix + "max_iterations", &o->max_iterations);
-  config->GetChoice(prefix + "loss", {"huber", "cauchy", "none"}, &o->loss);
+  config->Get(prefix + "loss", &o->loss);
   config->Get(prefix + "loss_scale", &o->loss_scale);
   config->Get(prefix + "use_alignment_residual", &o->use_alignment_residual);
   config->Get(prefix + "alignment_weight", &o->alignment_weight);
@@ -39,9 +39,6 @@ inline void RequirePositiveOption(const std::string& key, double value) {
 template <typename Options>
 void ValidateBundleOptions(const Options& o, const std::string& prefix) {
   if (o.max_iterations < 1) ThrowConfigError(prefix + "max_iterations", "must be at least 1");
-  if (!IsKnownLossName(o.loss)) {
-    ThrowConfigError(prefix + "loss", "must be huber, cauchy or none, got '" + o.loss + "'");
-  }
   RequirePositiveOption(prefix + "loss_scale", o.loss_scale);
   if (!(o.alignment_weight >= 0.0) || !std::isfinite(o.alignment_weight)) {
     ThrowConfigError(prefix + "alignment_weight", "must be a non-negative number");

@@ -104,7 +104,7 @@ class Odometry {
     Pose T_w_c_fallback = Pose::Identity();  // used when keyframe < 0
   };
 
-  bool ba() const { return options_.mode == "ba"; }
+  bool ba() const { return options_.mode == OdometryMode::kBa; }
   std::vector<MapPoint> TrackingMap() const;
   void AddKeyframe(int frame_index, const Pose& T_w_c, const StereoFeatures& features,
                    const std::vector<Match>& tracked, const std::vector<MapPoint>& map,

@@ -47,7 +47,7 @@ void WindowOptions::Validate() const {
 }
 
 void OdometryOptions::Read(ConfigReader* config) {
-  config->GetChoice("odometry.mode", {"pnp", "ba"}, &mode);
+  config->Get("odometry.mode", &mode);
   int seed_value = static_cast<int>(seed);
   config->Get("odometry.seed", &seed_value);
   if (seed_value < 0) ThrowConfigError("odometry.seed", "must be >= 0");
@@ -61,7 +61,6 @@ void OdometryOptions::Read(ConfigReader* config) {
 }
 
 void OdometryOptions::Validate() const {
-  if (mode != "pnp" && mode != "ba") ThrowConfigError("odometry.mode", "must be pnp or ba");
   frontend.Validate();
   keyframes.Validate();
   window.Validate();

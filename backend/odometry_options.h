@@ -1,15 +1,23 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
 #include "backend/batch_refiner.h"
 #include "backend/sliding_window_optimizer.h"
+#include "core/util/enum_names.h"
 #include "frontend/frontend.h"
 
 namespace stereovo {
 
 class ConfigReader;
+
+// pnp: the frontend only | ba: with the sliding-window bundle adjustment.
+enum class OdometryMode { kPnp, kBa };
+constexpr std::array<EnumName<OdometryMode>, 2> EnumNames(OdometryMode) {
+  return {{{OdometryMode::kPnp, "pnp"}, {OdometryMode::kBa, "ba"}}};
+}
 
 // When a tracked frame becomes a keyframe (its stereo points then extend the map).
 struct KeyframeOptions {
@@ -65,7 +73,7 @@ struct OdometryOptions {
     batch.alignment_weight = 0.5;
   }
 
-  std::string mode = "ba";  // pnp (frontend only) | ba (with the sliding-window backend)
+  OdometryMode mode = OdometryMode::kBa;
   uint64_t seed = 1;
   bool refine = false;  // ba: batch bundle adjustment over all keyframes after the run
   FrontendOptions frontend;

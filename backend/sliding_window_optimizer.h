@@ -19,7 +19,7 @@ struct WindowOptimizerOptions {
   // Wall-time budget per Ceres solve; <= 0 disables it. When it triggers, the result depends on
   // machine load (summary.hit_time_limit tells); set 0 for bit-reproducible runs.
   double max_solver_time_s = 0.05;
-  std::string loss = "huber";  // huber | cauchy | none
+  RobustLoss loss = RobustLoss::kHuber;
   // In sigma units on the whitened residual norm; sqrt(7.815): quadratic inside the 95 % 3-dof
   // chi-square gate, linear beyond.
   double loss_scale = 2.7955;

@@ -11,7 +11,7 @@
 namespace stereovo {
 
 void FeatureOptions::Read(ConfigReader* config) {
-  config->GetChoice("features.type", {"orb", "sift", "fast_orb"}, &type);
+  config->Get("features.type", &type);
   config->Get("features.max_features", &max_features);
   config->Get("features.scale_factor", &scale_factor);
   config->Get("features.levels", &levels);
@@ -24,9 +24,6 @@ void FeatureOptions::Read(ConfigReader* config) {
 }
 
 void FeatureOptions::Validate() const {
-  if (type != "orb" && type != "sift" && type != "fast_orb") {
-    ThrowConfigError("features.type", "must be orb, sift or fast_orb");
-  }
   if (max_features < 50 || max_features > 100000) {
     ThrowConfigError("features.max_features", "must be in [50, 100000]");
   }
@@ -99,7 +96,7 @@ std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypo
 
 FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(options) {
   options_.Validate();
-  if (options_.type == "sift") {
+  if (options_.type == FeatureType::kSift) {
     // Detect more than needed so bucketing can spread them.
     detector_ = cv::SIFT::create(options_.max_features * 2);
     describer_ = detector_;
@@ -189,7 +186,7 @@ FeatureSet FeatureExtractor::Extract(const cv::Mat& image, CameraSide side) cons
   const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
 
   std::vector<cv::KeyPoint> kps;
-  if (options_.type == "fast_orb") {
+  if (options_.type == FeatureType::kFastOrb) {
     kps = DetectFastPyramid(image, roi);
   } else {
     cv::Mat mask = cv::Mat::zeros(image.size(), CV_8U);
@@ -199,7 +196,7 @@ FeatureSet FeatureExtractor::Extract(const cv::Mat& image, CameraSide side) cons
   kps = BucketKeypoints(kps, image.size(), options_.grid_cols, options_.grid_rows,
                         options_.max_features);
   describer_->compute(image, kps, out.descriptors);
-  if (options_.type == "sift") {
+  if (options_.type == FeatureType::kSift) {
     // SIFT packs octave, layer and scale into kp.octave; keep the octave only (the upsampled
     // octave -1 counts as 0), so that octave means the same for every detector.
     for (cv::KeyPoint& kp : kps) {

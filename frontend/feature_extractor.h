@@ -1,17 +1,27 @@
 #pragma once
 
-#include <string>
+#include <array>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
+#include "core/util/enum_names.h"
+
 namespace stereovo {
 
 class ConfigReader;
 
+// orb: OpenCV ORB | sift | fast_orb: grid-bucketed FAST on an own pyramid + ORB descriptors.
+enum class FeatureType { kOrb, kSift, kFastOrb };
+constexpr std::array<EnumName<FeatureType>, 3> EnumNames(FeatureType) {
+  return {{{FeatureType::kOrb, "orb"},
+           {FeatureType::kSift, "sift"},
+           {FeatureType::kFastOrb, "fast_orb"}}};
+}
+
 struct FeatureOptions {
-  std::string type = "fast_orb";  // orb | sift | fast_orb
+  FeatureType type = FeatureType::kFastOrb;
   int max_features = 2000;   // per image, after bucketing
   double scale_factor = 1.2;  // image pyramid (orb, fast_orb)
   int levels = 8;
@@ -26,7 +36,7 @@ struct FeatureOptions {
 
   void Read(ConfigReader* config);
   void Validate() const;
-  bool binary() const { return type != "sift"; }
+  bool binary() const { return type != FeatureType::kSift; }
 };
 
 enum class CameraSide { kLeft, kRight };

@@ -11,7 +11,7 @@
 namespace stereovo {
 
 void AssociationOptions::Read(ConfigReader* config) {
-  config->GetChoice("association.consistency", {"ransac", "clique", "both"}, &consistency);
+  config->Get("association.consistency", &consistency);
   config->Get("association.search_radius_px", &search_radius_px);
   config->Get("association.wide_search_radius_px", &wide_search_radius_px);
   config->Get("association.min_guided_matches", &min_guided_matches);
@@ -27,9 +27,6 @@ void AssociationOptions::Read(ConfigReader* config) {
 
 void AssociationOptions::Validate(bool binary) const {
   (void)binary;
-  if (consistency != "ransac" && consistency != "clique" && consistency != "both") {
-    ThrowConfigError("association.consistency", "must be ransac, clique or both");
-  }
   if (!(search_radius_px > 0.0 && search_radius_px <= 500.0)) {
     ThrowConfigError("association.search_radius_px", "must be in (0, 500]");
   }
@@ -62,7 +59,7 @@ void AssociationOptions::Validate(bool binary) const {
 }
 
 void MotionOptions::Read(ConfigReader* config) {
-  config->GetChoice("motion.estimator", {"pnp", "alignment"}, &estimator);
+  config->Get("motion.estimator", &estimator);
   config->Get("motion.planar", &planar);
   config->Get("motion.min_inliers", &min_inliers);
   config->Get("motion.ransac_iterations", &ransac.max_iterations);
@@ -73,9 +70,6 @@ void MotionOptions::Read(ConfigReader* config) {
 }
 
 void MotionOptions::Validate() const {
-  if (estimator != "pnp" && estimator != "alignment") {
-    ThrowConfigError("motion.estimator", "must be pnp or alignment");
-  }
   if (min_inliers < 4 || min_inliers > 1000) ThrowConfigError("motion.min_inliers", "must be in [4, 1000]");
   if (ransac.max_iterations < 1 || ransac.max_iterations > 100000) {
     ThrowConfigError("motion.ransac_iterations", "must be in [1, 100000]");
@@ -123,7 +117,7 @@ double Frontend::Sigma(int octave) const {
 StereoFeatures Frontend::Extract(const StereoFrame& frame, StageTimes* times) const {
   Stopwatch watch;
   FeatureSet left, right;
-  const bool need_right = options_.stereo.method == "sparse";
+  const bool need_right = options_.stereo.method == StereoMethod::kSparse;
   if (options_.threads > 1 && need_right) {
     auto right_job = std::async(std::launch::async, [&] {
       NameCurrentThread("extract-right");
@@ -174,7 +168,7 @@ std::vector<Match> Frontend::CheckConsistency(const StereoFeatures& current,
       a.push_back(predicted * map[matches[k].first].p_w);
       b.push_back(current.points[f]);
       with_depth.push_back(static_cast<int>(k));
-    } else if (options_.association.consistency == "both") {
+    } else if (options_.association.consistency == Consistency::kBoth) {
       out.push_back(matches[k]);
     }
   }
@@ -192,7 +186,7 @@ TrackingResult Frontend::Track(const StereoFeatures& current, const std::vector<
   Stopwatch watch;
   std::vector<Match> matches = Associate(current, map, predicted);
   result.candidates = static_cast<int>(matches.size());
-  if (options_.association.consistency != "ransac" && !matches.empty()) {
+  if (options_.association.consistency != Consistency::kRansac && !matches.empty()) {
     matches = CheckConsistency(current, map, predicted, matches);
   }
   result.consistent = static_cast<int>(matches.size());
@@ -209,7 +203,7 @@ TrackingResult Frontend::Track(const StereoFeatures& current, const std::vector<
   Pose initial = predicted;
   std::vector<bool> inlier;
   bool ok = false;
-  if (motion.estimator == "alignment") {
+  if (motion.estimator == MotionEstimator::kAlignment) {
     std::vector<Eigen::Vector3d> a, b;
     std::vector<int> idx;
     for (size_t k = 0; k < matches.size(); ++k) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -7,6 +8,7 @@
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
 #include "core/io/stereo_frame.h"
+#include "core/util/enum_names.h"
 #include "core/util/stage_timer.h"
 #include "frontend/correspondence_graph.h"
 #include "frontend/feature_extractor.h"
@@ -20,8 +22,24 @@ namespace stereovo {
 
 class ConfigReader;
 
+// How candidate matches are checked before the pose estimate: ransac only | clique: the
+// correspondence graph's maximum clique over the matches with depth | both: the clique, plus the
+// matches without depth left for RANSAC.
+enum class Consistency { kRansac, kClique, kBoth };
+constexpr std::array<EnumName<Consistency>, 3> EnumNames(Consistency) {
+  return {{{Consistency::kRansac, "ransac"},
+           {Consistency::kClique, "clique"},
+           {Consistency::kBoth, "both"}}};
+}
+
+// pnp: P3P RANSAC | alignment: 3D-3D RANSAC on the stereo points; both then refined.
+enum class MotionEstimator { kPnp, kAlignment };
+constexpr std::array<EnumName<MotionEstimator>, 2> EnumNames(MotionEstimator) {
+  return {{{MotionEstimator::kPnp, "pnp"}, {MotionEstimator::kAlignment, "alignment"}}};
+}
+
 struct AssociationOptions {
-  std::string consistency = "both";  // ransac | clique | both
+  Consistency consistency = Consistency::kBoth;
   double search_radius_px = 15.0;    // around the constant-velocity prediction
   double wide_search_radius_px = 60.0;  // retried when the narrow search finds too few
   // Below: widen, then unguided descriptor matching. A prediction 40 px off still finds ~90
@@ -42,7 +60,7 @@ struct AssociationOptions {
 };
 
 struct MotionOptions {
-  std::string estimator = "pnp";  // pnp | alignment (3D-3D)
+  MotionEstimator estimator = MotionEstimator::kPnp;
   bool planar = false;            // 3 dof (x, z, yaw) for ground robots
   int min_inliers = 15;
   PnpRansacOptions ransac;

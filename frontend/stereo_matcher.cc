@@ -13,7 +13,7 @@
 namespace stereovo {
 
 void StereoOptions::Read(ConfigReader* config) {
-  config->GetChoice("stereo.method", {"sparse", "bm", "sgbm"}, &method);
+  config->Get("stereo.method", &method);
   config->Get("stereo.row_tolerance_px", &row_tolerance_px);
   config->Get("stereo.min_disparity_px", &min_disparity_px);
   config->Get("stereo.max_disparity_px", &max_disparity_px);
@@ -27,9 +27,6 @@ void StereoOptions::Read(ConfigReader* config) {
 }
 
 void StereoOptions::Validate() const {
-  if (method != "sparse" && method != "bm" && method != "sgbm") {
-    ThrowConfigError("stereo.method", "must be sparse, bm or sgbm");
-  }
   if (!(row_tolerance_px >= 0.0 && row_tolerance_px <= 20.0)) {
     ThrowConfigError("stereo.row_tolerance_px", "must be in [0, 20]");
   }
@@ -82,7 +79,7 @@ StereoFeatures StereoMatcher::Match(const cv::Mat& left_image, const cv::Mat& ri
   StereoFeatures out;
   out.left = std::move(left);
   out.u_right.assign(out.left.size(), -1.0f);
-  if (options_.method == "sparse") {
+  if (options_.method == StereoMethod::kSparse) {
     MatchSparse(left_image, right_image, right, &out);
   } else {
     MatchDense(left_image, right_image, &out);
@@ -187,7 +184,7 @@ cv::Mat StereoMatcher::DenseDisparity(const cv::Mat& left_image, const cv::Mat& 
   const int num_disp = ((static_cast<int>(options_.max_disparity_px) + 15) / 16) * 16;
   const int block = options_.dense_block_size;
   cv::Mat disp16;
-  if (options_.method == "bm") {
+  if (options_.method == StereoMethod::kBm) {
     auto bm = cv::StereoBM::create(num_disp, block);
     bm->setUniquenessRatio(10);
     bm->setTextureThreshold(10);

@@ -1,20 +1,29 @@
 #pragma once
 
-#include <string>
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "core/geometry/camera.h"
+#include "core/util/enum_names.h"
 #include "frontend/feature_extractor.h"
 
 namespace stereovo {
 
 class ConfigReader;
 
+// sparse: descriptor matching along the rectified row | bm: StereoBM | sgbm: StereoSGBM.
+enum class StereoMethod { kSparse, kBm, kSgbm };
+constexpr std::array<EnumName<StereoMethod>, 3> EnumNames(StereoMethod) {
+  return {{{StereoMethod::kSparse, "sparse"},
+           {StereoMethod::kBm, "bm"},
+           {StereoMethod::kSgbm, "sgbm"}}};
+}
+
 struct StereoOptions {
-  std::string method = "sparse";  // sparse | bm | sgbm
+  StereoMethod method = StereoMethod::kSparse;
   double row_tolerance_px = 2.0;  // sparse: |v_left - v_right| allowed, scaled by the octave
   double min_disparity_px = 1.0;
   double max_disparity_px = 160.0;

@@ -174,8 +174,4 @@ void ConfigReader::RejectUnknownKeys() const {
   if (root.isMap()) walk(root, "");
 }
 
-void ThrowConfigError(const std::string& key, const std::string& message) {
-  throw InputError("config key '" + key + "': " + message);
-}
-
 }  // namespace stereovo

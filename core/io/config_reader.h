@@ -3,7 +3,11 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include "core/util/enum_names.h"
+#include "core/util/error.h"  // ThrowConfigError
 
 namespace cv {
 class FileStorage;
@@ -33,6 +37,14 @@ class ConfigReader {
   // A string that must be one of `allowed`.
   void GetChoice(const std::string& key, const std::vector<std::string>& allowed,
                  std::string* value);
+  // An enumeration, by one of its words (core/util/enum_names.h); the same messages as
+  // GetChoice().
+  template <typename Enum, typename = std::enable_if_t<std::is_enum_v<Enum>>>
+  void Get(const std::string& key, Enum* value) {
+    std::string word = ToName(*value);
+    GetChoice(key, AllNames<Enum>(), &word);
+    FromName(word, value);
+  }
 
   void RejectUnknownKeys() const;
   const std::string& path() const { return path_; }
@@ -46,8 +58,5 @@ class ConfigReader {
   std::unique_ptr<cv::FileStorage> storage_;
   std::set<std::string> known_;
 };
-
-// Formats "<config file>: key 'name': message" and throws InputError; for Options::Validate().
-[[noreturn]] void ThrowConfigError(const std::string& key, const std::string& message);
 
 }  // namespace stereovo

@@ -12,4 +12,8 @@ void ThrowInputError(const std::string& path, int line, const std::string& messa
   throw InputError(WhereMessage(path, line, message));
 }
 
+void ThrowConfigError(const std::string& key, const std::string& message) {
+  throw InputError("config key '" + key + "': " + message);
+}
+
 }  // namespace stereovo

@@ -17,4 +17,8 @@ std::string WhereMessage(const std::string& path, int line, const std::string& m
 
 [[noreturn]] void ThrowInputError(const std::string& path, int line, const std::string& message);
 
+// Throws InputError "config key 'name': message", for the options' Validate(); the loader of a
+// configuration file puts the file name in front.
+[[noreturn]] void ThrowConfigError(const std::string& key, const std::string& message);
+
 }  // namespace stereovo

@@ -33,7 +33,7 @@ TEST(BackendOptions, ReadFromYaml) {
   pose_only.Read(&config);
   EXPECT_NO_THROW(config.RejectUnknownKeys());
   EXPECT_EQ(window.max_iterations, 7);
-  EXPECT_EQ(window.loss, "cauchy");
+  EXPECT_EQ(window.loss, RobustLoss::kCauchy);
   EXPECT_TRUE(window.use_alignment_residual);
   EXPECT_EQ(window.max_solver_time_s, 0.0);
   EXPECT_EQ(window.chi2_threshold, 7.815);  // absent: default kept

@@ -109,8 +109,8 @@ TEST(SlidingWindowOptimizer, RecoversPosesWithAlignmentResidual) {
 TEST(SlidingWindowOptimizer, SparseAndDenseSchurAgree) {
   const test::Scene scene = test::MakeScene(test::SceneSpec{});
   BundleSettings dense, sparse;
-  dense.linear_solver = "dense_schur";
-  sparse.linear_solver = "sparse_schur";
+  dense.linear_solver = SchurSolver::kDenseSchur;
+  sparse.linear_solver = SchurSolver::kSparseSchur;
   WindowProblem a = scene.initial, b = scene.initial;
   ASSERT_TRUE(SolveBundle(scene.camera, dense, &a).usable);
   ASSERT_TRUE(SolveBundle(scene.camera, sparse, &b).usable);
@@ -232,15 +232,15 @@ TEST(SlidingWindowOptimizer, FixesTheFirstKeyframeWhenNoneIsFixed) {
 TEST(WindowOptimizerOptions, ValidateNamesTheKey) {
   WindowOptimizerOptions options;
   EXPECT_NO_THROW(options.Validate());
-  options.loss = "tukey";
+  options.chi2_threshold = -1.0;
   try {
     options.Validate();
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.loss"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("backend.chi2_threshold"), std::string::npos) << e.what();
   }
   options = WindowOptimizerOptions();
-  options.chi2_threshold = -1.0;
+  options.loss_scale = 0.0;
   EXPECT_THROW(options.Validate(), InputError);
   options = WindowOptimizerOptions();
   options.max_landmark_depth = 0.05;

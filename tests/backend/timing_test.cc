@@ -38,7 +38,8 @@ double MedianMs(int runs, F&& f) {
 
 TEST(DISABLED_Timing, WindowPoseOnlyAndBatch) {
   const test::Scene scene = test::MakeScene(test::SceneSpec{});
-  for (const char* solver : {"auto", "sparse_schur", "dense_schur"}) {
+  for (const SchurSolver solver :
+       {SchurSolver::kAuto, SchurSolver::kSparseSchur, SchurSolver::kDenseSchur}) {
     for (bool align : {false, true}) {
       BundleSettings s;  // the window defaults, minus the time budget
       s.linear_solver = solver;
@@ -49,7 +50,7 @@ TEST(DISABLED_Timing, WindowPoseOnlyAndBatch) {
         iterations = SolveBundle(scene.camera, s, &p).iterations;
       });
       std::printf("window 8 kf / 400 lm / %zu obs, %s, alignment %d: median %.2f ms (%d it)\n",
-                  scene.initial.observations.size(), solver, align, ms, iterations);
+                  scene.initial.observations.size(), ToName(solver), align, ms, iterations);
     }
   }
   {
@@ -83,7 +84,7 @@ TEST(DISABLED_Timing, WindowPoseOnlyAndBatch) {
   spec.keyframes = 30;
   spec.landmarks = 1500;
   const test::Scene big = test::MakeScene(spec);
-  for (const char* solver : {"sparse_schur", "dense_schur"}) {
+  for (const SchurSolver solver : {SchurSolver::kSparseSchur, SchurSolver::kDenseSchur}) {
     BundleSettings s;
     s.max_iterations = 100;
     s.refine_iterations_after_culling = 20;
@@ -94,7 +95,7 @@ TEST(DISABLED_Timing, WindowPoseOnlyAndBatch) {
       SolveBundle(big.camera, s, &p);
     });
     std::printf("batch 30 kf / 1500 lm / %zu obs, %s: median %.1f ms\n",
-                big.initial.observations.size(), solver, batch_ms);
+                big.initial.observations.size(), ToName(solver), batch_ms);
   }
 }
 

@@ -221,7 +221,7 @@ void BM_EncodePng(benchmark::State& state) {
 BENCHMARK(BM_EncodePng)->ArgName("opencv")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One image (the left one of frame 0), one detector; descriptors included.
-void BM_Extract(benchmark::State& state, const std::string& type) {
+void BM_Extract(benchmark::State& state, FeatureType type) {
   const Clip* clip = ClipOrSkip(state);
   if (!clip) return;
   FeatureOptions options = clip->options.features;
@@ -235,9 +235,9 @@ void BM_Extract(benchmark::State& state, const std::string& type) {
   }
   state.counters["features"] = static_cast<double>(n);
 }
-BENCHMARK_CAPTURE(BM_Extract, fast_orb, std::string("fast_orb"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Extract, orb, std::string("orb"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Extract, sift, std::string("sift"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, fast_orb, FeatureType::kFastOrb)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, orb, FeatureType::kOrb)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, sift, FeatureType::kSift)->Unit(benchmark::kMillisecond);
 
 // Frontend::Extract of the pair of frame 0: left and right features (in parallel with
 // frontend.threads 2, the default, or one after the other with 1) plus stereo matching.
@@ -259,7 +259,7 @@ BENCHMARK(BM_ExtractPair)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Un
 
 // Stereo matching of frame 0 given its extracted (default fast_orb) features: sparse row search
 // with subpixel refinement, or a dense StereoBM / StereoSGBM disparity sampled at the keypoints.
-void BM_Stereo(benchmark::State& state, const std::string& method) {
+void BM_Stereo(benchmark::State& state, StereoMethod method) {
   const Clip* clip = ClipOrSkip(state);
   if (!clip) return;
   const FeatureExtractor extractor(clip->options.features);
@@ -276,9 +276,9 @@ void BM_Stereo(benchmark::State& state, const std::string& method) {
   }
   state.counters["with_depth"] = with_depth;
 }
-BENCHMARK_CAPTURE(BM_Stereo, sparse, std::string("sparse"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Stereo, bm, std::string("bm"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Stereo, sgbm, std::string("sgbm"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Stereo, sparse, StereoMethod::kSparse)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Stereo, bm, StereoMethod::kBm)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Stereo, sgbm, StereoMethod::kSgbm)->Unit(benchmark::kMillisecond);
 
 // Frontend::Track of frame 1 against frame 0's stereo points: guided association (widened or
 // unguided when the prediction finds too few), clique check, P3P RANSAC and pose refinement.

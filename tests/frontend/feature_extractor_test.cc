@@ -119,7 +119,7 @@ TEST(BucketKeypoints, Deterministic) {
   EXPECT_TRUE(SameKeypoints(a, b));
 }
 
-class FeatureExtractorTypes : public ::testing::TestWithParam<std::string> {};
+class FeatureExtractorTypes : public ::testing::TestWithParam<FeatureType> {};
 
 TEST_P(FeatureExtractorTypes, RespectsLimitsTypesAndMask) {
   const cv::Mat image = test::MakeTexture(cv::Size(640, 360), 11);
@@ -133,7 +133,7 @@ TEST_P(FeatureExtractorTypes, RespectsLimitsTypesAndMask) {
     EXPECT_GT(f.size(), 200u);  // textured image: a good fraction of the quota
     EXPECT_LE(static_cast<int>(f.size()), o.max_features);
     EXPECT_EQ(f.descriptors.rows, static_cast<int>(f.size()));
-    if (o.type == "sift") {
+    if (o.type == FeatureType::kSift) {
       EXPECT_EQ(f.descriptors.type(), CV_32F);
       EXPECT_EQ(f.descriptors.cols, 128);
     } else {
@@ -177,13 +177,14 @@ TEST_P(FeatureExtractorTypes, Deterministic) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllTypes, FeatureExtractorTypes,
-                         ::testing::Values("orb", "fast_orb", "sift"));
+                         ::testing::Values(FeatureType::kOrb, FeatureType::kFastOrb,
+                                           FeatureType::kSift));
 
 TEST(FeatureExtractor, FastOrbPyramidKeypointsStayOutOfTheMask) {
   // Every candidate kept (no bucketing loss, low thresholds): keypoints found on coarse pyramid
   // levels are scaled back to full resolution and must still lie inside the unmasked ROI.
   FeatureOptions o;
-  o.type = "fast_orb";
+  o.type = FeatureType::kFastOrb;
   o.max_features = 20000;
   o.fast_threshold = 5;
   o.min_fast_threshold = 1;
@@ -216,7 +217,7 @@ TEST(FeatureExtractor, FastOrbPyramidKeypointsStayOutOfTheMask) {
 TEST(FeatureExtractor, SiftOctavesAreNormalized) {
   const cv::Mat image = test::MakeTexture(cv::Size(640, 360), 13, 2.5);
   FeatureOptions o;
-  o.type = "sift";
+  o.type = FeatureType::kSift;
   o.max_features = 800;
   const FeatureSet f = FeatureExtractor(o).Extract(image, CameraSide::kLeft);
   ASSERT_GT(f.size(), 100u);
@@ -235,7 +236,7 @@ TEST(FeatureExtractor, SiftOctavesAreNormalized) {
 TEST(FeatureExtractor, FastOrbUsesPyramidLevels) {
   const cv::Mat image = test::MakeTexture(cv::Size(640, 360), 14);
   FeatureOptions o;
-  o.type = "fast_orb";
+  o.type = FeatureType::kFastOrb;
   o.max_features = 1000;
   const FeatureSet f = FeatureExtractor(o).Extract(image, CameraSide::kLeft);
   std::set<int> octaves;
@@ -295,9 +296,6 @@ void ExpectRejected(const FeatureOptions& o, const std::string& key) {
 TEST(FeatureOptions, ValidateNamesTheKey) {
   EXPECT_NO_THROW(FeatureOptions().Validate());
   FeatureOptions o;
-  o.type = "akaze";
-  ExpectRejected(o, "features.type");
-  o = FeatureOptions();
   o.max_features = 10;
   ExpectRejected(o, "features.max_features");
   o = FeatureOptions();

@@ -79,7 +79,7 @@ TEST_F(FrontendPlane, ExtractGivesFeaturesWithDepth) {
 }
 
 struct TrackCase {
-  std::string estimator;
+  MotionEstimator estimator;
   double tx;  // metres; 0.2 m is a 10 px shift, 0.8 m is 40 px (beyond the narrow search)
   int min_guided_matches;
 };
@@ -124,11 +124,11 @@ INSTANTIATE_TEST_SUITE_P(EstimatorsAndMotions, FrontendTrack,
                          // octaves >= 6; with a threshold of 40 guided matches those ~90
                          // coarse matches are accepted without widening and give a ~10 cm /
                          // 0.6 deg pose. 200 (the default) forces the wide search.
-                         ::testing::Values(TrackCase{"pnp", 0.2, 40},
-                                           TrackCase{"alignment", 0.2, 40},
-                                           TrackCase{"pnp", 0.8, 200}),
+                         ::testing::Values(TrackCase{MotionEstimator::kPnp, 0.2, 40},
+                                           TrackCase{MotionEstimator::kAlignment, 0.2, 40},
+                                           TrackCase{MotionEstimator::kPnp, 0.8, 200}),
                          [](const ::testing::TestParamInfo<TrackCase>& info) {
-                           return info.param.estimator + "_" +
+                           return std::string(ToName(info.param.estimator)) + "_" +
                                   std::to_string(static_cast<int>(info.param.tx * 100)) + "cm";
                          });
 
@@ -195,9 +195,6 @@ TEST(FrontendOptions, ValidateNamesTheKey) {
   }
   o = FrontendOptions();
   o.association.wide_search_radius_px = 5.0;  // below the narrow radius
-  EXPECT_THROW(o.Validate(), InputError);
-  o = FrontendOptions();
-  o.motion.estimator = "icp";
   EXPECT_THROW(o.Validate(), InputError);
 }
 

@@ -27,7 +27,7 @@ Pair MakePair(double disparity, uint64_t seed, int interpolation = cv::INTER_CUB
 StereoFeatures MatchPair(const Pair& pair, const StereoCamera& cam, const StereoOptions& so,
                          FeatureSet* right_out = nullptr) {
   FeatureOptions fo;
-  fo.type = "fast_orb";
+  fo.type = FeatureType::kFastOrb;
   fo.max_features = 1000;
   const FeatureExtractor extractor(fo);
   FeatureSet left = extractor.Extract(pair.left, CameraSide::kLeft);
@@ -159,7 +159,7 @@ TEST(StereoMatcher, DisparityRangeIsRespected) {
   EXPECT_LE(sf.CountWithDepth(), static_cast<int>(sf.size()) / 50);
 }
 
-class DenseStereo : public ::testing::TestWithParam<std::string> {};
+class DenseStereo : public ::testing::TestWithParam<StereoMethod> {};
 
 TEST_P(DenseStereo, DisparityMatchesShift) {
   const double d = 12.0;
@@ -201,7 +201,8 @@ TEST_P(DenseStereo, DisparityMatchesShift) {
   EXPECT_LT(test::Median(kp_err), 0.5);
 }
 
-INSTANTIATE_TEST_SUITE_P(BmAndSgbm, DenseStereo, ::testing::Values("bm", "sgbm"));
+INSTANTIATE_TEST_SUITE_P(BmAndSgbm, DenseStereo,
+                         ::testing::Values(StereoMethod::kBm, StereoMethod::kSgbm));
 
 TEST(StereoOptions, ValidateNamesTheKey) {
   EXPECT_NO_THROW(StereoOptions().Validate());
@@ -214,9 +215,6 @@ TEST(StereoOptions, ValidateNamesTheKey) {
     }
   };
   StereoOptions o;
-  o.method = "census";
-  expect_key(o, "stereo.method");
-  o = StereoOptions();
   o.min_disparity_px = 0.0;
   expect_key(o, "stereo.min_disparity_px");
   o = StereoOptions();
