@@ -4,8 +4,8 @@
 
 #include "apps/args.h"
 #include "apps/commands.h"
-#include "core/io/config_reader.h"
 #include "core/synth/sequence_writer.h"
+#include "core/synth/synthetic_config.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -34,11 +34,8 @@ int SynthCommand(int argc, char** argv) {
     return kExitOk;
   }
   const std::string root = args.Require("output");
-  SyntheticSequenceOptions options;
-  ConfigReader config;
-  if (args.Has("config")) config = ConfigReader::FromFile(args.Get("config"));
-  ReadSyntheticOptions(&config, &options);
-  config.RejectUnknownKeys();
+  SyntheticSequenceOptions options =
+      args.Has("config") ? LoadSyntheticOptions(args.Get("config")) : SyntheticSequenceOptions();
   if (args.Has("frames")) {
     options.frames = args.GetInt("frames", 0);
     if (options.frames < 1) throw InputError("--frames must be at least 1");

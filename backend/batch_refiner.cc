@@ -8,11 +8,6 @@ namespace stereovo {
 
 void BatchRefinerOptions::Validate() const { ValidateBundleOptions(*this, "backend.batch."); }
 
-void BatchRefinerOptions::Read(ConfigReader* config) {
-  ReadBundleOptions(config, "backend.batch.", this);
-  Validate();
-}
-
 BatchRefiner::BatchRefiner(const BatchRefinerOptions& options) : options_(options) {
   options_.Validate();
 }

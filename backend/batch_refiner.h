@@ -8,8 +8,6 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // Options of the whole-run refinement; config keys "backend.batch.<name>". No time budget: the
 // result is bit-reproducible with num_threads = 1.
 struct BatchRefinerOptions {
@@ -34,7 +32,6 @@ struct BatchRefinerOptions {
   double max_landmark_depth = 200.0;
 
   void Validate() const;  // throws InputError naming "backend.batch.<key>"
-  void Read(ConfigReader* config);
 };
 
 using BatchRefineSummary = BundleSummary;

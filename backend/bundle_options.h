@@ -5,30 +5,13 @@
 
 #include "backend/bundle_adjuster.h"
 #include "backend/robust_loss.h"
-#include "core/io/config_reader.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 
 // The option fields that WindowOptimizerOptions and BatchRefinerOptions share (same names, own
-// defaults), read, validated and turned into BundleSettings in one place. `prefix` is the
-// config section, "backend." or "backend.batch.".
-
-template <typename Options>
-void ReadBundleOptions(ConfigReader* config, const std::string& prefix, Options* o) {
-  config->Get(prefix + "max_iterations", &o->max_iterations);
-  config->Get(prefix + "loss", &o->loss);
-  config->Get(prefix + "loss_scale", &o->loss_scale);
-  config->Get(prefix + "use_alignment_residual", &o->use_alignment_residual);
-  config->Get(prefix + "alignment_weight", &o->alignment_weight);
-  config->Get(prefix + "alignment_min_disparity_px", &o->alignment_min_disparity_px);
-  config->Get(prefix + "chi2_threshold", &o->chi2_threshold);
-  config->Get(prefix + "chi2_threshold_mono", &o->chi2_threshold_mono);
-  config->Get(prefix + "outlier_rounds", &o->outlier_rounds);
-  config->Get(prefix + "refine_iterations_after_culling", &o->refine_iterations_after_culling);
-  config->Get(prefix + "num_threads", &o->num_threads);
-  config->Get(prefix + "min_landmark_depth", &o->min_landmark_depth);
-  config->Get(prefix + "max_landmark_depth", &o->max_landmark_depth);
-}
+// defaults), validated and turned into BundleSettings in one place. `prefix` is the config
+// section, "backend." or "backend.batch.". The keys are read in backend/odometry_config.cc.
 
 inline void RequirePositiveOption(const std::string& key, double value) {
   if (!(value > 0.0) || !std::isfinite(value)) {

@@ -1,16 +1,8 @@
 #include "backend/odometry_options.h"
 
-#include "core/io/config_reader.h"
 #include "core/util/error.h"
 
 namespace stereovo {
-
-void KeyframeOptions::Read(ConfigReader* config) {
-  config->Get("keyframes.min_tracked_ratio", &min_tracked_ratio);
-  config->Get("keyframes.min_tracked", &min_tracked);
-  config->Get("keyframes.max_frames_between", &max_frames_between);
-  config->Get("keyframes.max_distance_m", &max_distance_m);
-}
 
 void KeyframeOptions::Validate() const {
   if (!(min_tracked_ratio >= 0.0 && min_tracked_ratio <= 1.0)) {
@@ -26,13 +18,6 @@ void KeyframeOptions::Validate() const {
   }
 }
 
-void WindowOptions::Read(ConfigReader* config) {
-  config->Get("window.size", &size);
-  config->Get("window.fixed_keyframes", &fixed_keyframes);
-  config->Get("window.solve_every", &solve_every);
-  config->Get("window.apply_after_frames", &apply_after_frames);
-}
-
 void WindowOptions::Validate() const {
   if (size < 2 || size > 50) ThrowConfigError("window.size", "must be in [2, 50]");
   if (fixed_keyframes < 1 || fixed_keyframes >= size) {
@@ -46,41 +31,12 @@ void WindowOptions::Validate() const {
   }
 }
 
-void OdometryOptions::Read(ConfigReader* config) {
-  config->Get("odometry.mode", &mode);
-  int seed_value = static_cast<int>(seed);
-  config->Get("odometry.seed", &seed_value);
-  if (seed_value < 0) ThrowConfigError("odometry.seed", "must be >= 0");
-  seed = static_cast<uint64_t>(seed_value);
-  config->Get("odometry.refine", &refine);
-  frontend.Read(config);
-  keyframes.Read(config);
-  window.Read(config);
-  optimizer.Read(config);
-  batch.Read(config);
-}
-
 void OdometryOptions::Validate() const {
   frontend.Validate();
   keyframes.Validate();
   window.Validate();
   optimizer.Validate();
   batch.Validate();
-}
-
-OdometryOptions LoadOdometryOptions(const std::string& path) {
-  OdometryOptions options;
-  ConfigReader config = path.empty() ? ConfigReader() : ConfigReader::FromFile(path);
-  try {
-    options.Read(&config);
-    config.RejectUnknownKeys();
-    options.Validate();
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    if (path.empty() || what.rfind(path, 0) == 0) throw;
-    throw InputError(path + ": " + what);
-  }
-  return options;
 }
 
 }  // namespace stereovo

@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstdint>
-#include <string>
 
 #include "backend/batch_refiner.h"
 #include "backend/sliding_window_optimizer.h"
@@ -10,8 +9,6 @@
 #include "frontend/frontend.h"
 
 namespace stereovo {
-
-class ConfigReader;
 
 // pnp: the frontend only | ba: with the sliding-window bundle adjustment.
 enum class OdometryMode { kPnp, kBa };
@@ -26,7 +23,6 @@ struct KeyframeOptions {
   int max_frames_between = 1;   // 1: every tracked frame (most accurate on KITTI 06 and synthetic)
   double max_distance_m = 5.0;  // distance travelled since the reference keyframe
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
 
@@ -47,7 +43,6 @@ struct WindowOptions {
   // a longer lag lets the solve overlap more tracking (less waiting) at that cost.
   int apply_after_frames = 1;
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
 
@@ -82,13 +77,7 @@ struct OdometryOptions {
   WindowOptimizerOptions optimizer;
   BatchRefinerOptions batch;
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
-
-// Reads a YAML configuration into the options (defaults for absent keys), rejecting unknown
-// keys, wrong types and out-of-range values with the file and key in the message. An empty
-// path gives the defaults.
-OdometryOptions LoadOdometryOptions(const std::string& path);
 
 }  // namespace stereovo

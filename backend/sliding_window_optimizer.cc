@@ -13,12 +13,6 @@ void WindowOptimizerOptions::Validate() const {
   }
 }
 
-void WindowOptimizerOptions::Read(ConfigReader* config) {
-  ReadBundleOptions(config, "backend.", this);
-  config->Get("backend.max_solver_time_s", &max_solver_time_s);
-  Validate();
-}
-
 WindowSolveSummary Optimize(const StereoCamera& camera, const WindowOptimizerOptions& options,
                             WindowProblem* problem) {
   options.Validate();

@@ -8,8 +8,6 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // Options of the local (sliding-window) bundle adjustment; config keys "backend.<name>".
 struct WindowOptimizerOptions {
   // The window is warm-started (only the newest keyframe is new), so few iterations suffice.
@@ -42,8 +40,6 @@ struct WindowOptimizerOptions {
 
   // Throws InputError naming the config key of the first bad value.
   void Validate() const;
-  // Reads every key under "backend." that is present, then validates.
-  void Read(ConfigReader* config);
 };
 
 using WindowSolveSummary = BundleSummary;

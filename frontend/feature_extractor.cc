@@ -6,22 +6,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "core/io/config_reader.h"
+#include "core/util/error.h"
 
 namespace stereovo {
-
-void FeatureOptions::Read(ConfigReader* config) {
-  config->Get("features.type", &type);
-  config->Get("features.max_features", &max_features);
-  config->Get("features.scale_factor", &scale_factor);
-  config->Get("features.levels", &levels);
-  config->Get("features.fast_threshold", &fast_threshold);
-  config->Get("features.min_fast_threshold", &min_fast_threshold);
-  config->Get("features.grid_cols", &grid_cols);
-  config->Get("features.grid_rows", &grid_rows);
-  config->Get("features.border_px", &border_px);
-  config->Get("features.overlap_margin_px", &overlap_margin_px);
-}
 
 void FeatureOptions::Validate() const {
   if (max_features < 50 || max_features > 100000) {

@@ -10,8 +10,6 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // orb: OpenCV ORB | sift | fast_orb: grid-bucketed FAST on an own pyramid + ORB descriptors.
 enum class FeatureType { kOrb, kSift, kFastOrb };
 constexpr std::array<EnumName<FeatureType>, 3> EnumNames(FeatureType) {
@@ -34,7 +32,6 @@ struct FeatureOptions {
   // right strip); features there cannot be stereo matched and are masked out.
   int overlap_margin_px = 32;
 
-  void Read(ConfigReader* config);
   void Validate() const;
   bool binary() const { return type != FeatureType::kSift; }
 };

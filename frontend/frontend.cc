@@ -4,26 +4,11 @@
 #include <cmath>
 #include <future>
 
-#include "core/io/config_reader.h"
+#include "core/util/error.h"
 #include "core/util/thread_attributes.h"
 #include "frontend/rigid_alignment.h"
 
 namespace stereovo {
-
-void AssociationOptions::Read(ConfigReader* config) {
-  config->Get("association.consistency", &consistency);
-  config->Get("association.search_radius_px", &search_radius_px);
-  config->Get("association.wide_search_radius_px", &wide_search_radius_px);
-  config->Get("association.min_guided_matches", &min_guided_matches);
-  config->Get("association.rematch_radius_px", &rematch_radius_px);
-  config->Get("association.ratio", &matcher.ratio);
-  config->Get("association.max_hamming", &matcher.max_hamming);
-  config->Get("association.max_l2", &matcher.max_l2);
-  config->Get("association.cross_check", &matcher.cross_check);
-  config->Get("association.clique_abs_tolerance_m", &clique.abs_tolerance_m);
-  config->Get("association.clique_depth_tolerance_per_m2", &clique.depth_tolerance_per_m2);
-  config->Get("association.clique_max_nodes", &clique.max_nodes);
-}
 
 void AssociationOptions::Validate(bool binary) const {
   (void)binary;
@@ -58,17 +43,6 @@ void AssociationOptions::Validate(bool binary) const {
   }
 }
 
-void MotionOptions::Read(ConfigReader* config) {
-  config->Get("motion.estimator", &estimator);
-  config->Get("motion.planar", &planar);
-  config->Get("motion.min_inliers", &min_inliers);
-  config->Get("motion.ransac_iterations", &ransac.max_iterations);
-  config->Get("motion.ransac_threshold_px", &ransac.reprojection_threshold_px);
-  config->Get("motion.refine_rounds", &refiner.rounds);
-  config->Get("motion.refine_iterations", &refiner.iterations);
-  config->Get("motion.use_stereo_residual", &refiner.use_stereo);
-}
-
 void MotionOptions::Validate() const {
   if (min_inliers < 4 || min_inliers > 1000) ThrowConfigError("motion.min_inliers", "must be in [4, 1000]");
   if (ransac.max_iterations < 1 || ransac.max_iterations > 100000) {
@@ -81,16 +55,6 @@ void MotionOptions::Validate() const {
   if (refiner.iterations < 1 || refiner.iterations > 100) {
     ThrowConfigError("motion.refine_iterations", "must be in [1, 100]");
   }
-}
-
-void FrontendOptions::Read(ConfigReader* config) {
-  features.Read(config);
-  stereo.Read(config);
-  association.Read(config);
-  motion.Read(config);
-  config->Get("frontend.threads", &threads);
-  motion.refiner.planar = motion.planar;
-  motion.ransac.min_inliers = std::min(motion.ransac.min_inliers, motion.min_inliers);
 }
 
 void FrontendOptions::Validate() const {
@@ -107,7 +71,11 @@ Frontend::Frontend(const StereoCamera& camera, const FrontendOptions& options)
       extractor_(options.features),
       stereo_(camera, options.stereo, options.features.binary()) {
   options_.Validate();
+  // Settings that follow motion.*: the refiner's degrees of freedom, and RANSAC never asking
+  // for more inliers than the frame needs.
   options_.motion.refiner.planar = options_.motion.planar;
+  options_.motion.ransac.min_inliers =
+      std::min(options_.motion.ransac.min_inliers, options_.motion.min_inliers);
 }
 
 double Frontend::Sigma(int octave) const {

@@ -20,8 +20,6 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // How candidate matches are checked before the pose estimate: ransac only | clique: the
 // correspondence graph's maximum clique over the matches with depth | both: the clique, plus the
 // matches without depth left for RANSAC.
@@ -55,7 +53,6 @@ struct AssociationOptions {
   MatcherOptions matcher;
   CliqueOptions clique;
 
-  void Read(ConfigReader* config);
   void Validate(bool binary) const;
 };
 
@@ -66,7 +63,6 @@ struct MotionOptions {
   PnpRansacOptions ransac;
   PoseRefinerOptions refiner;
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
 
@@ -77,7 +73,6 @@ struct FrontendOptions {
   MotionOptions motion;
   int threads = 2;  // left/right extraction in parallel; 1 gives the identical result serially
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
 

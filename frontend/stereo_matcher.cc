@@ -8,23 +8,9 @@
 #include <opencv2/core/hal/hal.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/io/config_reader.h"
+#include "core/util/error.h"
 
 namespace stereovo {
-
-void StereoOptions::Read(ConfigReader* config) {
-  config->Get("stereo.method", &method);
-  config->Get("stereo.row_tolerance_px", &row_tolerance_px);
-  config->Get("stereo.min_disparity_px", &min_disparity_px);
-  config->Get("stereo.max_disparity_px", &max_disparity_px);
-  config->Get("stereo.max_descriptor_distance", &max_descriptor_distance);
-  config->Get("stereo.max_descriptor_distance_l2", &max_descriptor_distance_l2);
-  config->Get("stereo.ratio", &ratio);
-  config->Get("stereo.subpixel", &subpixel);
-  config->Get("stereo.patch_radius", &patch_radius);
-  config->Get("stereo.max_depth_baselines", &max_depth_baselines);
-  config->Get("stereo.dense_block_size", &dense_block_size);
-}
 
 void StereoOptions::Validate() const {
   if (!(row_tolerance_px >= 0.0 && row_tolerance_px <= 20.0)) {

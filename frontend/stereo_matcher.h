@@ -12,8 +12,6 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // sparse: descriptor matching along the rectified row | bm: StereoBM | sgbm: StereoSGBM.
 enum class StereoMethod { kSparse, kBm, kSgbm };
 constexpr std::array<EnumName<StereoMethod>, 3> EnumNames(StereoMethod) {
@@ -36,7 +34,6 @@ struct StereoOptions {
   double max_depth_baselines = 40.0;
   int dense_block_size = 9;  // bm | sgbm
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
 

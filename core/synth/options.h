@@ -10,8 +10,6 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // Everything that defines a synthetic sequence. Same options (and seed) => bit-identical output.
 struct SyntheticSequenceOptions {
   static constexpr int kDefaultFrames = 300;
@@ -33,9 +31,5 @@ struct SyntheticSequenceOptions {
   // Throws InputError naming the key of the bad field.
   void Validate() const;
 };
-
-// Reads the synth.* keys (synth.width, synth.fx, synth.baseline, synth.noise_sigma,
-// synth.moving_objects, ...) over the defaults in *options.
-void ReadSyntheticOptions(ConfigReader* config, SyntheticSequenceOptions* options);
 
 }  // namespace stereovo

@@ -7,7 +7,6 @@
 #include <thread>
 #include <vector>
 
-#include "core/io/config_reader.h"
 #include "core/synth/materials.h"
 #include "core/synth/procedural_texture.h"
 #include "core/synth/view_bins.h"

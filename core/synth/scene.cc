@@ -9,7 +9,6 @@
 #include <limits>
 #include <string>
 
-#include "core/io/config_reader.h"
 #include "core/synth/procedural_texture.h"
 #include "core/util/error.h"
 

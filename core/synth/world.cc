@@ -6,7 +6,6 @@
 #include <random>
 #include <string>
 
-#include "core/io/config_reader.h"
 #include "core/synth/procedural_texture.h"
 #include "core/util/error.h"
 

@@ -2,7 +2,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "backend/odometry_options.h"
+#include "backend/odometry_config.h"
 #include "core/util/error.h"
 #include "fuzz_support.h"
 

@@ -10,12 +10,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/geometry/camera.h"
-#include "core/io/config_reader.h"
 #include "core/io/kitti_calib.h"
 #include "core/io/kitti_sequence.h"
 #include "core/io/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/synth/renderer.h"
+#include "core/synth/synthetic_config.h"
 #include "core/util/error.h"
 #include "test_support.h"
 
@@ -157,9 +157,7 @@ std::string ConfigError(const std::string& yaml) {
   test::TempDir dir;
   WriteText(dir / "c.yaml", "%YAML:1.0\nsynth:\n" + yaml);
   try {
-    ConfigReader config = ConfigReader::FromFile(dir / "c.yaml");
-    SyntheticSequenceOptions o;
-    ReadSyntheticOptions(&config, &o);
+    LoadSyntheticOptions(dir / "c.yaml");
   } catch (const InputError& e) {
     return e.what();
   }

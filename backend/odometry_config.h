@@ -1,0 +1,25 @@
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "backend/odometry_options.h"
+
+namespace stereovo {
+
+// The binding of OdometryOptions to YAML configuration files: the one place that knows the
+// configuration keys and the option field each one sets (configs/kitti.yaml lists the same keys
+// with their defaults). The option structs stay plain, with defaults and Validate().
+
+// Reads a YAML configuration into the options (defaults for absent keys), rejecting unknown
+// keys, wrong types and out-of-range values with the file and key in the message. An empty
+// path gives the defaults.
+OdometryOptions LoadOdometryOptions(const std::string& path);
+
+// Every configuration key, in reading order, with the value `options` holds for it as a
+// configuration file would write it ("features.type" -> "fast_orb", "window.size" -> "8").
+std::vector<std::pair<std::string, std::string>> OdometryConfigValues(
+    const OdometryOptions& options);
+
+}  // namespace stereovo
