@@ -6,6 +6,7 @@
 #include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
@@ -24,7 +25,7 @@ const char* kUsage =
 
 struct Variant {
   const char* name;
-  const char* mode;
+  OdometryMode mode;
   bool refine;
 };
 
@@ -57,7 +58,9 @@ int CompareCommand(int argc, char** argv) {
   if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
 
   InstallStopSignals();
-  const Variant variants[] = {{"pnp", "pnp", false}, {"ba", "ba", false}, {"ba_refine", "ba", true}};
+  const Variant variants[] = {{"pnp", OdometryMode::kPnp, false},
+                              {"ba", OdometryMode::kBa, false},
+                              {"ba_refine", OdometryMode::kBa, true}};
   std::vector<PlotSeries> series;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::printf("%-10s %8s %9s %9s %12s %8s %7s %5s\n", "variant", "frames", "ATE [m]", "drift %",

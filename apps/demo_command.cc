@@ -6,6 +6,7 @@
 #include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
@@ -60,9 +61,10 @@ int DemoCommand(int argc, char** argv) {
   std::vector<PlotSeries> series;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::vector<std::string> lines;
-  for (const char* mode : {"pnp", "ba"}) {
+  for (const OdometryMode m : {OdometryMode::kPnp, OdometryMode::kBa}) {
+    const char* mode = ToName(m);
     OdometryOptions options = base;
-    options.mode = mode;
+    options.mode = m;
     RunSettings settings;
     settings.label = mode;
     const RunResult run = RunOdometry(seq, options, settings);

@@ -6,6 +6,7 @@
 #include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
@@ -54,13 +55,15 @@ int RunCommand(int argc, char** argv) {
   const std::string config_path = args.Get("config");
   OdometryOptions options = LoadOdometryOptions(config_path);
   if (args.Has("mode")) {
-    options.mode = args.Get("mode");
-    if (options.mode != "pnp" && options.mode != "ba") {
-      throw InputError("--mode must be 'pnp' or 'ba', got '" + options.mode + "'");
+    const std::string mode = args.Get("mode");
+    if (!FromName(mode, &options.mode)) {
+      throw InputError("--mode must be 'pnp' or 'ba', got '" + mode + "'");
     }
   }
   if (args.Switch("refine")) options.refine = true;
-  if (options.refine && options.mode != "ba") throw InputError("--refine needs --mode ba");
+  if (options.refine && options.mode != OdometryMode::kBa) {
+    throw InputError("--refine needs --mode ba");
+  }
   if (args.Has("seed")) {
     const int seed = args.GetInt("seed", 1);
     if (seed < 0) throw InputError("--seed must be >= 0");
@@ -104,7 +107,7 @@ int RunCommand(int argc, char** argv) {
   nlohmann::ordered_json report;
   report["sequence"] = sequence_dir;
   report["output"] = output;
-  report["mode"] = options.mode;
+  report["mode"] = ToName(options.mode);
   report["refine"] = options.refine;
   report["config"] =
       config_path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(config_path);
@@ -135,7 +138,7 @@ int RunCommand(int argc, char** argv) {
   }
   if (!quiet) {
     std::fprintf(stderr, "%d frames in %.2f s (%.1f fps), mode %s%s, %d keyframes, %d lost -> %s\n",
-                 run.frames, run.seconds, run.fps(), options.mode.c_str(),
+                 run.frames, run.seconds, run.fps(), ToName(options.mode),
                  options.refine ? "+refine" : "", run.keyframes, run.lost_frames, output.c_str());
     std::string stages;
     for (const char* stage : {"decode", "detect", "stereo", "associate", "pose", "backend"}) {

@@ -8,13 +8,11 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // Options of the whole-run refinement; config keys "backend.batch.<name>". No time budget: the
 // result is bit-reproducible with num_threads = 1.
 struct BatchRefinerOptions {
   int max_iterations = 100;
-  std::string loss = "huber";  // huber | cauchy | none
+  RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.7955;  // sigma units, sqrt(7.815)
   // Off by default, by measurement (tests/backend synthetic 8-keyframe windows, 3 seeds): the
   // alignment term re-uses the information of the reprojection term it accompanies and its
@@ -34,7 +32,6 @@ struct BatchRefinerOptions {
   double max_landmark_depth = 200.0;
 
   void Validate() const;  // throws InputError naming "backend.batch.<key>"
-  void Read(ConfigReader* config);
 };
 
 using BatchRefineSummary = BundleSummary;

@@ -67,7 +67,7 @@ class Odometry {
   const OdometryOptions& options() const { return options_; }
 
  private:
-  bool ba() const { return options_.mode == "ba"; }
+  bool ba() const { return options_.mode == OdometryMode::kBa; }
   FrameStatus StartMap(int index, const StereoFeatures& features);
   void AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& features,
                    const std::vector<WindowMap::Track>& tracks, bool anchor);

@@ -1,15 +1,20 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
-#include <string>
 
 #include "backend/batch_refiner.h"
 #include "backend/sliding_window_optimizer.h"
+#include "core/util/enum_names.h"
 #include "frontend/frontend.h"
 
 namespace stereovo {
 
-class ConfigReader;
+// pnp: the frontend only | ba: with the sliding-window bundle adjustment.
+enum class OdometryMode { kPnp, kBa };
+constexpr std::array<EnumName<OdometryMode>, 2> EnumNames(OdometryMode) {
+  return {{{OdometryMode::kPnp, "pnp"}, {OdometryMode::kBa, "ba"}}};
+}
 
 // When a tracked frame becomes a keyframe (its stereo points then extend the map).
 struct KeyframeOptions {
@@ -18,7 +23,6 @@ struct KeyframeOptions {
   int max_frames_between = 1;   // 1: every tracked frame (most accurate on KITTI 06 and synthetic)
   double max_distance_m = 5.0;  // distance travelled since the reference keyframe
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
 
@@ -39,7 +43,6 @@ struct WindowOptions {
   // a longer lag lets the solve overlap more tracking (less waiting) at that cost.
   int apply_after_frames = 1;
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
 
@@ -65,7 +68,7 @@ struct OdometryOptions {
     batch.alignment_weight = 0.5;
   }
 
-  std::string mode = "ba";  // pnp (frontend only) | ba (with the sliding-window backend)
+  OdometryMode mode = OdometryMode::kBa;
   uint64_t seed = 1;
   bool refine = false;  // ba: batch bundle adjustment over all keyframes after the run
   FrontendOptions frontend;
@@ -74,13 +77,7 @@ struct OdometryOptions {
   WindowOptimizerOptions optimizer;
   BatchRefinerOptions batch;
 
-  void Read(ConfigReader* config);
   void Validate() const;
 };
-
-// Reads a YAML configuration into the options (defaults for absent keys), rejecting unknown
-// keys, wrong types and out-of-range values with the file and key in the message. An empty
-// path gives the defaults.
-OdometryOptions LoadOdometryOptions(const std::string& path);
 
 }  // namespace stereovo

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <array>
 #include <memory>
-#include <string>
+
+#include "core/util/enum_names.h"
 
 namespace ceres {
 class LossFunction;
@@ -9,12 +11,16 @@ class LossFunction;
 
 namespace stereovo {
 
-// The robust loss names accepted by the backend options.
-bool IsKnownLossName(const std::string& name);  // "huber", "cauchy" or "none"
+// The robust losses of the backend options.
+enum class RobustLoss { kHuber, kCauchy, kNone };
+constexpr std::array<EnumName<RobustLoss>, 3> EnumNames(RobustLoss) {
+  return {{{RobustLoss::kHuber, "huber"},
+           {RobustLoss::kCauchy, "cauchy"},
+           {RobustLoss::kNone, "none"}}};
+}
 
 // A loss on squared whitened residuals: `scale` is in sigma units (the residual norm at which
-// the loss stops being quadratic). Returns nullptr for "none" (plain least squares).
-// Throws std::invalid_argument for an unknown name; Validate() the options first.
-std::unique_ptr<ceres::LossFunction> MakeLossFunction(const std::string& name, double scale);
+// the loss stops being quadratic). Returns nullptr for kNone (plain least squares).
+std::unique_ptr<ceres::LossFunction> MakeLossFunction(RobustLoss loss, double scale);
 
 }  // namespace stereovo

@@ -8,8 +8,6 @@
 
 namespace stereovo {
 
-class ConfigReader;
-
 // Options of the local (sliding-window) bundle adjustment; config keys "backend.<name>".
 struct WindowOptimizerOptions {
   // The window is warm-started (only the newest keyframe is new), so few iterations suffice.
@@ -19,7 +17,7 @@ struct WindowOptimizerOptions {
   // Wall-time budget per Ceres solve; <= 0 disables it. When it triggers, the result depends on
   // machine load (summary.hit_time_limit tells); set 0 for bit-reproducible runs.
   double max_solver_time_s = 0.05;
-  std::string loss = "huber";  // huber | cauchy | none
+  RobustLoss loss = RobustLoss::kHuber;
   // In sigma units on the whitened residual norm; sqrt(7.815): quadratic inside the 95 % 3-dof
   // chi-square gate, linear beyond.
   double loss_scale = 2.7955;
@@ -42,8 +40,6 @@ struct WindowOptimizerOptions {
 
   // Throws InputError naming the config key of the first bad value.
   void Validate() const;
-  // Reads every key under "backend." that is present, then validates.
-  void Read(ConfigReader* config);
 };
 
 using WindowSolveSummary = BundleSummary;

@@ -37,7 +37,8 @@ double MedianMs(int runs, F&& f) {
 
 TEST(DISABLED_Timing, WindowAndBatch) {
   const test::Scene scene = test::MakeScene(test::SceneSpec{});
-  for (const char* solver : {"auto", "sparse_schur", "dense_schur"}) {
+  for (const SchurSolver solver :
+       {SchurSolver::kAuto, SchurSolver::kSparseSchur, SchurSolver::kDenseSchur}) {
     for (bool align : {false, true}) {
       BundleSettings s;  // the window defaults, minus the time budget
       s.linear_solver = solver;
@@ -48,7 +49,7 @@ TEST(DISABLED_Timing, WindowAndBatch) {
         iterations = SolveBundle(scene.camera, s, &p).iterations;
       });
       std::printf("window 8 kf / 400 lm / %zu obs, %s, alignment %d: median %.2f ms (%d it)\n",
-                  scene.initial.observations.size(), solver, align, ms, iterations);
+                  scene.initial.observations.size(), ToName(solver), align, ms, iterations);
     }
   }
   {
@@ -64,7 +65,7 @@ TEST(DISABLED_Timing, WindowAndBatch) {
   spec.keyframes = 30;
   spec.landmarks = 1500;
   const test::Scene big = test::MakeScene(spec);
-  for (const char* solver : {"sparse_schur", "dense_schur"}) {
+  for (const SchurSolver solver : {SchurSolver::kSparseSchur, SchurSolver::kDenseSchur}) {
     BundleSettings s;
     s.max_iterations = 100;
     s.refine_iterations_after_culling = 20;
@@ -75,7 +76,7 @@ TEST(DISABLED_Timing, WindowAndBatch) {
       SolveBundle(big.camera, s, &p);
     });
     std::printf("batch 30 kf / 1500 lm / %zu obs, %s: median %.1f ms\n",
-                big.initial.observations.size(), solver, batch_ms);
+                big.initial.observations.size(), ToName(solver), batch_ms);
   }
 }
 
