@@ -37,6 +37,8 @@ find_package(Threads REQUIRED)
 # Report files (run --report, eval --json, ...) are written with nlohmann's JSON library; it is
 # header-only and in core/eval's public headers, so the installed package asks for it too.
 find_package(nlohmann_json 3 REQUIRED)
+# The command line's flags are parsed by CLI11 (header-only; only apps/main.cc includes it).
+find_package(CLI11 2 REQUIRED)
 
 include(GNUInstallDirs)
 set(STEREOVO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/stereovo)
@@ -89,7 +91,7 @@ target_link_libraries(stereovo_backend PUBLIC stereovo_frontend Ceres::ceres)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 add_executable(stereovo ${app_srcs})
-target_link_libraries(stereovo PRIVATE stereovo_backend stereovo_eval stereovo_synth)
+target_link_libraries(stereovo PRIVATE stereovo_backend stereovo_eval stereovo_synth CLI11::CLI11)
 install(TARGETS stereovo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Installable CMake package: find_package(stereovo) gives stereovo::stereovo_core (util,

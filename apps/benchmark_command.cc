@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "backend/odometry_options.h"
@@ -22,13 +21,6 @@ namespace stereovo {
 namespace {
 
 namespace fs = std::filesystem;
-
-const char* kUsage =
-    "usage: stereovo benchmark --dataset ROOT [--sequences 00-10] [--mode pnp|ba] [--jobs N]\n"
-    "                          [--out DIR] [--config FILE] [--lengths L1,L2,..]\n"
-    "ROOT holds sequences/NN/ and poses/NN.txt (the KITTI odometry layout). Each sequence runs\n"
-    "in its own process (N at a time); DIR/NN.txt is written in the KITTI submission format and\n"
-    "a table per sequence and over all (segments pooled as the devkit does) is printed.\n";
 
 // "00-10", "00,03,07" or a mix: names keep the width of the input ("00").
 std::vector<std::string> ParseSequences(const std::string& spec) {
@@ -84,24 +76,17 @@ pid_t Spawn(const std::vector<std::string>& args) {
 
 }  // namespace
 
-int BenchmarkCommand(int argc, char** argv) {
-  if (argc >= 1 && std::string(argv[0]) == "--help") {
-    std::printf("%s", kUsage);
-    return kExitOk;
-  }
-  const Args args(argc, argv, {"dataset", "sequences", "mode", "jobs", "out", "config", "lengths"},
-                  {});
-  const std::string root = args.Require("dataset");
-  const std::vector<std::string> names = ParseSequences(args.Get("sequences", "00-10"));
-  const std::string mode = args.Get("mode", "ba");
-  if (mode != "pnp" && mode != "ba") throw InputError("--mode must be 'pnp' or 'ba'");
-  const int jobs = args.GetInt("jobs", 1);
+int BenchmarkCommand(const BenchmarkArgs& args) {
+  const std::string& root = args.dataset_root;
+  const std::vector<std::string> names = ParseSequences(args.sequences);
+  const std::string& mode = args.mode;
+  const int jobs = args.jobs;
   if (jobs < 1 || jobs > 64) throw InputError("--jobs must be in [1, 64]");
-  const std::string out_dir = args.Get("out", "benchmark_output");
+  const std::string& out_dir = args.out_dir;
   EvaluationOptions eval_options;
-  if (args.Has("lengths")) eval_options.kitti.lengths_m = args.GetDoubleList("lengths");
+  if (!args.lengths_m.empty()) eval_options.kitti.lengths_m = args.lengths_m;
   eval_options.Validate();
-  if (args.Has("config")) LoadOdometryOptions(args.Get("config"));  // fail early on a bad file
+  if (args.config_path) LoadOdometryOptions(*args.config_path);  // fail early on a bad file
   for (const std::string& n : names) {
     const fs::path dir = fs::path(root) / "sequences" / n;
     std::error_code ec;
@@ -122,9 +107,9 @@ int BenchmarkCommand(int argc, char** argv) {
                                       (fs::path(root) / "sequences" / names[next]).string(),
                                       "--output", out_dir + "/" + names[next] + ".txt",
                                       "--report", out_dir + "/" + names[next] + ".json"};
-      if (args.Has("config")) {
+      if (args.config_path) {
         cmd.push_back("--config");
-        cmd.push_back(args.Get("config"));
+        cmd.push_back(*args.config_path);
       }
       std::fprintf(stderr, "benchmark: sequence %s started\n", names[next].c_str());
       running[Spawn(cmd)] = next++;

@@ -1,15 +1,84 @@
 #pragma once
 
+#include <optional>
+#include <string>
+#include <vector>
+
 namespace stereovo {
 
-// Each subcommand receives the arguments after its name. It returns the process exit status;
-// InputError escaping it is reported by main() as one line with status 2.
-int RunCommand(int argc, char** argv);        // stereovo run
-int EvalCommand(int argc, char** argv);       // stereovo eval
-int SynthCommand(int argc, char** argv);      // stereovo synth
-int DemoCommand(int argc, char** argv);       // stereovo demo
-int CompareCommand(int argc, char** argv);    // stereovo compare
-int BenchmarkCommand(int argc, char** argv);  // stereovo benchmark
+// The subcommands of stereovo and what each is given on the command line. apps/main.cc binds
+// every field to its flag (names, help texts, types and choices are all there); a field keeps
+// the value below when its flag is not given, an empty optional meaning "not given". Each
+// command returns the process exit status; InputError escaping it is reported by main() as one
+// line with status 2.
+
+struct RunArgs {
+  std::string sequence_dir;
+  std::string output;
+  std::string config_path;          // empty: the defaults
+  std::optional<std::string> mode;  // pnp or ba; default from the config
+  bool refine = false;
+  std::string format = "kitti";  // kitti or tum
+  std::optional<std::string> gt_path;
+  std::vector<double> lengths_m;  // empty: the default KITTI lengths
+  std::optional<std::string> report_path;
+  int first = 0;
+  std::optional<int> last;  // default: the last frame
+  std::optional<int> seed;  // default from the config
+  bool quiet = false;
+};
+int RunCommand(const RunArgs& args);  // stereovo run
+
+struct EvalArgs {
+  std::string gt_path;
+  std::vector<std::string> est_paths;
+  std::vector<std::string> labels;  // one per estimate, or none
+  std::vector<double> lengths_m;    // empty: the default KITTI lengths
+  std::optional<std::string> json_path;
+  std::optional<std::string> plot_path;
+  bool allow_truncate = false;
+};
+int EvalCommand(const EvalArgs& args);  // stereovo eval
+
+struct SynthArgs {
+  std::string root;
+  std::optional<int> frames;  // default from the options, or the whole trajectory
+  std::optional<int> seed;
+  std::optional<std::string> trajectory_path;
+  std::optional<std::string> name;
+  std::optional<std::string> config_path;
+};
+int SynthCommand(const SynthArgs& args);  // stereovo synth
+
+struct DemoArgs {
+  std::string out_dir = "demo_output";
+  int frames = 300;
+  std::optional<int> seed;
+  std::string config_path;
+};
+int DemoCommand(const DemoArgs& args);  // stereovo demo
+
+struct CompareArgs {
+  std::string sequence_dir;
+  std::string gt_path;
+  std::string out_dir = "compare_output";
+  std::string config_path;
+  std::vector<double> lengths_m;  // empty: the default KITTI lengths
+  int first = 0;
+  std::optional<int> last;  // default: the last frame
+};
+int CompareCommand(const CompareArgs& args);  // stereovo compare
+
+struct BenchmarkArgs {
+  std::string dataset_root;
+  std::string sequences = "00-10";
+  std::string mode = "ba";  // pnp or ba
+  int jobs = 1;
+  std::string out_dir = "benchmark_output";
+  std::optional<std::string> config_path;
+  std::vector<double> lengths_m;  // empty: the default KITTI lengths
+};
+int BenchmarkCommand(const BenchmarkArgs& args);  // stereovo benchmark
 
 // Exit statuses.
 constexpr int kExitOk = 0;

@@ -3,7 +3,6 @@
 #include <string>
 #include <vector>
 
-#include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "core/eval/evaluation_json.h"
@@ -16,12 +15,6 @@ namespace stereovo {
 
 namespace {
 
-const char* kUsage =
-    "usage: stereovo compare --sequence DIR --gt FILE [--out DIR] [--config FILE]\n"
-    "                        [--lengths L1,L2,..] [--first N] [--last M]\n"
-    "Runs pnp, ba and ba+refine with the same config, prints ATE, drift, t_err, r_err and fps\n"
-    "for each, and writes DIR/{pnp,ba,ba_refine}.txt, DIR/compare.json and DIR/compare.png.\n";
-
 struct Variant {
   const char* name;
   const char* mode;
@@ -30,28 +23,22 @@ struct Variant {
 
 }  // namespace
 
-int CompareCommand(int argc, char** argv) {
-  if (argc >= 1 && std::string(argv[0]) == "--help") {
-    std::printf("%s", kUsage);
-    return kExitOk;
-  }
-  const Args args(argc, argv, {"sequence", "gt", "out", "config", "lengths", "first", "last"}, {});
-  const std::string out_dir = args.Get("out", "compare_output");
-  const OdometryOptions base = LoadOdometryOptions(args.Get("config"));
+int CompareCommand(const CompareArgs& args) {
+  const std::string& out_dir = args.out_dir;
+  const OdometryOptions base = LoadOdometryOptions(args.config_path);
   EvaluationOptions eval_options;
-  if (args.Has("lengths")) eval_options.kitti.lengths_m = args.GetDoubleList("lengths");
+  if (!args.lengths_m.empty()) eval_options.kitti.lengths_m = args.lengths_m;
   eval_options.Validate();
-  const KittiSequence seq = KittiSequence::Open(args.Require("sequence"));
+  const KittiSequence seq = KittiSequence::Open(args.sequence_dir);
   RunSettings settings;
-  settings.first = args.GetInt("first", 0);
-  settings.last = args.GetInt("last", static_cast<int>(seq.size()) - 1);
+  settings.first = args.first;
+  settings.last = args.last.value_or(static_cast<int>(seq.size()) - 1);
   if (settings.first < 0 || settings.last < settings.first ||
       settings.last >= static_cast<int>(seq.size())) {
     throw InputError("--first/--last must select frames within [0, " +
                      std::to_string(seq.size() - 1) + "]");
   }
-  const std::vector<Pose> gt =
-      ReadGroundTruthRange(args.Require("gt"), settings.first, settings.last);
+  const std::vector<Pose> gt = ReadGroundTruthRange(args.gt_path, settings.first, settings.last);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());

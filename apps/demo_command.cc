@@ -3,7 +3,6 @@
 #include <string>
 #include <vector>
 
-#include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "core/eval/evaluation_json.h"
@@ -16,31 +15,15 @@
 
 namespace stereovo {
 
-namespace {
-
-const char* kUsage =
-    "usage: stereovo demo [--output DIR] [--frames N] [--seed S] [--config FILE]\n"
-    "Renders a synthetic stereo sequence with exact ground truth (a drive with turns), runs the\n"
-    "odometry in pnp and ba modes, evaluates both and prints a table. Writes DIR/synthetic/\n"
-    "(the rendered KITTI-layout sequence), DIR/{pnp,ba}.txt, DIR/report.json, DIR/top_view.png.\n";
-
-}  // namespace
-
-int DemoCommand(int argc, char** argv) {
-  if (argc >= 1 && std::string(argv[0]) == "--help") {
-    std::printf("%s", kUsage);
-    return kExitOk;
-  }
-  const Args args(argc, argv, {"output", "frames", "seed", "config"}, {});
-  const std::string out_dir = args.Get("output", "demo_output");
-  const OdometryOptions base = LoadOdometryOptions(args.Get("config"));
+int DemoCommand(const DemoArgs& args) {
+  const std::string& out_dir = args.out_dir;
+  const OdometryOptions base = LoadOdometryOptions(args.config_path);
   SyntheticSequenceOptions synth;
-  synth.frames = args.GetInt("frames", 300);
+  synth.frames = args.frames;
   if (synth.frames < 10) throw InputError("--frames must be at least 10");
-  if (args.Has("seed")) {
-    const int seed = args.GetInt("seed", 1);
-    if (seed < 0) throw InputError("--seed must be >= 0");
-    synth.world.seed = static_cast<uint64_t>(seed);
+  if (args.seed) {
+    if (*args.seed < 0) throw InputError("--seed must be >= 0");
+    synth.world.seed = static_cast<uint64_t>(*args.seed);
   }
   synth.Validate();
   std::error_code ec;

@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "core/eval/evaluation_json.h"
@@ -20,21 +19,6 @@
 namespace stereovo {
 
 namespace {
-
-const char kUsage[] =
-    "usage: stereovo eval --gt FILE --est FILE [--est FILE2 ...] [options]\n"
-    "\n"
-    "Evaluates estimated trajectories against a ground truth, frame by frame (KITTI: 12 numbers\n"
-    "a line; TUM: 'time tx ty tz qx qy qz qw', paired by line order, not by timestamp).\n"
-    "\n"
-    "options:\n"
-    "  --gt FILE           ground-truth poses\n"
-    "  --est FILE          estimated poses (repeat for several estimates)\n"
-    "  --label NAME        legend name of each --est, in order (default: the file stem)\n"
-    "  --lengths L1,L2,..  KITTI segment lengths in metres (default 100,200,...,800)\n"
-    "  --json FILE         write the metrics as JSON\n"
-    "  --plot FILE.png     write a top-view and error-vs-length plot\n"
-    "  --allow-truncate    evaluate the common prefix when the frame counts differ\n";
 
 struct Estimate {
   std::string path;
@@ -143,29 +127,20 @@ nlohmann::ordered_json ReportJson(const std::string& gt_path, size_t gt_frames,
 
 }  // namespace
 
-int EvalCommand(int argc, char** argv) {
-  for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-      std::fputs(kUsage, stdout);
-      return kExitOk;
-    }
-  }
-  const Args args(argc, argv, {"gt", "lengths", "json", "plot"}, {"allow-truncate"},
-                  {"est", "label"});
-  const std::string gt_path = args.Require("gt");
-  const std::vector<std::string> est_paths = args.GetAll("est");
-  if (est_paths.empty()) throw InputError("--est is required (see --help)");
-  const std::vector<std::string> labels = args.GetAll("label");
+int EvalCommand(const EvalArgs& args) {
+  const std::string& gt_path = args.gt_path;
+  const std::vector<std::string>& est_paths = args.est_paths;
+  const std::vector<std::string>& labels = args.labels;
   if (!labels.empty() && labels.size() != est_paths.size()) {
     throw InputError("--label given " + std::to_string(labels.size()) + " times for " +
                      std::to_string(est_paths.size()) + " --est files");
   }
   EvaluationOptions options;
-  if (args.Has("lengths")) options.kitti.lengths_m = args.GetDoubleList("lengths");
+  if (!args.lengths_m.empty()) options.kitti.lengths_m = args.lengths_m;
   options.Validate();
-  const bool allow_truncate = args.Switch("allow-truncate");
-  if (args.Has("json")) CheckWritable(args.Get("json"));
-  if (args.Has("plot")) CheckWritable(args.Get("plot"));
+  const bool allow_truncate = args.allow_truncate;
+  if (args.json_path) CheckWritable(*args.json_path);
+  if (args.plot_path) CheckWritable(*args.plot_path);
 
   const std::vector<Pose> gt = ReadTrajectory(gt_path).poses;
   const std::vector<FrameRange> interpolated = WarnAboutGroundTruth(gt_path, gt, 0);
@@ -204,16 +179,16 @@ int EvalCommand(int argc, char** argv) {
 
   PrintTable(gt_path, gt.size(), options, estimates);
 
-  if (args.Has("json")) {
-    WriteFileAtomically(args.Get("json"), JsonReportText(ReportJson(gt_path, gt.size(), options,
-                                                                    estimates, interpolated)));
+  if (args.json_path) {
+    WriteFileAtomically(*args.json_path, JsonReportText(ReportJson(gt_path, gt.size(), options,
+                                                                   estimates, interpolated)));
   }
-  if (args.Has("plot")) {
+  if (args.plot_path) {
     std::vector<PlotSeries> series;
     for (const Estimate& e : estimates) {
       series.push_back({e.label, e.poses, e.evaluation.kitti.per_length});
     }
-    WritePlotImage(args.Get("plot"), RenderTrajectoryPlot(gt, series, TrajectoryPlotOptions()));
+    WritePlotImage(*args.plot_path, RenderTrajectoryPlot(gt, series, TrajectoryPlotOptions()));
   }
   return kExitOk;
 }

@@ -1,38 +1,199 @@
-// stereovo: one command line with subcommands.
+// stereovo: one command line with subcommands. This file binds every flag of every subcommand
+// (CLI11 does the parsing); apps/*_command.cc do the work.
 #include <malloc.h>
 
+#include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <exception>
-#include <iostream>
+#include <functional>
 #include <string>
+#include <vector>
 
+#include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
 #include "apps/commands.h"
+#include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
+namespace stereovo {
 namespace {
 
+// Integer flags accept what they always have: a finite number with an integral value within
+// +-2e9 ("1000", "1e3"), decimal also with leading zeros ("010" is 10, where CLI11's own
+// conversion would read octal 8). The text is rewritten in plain decimal for CLI11 to convert.
+CLI::Validator IntegerText() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double v = 0.0;
+        // Range first: converting a double outside long long's range is undefined behaviour.
+        if (!ParseFiniteDouble(text, &v) || v < -2e9 || v > 2e9 || v != std::trunc(v)) {
+          return "expects an integer, got '" + text + "'";
+        }
+        text = std::to_string(static_cast<long long>(v));
+        return std::string();
+      },
+      "", "integer");
+}
+
+template <typename T>
+CLI::Option* AddInteger(CLI::App* command, const std::string& flag, T* value,
+                        const std::string& help, const std::string& type_name) {
+  return command->add_option(flag, *value, help)->transform(IntegerText())->type_name(type_name);
+}
+
+// A flag whose value is one of `choices`; shown as "--flag a|b".
+template <typename T>
+CLI::Option* AddChoice(CLI::App* command, const std::string& flag, T* value,
+                       const std::vector<std::string>& choices, const std::string& help) {
+  std::string type_name;
+  for (const std::string& c : choices) type_name += (type_name.empty() ? "" : "|") + c;
+  return command->add_option(flag, *value, help)
+      ->check(CLI::IsMember(choices).description(""))
+      ->type_name(type_name);
+}
+
+// --lengths L1,L2,..: KITTI segment lengths, each a finite number.
+CLI::Option* AddLengths(CLI::App* command, std::vector<double>* lengths, const std::string& help) {
+  const CLI::Validator number(
+      [](std::string& text) {
+        double v = 0.0;
+        return ParseFiniteDouble(text, &v) ? std::string()
+                                           : "expects comma-separated numbers, got '" + text + "'";
+      },
+      "", "number");
+  return command->add_option("--lengths", *lengths, help)
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(number)
+      ->type_name("L1,L2,..");
+}
+
+// A flag with a text value (a path, a name), shown in the help as "--flag TYPE_NAME".
+template <typename T>
+CLI::Option* AddText(CLI::App* command, const std::string& flag, T* value, const std::string& help,
+                     const std::string& type_name = "FILE") {
+  return command->add_option(flag, *value, help)->type_name(type_name);
+}
+
+// A subcommand: its flags, bound to an argument struct, and the function that runs it.
 struct Subcommand {
-  const char* name;
-  int (*run)(int, char**);
-  const char* summary;
+  CLI::App* app;
+  std::function<int()> run;
 };
 
-const Subcommand kSubcommands[] = {
-    {"run", stereovo::RunCommand, "run the odometry on a KITTI-layout sequence"},
-    {"eval", stereovo::EvalCommand, "evaluate trajectories against ground truth (KITTI metric, ATE, RPE)"},
-    {"synth", stereovo::SynthCommand, "render a synthetic stereo sequence with exact ground truth"},
-    {"demo", stereovo::DemoCommand, "render, run and evaluate a synthetic sequence end to end"},
-    {"compare", stereovo::CompareCommand, "run pnp, ba and ba+refine on one sequence and compare"},
-    {"benchmark", stereovo::BenchmarkCommand, "run a KITTI odometry dataset and print a leaderboard table"},
-};
+Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
+  CLI::App* c = stereovo->add_subcommand("run", "run the odometry on a KITTI-layout sequence");
+  AddText(c, "--sequence", &a->sequence_dir,
+          "KITTI odometry sequence folder (image_0/, image_1/, calib.txt)", "DIR")
+      ->required();
+  AddText(c, "--output", &a->output, "trajectory, one pose per input frame, the first the identity")
+      ->required();
+  AddText(c, "--config", &a->config_path,
+          "YAML configuration (configs/kitti.yaml documents every key)");
+  AddChoice(c, "--mode", &a->mode, {"pnp", "ba"},
+            "frontend only, or with the sliding-window bundle adjustment");
+  c->add_flag("--refine", a->refine,
+              "after the run, batch bundle adjustment over all keyframes (ba)");
+  AddChoice(c, "--format", &a->format, {"kitti", "tum"}, "output format (default kitti)");
+  AddText(c, "--gt", &a->gt_path, "ground truth: the summary includes the evaluation");
+  AddLengths(c, &a->lengths_m, "KITTI segment lengths for --gt (default 100,...,800 m)");
+  AddText(c, "--report", &a->report_path,
+          "frames, fps, stage times, keyframes, lost frames, evaluation", "FILE.json");
+  AddInteger(c, "--first", &a->first, "first frame of the range (default 0)", "N");
+  AddInteger(c, "--last", &a->last, "last frame of the range, inclusive (default the last)", "M");
+  AddInteger(c, "--seed", &a->seed, "RANSAC seed (default from the config, 1)", "S");
+  c->add_flag("--quiet", a->quiet, "no progress or summary on stderr");
+  return {c, [a] { return RunCommand(*a); }};
+}
 
-void PrintUsage(std::FILE* out) {
-  std::fprintf(out, "usage: stereovo <command> [options]\n\ncommands:\n");
-  for (const Subcommand& c : kSubcommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
-  std::fprintf(out, "\n'stereovo <command> --help' describes a command's options.\n");
+Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
+  CLI::App* c = stereovo->add_subcommand(
+      "eval", "evaluate trajectories against ground truth (KITTI metric, ATE, RPE)");
+  c->footer(
+      "Evaluates estimated trajectories against a ground truth, frame by frame (KITTI: 12 numbers\n"
+      "a line; TUM: 'time tx ty tz qx qy qz qw', paired by line order, not by timestamp).");
+  AddText(c, "--gt", &a->gt_path, "ground-truth poses")->required();
+  c->add_option("--est", a->est_paths, "estimated poses (repeat for several estimates)")
+      ->allow_extra_args(false)
+      ->type_name("FILE")
+      ->required();
+  c->add_option("--label", a->labels,
+                "legend name of each --est, in order (default: the file stem)")
+      ->allow_extra_args(false)
+      ->type_name("NAME");
+  AddLengths(c, &a->lengths_m, "KITTI segment lengths in metres (default 100,200,...,800)");
+  AddText(c, "--json", &a->json_path, "write the metrics as JSON");
+  AddText(c, "--plot", &a->plot_path, "write a top-view and error-vs-length plot", "FILE.png");
+  c->add_flag("--allow-truncate", a->allow_truncate,
+              "evaluate the common prefix when the frame counts differ");
+  return {c, [a] { return EvalCommand(*a); }};
+}
+
+Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
+  CLI::App* c = stereovo->add_subcommand(
+      "synth", "render a synthetic stereo sequence with exact ground truth");
+  c->footer(
+      "Renders a synthetic street in the KITTI odometry layout: ROOT/sequences/NAME/image_0,\n"
+      "image_1, calib.txt, times.txt and the ground truth ROOT/poses/NAME.txt.");
+  AddText(c, "--output", &a->root, "root folder of the sequence", "ROOT")->required();
+  AddInteger(c, "--frames", &a->frames, "frames to render (default 300, or the whole --trajectory)",
+             "N");
+  AddInteger(c, "--seed", &a->seed, "seed of the world, the drive and the noise (default 1)", "S");
+  AddText(c, "--trajectory", &a->trajectory_path,
+          "replay a KITTI pose file; the street is laid out along it", "POSES.txt");
+  AddText(c, "--name", &a->name, "sequence name (default 00)", "NAME");
+  AddText(c, "--config", &a->config_path,
+          "YAML with synth.* keys (image size, noise, exposure, blur, ...)");
+  return {c, [a] { return SynthCommand(*a); }};
+}
+
+Subcommand AddDemo(CLI::App* stereovo, DemoArgs* a) {
+  CLI::App* c =
+      stereovo->add_subcommand("demo", "render, run and evaluate a synthetic sequence end to end");
+  c->footer(
+      "Renders a synthetic stereo sequence with exact ground truth (a drive with turns), runs the\n"
+      "odometry in pnp and ba modes, evaluates both and prints a table. Writes DIR/synthetic/\n"
+      "(the rendered KITTI-layout sequence), DIR/{pnp,ba}.txt, DIR/report.json, DIR/top_view.png.");
+  AddText(c, "--output", &a->out_dir, "output folder (default demo_output)", "DIR");
+  AddInteger(c, "--frames", &a->frames, "frames to render (default 300, at least 10)", "N");
+  AddInteger(c, "--seed", &a->seed, "seed of the synthetic world (default 1)", "S");
+  AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
+  return {c, [a] { return DemoCommand(*a); }};
+}
+
+Subcommand AddCompare(CLI::App* stereovo, CompareArgs* a) {
+  CLI::App* c =
+      stereovo->add_subcommand("compare", "run pnp, ba and ba+refine on one sequence and compare");
+  c->footer(
+      "Runs pnp, ba and ba+refine with the same config, prints ATE, drift, t_err, r_err and fps\n"
+      "for each, and writes DIR/{pnp,ba,ba_refine}.txt, DIR/compare.json and DIR/compare.png.");
+  AddText(c, "--sequence", &a->sequence_dir, "KITTI-layout sequence folder", "DIR")->required();
+  AddText(c, "--gt", &a->gt_path, "ground-truth poses of the sequence")->required();
+  AddText(c, "--out", &a->out_dir, "output folder (default compare_output)", "DIR");
+  AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
+  AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");
+  AddInteger(c, "--first", &a->first, "first frame of the range (default 0)", "N");
+  AddInteger(c, "--last", &a->last, "last frame of the range, inclusive (default the last)", "M");
+  return {c, [a] { return CompareCommand(*a); }};
+}
+
+Subcommand AddBenchmark(CLI::App* stereovo, BenchmarkArgs* a) {
+  CLI::App* c = stereovo->add_subcommand(
+      "benchmark", "run a KITTI odometry dataset and print a leaderboard table");
+  c->footer(
+      "ROOT holds sequences/NN/ and poses/NN.txt (the KITTI odometry layout). Each sequence runs\n"
+      "in its own process (N at a time); DIR/NN.txt is written in the KITTI submission format and\n"
+      "a table per sequence and over all (segments pooled as the devkit does) is printed.");
+  AddText(c, "--dataset", &a->dataset_root, "dataset root", "ROOT")->required();
+  AddText(c, "--sequences", &a->sequences,
+          "sequences to run: 00-10, 00,03,07 or a mix (default 00-10)", "LIST");
+  AddChoice(c, "--mode", &a->mode, {"pnp", "ba"}, "odometry mode (default ba)");
+  AddInteger(c, "--jobs", &a->jobs, "sequences run at a time, 1 to 64 (default 1)", "N");
+  AddText(c, "--out", &a->out_dir, "output folder (default benchmark_output)", "DIR");
+  AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
+  AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");
+  return {c, [a] { return BenchmarkCommand(*a); }};
 }
 
 // Errors are reported as one line: trailing newlines are dropped and control characters that
@@ -58,7 +219,63 @@ std::string OneLine(const char* text) {
   return out;
 }
 
+int Main(int argc, char** argv) {
+  CLI::App app("", "stereovo");
+  app.require_subcommand(1);
+  RunArgs run;
+  EvalArgs eval;
+  SynthArgs synth;
+  DemoArgs demo;
+  CompareArgs compare;
+  BenchmarkArgs benchmark;
+  const Subcommand commands[] = {AddRun(&app, &run),         AddEval(&app, &eval),
+                                 AddSynth(&app, &synth),     AddDemo(&app, &demo),
+                                 AddCompare(&app, &compare), AddBenchmark(&app, &benchmark)};
+  // After the subcommands, which would otherwise inherit it.
+  app.footer("'stereovo <command> --help' describes a command's options.");
+
+  if (argc < 2) {
+    std::fputs(app.help().c_str(), stderr);
+    return kExitBadInput;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    std::fputs(app.help().c_str(), stdout);
+    return kExitOk;
+  }
+  const Subcommand* command = nullptr;
+  for (const Subcommand& c : commands) {
+    if (c.app->get_name() == name) command = &c;
+  }
+  if (command == nullptr) {
+    std::fprintf(stderr, "stereovo: unknown command '%s'\n", name.c_str());
+    std::fputs(app.help().c_str(), stderr);
+    return kExitBadInput;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);  // the subcommand's help
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "stereovo %s: error: %s (see --help)\n", name.c_str(),
+                 OneLine(e.what()).c_str());
+    return kExitBadInput;
+  }
+  try {
+    return command->run();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "stereovo %s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stereovo %s: internal error: %s\n", name.c_str(),
+                 OneLine(e.what()).c_str());
+    return kExitFailure;
+  }
+}
+
 }  // namespace
+}  // namespace stereovo
 
 int main(int argc, char** argv) {
   // Every frame allocates and frees buffers of the same large sizes (images, pyramids, the
@@ -69,29 +286,5 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // OpenCV would otherwise print its own error banners; the library reports errors itself.
   cv::redirectError([](int, const char*, const char*, const char*, int, void*) { return 0; });
-  if (argc < 2) {
-    PrintUsage(stderr);
-    return stereovo::kExitBadInput;
-  }
-  const std::string name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") {
-    PrintUsage(stdout);
-    return stereovo::kExitOk;
-  }
-  for (const Subcommand& c : kSubcommands) {
-    if (name != c.name) continue;
-    try {
-      return c.run(argc - 2, argv + 2);
-    } catch (const stereovo::InputError& e) {
-      std::fprintf(stderr, "stereovo %s: error: %s\n", c.name, OneLine(e.what()).c_str());
-      return stereovo::kExitBadInput;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "stereovo %s: internal error: %s\n", c.name,
-                   OneLine(e.what()).c_str());
-      return stereovo::kExitFailure;
-    }
-  }
-  std::fprintf(stderr, "stereovo: unknown command '%s'\n", name.c_str());
-  PrintUsage(stderr);
-  return stereovo::kExitBadInput;
+  return stereovo::Main(argc, argv);
 }

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <string>
 
-#include "apps/args.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "core/eval/evaluation_json.h"
@@ -22,53 +21,24 @@ double PeakRssMegabytes() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
-const char* kUsage =
-    "usage: stereovo run --sequence DIR --output FILE [options]\n"
-    "  --sequence DIR       KITTI odometry sequence folder (image_0/, image_1/, calib.txt)\n"
-    "  --output FILE        trajectory, one pose per input frame, the first the identity\n"
-    "  --config FILE        YAML configuration (configs/kitti.yaml documents every key)\n"
-    "  --mode pnp|ba        frontend only, or with the sliding-window bundle adjustment\n"
-    "  --refine             after the run, batch bundle adjustment over all keyframes (ba)\n"
-    "  --format kitti|tum   output format (default kitti)\n"
-    "  --gt FILE            ground truth: the summary includes the evaluation\n"
-    "  --lengths L1,L2,..   KITTI segment lengths for --gt (default 100,...,800 m)\n"
-    "  --report FILE.json   frames, fps, stage times, keyframes, lost frames, evaluation\n"
-    "  --first N --last M   frame range (inclusive)\n"
-    "  --seed S             RANSAC seed (default from the config, 1)\n"
-    "  --quiet              no progress or summary on stderr\n";
-
 }  // namespace
 
-int RunCommand(int argc, char** argv) {
-  if (argc >= 1 && std::string(argv[0]) == "--help") {
-    std::printf("%s", kUsage);
-    return kExitOk;
-  }
-  const Args args(argc, argv,
-                  {"sequence", "output", "config", "mode", "format", "gt", "report", "first",
-                   "last", "seed", "lengths"},
-                  {"quiet", "refine"});
-  const std::string sequence_dir = args.Require("sequence");
-  const std::string output = args.Require("output");
-  const TrajectoryFormat format = ParseTrajectoryFormat(args.Get("format", "kitti"));
-  const std::string config_path = args.Get("config");
+int RunCommand(const RunArgs& args) {
+  const std::string& sequence_dir = args.sequence_dir;
+  const std::string& output = args.output;
+  const TrajectoryFormat format = ParseTrajectoryFormat(args.format);
+  const std::string& config_path = args.config_path;
   OdometryOptions options = LoadOdometryOptions(config_path);
-  if (args.Has("mode")) {
-    options.mode = args.Get("mode");
-    if (options.mode != "pnp" && options.mode != "ba") {
-      throw InputError("--mode must be 'pnp' or 'ba', got '" + options.mode + "'");
-    }
-  }
-  if (args.Switch("refine")) options.refine = true;
+  if (args.mode) options.mode = *args.mode;
+  if (args.refine) options.refine = true;
   if (options.refine && options.mode != "ba") throw InputError("--refine needs --mode ba");
-  if (args.Has("seed")) {
-    const int seed = args.GetInt("seed", 1);
-    if (seed < 0) throw InputError("--seed must be >= 0");
-    options.seed = static_cast<uint64_t>(seed);
+  if (args.seed) {
+    if (*args.seed < 0) throw InputError("--seed must be >= 0");
+    options.seed = static_cast<uint64_t>(*args.seed);
   }
-  const bool quiet = args.Switch("quiet");
+  const bool quiet = args.quiet;
   EvaluationOptions eval_options;
-  if (args.Has("lengths")) eval_options.kitti.lengths_m = args.GetDoubleList("lengths");
+  if (!args.lengths_m.empty()) eval_options.kitti.lengths_m = args.lengths_m;
   eval_options.Validate();
 
   const KittiSequence seq = KittiSequence::Open(sequence_dir);
@@ -77,8 +47,8 @@ int RunCommand(int argc, char** argv) {
                  sequence_dir.c_str());
   }
   RunSettings settings;
-  settings.first = args.GetInt("first", 0);
-  settings.last = args.GetInt("last", static_cast<int>(seq.size()) - 1);
+  settings.first = args.first;
+  settings.last = args.last.value_or(static_cast<int>(seq.size()) - 1);
   settings.progress = !quiet;
   const int n = static_cast<int>(seq.size());
   if (settings.first < 0 || settings.first >= n) {
@@ -89,9 +59,9 @@ int RunCommand(int argc, char** argv) {
                      std::to_string(n - 1) + "]");
   }
   std::vector<Pose> gt;
-  if (args.Has("gt")) gt = ReadGroundTruthRange(args.Get("gt"), settings.first, settings.last);
+  if (args.gt_path) gt = ReadGroundTruthRange(*args.gt_path, settings.first, settings.last);
   CheckWritable(output);
-  if (args.Has("report")) CheckWritable(args.Get("report"));
+  if (args.report_path) CheckWritable(*args.report_path);
 
   InstallStopSignals();
   const RunResult run = RunOdometry(seq, options, settings);
@@ -126,7 +96,7 @@ int RunCommand(int argc, char** argv) {
     evaluation = EvaluateTrajectory(gt, run.trajectory.poses, eval_options);
     report["evaluation"] = EvaluationToJson(evaluation);
   }
-  if (args.Has("report")) WriteFileAtomically(args.Get("report"), JsonReportText(report));
+  if (args.report_path) WriteFileAtomically(*args.report_path, JsonReportText(report));
 
   if (!complete) {
     std::fprintf(stderr, "interrupted by signal %d after %d frames: %s holds their poses\n",

@@ -6,7 +6,8 @@ set -euo pipefail
 packages=(cmake g++ make libceres-dev libeigen3-dev libopencv-dev libsuitesparse-dev
           libgoogle-glog-dev libgflags-dev libgtest-dev libbenchmark-dev
           zlib1g-dev
-          nlohmann-json3-dev)
+          nlohmann-json3-dev
+          libcli11-dev)
 if [[ "${1:-}" == "--sanitize" || "${1:-}" == "--fuzz" ]]; then
   packages+=(clang libclang-rt-14-dev)
 fi
