@@ -14,12 +14,10 @@ struct BatchRefinerOptions {
   int max_iterations = 100;
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.7955;  // sigma units, sqrt(7.815)
-  // Off by default, by measurement (tests/backend synthetic 8-keyframe windows, 3 seeds): the
-  // alignment term re-uses the information of the reprojection term it accompanies and its
-  // Gaussian approximation of the triangulated depth is biased for far points. With weight 1.0
-  // the worst pose error grew from 0.007 to 0.020-0.030 m and 3-4 % of clean observations failed
-  // the chi-square gate (0.1 % without it); weight 0.3 still cost +10-40 %; no case converged
-  // better with it, even from 0.3 m / 3 deg / 15 % depth perturbations.
+  // Off by default, by measurement on synthetic windows (docs/measurements.md, "Alignment
+  // residual in a window solve"): the alignment term re-uses the information of the
+  // reprojection term it accompanies and its Gaussian approximation of the triangulated depth is
+  // biased for far points. OdometryOptions turns it on at half weight.
   bool use_alignment_residual = false;
   double alignment_weight = 1.0;
   double alignment_min_disparity_px = 1.0;

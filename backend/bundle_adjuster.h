@@ -40,11 +40,10 @@ struct BundleSettings {
   // When no keyframe with observations is marked fixed, hold the first such keyframe constant:
   // a bundle adjustment without a fixed pose has a free 6-dof gauge.
   bool fix_first_keyframe = false;  // hold the first keyframe (vector order) fixed regardless
-  // kAuto: DENSE_SCHUR for up to
-  // dense_schur_max_poses free keyframes (a small reduced camera system, where the sparse
-  // factorisation's set-up dominates), else SPARSE_SCHUR (SuiteSparse, else Eigen sparse).
-  // Measured (median, loaded 2-core machine): 7 free keyframes / 2.9k observations dense 25 ms
-  // vs sparse 43 ms; 29 free keyframes / 34k observations dense 1.21 s vs sparse 1.00 s.
+  // kAuto: DENSE_SCHUR for up to dense_schur_max_poses free keyframes (a small reduced camera
+  // system, where the sparse factorisation's set-up dominates), else SPARSE_SCHUR (SuiteSparse,
+  // else Eigen sparse). 20 lies between a window, where dense is faster, and a 30-keyframe batch,
+  // where sparse is (docs/measurements.md, "Dense or sparse Schur").
   SchurSolver linear_solver = SchurSolver::kAuto;
   int dense_schur_max_poses = 20;
 };

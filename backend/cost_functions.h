@@ -50,8 +50,8 @@ class StereoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3, 3
 // Left image only: residual = (u_l - û_l, v - v̂, 0) / sigma. Parameters: q (4), t (3), p_w (3).
 // The third residual is identically zero (zero Jacobian row): padding monocular observations to
 // the stereo row size keeps every row block 3 wide, so Ceres can use its fixed-size <3,3,3>
-// Schur eliminator; one mixed-size row makes it fall back to the dynamic one, measured ~2.5x
-// slower per linear solve on an 8-keyframe window.
+// Schur eliminator; one mixed-size row makes it fall back to the slower dynamic one
+// (docs/measurements.md, "Fixed-size Schur eliminator").
 class MonoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3, 3> {
  public:
   MonoReprojectionError(const StereoCamera& camera, const Eigen::Vector2d& uv, double sigma_px)

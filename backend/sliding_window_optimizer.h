@@ -10,9 +10,9 @@ namespace stereovo {
 
 // Options of the local (sliding-window) bundle adjustment; config keys "backend.<name>".
 struct WindowOptimizerOptions {
-  // The window is warm-started (only the newest keyframe is new), so few iterations suffice.
-  // Measured, ba mode: 10 + 5 after culling against 4 + 2 gave KITTI 06 ATE 0.041 / 0.039 m and
-  // the 200-frame synthetic drive t_err 0.31 / 0.30 %, at 2/3 of the CPU time.
+  // The window is warm-started (only the newest keyframe is new), so few iterations suffice:
+  // 4 + 2 after culling is as accurate as 10 + 5, for less CPU (docs/measurements.md, "Window
+  // solve iterations").
   int max_iterations = 4;
   // Wall-time budget per Ceres solve; <= 0 disables it. When it triggers, the result depends on
   // machine load (summary.hit_time_limit tells); set 0 for bit-reproducible runs.
@@ -21,12 +21,10 @@ struct WindowOptimizerOptions {
   // In sigma units on the whitened residual norm; sqrt(7.815): quadratic inside the 95 % 3-dof
   // chi-square gate, linear beyond.
   double loss_scale = 2.7955;
-  // Off by default, by measurement (tests/backend synthetic 8-keyframe windows, 3 seeds): the
-  // alignment term re-uses the information of the reprojection term it accompanies and its
-  // Gaussian approximation of the triangulated depth is biased for far points. With weight 1.0
-  // the worst pose error grew from 0.007 to 0.020-0.030 m and 3-4 % of clean observations failed
-  // the chi-square gate (0.1 % without it); weight 0.3 still cost +10-40 %; no case converged
-  // better with it, even from 0.3 m / 3 deg / 15 % depth perturbations.
+  // Off by default, by measurement on synthetic windows (docs/measurements.md, "Alignment
+  // residual in a window solve"): the alignment term re-uses the information of the
+  // reprojection term it accompanies and its Gaussian approximation of the triangulated depth is
+  // biased for far points. OdometryOptions turns it on at half weight.
   bool use_alignment_residual = false;
   double alignment_weight = 1.0;
   double alignment_min_disparity_px = 1.0;

@@ -40,15 +40,13 @@ struct AssociationOptions {
   Consistency consistency = Consistency::kBoth;
   double search_radius_px = 15.0;    // around the constant-velocity prediction
   double wide_search_radius_px = 60.0;  // retried when the narrow search finds too few
-  // Below: widen, then unguided descriptor matching. A prediction 40 px off still finds ~90
-  // coarse matches on the top octaves (the radius scales with 1.2^octave), which gave a pose
-  // ~10 cm / 0.6 deg off with 40; 200 widens then. Unchanged on KITTI 06 and the synthetic
-  // drives, where the narrow search finds more.
+  // Below: widen, then unguided descriptor matching. A prediction far off still finds tens of
+  // coarse matches on the top octaves (the radius scales with 1.2^octave), too few for a good
+  // pose; 200 widens then (docs/measurements.md, "Guided matches before widening").
   int min_guided_matches = 200;
   // Then a second guided search around the map's projections with the estimated pose, in
-  // px (scaled by 1.2^octave; 0: off). KITTI 06 ba ATE over seeds 1-4: 0.042-0.056 m
-  // without, 0.034-0.035 with (alignment weight 1). Eight fast synthetic drives (every 2nd
-  // or 3rd frame of kitti-gt 00-09, 10 moving cars), geometric-mean ATE: pnp 0.368 -> 0.234 m.
+  // px (scaled by 1.2^octave; 0: off): it recovers the matches a poor prediction missed
+  // (docs/measurements.md, "Second guided search").
   double rematch_radius_px = 5.0;
   MatcherOptions matcher;
   CliqueOptions clique;

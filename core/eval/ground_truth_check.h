@@ -13,14 +13,14 @@ namespace stereovo {
 // truth has them: sequence 06 frames 0-11, 00 at 0-13 and three other places, 02 at two.
 struct GroundTruthCheckOptions {
   // Change of the per-frame rotation (axis-angle vector, rad) between consecutive frames at or
-  // below which the rotation rate counts as constant. Real KITTI frames change by 1e-4 to 2e-3;
-  // the interpolated stretches by 5e-7 to 1.2e-5.
+  // below which the rotation rate counts as constant; between what real and interpolated KITTI
+  // frames show (docs/measurements.md, "Ground-truth check thresholds").
   double max_rate_change_rad = 2e-5;
   int min_frames = 6;        // shortest stretch reported, in poses
   double min_step_m = 0.05;  // standing still (constant zero rotation) is not flagged
   // Nothing is flagged unless the median change over the whole ground truth is at least this
   // many times max_rate_change_rad: a smooth ground truth (synthetic drives, filtered ones)
-  // turns at constant rates by design. KITTI 00-10: the median is 50-160 times the threshold.
+  // turns at constant rates by design; KITTI's medians are far above it.
   double min_median_change_factor = 5.0;
 
   // Throws InputError on unusable settings.
