@@ -57,7 +57,7 @@ stereo:
   dense_block_size: 9
 
 association:
-  # ransac | clique (correspondence graph, maximum clique) | both
+  # ransac | clique (correspondence graph, greedy consistent clique) | both
   consistency: both
   # guided search around the constant-velocity prediction
   search_radius_px: 15.0
