@@ -26,14 +26,19 @@ if(STEREOVO_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# No imgcodecs: PNG and PGM/PPM files are read and written by core/ itself, which keeps the
-# ~130 shared libraries behind opencv_imgcodecs out of the process start-up. Only the tests and
-# benchmarks link it (tests/CMakeLists.txt), to check the project's codecs against it.
+# No imgcodecs: images are read and written through libpng (below) and a small PGM/PPM reader,
+# which keeps opencv_imgcodecs and the many libraries it loads out of the process start-up. Only
+# the tests and benchmarks link it, to check the project's decoding against it.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d)
 # flann comes in as a dependency of features2d.
 set(STEREOVO_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
 find_package(Ceres 2.0 REQUIRED)
 find_package(Threads REQUIRED)
+include(cmake/stereovoImageCodecs.cmake)
+if(NOT STEREOVO_IMAGE_CODECS_FOUND)
+  message(FATAL_ERROR "not found: ${STEREOVO_IMAGE_CODECS_MISSING} (scripts/setup.sh installs "
+                      "libpng-dev)")
+endif()
 
 include(GNUInstallDirs)
 set(STEREOVO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/stereovo)
@@ -63,7 +68,8 @@ stereovo_library(stereovo_geometry core/geometry)
 target_link_libraries(stereovo_geometry PUBLIC stereovo_util Eigen3::Eigen)
 
 stereovo_library(stereovo_io core/io)
-target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS})
+target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS}
+                      PRIVATE PNG::PNG)
 target_include_directories(stereovo_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 stereovo_library(stereovo_eval core/eval)
@@ -101,6 +107,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/stereovoConfigVersi
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stereovoConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/stereovoConfigVersion.cmake
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmake/stereovoImageCodecs.cmake
   DESTINATION ${STEREOVO_INSTALL_CMAKEDIR})
 
 if(STEREOVO_BUILD_TESTS)

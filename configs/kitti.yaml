@@ -158,6 +158,6 @@ backend:
 # `stereovo synth --config FILE` reads synth.* keys instead; `run` rejects them, so they are not
 # listed above. The one about the image files, with its default:
 # synth:
-#   # 0: PNGs stored (no filtering, no compression) | 1-9, all the same: each row filtered and
-#   # Huffman-coded with run-length matches only (about 220 KB per 1241x376 frame)
+#   # zlib level of the PNGs: 0 stored (no filtering, no compression) | 1 fastest (about
+#   # 263 KB per 1241x376 frame) ... 9; 4-9 give about 227 KB at 2-5 times the time of 1
 #   png_compression: 1

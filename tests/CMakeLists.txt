@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # The tests read and write images with OpenCV's codecs too (fixtures, and the cross-checks of
-# core/png_*.cc and core/inflate.cc against libpng and zlib); the libraries do not link them.
+# core/io/png_image.cc against OpenCV's libpng); the libraries do not link them. zlib compresses
+# the hand-made PNG files of tests/core/io/png_test_util.h.
 find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
 find_package(ZLIB REQUIRED)
 

@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/io/atomic_file.h"
-#include "core/io/png_encoder.h"
+#include "core/io/png_image.h"
 #include "core/util/error.h"
 
 namespace stereovo {

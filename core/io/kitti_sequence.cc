@@ -2,15 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdint>
 #include <filesystem>
-#include <fstream>
 
-#include <opencv2/imgproc.hpp>
-
+#include "core/io/gray_image.h"
 #include "core/io/kitti_calib.h"
-#include "core/io/png_decoder.h"
-#include "core/io/pnm_decoder.h"
 #include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
@@ -20,17 +15,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char kNoJpeg[] = "JPEG images are not supported; convert the sequence to PNG";
-
-bool IsJpegName(const std::string& name) {
-  const std::string ext = fs::path(name).extension().string();
-  return ext == ".jpg" || ext == ".jpeg";
-}
-
-// JPEG files are listed too, so that a JPEG sequence is rejected with kNoJpeg.
+// JPEG files are listed too, so that ReadGrayImage rejects a JPEG sequence with its message.
 bool IsImageName(const std::string& name) {
   const std::string ext = fs::path(name).extension().string();
-  return ext == ".png" || ext == ".pgm" || ext == ".ppm" || IsJpegName(name);
+  return ext == ".png" || ext == ".pgm" || ext == ".ppm" || ext == ".jpg" || ext == ".jpeg";
 }
 
 // Lists the images of one folder, sorted, and checks that they are numbered 0, 1, 2, ...
@@ -87,42 +75,6 @@ std::vector<double> ReadTimes(const std::string& path) {
   }
   if (times.empty()) ThrowInputError(path, 0, "no timestamps in file (empty)");
   return times;
-}
-
-cv::Mat ReadGrayImage(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) ThrowInputError(path, 0, "image file is missing");
-  const uintmax_t size = fs::file_size(path, ec);
-  if (ec) ThrowInputError(path, 0, "cannot read image file: " + ec.message());
-  if (size == 0) ThrowInputError(path, 0, "image file is empty (0 bytes)");
-  if (IsJpegName(path)) ThrowInputError(path, 0, kNoJpeg);
-  std::vector<uint8_t> bytes(size);
-  std::ifstream in(path, std::ios::binary);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
-    ThrowInputError(path, 0, "cannot read image file");
-  }
-  cv::Mat img;
-  std::string why;
-  if (HasPngSignature(bytes.data(), bytes.size())) {
-    img = DecodePng(bytes.data(), bytes.size(), &why);
-  } else if (HasPnmSignature(bytes.data(), bytes.size())) {
-    img = DecodePnm(bytes.data(), bytes.size(), &why);
-  } else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
-    ThrowInputError(path, 0, kNoJpeg);
-  } else {
-    why = "not a PNG, PGM or PPM file";
-  }
-  if (img.empty()) ThrowInputError(path, 0, "cannot decode image: " + why);
-  if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 256.0);
-  if (img.depth() != CV_8U) ThrowInputError(path, 0, "unsupported pixel depth (need 8 bits)");
-  if (img.channels() == 3) {
-    cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
-  } else if (img.channels() == 4) {
-    cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
-  } else if (img.channels() != 1) {
-    ThrowInputError(path, 0, "unsupported channel count " + std::to_string(img.channels()));
-  }
-  return img;
 }
 
 KittiSequence KittiSequence::Open(const std::string& dir) {

@@ -49,10 +49,4 @@ class KittiSequence {
 // Reads times.txt: one finite, non-decreasing number a line. Throws InputError with the line.
 std::vector<double> ReadTimes(const std::string& path);
 
-// Decodes one image file to 8-bit gray: PNG (any color type and bit depth, see DecodePng) or
-// binary PGM/PPM (see DecodePnm), recognised by their first bytes. 16-bit samples become
-// round-half-even(v / 256), color becomes gray with cv::COLOR_BGR2GRAY (alpha is dropped).
-// JPEG is not read. Throws InputError naming the file.
-cv::Mat ReadGrayImage(const std::string& path);
-
 }  // namespace stereovo

@@ -4,7 +4,7 @@
 #include <string>
 #include <utility>
 
-#include "core/io/png_decoder.h"
+#include "core/io/gray_image.h"
 
 namespace stereovo {
 
@@ -82,7 +82,7 @@ cv::Mat DecodePnm(const uint8_t* b, size_t size, std::string* error) {
              ", maxval " + std::to_string(maxval) + ")";
     return cv::Mat();
   }
-  if (static_cast<uint64_t>(width) * static_cast<uint64_t>(height) > kMaxPngPixels) {
+  if (static_cast<uint64_t>(width) * static_cast<uint64_t>(height) > kMaxImagePixels) {
     *error = kind + " image too large (" + std::to_string(width) + "x" + std::to_string(height) +
              " pixels; at most 2^28 are accepted)";
     return cv::Mat();

@@ -16,7 +16,7 @@ bool HasPnmSignature(const uint8_t* data, size_t size);
 // 65535 CV_16UC1 or CV_16UC3 (two bytes per sample, most significant first); color is returned
 // in BGR order and samples as stored (not rescaled by the maxval). Header fields are separated
 // by white space and '#' comments; one white-space byte ends the maxval. Bytes after the pixels
-// are ignored. At most kMaxPngPixels pixels. On failure returns an empty Mat and sets *error.
+// are ignored. At most kMaxImagePixels pixels. On failure returns an empty Mat and sets *error.
 cv::Mat DecodePnm(const uint8_t* data, size_t size, std::string* error);
 
 }  // namespace stereovo

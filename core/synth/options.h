@@ -19,9 +19,9 @@ struct SyntheticSequenceOptions {
   int frames = -1;
   std::string name = "00";      // sequence folder name (and poses/NAME.txt)
   std::string trajectory_path;  // KITTI pose file to replay; empty: built-in drive
-  // synth.png_compression, 0..9: 0 stores the PNGs (no filtering, no compression); 1-9, which
-  // all do the same, filter each row and Huffman-code the result with run-length matches only,
-  // which these frames are too noisy to use (EncodePng; about 220 KB per 1241x376 frame).
+  // synth.png_compression, 0..9: zlib's compression level of the PNGs (EncodePng): 0 stores
+  // them (no filtering, no compression, 468 KB per 1241x376 frame), 1 is the fastest (263 KB),
+  // 4 to 9 give 226-228 KB on these noisy frames at 2 to 5 times the time of 1.
   int png_compression = 1;
   StereoCamera camera = DefaultCamera();
   SyntheticWorldOptions world;  // world.seed is the seed of everything

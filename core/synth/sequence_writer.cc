@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "core/io/atomic_file.h"
-#include "core/io/png_encoder.h"
+#include "core/io/png_image.h"
 #include "core/io/trajectory_io.h"
 #include "core/synth/renderer.h"
 #include "core/synth/trajectory.h"
@@ -24,8 +24,6 @@ void MakeDirs(const std::string& dir) {
 }
 
 void WritePng(const std::string& path, const cv::Mat& image, int compression) {
-  // Huffman coding with run-length matches only (see EncodePng): the rendered texture and noise
-  // leave deflate's string matching little to find, and the runs too few to be worth coding.
   WriteFileAtomically(path, EncodePng(image, compression));
 }
 

@@ -18,14 +18,13 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "backend/pose_only_refiner.h"
 #include "backend/sliding_window_optimizer.h"
 #include "backend/synthetic_scene.h"
+#include "core/io/gray_image.h"
 #include "core/io/kitti_sequence.h"
-#include "core/io/png_decoder.h"
-#include "core/io/png_encoder.h"
+#include "core/io/png_image.h"
 #include "core/io/trajectory_io.h"
 #include "core/synth/options.h"
 #include "core/synth/renderer.h"
@@ -131,21 +130,22 @@ void BM_DecodePair(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodePair)->Unit(benchmark::kMillisecond);
 
-// ---------------------------------------------------------------- PNG codec
+// ---------------------------------------------------------------- image codecs
 
-// The PNG files decoded: the left image of KITTI frame 1 (gray, zlib-compressed with matches,
-// Sub filter) and a synthetic frame as `stereovo synth` writes it (Huffman-only, mostly Paeth).
-struct PngFiles {
-  std::string kitti;
-  cv::Mat synthetic;          // the rendered left image of frame 1
-  std::string synthetic_png;  // EncodePng(synthetic, 1), as the sequence writer stores it
+// The files decoded: the left image of KITTI frame 1 (gray, zlib-compressed with matches, Sub
+// filter) and a synthetic frame as `stereovo synth` writes it (EncodePng at
+// synth.png_compression).
+struct ImageFiles {
+  std::string kitti_png;
+  cv::Mat synthetic;  // the rendered left image of frame 1
+  std::string synthetic_png;
 };
 
-const PngFiles& GetPngFiles() {
-  static const PngFiles files = [] {
-    PngFiles f;
+const ImageFiles& GetImageFiles() {
+  static const ImageFiles files = [] {
+    ImageFiles f;
     std::ifstream in(ClipDir() + "/image_0/000001.png", std::ios::binary);
-    f.kitti.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    f.kitti_png.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     SyntheticSequenceOptions synth;
     synth.frames = 2;
     const std::vector<Pose> poses = SyntheticSequencePoses(synth);
@@ -157,68 +157,47 @@ const PngFiles& GetPngFiles() {
   return files;
 }
 
-// Decodes one PNG held in memory; arg 0: ours (DecodePng), 1: cv::imdecode (libpng). The file
-// read and, for OpenCV, the chunk check that ReadGrayImage did before are not included.
-void DecodePngBench(benchmark::State& state, const std::string& png) {
-  const std::vector<uchar> buf(png.begin(), png.end());
-  const bool ours = state.range(0) == 0;
+// Decodes one file held in memory to gray as ReadGrayImage does (DecodeGrayImage), without the
+// file read. Counter bytes: file size.
+void DecodeBench(benchmark::State& state, const std::string& file) {
+  if (file.empty()) {
+    state.SkipWithError("shared KITTI data not found, benchmark skipped");
+    return;
+  }
+  const auto* data = reinterpret_cast<const uint8_t*>(file.data());
   for (auto _ : state) {
-    cv::Mat img;
-    if (ours) {
-      std::string error;
-      img = DecodePng(buf.data(), buf.size(), &error);
-    } else {
-      img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
-    }
+    std::string error;
+    const cv::Mat img = DecodeGrayImage(data, file.size(), &error);
     if (img.empty()) {
-      state.SkipWithError("decode failed");
+      state.SkipWithError(("decode failed: " + error).c_str());
       return;
     }
     benchmark::DoNotOptimize(img.data);
   }
-  state.SetLabel(ours ? "ours" : "opencv");
-  state.counters["bytes"] = static_cast<double>(png.size());
+  state.counters["bytes"] = static_cast<double>(file.size());
 }
 
-void BM_DecodePngKitti(benchmark::State& state) {
-  const PngFiles& f = GetPngFiles();
-  if (f.kitti.empty()) {
-    state.SkipWithError("shared KITTI data not found, benchmark skipped");
-    return;
-  }
-  DecodePngBench(state, f.kitti);
-}
-BENCHMARK(BM_DecodePngKitti)->ArgName("opencv")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+void BM_DecodePngKitti(benchmark::State& state) { DecodeBench(state, GetImageFiles().kitti_png); }
+BENCHMARK(BM_DecodePngKitti)->Unit(benchmark::kMillisecond);
 
 void BM_DecodePngSynthetic(benchmark::State& state) {
-  DecodePngBench(state, GetPngFiles().synthetic_png);
+  DecodeBench(state, GetImageFiles().synthetic_png);
 }
-BENCHMARK(BM_DecodePngSynthetic)->ArgName("opencv")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecodePngSynthetic)->Unit(benchmark::kMillisecond);
 
-// Encodes the synthetic frame as the sequence writer does (level 1); arg 0: EncodePng, 1:
-// cv::imencode with the Huffman-only strategy the writer used before. Counter bytes: file size.
+// Encodes the synthetic frame as the sequence writer does. Counter bytes: file size.
 void BM_EncodePng(benchmark::State& state) {
-  const cv::Mat& image = GetPngFiles().synthetic;
-  const bool ours = state.range(0) == 0;
+  const cv::Mat& image = GetImageFiles().synthetic;
+  const int level = SyntheticSequenceOptions().png_compression;
   size_t bytes = 0;
   for (auto _ : state) {
-    if (ours) {
-      const std::string png = EncodePng(image, 1);
-      bytes = png.size();
-      benchmark::DoNotOptimize(png.data());
-    } else {
-      std::vector<uchar> buf;
-      cv::imencode(".png", image, buf,
-                   {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
-                    cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY});
-      bytes = buf.size();
-      benchmark::DoNotOptimize(buf.data());
-    }
+    const std::string png = EncodePng(image, level);
+    bytes = png.size();
+    benchmark::DoNotOptimize(png.data());
   }
-  state.SetLabel(ours ? "ours" : "opencv");
   state.counters["bytes"] = static_cast<double>(bytes);
 }
-BENCHMARK(BM_EncodePng)->ArgName("opencv")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EncodePng)->Unit(benchmark::kMillisecond);
 
 // One image (the left one of frame 0), one detector; descriptors included.
 void BM_Extract(benchmark::State& state, const std::string& type) {

@@ -11,6 +11,7 @@ foreach(lib stereovo_util stereovo_geometry stereovo_io stereovo_eval stereovo_s
     -fno-sanitize-recover=undefined)
 endforeach()
 
+find_package(ZLIB REQUIRED)  # png_fuzzer recomputes PNG chunk CRCs
 foreach(name calib poses times config png)
   add_executable(${name}_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzzer.cc)
   target_compile_options(${name}_fuzzer PRIVATE
@@ -19,3 +20,4 @@ foreach(name calib poses times config png)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,${STEREOVO_FUZZ_SANITIZERS})
   target_link_libraries(${name}_fuzzer PRIVATE stereovo_backend stereovo_eval)
 endforeach()
+target_link_libraries(png_fuzzer PRIVATE ZLIB::ZLIB)

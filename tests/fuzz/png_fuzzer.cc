@@ -1,26 +1,23 @@
-// libFuzzer target for the image decoders behind ReadGrayImage: DecodePng, DecodePnm and the
-// zlib decoder. Every input must give an image or an error, never a crash. The PNG decoder
-// also sees a copy of the input with every chunk's CRC recomputed, so that mutated chunk data
-// gets past the CRC check into the header, palette, zlib and filter code.
+// libFuzzer target for the image decoding behind ReadGrayImage (DecodeGrayImage: PNG through
+// libpng, PGM/PPM). Every input must give an 8-bit gray image or an error, never a crash. The
+// decoder also sees a copy of the input with every chunk's CRC recomputed, so that mutated chunk
+// data gets past the CRC check into libpng's header, palette, zlib and filter code.
+#include <zlib.h>
+
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
-#include "core/io/crc32.h"
-#include "core/io/inflate.h"
-#include "core/io/png_decoder.h"
-#include "core/io/pnm_decoder.h"
+#include "core/io/gray_image.h"
 
 namespace {
 
 void CheckResult(const cv::Mat& image, const std::string& error) {
   if (image.empty() == error.empty()) __builtin_trap();  // exactly one of image and error
-  if (!image.empty() &&
-      (image.rows <= 0 || image.cols <= 0 || (image.depth() != CV_8U && image.depth() != CV_16U))) {
+  if (!image.empty() && (image.rows <= 0 || image.cols <= 0 || image.type() != CV_8UC1)) {
     __builtin_trap();
   }
 }
@@ -33,7 +30,8 @@ std::vector<uint8_t> WithFixedCrcs(const uint8_t* data, size_t size) {
     const uint32_t length = uint32_t{b[pos]} << 24 | uint32_t{b[pos + 1]} << 16 |
                             uint32_t{b[pos + 2]} << 8 | b[pos + 3];
     if (length > size - pos - 12) break;
-    const uint32_t crc = stereovo::Crc32(&b[pos + 4], length + 4);
+    const uint32_t crc =
+        static_cast<uint32_t>(crc32(crc32(0, nullptr, 0), &b[pos + 4], length + 4));
     for (int i = 0; i < 4; ++i) b[pos + 8 + length + i] = static_cast<uint8_t>(crc >> (24 - 8 * i));
     pos += 12 + length;
   }
@@ -44,17 +42,10 @@ std::vector<uint8_t> WithFixedCrcs(const uint8_t* data, size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string error;
-  cv::Mat image = stereovo::DecodePng(data, size, &error);
+  cv::Mat image = stereovo::DecodeGrayImage(data, size, &error);
   CheckResult(image, error);
   const std::vector<uint8_t> fixed = WithFixedCrcs(data, size);
-  image = stereovo::DecodePng(fixed.data(), fixed.size(), &error);
+  image = stereovo::DecodeGrayImage(fixed.data(), fixed.size(), &error);
   CheckResult(image, error);
-  image = stereovo::DecodePnm(data, size, &error);
-  CheckResult(image, error);
-  // The zlib decoder on its own: the first two bytes give the output size.
-  if (size >= 2) {
-    std::vector<uint8_t> out(size_t{data[0]} << 8 | data[1]);
-    stereovo::ZlibInflate(data + 2, size - 2, out.data(), out.size());
-  }
   return 0;
 }

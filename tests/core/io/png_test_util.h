@@ -3,6 +3,7 @@
 // Builds PNG files byte by byte for the codec tests: any color type, bit depth, palette, tRNS,
 // interlacing, per-row filter and IDAT split, compressed with zlib, so that the decoder can be
 // checked against libpng (through cv::imdecode) on files OpenCV's encoder never writes.
+// OpenCvGray is the reference for the decoded pixels.
 #include <fcntl.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -17,9 +18,15 @@
 #include <string>
 #include <vector>
 
-#include "core/io/crc32.h"
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace stereovo::test {
+
+inline uint32_t Crc32(const uint8_t* data, size_t size) {
+  return static_cast<uint32_t>(::crc32(::crc32(0, nullptr, 0), data, static_cast<uInt>(size)));
+}
 
 inline void PutBigEndian32(uint32_t v, std::string* out) {
   for (int shift = 24; shift >= 0; shift -= 8) out->push_back(static_cast<char>(v >> shift));
@@ -198,6 +205,29 @@ class QuietStderr {
  private:
   int saved_ = -1;
 };
+
+// The gray pixels of an image file as ReadGrayImage computed them with OpenCV before the
+// project had decoders of its own: cv::imdecode with IMREAD_UNCHANGED (libpng for PNG), 16 bits
+// to 8 with convertTo(CV_8U, 1 / 256.), BGR or BGRA to gray with cvtColor. Empty when OpenCV
+// cannot decode the file.
+inline cv::Mat OpenCvGray(const std::string& bytes) {
+  const QuietStderr quiet;  // libpng's warnings about the malformed chunks of some tests
+  cv::Mat img = cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_UNCHANGED);
+  if (img.empty()) return img;
+  if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 256.0);
+  if (img.channels() == 3) {
+    cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
+  } else if (img.channels() == 4) {
+    cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
+  }
+  return img;
+}
+
+// Same type, size and pixels.
+inline bool SamePixels(const cv::Mat& a, const cv::Mat& b) {
+  return a.type() == b.type() && a.size() == b.size() &&
+         (a.empty() || cv::norm(a, b, cv::NORM_INF) == 0);
+}
 
 inline std::string ReadFileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -1,8 +1,9 @@
-// ReadGrayImage gives exactly the pixels of the OpenCV pipeline it replaced (cv::imdecode with
-// IMREAD_UNCHANGED, 16 bits to 8 with convertTo(CV_8U, 1 / 256.), BGR/BGRA to gray with
-// cvtColor) on PNG files of every color type and bit depth and on PGM/PPM files; JPEG files
-// are rejected with a message naming them.
-#include "core/io/kitti_sequence.h"
+// ReadGrayImage gives exactly the pixels of the OpenCV pipeline the project used first
+// (test::OpenCvGray: cv::imdecode with IMREAD_UNCHANGED, 16 bits to 8 with convertTo(CV_8U,
+// 1 / 256.), BGR/BGRA to gray with cvtColor) on PNG files of every color type and bit depth and
+// on PGM/PPM files; JPEG files are rejected with a message naming them, and so are the others
+// it cannot decode.
+#include "core/io/gray_image.h"
 
 #include <filesystem>
 #include <random>
@@ -14,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/io/kitti_sequence.h"
 #include "core/synth/options.h"
 #include "core/synth/sequence_writer.h"
 #include "core/util/error.h"
@@ -23,28 +25,13 @@
 namespace stereovo {
 namespace {
 
-// The decoding of ReadGrayImage before the project had its own codecs.
-cv::Mat OpenCvGray(const std::string& bytes) {
-  const test::QuietStderr quiet;  // libpng warns about a tRNS longer than a short palette
-  cv::Mat img = cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_UNCHANGED);
-  if (img.empty()) return img;
-  if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 256.0);
-  if (img.channels() == 3) {
-    cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
-  } else if (img.channels() == 4) {
-    cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
-  }
-  return img;
-}
-
 void ExpectSameGray(const std::string& bytes, const std::string& path, const std::string& what) {
   test::WriteFileBytes(path, bytes);
-  const cv::Mat expected = OpenCvGray(bytes);
+  const cv::Mat expected = test::OpenCvGray(bytes);
   ASSERT_FALSE(expected.empty()) << what;
   const cv::Mat ours = ReadGrayImage(path);
   ASSERT_EQ(ours.type(), CV_8UC1) << what;
-  ASSERT_EQ(ours.size(), expected.size()) << what;
-  ASSERT_EQ(cv::norm(ours, expected, cv::NORM_INF), 0) << what;
+  ASSERT_TRUE(test::SamePixels(ours, expected)) << what;
 }
 
 TEST(ReadGrayImage, SamePixelsAsTheOpenCvPipeline) {
@@ -116,6 +103,22 @@ TEST(ReadGrayImage, SamePixelsAsTheOpenCvPipeline) {
   EXPECT_EQ(files, 6 * 3 * 3 + 15 * 2 + 4);
 }
 
+TEST(ToGray8, SixteenBitsRoundHalfToEven) {
+  const cv::Mat wide = (cv::Mat_<uint16_t>(1, 8) << 0, 127, 128, 129, 384, 640, 65407, 65535);
+  const cv::Mat gray = ToGray8(wide, ColorOrder::kBgr);
+  ASSERT_EQ(gray.type(), CV_8UC1);
+  const std::vector<int> expected = {0, 0, 0, 1, 2, 2, 255, 255};  // 0.5 -> 0, 2.5 -> 2, ...
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(gray.at<uint8_t>(0, i), expected[i]) << i;
+  // Color channels are converted one by one first, then weighted like cv::COLOR_BGR2GRAY.
+  const cv::Mat bgr(1, 1, CV_16UC3, cv::Scalar(640, 384, 65535));
+  const cv::Mat rgb(1, 1, CV_16UC3, cv::Scalar(65535, 384, 640));
+  const cv::Mat expected_gray(1, 1, CV_8UC3, cv::Scalar(2, 2, 255));
+  cv::Mat reference;
+  cv::cvtColor(expected_gray, reference, cv::COLOR_BGR2GRAY);
+  EXPECT_TRUE(test::SamePixels(ToGray8(bgr, ColorOrder::kBgr), reference));
+  EXPECT_TRUE(test::SamePixels(ToGray8(rgb, ColorOrder::kRgb), reference));
+}
+
 std::string ErrorOf(const std::string& path) {
   try {
     ReadGrayImage(path);
@@ -159,8 +162,11 @@ TEST(ReadGrayImage, RejectsJpegNamingTheFile) {
   }
 }
 
-TEST(ReadGrayImage, OtherErrorsNameTheFile) {
+TEST(ReadGrayImage, ErrorsNameTheFile) {
   test::TempDir dir;
+  EXPECT_EQ(ErrorOf(dir / "missing.png"), (dir / "missing.png") + ": image file is missing");
+  test::WriteFileBytes(dir / "empty.png", "");
+  EXPECT_EQ(ErrorOf(dir / "empty.png"), (dir / "empty.png") + ": image file is empty (0 bytes)");
   test::WriteFileBytes(dir / "a.png", "GIF89a");
   EXPECT_EQ(ErrorOf(dir / "a.png"),
             (dir / "a.png") + ": cannot decode image: not a PNG, PGM or PPM file");
@@ -170,8 +176,7 @@ TEST(ReadGrayImage, OtherErrorsNameTheFile) {
       (dir / "b.png") + ": cannot decode image: truncated PGM (0 bytes of pixels, 100 needed)");
   test::WriteFileBytes(dir / "c.png", std::string("\x89PNG\r\n\x1a\n\0\0", 10));
   EXPECT_EQ(ErrorOf(dir / "c.png"),
-            (dir / "c.png") +
-                ": cannot decode image: truncated PNG (the file ends inside a chunk at byte 8)");
+            (dir / "c.png") + ": cannot decode image: truncated PNG (the file ends at byte 10)");
 }
 
 }  // namespace
