@@ -26,9 +26,10 @@ if(STEREOVO_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# No imgcodecs: images are read and written through libpng (below) and a small PGM/PPM reader,
-# which keeps opencv_imgcodecs and the many libraries it loads out of the process start-up. Only
-# the tests and benchmarks link it, to check the project's decoding against it.
+# No imgcodecs: images are read and written through libpng and libjpeg-turbo (below) and a
+# small PGM/PPM reader, which keeps opencv_imgcodecs and the many libraries it loads out of the
+# process start-up. Only the tests and benchmarks link it, to check the project's decoding
+# against it.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d)
 # flann comes in as a dependency of features2d.
 set(STEREOVO_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
@@ -37,7 +38,7 @@ find_package(Threads REQUIRED)
 include(cmake/stereovoImageCodecs.cmake)
 if(NOT STEREOVO_IMAGE_CODECS_FOUND)
   message(FATAL_ERROR "not found: ${STEREOVO_IMAGE_CODECS_MISSING} (scripts/setup.sh installs "
-                      "libpng-dev)")
+                      "libpng-dev, pkg-config and libturbojpeg0-dev)")
 endif()
 
 include(GNUInstallDirs)
@@ -69,7 +70,7 @@ target_link_libraries(stereovo_geometry PUBLIC stereovo_util Eigen3::Eigen)
 
 stereovo_library(stereovo_io core/io)
 target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS}
-                      PRIVATE PNG::PNG)
+                      PRIVATE PNG::PNG PkgConfig::STEREOVO_TURBOJPEG)
 target_include_directories(stereovo_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 stereovo_library(stereovo_eval core/eval)

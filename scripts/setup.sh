@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(cmake g++ make libceres-dev libeigen3-dev libopencv-dev libsuitesparse-dev
-          libpng-dev
+          libpng-dev pkg-config libturbojpeg0-dev
           libgoogle-glog-dev libgflags-dev libgtest-dev libbenchmark-dev
           zlib1g-dev)
 if [[ "${1:-}" == "--sanitize" || "${1:-}" == "--fuzz" ]]; then

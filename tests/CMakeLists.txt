@@ -1,8 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # The tests read and write images with OpenCV's codecs too (fixtures, and the cross-checks of
-# core/io/png_image.cc against OpenCV's libpng); the libraries do not link them. zlib compresses
-# the hand-made PNG files of tests/core/io/png_test_util.h.
+# core/io/*_image.cc against OpenCV's libpng and libjpeg); the libraries do not link them. zlib
+# compresses the hand-made PNG files of tests/core/io/png_test_util.h, and TurboJPEG writes the
+# JPEG files OpenCV cannot (chroma subsamplings, CMYK).
 find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
 find_package(ZLIB REQUIRED)
 
@@ -16,8 +17,8 @@ function(stereovo_test_suite name folder)
   endif()
   add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE stereovo_backend stereovo_eval stereovo_synth opencv_imgcodecs ZLIB::ZLIB GTest::gtest
-                        GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE stereovo_backend stereovo_eval stereovo_synth opencv_imgcodecs ZLIB::ZLIB
+                        PkgConfig::STEREOVO_TURBOJPEG GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     STEREOVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEREOVO_BINARY="$<TARGET_FILE:stereovo>")

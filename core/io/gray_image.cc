@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/io/jpeg_image.h"
 #include "core/io/png_image.h"
 #include "core/io/pnm_decoder.h"
 #include "core/util/error.h"
@@ -13,21 +14,6 @@
 namespace stereovo {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-const char kNoJpeg[] = "JPEG images are not supported; convert the sequence to PNG";
-
-bool IsJpegName(const std::string& name) {
-  const std::string ext = fs::path(name).extension().string();
-  return ext == ".jpg" || ext == ".jpeg";
-}
-
-bool HasJpegSignature(const uint8_t* data, size_t size) {
-  return size >= 3 && data[0] == 0xFF && data[1] == 0xD8 && data[2] == 0xFF;
-}
-
-}  // namespace
 
 cv::Mat ToGray8(const cv::Mat& image, ColorOrder order) {
   cv::Mat img = image;
@@ -44,15 +30,12 @@ cv::Mat ToGray8(const cv::Mat& image, ColorOrder order) {
 cv::Mat DecodeGrayImage(const uint8_t* data, size_t size, std::string* error) {
   error->clear();
   if (HasPngSignature(data, size)) return DecodePngGray(data, size, error);
-  if (HasJpegSignature(data, size)) {
-    *error = kNoJpeg;
-    return cv::Mat();
-  }
+  if (HasJpegSignature(data, size)) return DecodeJpegGray(data, size, error);
   if (HasPnmSignature(data, size)) {
     const cv::Mat image = DecodePnm(data, size, error);
     return image.empty() ? image : ToGray8(image, ColorOrder::kBgr);
   }
-  *error = "not a PNG, PGM or PPM file";
+  *error = "not a PNG, JPEG, PGM or PPM file";
   return cv::Mat();
 }
 
@@ -62,7 +45,6 @@ cv::Mat ReadGrayImage(const std::string& path) {
   const uintmax_t size = fs::file_size(path, ec);
   if (ec) ThrowInputError(path, 0, "cannot read image file: " + ec.message());
   if (size == 0) ThrowInputError(path, 0, "image file is empty (0 bytes)");
-  if (IsJpegName(path)) ThrowInputError(path, 0, kNoJpeg);
   std::vector<uint8_t> bytes(size);
   std::ifstream in(path, std::ios::binary);
   if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
@@ -70,7 +52,6 @@ cv::Mat ReadGrayImage(const std::string& path) {
   }
   std::string why;
   const cv::Mat image = DecodeGrayImage(bytes.data(), bytes.size(), &why);
-  if (why == kNoJpeg) ThrowInputError(path, 0, kNoJpeg);
   if (image.empty()) ThrowInputError(path, 0, "cannot decode image: " + why);
   return image;
 }

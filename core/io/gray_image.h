@@ -11,11 +11,11 @@ namespace stereovo {
 // Images with more pixels than this are rejected before their pixels are allocated.
 constexpr uint64_t kMaxImagePixels = uint64_t{1} << 28;
 
-// Decodes one image file to 8-bit gray (CV_8UC1): PNG (DecodePngGray: any color type and bit
-// depth, through libpng) or binary PGM/PPM (DecodePnm), recognised by their first bytes. 16-bit
-// samples and color are converted as ToGray8 says. JPEG is not read. Throws InputError naming
-// the file when it is missing, empty or cannot be decoded; the message holds the decoder's
-// reason.
+// Decodes one image file to 8-bit gray (CV_8UC1). The format is recognised by the first bytes,
+// whatever the file's name: PNG (DecodePngGray: any color type and bit depth, through libpng),
+// JPEG (DecodeJpegGray: the luma, through libjpeg-turbo) or binary PGM/PPM (DecodePnm). 16-bit
+// samples and color are converted as ToGray8 says. Throws InputError naming the file when it is
+// missing, empty or cannot be decoded; the message holds the decoder's reason.
 cv::Mat ReadGrayImage(const std::string& path);
 
 // The same on a file held in data[0, size): on failure returns an empty Mat and sets *error.

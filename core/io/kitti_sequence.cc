@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <map>
 
 #include "core/io/gray_image.h"
 #include "core/io/kitti_calib.h"
@@ -15,23 +16,44 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// JPEG files are listed too, so that ReadGrayImage rejects a JPEG sequence with its message.
-bool IsImageName(const std::string& name) {
-  const std::string ext = fs::path(name).extension().string();
-  return ext == ".png" || ext == ".pgm" || ext == ".ppm" || ext == ".jpg" || ext == ".jpeg";
+// The extension of a file name in lower case (".png" for "000000.PNG").
+std::string LowerExtension(const std::string& name) {
+  std::string ext = fs::path(name).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
-// Lists the images of one folder, sorted, and checks that they are numbered 0, 1, 2, ...
+bool IsImageExtension(const std::string& ext) {
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pgm" || ext == ".ppm";
+}
+
+// Lists the images of one folder, sorted, and checks that they share one extension and are
+// numbered 0, 1, 2, ...
 std::vector<std::string> ListNumberedImages(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) ThrowInputError(folder.string(), 0, "missing image folder");
   std::vector<std::string> names;
+  std::map<std::string, int> extensions;  // lower-case extension: number of files
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && IsImageName(name)) names.push_back(name);
+    const std::string ext = LowerExtension(name);
+    if (entry.is_regular_file() && IsImageExtension(ext)) {
+      names.push_back(name);
+      ++extensions[ext];
+    }
   }
   if (ec) ThrowInputError(folder.string(), 0, "cannot list folder: " + ec.message());
   if (names.empty()) ThrowInputError(folder.string(), 0, "no images in folder");
+  if (extensions.size() > 1) {
+    std::string found;
+    for (const auto& [ext, count] : extensions) {
+      found += (found.empty() ? "" : ", ") + ext + ": " + std::to_string(count) +
+               (count == 1 ? " file" : " files");
+    }
+    ThrowInputError(
+        folder.string(), 0,
+        "images with different extensions (" + found + "); a camera folder must hold one kind");
+  }
   std::sort(names.begin(), names.end());
   std::vector<std::string> paths;
   paths.reserve(names.size());

@@ -11,9 +11,11 @@
 namespace stereovo {
 
 // A KITTI odometry sequence folder: image_0/ (left), image_1/ (right), calib.txt and an optional
-// times.txt. Opening checks the layout (both folders, equal counts, contiguous numbering from 0,
-// the calibration, the times and the size of the first pair); frames are then decoded one at a
-// time by Read(), so the sequence is never held in memory.
+// times.txt. A camera folder holds NNNNNN.png, .jpg, .jpeg, .pgm or .ppm files (the extension in
+// any case, one extension per folder; the two folders may differ), read by ReadGrayImage; other
+// files are ignored. Opening checks the layout (both folders, one extension each, equal counts,
+// contiguous numbering from 0, the calibration, the times and the size of the first pair);
+// frames are then decoded one at a time by Read(), so the sequence is never held in memory.
 class KittiSequence {
  public:
   // Throws InputError naming the offending file or folder.

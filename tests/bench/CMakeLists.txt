@@ -6,5 +6,7 @@ add_executable(stereovo_bench
   ${CMAKE_CURRENT_SOURCE_DIR}/stereovo_bench.cc
   ${PROJECT_SOURCE_DIR}/tests/backend/synthetic_scene.cc)
 target_include_directories(stereovo_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(stereovo_bench PRIVATE stereovo_backend stereovo_eval stereovo_synth benchmark::benchmark)
+# opencv_imgcodecs only here, to make the JPEG file of the JPEG decoding benchmark.
+find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
+target_link_libraries(stereovo_bench PRIVATE stereovo_backend stereovo_eval stereovo_synth opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(stereovo_bench PRIVATE STEREOVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

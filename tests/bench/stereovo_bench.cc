@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "backend/pose_only_refiner.h"
 #include "backend/sliding_window_optimizer.h"
@@ -132,11 +133,12 @@ BENCHMARK(BM_DecodePair)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------- image codecs
 
-// The files decoded: the left image of KITTI frame 1 (gray, zlib-compressed with matches, Sub
-// filter) and a synthetic frame as `stereovo synth` writes it (EncodePng at
-// synth.png_compression).
+// The files decoded: the left image of KITTI frame 1 as PNG (gray, zlib-compressed with
+// matches, Sub filter) and as a JPEG of quality 95 made from it, and a synthetic frame as
+// `stereovo synth` writes it (EncodePng at synth.png_compression).
 struct ImageFiles {
   std::string kitti_png;
+  std::string kitti_jpeg;
   cv::Mat synthetic;  // the rendered left image of frame 1
   std::string synthetic_png;
 };
@@ -146,6 +148,13 @@ const ImageFiles& GetImageFiles() {
     ImageFiles f;
     std::ifstream in(ClipDir() + "/image_0/000001.png", std::ios::binary);
     f.kitti_png.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!f.kitti_png.empty()) {
+      const cv::Mat kitti = cv::imdecode(std::vector<uchar>(f.kitti_png.begin(), f.kitti_png.end()),
+                                         cv::IMREAD_UNCHANGED);
+      std::vector<uchar> jpeg;
+      cv::imencode(".jpg", kitti, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95});
+      f.kitti_jpeg.assign(jpeg.begin(), jpeg.end());
+    }
     SyntheticSequenceOptions synth;
     synth.frames = 2;
     const std::vector<Pose> poses = SyntheticSequencePoses(synth);
@@ -179,6 +188,9 @@ void DecodeBench(benchmark::State& state, const std::string& file) {
 
 void BM_DecodePngKitti(benchmark::State& state) { DecodeBench(state, GetImageFiles().kitti_png); }
 BENCHMARK(BM_DecodePngKitti)->Unit(benchmark::kMillisecond);
+
+void BM_DecodeJpegKitti(benchmark::State& state) { DecodeBench(state, GetImageFiles().kitti_jpeg); }
+BENCHMARK(BM_DecodeJpegKitti)->Unit(benchmark::kMillisecond);
 
 void BM_DecodePngSynthetic(benchmark::State& state) {
   DecodeBench(state, GetImageFiles().synthetic_png);

@@ -1,6 +1,7 @@
 // `stereovo run` and `stereovo eval` on broken inputs built from a few frames of the shared
 // KITTI clip: every case must end with exit status 2 and one line naming the file (and line or
 // key), leave no temporary files behind and, when a frame fails mid-run, keep the poses so far.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -191,14 +192,50 @@ TEST_F(BadInputTest, UndecodableImageInTheMiddle) {
   ExpectStopsAt(7, LeftPath(seq_, 7), "cannot decode");
 }
 
-TEST_F(BadInputTest, JpegImageInTheMiddle) {
-  // JPEG is not read (the project has no JPEG decoder): a frame stored as JPEG stops the run.
+TEST_F(BadInputTest, MixedExtensionsInACameraFolder) {
+  // One frame stored as JPEG among PNGs: the folder is rejected before any frame is processed.
   const cv::Mat left = cv::imread(LeftPath(seq_, 3), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(left.empty());
-  const std::string jpeg = seq_ + "/image_0/000003.jpg";
-  ASSERT_TRUE(cv::imwrite(jpeg, left));
+  ASSERT_TRUE(cv::imwrite(seq_ + "/image_0/000003.jpg", left));
   fs::remove(LeftPath(seq_, 3));
-  ExpectStopsAt(3, jpeg, "JPEG images are not supported; convert the sequence to PNG");
+  ExpectRejected("", {seq_ + "/image_0", "different extensions", ".jpg: 1 file", ".png: 9 files"});
+}
+
+class BadJpegInputTest : public BadInputTest {
+ protected:
+  void SetUp() override {
+    STEREOVO_REQUIRE_SHARED_DATA(ClipDir());
+    BadInputTest::SetUp();
+    fs::remove_all(seq_);
+    test::MakeJpegSequence(seq_, test::Range(0, kFrames), 95);
+  }
+  std::string JpegPath(const char* side, int i) const {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/%s/%06d.jpg", side, i);
+    return seq_ + name;
+  }
+};
+
+TEST_F(BadJpegInputTest, TruncatedJpegInTheMiddle) {
+  const std::string path = JpegPath("image_1", 6);
+  const std::string jpeg = test::ReadFile(path);
+  ASSERT_GT(jpeg.size(), 1000u);
+  test::WriteFile(path, jpeg.substr(0, jpeg.size() / 2));
+  ExpectStopsAt(6, path, "Premature end of JPEG file");
+}
+
+TEST_F(BadJpegInputTest, CorruptJpegInTheMiddle) {
+  const std::string path = JpegPath("image_0", 5);
+  std::string jpeg = test::ReadFile(path);
+  ASSERT_GT(jpeg.size(), 6000u);
+  for (size_t k = 5000; k < 5100; ++k) jpeg[k] = static_cast<char>(jpeg[k] ^ 0x55);
+  test::WriteFile(path, jpeg);
+  ExpectStopsAt(5, path, "corrupt JPEG");
+}
+
+TEST_F(BadJpegInputTest, ZeroByteJpegInTheMiddle) {
+  test::WriteFile(JpegPath("image_0", 2), "");
+  ExpectStopsAt(2, JpegPath("image_0", 2), "empty");
 }
 
 TEST_F(BadInputTest, LeftRightSizeMismatchInFirstPair) {

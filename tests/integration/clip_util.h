@@ -57,6 +57,25 @@ inline void MakeSequence(const std::string& dir, const std::vector<int>& source,
                 fs::copy_options::overwrite_existing);
 }
 
+// Like MakeSequence, with each image re-encoded as a JPEG file of the given quality (NNNNNN.jpg,
+// written by OpenCV).
+inline void MakeJpegSequence(const std::string& dir, const std::vector<int>& source, int quality) {
+  namespace fs = std::filesystem;
+  for (const char* side : {"image_0", "image_1"}) {
+    fs::create_directories(fs::path(dir) / side);
+    for (size_t k = 0; k < source.size(); ++k) {
+      const cv::Mat image = cv::imread((fs::path(ClipDir()) / side / FrameName(source[k])).string(),
+                                       cv::IMREAD_UNCHANGED);
+      std::string name = FrameName(static_cast<int>(k));
+      name.replace(name.size() - 4, 4, ".jpg");
+      cv::imwrite((fs::path(dir) / side / name).string(), image,
+                  {cv::IMWRITE_JPEG_QUALITY, quality});
+    }
+  }
+  fs::copy_file(fs::path(ClipDir()) / "calib.txt", fs::path(dir) / "calib.txt",
+                fs::copy_options::overwrite_existing);
+}
+
 inline std::vector<int> Range(int first, int count) {
   std::vector<int> v;
   for (int i = 0; i < count; ++i) v.push_back(first + i);

@@ -1,11 +1,10 @@
 // ReadGrayImage gives exactly the pixels of the OpenCV pipeline the project used first
 // (test::OpenCvGray: cv::imdecode with IMREAD_UNCHANGED, 16 bits to 8 with convertTo(CV_8U,
 // 1 / 256.), BGR/BGRA to gray with cvtColor) on PNG files of every color type and bit depth and
-// on PGM/PPM files; JPEG files are rejected with a message naming them, and so are the others
-// it cannot decode.
+// on PGM/PPM files, and those of cv::imread(IMREAD_GRAYSCALE) on JPEG files; the format comes
+// from the first bytes, not the name; errors name the file.
 #include "core/io/gray_image.h"
 
-#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,9 +14,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/io/kitti_sequence.h"
-#include "core/synth/options.h"
-#include "core/synth/sequence_writer.h"
 #include "core/util/error.h"
 #include "png_test_util.h"
 #include "test_support.h"
@@ -103,6 +99,35 @@ TEST(ReadGrayImage, SamePixelsAsTheOpenCvPipeline) {
   EXPECT_EQ(files, 6 * 3 * 3 + 15 * 2 + 4);
 }
 
+TEST(ReadGrayImage, JpegAsImreadGrayscale) {
+  test::TempDir dir;
+  cv::setRNGSeed(2);
+  for (int type : {CV_8UC1, CV_8UC3}) {
+    cv::Mat image(37, 53, type);
+    cv::randu(image, 0, 256);
+    std::vector<uchar> buf;
+    ASSERT_TRUE(cv::imencode(".jpg", image, buf, {cv::IMWRITE_JPEG_QUALITY, 90}));
+    test::WriteFileBytes(dir / "a.jpg", std::string(buf.begin(), buf.end()));
+    const cv::Mat ours = ReadGrayImage(dir / "a.jpg");
+    ASSERT_EQ(ours.type(), CV_8UC1);
+    EXPECT_TRUE(test::SamePixels(ours, cv::imread(dir / "a.jpg", cv::IMREAD_GRAYSCALE)));
+  }
+}
+
+TEST(ReadGrayImage, FormatComesFromTheBytesNotTheName) {
+  test::TempDir dir;
+  cv::Mat image(20, 30, CV_8UC1);
+  cv::randu(image, 0, 256);
+  std::vector<uchar> png, jpeg;
+  ASSERT_TRUE(cv::imencode(".png", image, png));
+  ASSERT_TRUE(cv::imencode(".jpg", image, jpeg));
+  test::WriteFileBytes(dir / "jpeg.png", std::string(jpeg.begin(), jpeg.end()));
+  test::WriteFileBytes(dir / "png.jpg", std::string(png.begin(), png.end()));
+  EXPECT_TRUE(test::SamePixels(ReadGrayImage(dir / "png.jpg"), image));
+  EXPECT_TRUE(
+      test::SamePixels(ReadGrayImage(dir / "jpeg.png"), cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE)));
+}
+
 TEST(ToGray8, SixteenBitsRoundHalfToEven) {
   const cv::Mat wide = (cv::Mat_<uint16_t>(1, 8) << 0, 127, 128, 129, 384, 640, 65407, 65535);
   const cv::Mat gray = ToGray8(wide, ColorOrder::kBgr);
@@ -128,40 +153,6 @@ std::string ErrorOf(const std::string& path) {
   return "";
 }
 
-TEST(ReadGrayImage, RejectsJpegNamingTheFile) {
-  test::TempDir dir;
-  const cv::Mat image(20, 30, CV_8UC1, cv::Scalar(128));
-  std::vector<uchar> jpeg;
-  ASSERT_TRUE(cv::imencode(".jpg", image, jpeg));
-  const std::string bytes(jpeg.begin(), jpeg.end());
-  const std::string message = "JPEG images are not supported; convert the sequence to PNG";
-  for (const char* name : {"000000.jpg", "000000.jpeg", "disguised.png"}) {
-    test::WriteFileBytes(dir / name, bytes);
-    const std::string error = ErrorOf(dir / name);
-    EXPECT_NE(error.find(dir / name), std::string::npos) << error;
-    EXPECT_NE(error.find(message), std::string::npos) << error;
-  }
-  // A sequence of JPEG files fails when it is opened, naming the first image.
-  const std::string seq = dir / "seq";
-  std::filesystem::create_directories(seq + "/image_0");
-  std::filesystem::create_directories(seq + "/image_1");
-  test::WriteFileBytes(seq + "/calib.txt",
-                       FormatKittiCalib(SyntheticSequenceOptions::DefaultCamera()));
-  for (const char* side : {"/image_0/", "/image_1/"}) {
-    for (const char* frame : {"000000.jpg", "000001.jpg"}) {
-      test::WriteFileBytes(seq + side + frame, bytes);
-    }
-  }
-  try {
-    KittiSequence::Open(seq);
-    ADD_FAILURE() << "a JPEG sequence opened";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(seq + "/image_0/000000.jpg"), std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-  }
-}
-
 TEST(ReadGrayImage, ErrorsNameTheFile) {
   test::TempDir dir;
   EXPECT_EQ(ErrorOf(dir / "missing.png"), (dir / "missing.png") + ": image file is missing");
@@ -169,7 +160,7 @@ TEST(ReadGrayImage, ErrorsNameTheFile) {
   EXPECT_EQ(ErrorOf(dir / "empty.png"), (dir / "empty.png") + ": image file is empty (0 bytes)");
   test::WriteFileBytes(dir / "a.png", "GIF89a");
   EXPECT_EQ(ErrorOf(dir / "a.png"),
-            (dir / "a.png") + ": cannot decode image: not a PNG, PGM or PPM file");
+            (dir / "a.png") + ": cannot decode image: not a PNG, JPEG, PGM or PPM file");
   test::WriteFileBytes(dir / "b.png", "P5\n10 10\n255\n");
   EXPECT_EQ(
       ErrorOf(dir / "b.png"),
@@ -177,6 +168,19 @@ TEST(ReadGrayImage, ErrorsNameTheFile) {
   test::WriteFileBytes(dir / "c.png", std::string("\x89PNG\r\n\x1a\n\0\0", 10));
   EXPECT_EQ(ErrorOf(dir / "c.png"),
             (dir / "c.png") + ": cannot decode image: truncated PNG (the file ends at byte 10)");
+  test::WriteFileBytes(dir / "d.jpg", "\xFF\xD8\xFF\xE0");
+  EXPECT_EQ(ErrorOf(dir / "d.jpg"),
+            (dir / "d.jpg") +
+                ": cannot decode image: corrupt JPEG (no image: the file ends early or holds only "
+                "tables)");
+  cv::Mat noise(64, 64, CV_8UC1);
+  cv::randu(noise, 0, 256);
+  std::vector<uchar> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", noise, jpeg));
+  test::WriteFileBytes(dir / "e.jpg", std::string(jpeg.begin(), jpeg.begin() + jpeg.size() / 2));
+  EXPECT_EQ(ErrorOf(dir / "e.jpg"), (dir / "e.jpg") +
+                                        ": cannot decode image: corrupt JPEG "
+                                        "(libjpeg-turbo: Premature end of JPEG file)");
 }
 
 }  // namespace
