@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan + UBSan) in build-fuzz/ and runs each one.
-#   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]   (default 60 s; targets calib poses times config png)
+#   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]   (default 60 s; targets calib poses times config image)
 # Each target starts from a scratch copy of tests/fuzz/corpus/<target>/ under build-fuzz/ (the
 # repository's corpus is never written). Crash reproducers land in build-fuzz/fuzz/<target>/.
 # Prints one line per target: executions and crashes. Non-zero when any target crashed.
@@ -10,7 +10,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 if [[ ${#targets[@]} -eq 0 ]]; then
-  targets=(calib poses times config png)
+  targets=(calib poses times config image)
 fi
 build_dir=${BUILD_DIR:-$root/build-fuzz}
 jobs=${JOBS:-2}

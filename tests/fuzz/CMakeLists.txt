@@ -1,4 +1,4 @@
-# libFuzzer targets for the text parsers and the PNG decoder (STEREOVO_BUILD_FUZZERS=ON, clang only).
+# libFuzzer targets for the text parsers and the image decoding (STEREOVO_BUILD_FUZZERS=ON, clang only).
 # The libraries get -fsanitize=fuzzer-no-link so their code is coverage-instrumented too.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "STEREOVO_BUILD_FUZZERS needs clang: configure with CC=clang CXX=clang++")
@@ -11,8 +11,8 @@ foreach(lib stereovo_util stereovo_geometry stereovo_io stereovo_eval stereovo_s
     -fno-sanitize-recover=undefined)
 endforeach()
 
-find_package(ZLIB REQUIRED)  # png_fuzzer recomputes PNG chunk CRCs
-foreach(name calib poses times config png)
+find_package(ZLIB REQUIRED)  # image_fuzzer recomputes PNG chunk CRCs
+foreach(name calib poses times config image)
   add_executable(${name}_fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzzer.cc)
   target_compile_options(${name}_fuzzer PRIVATE
     -fsanitize=fuzzer,${STEREOVO_FUZZ_SANITIZERS} -fno-omit-frame-pointer
@@ -20,4 +20,4 @@ foreach(name calib poses times config png)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,${STEREOVO_FUZZ_SANITIZERS})
   target_link_libraries(${name}_fuzzer PRIVATE stereovo_backend stereovo_eval)
 endforeach()
-target_link_libraries(png_fuzzer PRIVATE ZLIB::ZLIB)
+target_link_libraries(image_fuzzer PRIVATE ZLIB::ZLIB)
