@@ -155,14 +155,7 @@ TEST(JpegImage, CorruptDataNeverCrashes) {
       for (int f = 0; f < 1 + trial % 3; ++f) {
         bad[2 + rng() % (bad.size() - 2)] ^= static_cast<char>(1u << (rng() % 8));
       }
-      std::string error;
-      const cv::Mat image = Decode(bad, &error);
-      if (image.empty()) {
-        EXPECT_NE(error, "");
-        ++errors;
-      } else {
-        EXPECT_EQ(image.type(), CV_8UC1);
-      }
+      if (test::DecodeFailsCleanly(Decode, bad)) ++errors;
     }
   }
   EXPECT_GT(errors, trials / 10);

@@ -400,14 +400,7 @@ TEST(PngImage, CorruptDataNeverCrashes) {
         bad[at + 8 + rng() % length] ^= static_cast<char>(1u << (rng() % 8));
       }
       test::FixChunkCrc(at, &bad);
-      std::string error;
-      const cv::Mat image = Decode(bad, &error);
-      if (image.empty()) {
-        EXPECT_NE(error, "");
-        ++errors;
-      } else {
-        EXPECT_EQ(image.type(), CV_8UC1);
-      }
+      if (test::DecodeFailsCleanly(Decode, bad)) ++errors;
     }
   }
   EXPECT_GT(errors, trials * 8 / 10);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -243,6 +244,20 @@ inline std::string RandomBytes(size_t n, std::mt19937* rng) {
   std::string s(n, '\0');
   for (char& c : s) c = static_cast<char>((*rng)() & 0xFF);
   return s;
+}
+
+// Decodes a corrupted file with `decode(bytes, &error)`: either an error with a reason or an
+// 8-bit gray image, never a crash. Returns true for an error.
+template <typename Decode>
+bool DecodeFailsCleanly(const Decode& decode, const std::string& bytes) {
+  std::string error;
+  const cv::Mat image = decode(bytes, &error);
+  if (image.empty()) {
+    EXPECT_NE(error, "");
+    return true;
+  }
+  EXPECT_EQ(image.type(), CV_8UC1);
+  return false;
 }
 
 }  // namespace stereovo::test
