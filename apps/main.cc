@@ -13,6 +13,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "apps/commands.h"
+#include "backend/odometry_options.h"
 #include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
@@ -91,7 +92,7 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
       ->required();
   AddText(c, "--config", &a->config_path,
           "YAML configuration (configs/kitti.yaml documents every key)");
-  AddChoice(c, "--mode", &a->mode, {"pnp", "ba"},
+  AddChoice(c, "--mode", &a->mode, AllNames<OdometryMode>(),
             "frontend only, or with the sliding-window bundle adjustment");
   c->add_flag("--refine", a->refine,
               "after the run, batch bundle adjustment over all keyframes (ba)");
@@ -188,7 +189,7 @@ Subcommand AddBenchmark(CLI::App* stereovo, BenchmarkArgs* a) {
   AddText(c, "--dataset", &a->dataset_root, "dataset root", "ROOT")->required();
   AddText(c, "--sequences", &a->sequences,
           "sequences to run: 00-10, 00,03,07 or a mix (default 00-10)", "LIST");
-  AddChoice(c, "--mode", &a->mode, {"pnp", "ba"}, "odometry mode (default ba)");
+  AddChoice(c, "--mode", &a->mode, AllNames<OdometryMode>(), "odometry mode (default ba)");
   AddInteger(c, "--jobs", &a->jobs, "sequences run at a time, 1 to 64 (default 1)", "N");
   AddText(c, "--out", &a->out_dir, "output folder (default benchmark_output)", "DIR");
   AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
