@@ -21,8 +21,8 @@
 namespace stereovo {
 
 // How candidate matches are checked before the pose estimate: ransac only | clique: the
-// correspondence graph's maximum clique over the matches with depth | both: the clique, plus the
-// matches without depth left for RANSAC.
+// correspondence graph's greedy consistent clique over the matches with depth | both: the clique,
+// plus the matches without depth left for RANSAC.
 enum class Consistency { kRansac, kClique, kBoth };
 constexpr std::array<EnumName<Consistency>, 3> EnumNames(Consistency) {
   return {{{Consistency::kRansac, "ransac"},

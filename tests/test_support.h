@@ -15,7 +15,7 @@ std::string StereovoBinary();
 std::string SharedDataDir();
 
 // True when `path` exists. Otherwise: under CI=true the calling test fails; elsewhere it is
-// skipped with a visible message. Use as: if (!RequireSharedData(p)) GTEST_SKIP() << ...;
+// skipped with a visible message. Tests use it through STEREOVO_REQUIRE_SHARED_DATA(path).
 bool SharedDataAvailable(const std::string& path);
 
 // A fresh, empty temporary folder removed when the object goes out of scope.

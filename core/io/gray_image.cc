@@ -27,8 +27,9 @@ cv::Mat ToGray8(const cv::Mat& image, ColorOrder order) {
   return img;
 }
 
-cv::Mat DecodeGrayImage(const uint8_t* data, size_t size, std::string* error) {
-  error->clear();
+namespace {
+
+cv::Mat DecodeByFormat(const uint8_t* data, size_t size, std::string* error) {
   if (HasPngSignature(data, size)) return DecodePngGray(data, size, error);
   if (HasJpegSignature(data, size)) return DecodeJpegGray(data, size, error);
   if (HasPnmSignature(data, size)) {
@@ -36,6 +37,22 @@ cv::Mat DecodeGrayImage(const uint8_t* data, size_t size, std::string* error) {
     return image.empty() ? image : ToGray8(image, ColorOrder::kBgr);
   }
   *error = "not a PNG, JPEG, PGM or PPM file";
+  return cv::Mat();
+}
+
+}  // namespace
+
+cv::Mat DecodeGrayImage(const uint8_t* data, size_t size, std::string* error) {
+  error->clear();
+  // A header within the pixel limit can still ask for more memory than there is (a 16-bit
+  // RGBA PNG of 2^28 pixels needs 2 GiB): that is bad input too, not an internal error.
+  try {
+    return DecodeByFormat(data, size, error);
+  } catch (const std::bad_alloc&) {
+    *error = "not enough memory to decode the image";
+  } catch (const cv::Exception& e) {
+    *error = "cannot hold the decoded image: " + e.msg;
+  }
   return cv::Mat();
 }
 

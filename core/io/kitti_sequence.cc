@@ -37,7 +37,8 @@ std::vector<std::string> ListNumberedImages(const fs::path& folder) {
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
     const std::string ext = LowerExtension(name);
-    if (entry.is_regular_file() && IsImageExtension(ext)) {
+    std::error_code file_ec;
+    if (entry.is_regular_file(file_ec) && IsImageExtension(ext)) {
       names.push_back(name);
       ++extensions[ext];
     }

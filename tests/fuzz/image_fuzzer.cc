@@ -1,7 +1,7 @@
 // libFuzzer target for the image decoding behind the sequence reader: ReadGrayImage on the input
-// as a file (PNG through libspng, JPEG through libjpeg-turbo, PGM/PPM), and DecodeGrayImage on a
+// as a file (PNG through libpng, JPEG through libjpeg-turbo, PGM/PPM), and DecodeGrayImage on a
 // copy with every PNG chunk's CRC recomputed, so that mutated chunk data gets past the CRC check
-// into libspng's header, palette, zlib and filter code. Every input must give an 8-bit gray image
+// into libpng's header, palette, zlib and filter code. Every input must give an 8-bit gray image
 // or an error (InputError from ReadGrayImage), never a crash.
 #include <zlib.h>
 
