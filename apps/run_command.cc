@@ -122,10 +122,12 @@ int RunCommand(const RunArgs& args) {
     }
     std::fprintf(stderr, "stage ms (median/p95):%s\n", stages.c_str());
     if (run.backend.refined) {
-      std::fprintf(stderr, "refinement: %d keyframes, %d landmarks, cost %.6g -> %.6g in %.2f s\n",
-                   run.backend.refine_keyframes, run.backend.refine_landmarks,
-                   run.backend.refine_initial_cost, run.backend.refine_final_cost,
-                   run.backend.refine_seconds);
+      const BlockRefinementStats& r = run.backend.refine;
+      std::fprintf(stderr,
+                   "refinement: %d keyframes in %d blocks (%d failed), %lld landmarks, cost %.6g "
+                   "-> %.6g in %.2f s\n",
+                   r.keyframes, r.blocks, r.failed_blocks, r.landmarks, r.initial_cost,
+                   r.final_cost, r.seconds);
     }
     if (!gt.empty()) {
       std::fprintf(stderr,

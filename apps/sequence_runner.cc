@@ -75,16 +75,26 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
     ++result.frames;
     if (settings.progress) {
       const double fps = result.frames / std::max(1e-9, wall.ElapsedMs() / 1000.0);
+      // With the batch refinement: how many keyframes its blocks have refined so far.
+      const std::string refined =
+          options.refine ? ", refined " + std::to_string(odometry.backend_stats().refine.keyframes)
+                         : "";
       if (tty) {
-        std::fprintf(stderr, "\r%s[%5d/%5d] %6.1f fps  keyframes %d  lost %d", prefix.c_str(),
-                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames());
+        std::fprintf(stderr, "\r%s[%5d/%5d] %6.1f fps, keyframes %d, lost %d%s", prefix.c_str(),
+                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames(),
+                     refined.c_str());
       } else if (result.frames % 100 == 0) {
-        std::fprintf(stderr, "%s[%d/%d] %.1f fps, keyframes %d, lost %d\n", prefix.c_str(),
-                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames());
+        std::fprintf(stderr, "%s[%d/%d] %.1f fps, keyframes %d, lost %d%s\n", prefix.c_str(),
+                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames(),
+                     refined.c_str());
       }
     }
   }
   if (settings.progress && tty) std::fprintf(stderr, "\n");
+  if (settings.progress && options.refine && options.mode == OdometryMode::kBa) {
+    const int left = odometry.num_keyframes() - odometry.backend_stats().refine.keyframes;
+    std::fprintf(stderr, "%srefining the last %d keyframes\n", prefix.c_str(), left);
+  }
   Stopwatch finish;
   odometry.Finish();
   if (odometry.num_frames() > 0) result.times.Add("finish", finish.ElapsedMs());
@@ -147,11 +157,16 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
                               {"failed_solves", stats.failed_solves},
                               {"outliers_removed", stats.outliers_removed}};
   if (stats.refined) {
-    b["refine"] = {{"keyframes", stats.refine_keyframes},
-                   {"landmarks", stats.refine_landmarks},
-                   {"initial_cost", stats.refine_initial_cost},
-                   {"final_cost", stats.refine_final_cost},
-                   {"seconds", stats.refine_seconds}};
+    const BlockRefinementStats& r = stats.refine;
+    b["refine"] = {{"keyframes", r.keyframes},
+                   {"blocks", r.blocks},
+                   {"failed_blocks", r.failed_blocks},
+                   {"landmarks", r.landmarks},
+                   {"initial_cost", r.initial_cost},
+                   {"final_cost", r.final_cost},
+                   {"iterations", r.iterations},
+                   {"unconverged_blocks", r.unconverged_blocks},
+                   {"seconds", r.seconds}};
   }
   return b;
 }

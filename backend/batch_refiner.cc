@@ -6,7 +6,14 @@
 
 namespace stereovo {
 
-void BatchRefinerOptions::Validate() const { ValidateBundleOptions(*this, "backend.batch."); }
+void BatchRefinerOptions::Validate() const {
+  ValidateBundleOptions(*this, "backend.batch.");
+  if (block_keyframes < 0) ThrowConfigError("backend.batch.block_keyframes", "must be >= 0");
+  if (block_keyframes > 0 && (block_overlap < 1 || block_overlap >= block_keyframes)) {
+    ThrowConfigError("backend.batch.block_overlap",
+                     "must be at least 1 and less than backend.batch.block_keyframes");
+  }
+}
 
 BatchRefiner::BatchRefiner(const BatchRefinerOptions& options) : options_(options) {
   options_.Validate();

@@ -28,6 +28,12 @@ struct BatchRefinerOptions {
   int num_threads = 1;
   double min_landmark_depth = 0.1;
   double max_landmark_depth = 200.0;
+  // The run is refined in blocks of block_keyframes free keyframes as they leave the window, so
+  // that memory does not grow with the drive (backend/block_refinement.h): each block also holds
+  // the block_overlap keyframes before it, fixed, and leaves its last block_overlap keyframes to
+  // the next block. 0: one problem over the whole run at its end.
+  int block_keyframes = 150;
+  int block_overlap = 30;
 
   void Validate() const;  // throws InputError naming "backend.batch.<key>"
 };

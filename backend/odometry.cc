@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <memory>
 
-#include "backend/batch_refiner.h"
 #include "backend/sliding_window_optimizer.h"
 
 namespace stereovo {
@@ -58,6 +57,7 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
                     &options_.batch.alignment_min_disparity_px}) {
     *d = std::max(*d, trusted_disparity);
   }
+  if (ba() && options_.refine) refinement_ = std::make_unique<BlockRefinement>(options_.batch);
 }
 
 Odometry::~Odometry() = default;
@@ -116,6 +116,11 @@ void Odometry::AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& f
   if (ba()) {
     map_.SlideWindow();
     k = map_.AddKeyframe(T_w_c, anchor, features, tracks);
+    if (refinement_) {
+      refinement_->Advance(camera_, &map_);
+      stats_.refined = refinement_->stats().blocks > 0;
+      stats_.refine = refinement_->stats();
+    }
   } else {
     // Frontend only: the map is the newest keyframe's stereo points.
     map_.ClearLandmarks();
@@ -160,18 +165,10 @@ void Odometry::LandWindowSolve(StageTimes* times) {
 
 void Odometry::Finish() {
   LandWindowSolve(nullptr);
-  if (!ba() || !options_.refine || map_.num_keyframes() < 2) return;
-  Stopwatch watch;
-  WindowProblem problem = map_.WholeRunProblem();
-  const BatchRefiner refiner(options_.batch);
-  const BatchRefineSummary summary = refiner.Refine(camera_, &problem);
-  if (summary.usable) map_.ApplyWholeRunSolution(problem);
-  stats_.refined = summary.usable;
-  stats_.refine_initial_cost = summary.initial_cost;
-  stats_.refine_final_cost = summary.final_cost;
-  stats_.refine_seconds = watch.ElapsedMs() / 1000.0;
-  stats_.refine_keyframes = static_cast<int>(problem.keyframes.size());
-  stats_.refine_landmarks = static_cast<int>(problem.landmarks.size());
+  if (!refinement_ || map_.num_keyframes() < 2) return;
+  refinement_->Finish(camera_, &map_);
+  stats_.refined = refinement_->stats().blocks > 0;
+  stats_.refine = refinement_->stats();
 }
 
 }  // namespace stereovo

@@ -1,8 +1,10 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "backend/block_refinement.h"
 #include "backend/frame_trajectory.h"
 #include "backend/keyframe_policy.h"
 #include "backend/motion_model.h"
@@ -30,12 +32,8 @@ struct BackendStats {
   int window_solves = 0;
   int failed_solves = 0;
   int outliers_removed = 0;
-  bool refined = false;
-  double refine_initial_cost = 0.0;
-  double refine_final_cost = 0.0;
-  double refine_seconds = 0.0;
-  int refine_keyframes = 0;
-  int refine_landmarks = 0;
+  bool refined = false;  // the batch refinement ran (refine.blocks > 0)
+  BlockRefinementStats refine;
 };
 
 // The odometry pipeline: frames go in one at a time and every frame gets a pose.
@@ -53,8 +51,9 @@ class Odometry {
   // (which may run ahead, on other threads: it depends on the frame only).
   FrameStatus ProcessFeatures(const StereoFeatures& features, StageTimes* times = nullptr);
   const Frontend& frontend() const { return frontend_; }
-  // Ends the run: waits for a window solve still running; with options.refine (ba), the batch
-  // bundle adjustment over all keyframes.
+  // Ends the run: waits for a window solve still running; with options.refine (ba), refines the
+  // keyframes the batch refinement has not refined yet (blocks of keyframes that left the window
+  // were refined during the run, see backend/block_refinement.h).
   void Finish();
 
   // Poses T_w_c of every processed frame (the first is the identity); call after Finish().
@@ -84,6 +83,7 @@ class Odometry {
   int lost_frames_ = 0;
   int keyframes_since_solve_ = 0;
   BackendStats stats_;
+  std::unique_ptr<BlockRefinement> refinement_;  // ba with options.refine
   WindowScheduler window_scheduler_;  // declared last: joins a running solve before the rest goes
 };
 

@@ -103,6 +103,8 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("backend.max_solver_time_s", &o->optimizer.max_solver_time_s);
   section_read(o->optimizer);
   BindBundleKeys("backend.batch.", &o->batch, key);
+  key("backend.batch.block_keyframes", &o->batch.block_keyframes);
+  key("backend.batch.block_overlap", &o->batch.block_overlap);
   section_read(o->batch);
 }
 

@@ -1,5 +1,8 @@
 #include "backend/refinement_archive.h"
 
+#include <algorithm>
+#include <unordered_set>
+
 namespace stereovo {
 
 void RefinementArchive::AddObservation(const StereoObservation& observation) {
@@ -17,10 +20,32 @@ bool RefinementArchive::UpdatePoint(int landmark_id, const Eigen::Vector3d& p_w)
   return true;
 }
 
-void RefinementArchive::AppendTo(WindowProblem* problem) const {
-  problem->observations.insert(problem->observations.end(), observations_.begin(),
-                               observations_.end());
-  for (const auto& [id, p_w] : points_) problem->landmarks.push_back({id, p_w, false});
+const Eigen::Vector3d* RefinementArchive::FindPoint(int landmark_id) const {
+  auto it = points_.find(landmark_id);
+  return it == points_.end() ? nullptr : &it->second;
+}
+
+void RefinementArchive::AppendObservations(int first, int end,
+                                           std::vector<StereoObservation>* out) const {
+  for (const StereoObservation& o : observations_) {
+    if (o.keyframe_id >= first && o.keyframe_id < end) out->push_back(o);
+  }
+}
+
+void RefinementArchive::DropBefore(int keyframe) {
+  observations_.erase(
+      std::remove_if(observations_.begin(), observations_.end(),
+                     [&](const StereoObservation& o) { return o.keyframe_id < keyframe; }),
+      observations_.end());
+  std::unordered_set<int> referenced;
+  referenced.reserve(observations_.size());
+  for (const StereoObservation& o : observations_) referenced.insert(o.landmark_id);
+  for (auto it = points_.begin(); it != points_.end();) {
+    it = referenced.count(it->first) ? std::next(it) : points_.erase(it);
+  }
+  // Give the memory of the dropped observations back: the archive refills to the same size
+  // block after block, so this only bounds what an earlier, longer stretch left reserved.
+  if (observations_.capacity() > 2 * observations_.size() + 1024) observations_.shrink_to_fit();
 }
 
 }  // namespace stereovo

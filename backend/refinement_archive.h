@@ -9,8 +9,9 @@
 
 namespace stereovo {
 
-// What left the sliding window, kept for the batch refinement over the whole run: the
-// observations of keyframes that left it and the last points of landmarks that left it.
+// What left the sliding window, kept for the batch refinement: the observations of keyframes
+// that left it and the last points of landmarks that left it. The block refinement drops what
+// no later block needs (DropBefore), so that it holds a bounded stretch of the run.
 class RefinementArchive {
  public:
   void AddObservation(const StereoObservation& observation);
@@ -18,16 +19,20 @@ class RefinementArchive {
   void KeepPoint(int landmark_id, const Eigen::Vector3d& p_w);
   // Replaces the point of a landmark kept before; false (and nothing kept) when there is none.
   bool UpdatePoint(int landmark_id, const Eigen::Vector3d& p_w);
-  // Appends the observations (in the order they were added) and the points (by landmark id)
-  // to `problem`.
-  void AppendTo(WindowProblem* problem) const;
+  // The kept point of a landmark, or nullptr.
+  const Eigen::Vector3d* FindPoint(int landmark_id) const;
+  // Appends the observations by keyframes in [first, end), in the order they were added.
+  void AppendObservations(int first, int end, std::vector<StereoObservation>* out) const;
+  // Drops the observations by keyframes before `keyframe` and the points no kept observation
+  // refers to any more.
+  void DropBefore(int keyframe);
 
   size_t num_observations() const { return observations_.size(); }
   size_t num_points() const { return points_.size(); }
 
  private:
-  std::vector<StereoObservation> observations_;
-  std::map<int, Eigen::Vector3d> points_;  // ordered: the problem's landmark order
+  std::vector<StereoObservation> observations_;  // in the order added
+  std::map<int, Eigen::Vector3d> points_;        // by landmark id
 };
 
 }  // namespace stereovo

@@ -1,6 +1,7 @@
 #include "backend/window_map.h"
 
 #include <algorithm>
+#include <unordered_set>
 
 namespace stereovo {
 
@@ -203,28 +204,65 @@ int WindowMap::ApplyWindowSolve(const WindowSolve& solve) {
   return removed;
 }
 
-WindowProblem WindowMap::WholeRunProblem() const {
+WindowProblem WindowMap::RefinementProblem(int first, int first_free, int end) const {
   WindowProblem problem;
-  for (int k = 0; k < static_cast<int>(keyframes_.size()); ++k) {
-    problem.keyframes.push_back({k, keyframes_[k].T_w_c.inverse(), k == 0});
+  for (int k = first; k < end; ++k) {
+    const Keyframe& kf = keyframes_[static_cast<size_t>(k)];
+    problem.keyframes.push_back({k, kf.T_w_c.inverse(), k < first_free || kf.anchor});
   }
-  archive_.AppendTo(&problem);
-  for (const auto& [id, lm] : landmarks_) {
-    if (lm.track_length < 2) continue;  // seen by one keyframe: constrains no pose
-    for (const Observation& o : lm.observations) {
-      problem.observations.push_back(ProblemObservation(id, o));
+  std::vector<StereoObservation> observations;
+  archive_.AppendObservations(first, end, &observations);
+  if (end > WindowStart()) {
+    for (const auto& [id, lm] : landmarks_) {
+      for (const Observation& o : lm.observations) {
+        if (o.keyframe >= first && o.keyframe < end) {
+          observations.push_back(ProblemObservation(id, o));
+        }
+      }
     }
-    problem.landmarks.push_back({id, lm.p_w, false});
+  }
+  // Landmarks that constrain a free pose: two observations or more, one of them by a free
+  // keyframe (a single observation only moves its own point).
+  struct Count {
+    int observations = 0;
+    bool free = false;
+  };
+  std::map<int, Count> counts;  // ordered: the problem's landmark order
+  for (const StereoObservation& o : observations) {
+    Count& c = counts[o.landmark_id];
+    ++c.observations;
+    c.free = c.free || (o.keyframe_id >= first_free &&
+                        !keyframes_[static_cast<size_t>(o.keyframe_id)].anchor);
+  }
+  for (const auto& [id, c] : counts) {
+    if (c.observations < 2 || !c.free) continue;
+    if (const Landmark* lm = FindLandmark(id)) {
+      problem.landmarks.push_back({id, lm->p_w, false});
+    } else if (const Eigen::Vector3d* p_w = archive_.FindPoint(id)) {
+      problem.landmarks.push_back({id, *p_w, false});
+    }
+  }
+  std::unordered_set<int> used;
+  used.reserve(problem.landmarks.size());
+  for (const WindowLandmark& l : problem.landmarks) used.insert(l.id);
+  for (const StereoObservation& o : observations) {
+    if (used.count(o.landmark_id)) problem.observations.push_back(o);
   }
   return problem;
 }
 
-void WindowMap::ApplyWholeRunSolution(const WindowProblem& problem) {
-  for (const WindowKeyframe& wk : problem.keyframes) keyframes_[wk.id].T_w_c = wk.T_c_w.inverse();
-  for (const WindowLandmark& wl : problem.landmarks) {
-    auto it = landmarks_.find(wl.id);
-    if (it != landmarks_.end()) it->second.p_w = wl.p_w;
-  }
+bool WindowMap::SetLandmarkPoint(int id, const Eigen::Vector3d& p_w) {
+  auto it = landmarks_.find(id);
+  if (it == landmarks_.end()) return false;
+  it->second.p_w = p_w;
+  return true;
+}
+
+std::vector<int> WindowMap::LandmarkIds() const {
+  std::vector<int> ids;
+  ids.reserve(landmarks_.size());
+  for (const auto& entry : landmarks_) ids.push_back(entry.first);
+  return ids;
 }
 
 }  // namespace stereovo

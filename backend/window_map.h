@@ -87,11 +87,25 @@ class WindowMap {
   // be outliers; returns how many it dropped.
   int ApplyWindowSolve(const WindowSolve& solve);
 
-  // The batch refinement problem: every keyframe (the first fixed), the archive and the
-  // landmarks seen by more than one keyframe.
-  WindowProblem WholeRunProblem() const;
-  // Applies a usable solution of WholeRunProblem() to the keyframes and landmarks.
-  void ApplyWholeRunSolution(const WindowProblem& problem);
+  // Keyframes [0, num_archived_keyframes()) have left the window: with `keep_archive`, all
+  // their observations are in the archive.
+  int num_archived_keyframes() const { return WindowStart(); }
+  // A batch refinement problem over keyframes [first, end), those before first_free (and
+  // anchors) fixed, at their current poses: the archived observations by those keyframes and
+  // the window's, over the landmarks that at least two of them observe, one of them free. The
+  // points are the window's or, for landmarks that left it, the archive's. In id order.
+  WindowProblem RefinementProblem(int first, int first_free, int end) const;
+  // Drops from the archive the observations by keyframes before `keyframe`.
+  void DropArchivedBefore(int keyframe) { archive_.DropBefore(keyframe); }
+  // Sets the pose of keyframe k; for a refinement's results (the window's landmarks are moved
+  // with SetLandmarkPoint).
+  void SetKeyframePose(int k, const Pose& T_w_c) {
+    keyframes_[static_cast<size_t>(k)].T_w_c = T_w_c;
+  }
+  // Sets the point of a landmark of the window; false when it has none.
+  bool SetLandmarkPoint(int id, const Eigen::Vector3d& p_w);
+  // The ids of the window's landmarks, in id order.
+  std::vector<int> LandmarkIds() const;
 
  private:
   int WindowStart() const;

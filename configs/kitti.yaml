@@ -154,6 +154,11 @@ backend:
     num_threads: 1
     min_landmark_depth: 0.1
     max_landmark_depth: 200.0
+    # refined in blocks of this many keyframes as they leave the window, so memory does not
+    # grow with the drive; 0: one problem over the whole run at its end
+    block_keyframes: 150
+    # keyframes shared by consecutive blocks (fixed before a block, re-refined after it)
+    block_overlap: 30
 
 # `stereovo synth --config FILE` reads synth.* keys instead; `run` rejects them, so they are not
 # listed above. The one about the image files, with its default:

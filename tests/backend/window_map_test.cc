@@ -110,13 +110,42 @@ TEST(WindowMap, SlidingArchivesWhatCanConstrainAPose) {
   EXPECT_EQ(map.FindLandmark(0), nullptr);
   EXPECT_EQ(map.archive().num_observations(), 3u);
   EXPECT_EQ(map.archive().num_points(), 1u);
-  const WindowProblem problem = map.WholeRunProblem();
+  EXPECT_EQ(map.num_archived_keyframes(), 2);  // the window holds keyframes 2 and 3
+  const WindowProblem problem = map.RefinementProblem(0, 1, 4);
   ASSERT_EQ(problem.keyframes.size(), 4u);
   EXPECT_TRUE(problem.keyframes[0].fixed);
   EXPECT_FALSE(problem.keyframes[1].fixed);
   ASSERT_EQ(problem.landmarks.size(), 1u);  // landmark 2 is seen by one keyframe
   EXPECT_EQ(problem.landmarks[0].id, 0);
   EXPECT_EQ(problem.observations.size(), 3u);
+}
+
+TEST(WindowMap, RefinementProblemOfARangeKeepsLandmarksThatConstrainAFreePose) {
+  WindowMap map(Window(2), true, Sigma);
+  map.AddKeyframe(Forward(0.0), false, MakeFeatures(2), {});  // landmarks 0, 1
+  map.SlideWindow();
+  map.AddKeyframe(Forward(1.0), false, MakeFeatures(2), {{0, 0}, {1, 1}});  // both tracked
+  map.SlideWindow();
+  map.AddKeyframe(Forward(2.0), false, MakeFeatures(1), {{1, 0}});  // landmark 1 again
+  map.SlideWindow();
+  map.AddKeyframe(Forward(3.0), true, MakeFeatures(1), {{1, 0}});  // an anchor tracks 1
+  // Keyframes 0 and 1 fixed, 2 free: landmark 0 (seen by the fixed keyframes only) is left out.
+  WindowProblem problem = map.RefinementProblem(0, 2, 3);
+  ASSERT_EQ(problem.keyframes.size(), 3u);
+  EXPECT_TRUE(problem.keyframes[1].fixed);
+  EXPECT_FALSE(problem.keyframes[2].fixed);
+  ASSERT_EQ(problem.landmarks.size(), 1u);
+  EXPECT_EQ(problem.landmarks[0].id, 1);
+  EXPECT_EQ(problem.observations.size(), 3u);  // by keyframes 0, 1 and 2
+  // The window's observations count too; the anchor is held fixed.
+  problem = map.RefinementProblem(2, 3, 4);
+  ASSERT_EQ(problem.keyframes.size(), 2u);
+  EXPECT_TRUE(problem.keyframes[0].fixed);
+  EXPECT_TRUE(problem.keyframes[1].fixed);  // the anchor
+  EXPECT_TRUE(problem.landmarks.empty());   // no free keyframe observes anything
+  map.DropArchivedBefore(2);
+  problem = map.RefinementProblem(0, 1, 3);
+  ASSERT_EQ(problem.landmarks.size(), 0u);  // only keyframe 2's observation of 1 is left
 }
 
 TEST(WindowMap, WindowSolveLeavesOutLandmarksSeenOnceInStereo) {

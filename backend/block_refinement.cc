@@ -1,0 +1,87 @@
+#include "backend/block_refinement.h"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "core/util/stage_timer.h"
+
+namespace stereovo {
+
+BlockRefinement::BlockRefinement(const BatchRefinerOptions& options)
+    : refiner_(options),
+      block_keyframes_(options.block_keyframes),
+      overlap_(options.block_keyframes > 0 ? options.block_overlap : 0) {}
+
+Pose BlockRefinement::StartPose(int k, const Pose& map_T_w_c) const {
+  if (k < static_cast<int>(refined_T_w_c_.size())) return refined_T_w_c_[static_cast<size_t>(k)];
+  return correction_ * map_T_w_c;
+}
+
+void BlockRefinement::Advance(const StereoCamera& camera, WindowMap* map) {
+  if (block_keyframes_ == 0) return;
+  while (map->num_archived_keyframes() >= finalized_ + block_keyframes_) {
+    RefineBlock(camera, finalized_ + block_keyframes_, false, map);
+  }
+}
+
+void BlockRefinement::Finish(const StereoCamera& camera, WindowMap* map) {
+  const int n = map->num_keyframes();
+  if (n - finalized_ < 1) return;
+  while (block_keyframes_ > 0 && n - finalized_ > block_keyframes_) {
+    RefineBlock(camera, finalized_ + block_keyframes_, false, map);
+  }
+  RefineBlock(camera, n, true, map);
+  for (int k = 0; k < n; ++k) map->SetKeyframePose(k, refined_T_w_c_[static_cast<size_t>(k)]);
+  for (const int id : map->LandmarkIds()) {
+    auto it = refined_points_.find(id);
+    if (it != refined_points_.end()) map->SetLandmarkPoint(id, it->second);
+  }
+}
+
+void BlockRefinement::RefineBlock(const StereoCamera& camera, int end, bool last, WindowMap* map) {
+  Stopwatch watch;
+  const int first = std::max(0, finalized_ - overlap_);
+  WindowProblem problem = map->RefinementProblem(first, finalized_, end);
+  // Start values. A landmark moves with the newest keyframe observing it in the block: the
+  // window solve placed it consistently with that keyframe's map pose.
+  std::unordered_map<int, Pose> moved;  // keyframe id -> start pose * map pose^-1
+  for (WindowKeyframe& kf : problem.keyframes) {
+    const Pose map_T_w_c = kf.T_c_w.inverse();
+    const Pose start = StartPose(kf.id, map_T_w_c);
+    kf.T_c_w = start.inverse();
+    moved.emplace(kf.id, start * map_T_w_c.inverse());
+  }
+  std::unordered_map<int, int> newest;  // landmark id -> newest observing keyframe
+  for (const StereoObservation& o : problem.observations) {
+    int& k = newest.emplace(o.landmark_id, o.keyframe_id).first->second;
+    k = std::max(k, o.keyframe_id);
+  }
+  for (WindowLandmark& l : problem.landmarks) {
+    auto it = refined_points_.find(l.id);
+    l.p_w = it != refined_points_.end() ? it->second : moved.at(newest.at(l.id)) * l.p_w;
+  }
+
+  const BatchRefineSummary summary = refiner_.Refine(camera, &problem);
+  // Not usable: the problem is as it was, at the start values, which are then kept.
+  refined_T_w_c_.resize(static_cast<size_t>(end));
+  for (const WindowKeyframe& kf : problem.keyframes) {
+    if (kf.id >= finalized_) refined_T_w_c_[static_cast<size_t>(kf.id)] = kf.T_c_w.inverse();
+  }
+  refined_points_.clear();
+  for (const WindowLandmark& l : problem.landmarks) refined_points_.emplace(l.id, l.p_w);
+  correction_ = refined_T_w_c_.back() * map->keyframe(end - 1).T_w_c.inverse();
+  finalized_ = last ? end : end - overlap_;
+  map->DropArchivedBefore(std::max(0, finalized_ - overlap_));
+
+  ++stats_.blocks;
+  stats_.failed_blocks += summary.usable ? 0 : 1;
+  stats_.keyframes = finalized_;
+  stats_.landmarks += static_cast<long long>(problem.landmarks.size());
+  stats_.initial_cost += summary.initial_cost;
+  stats_.final_cost += summary.final_cost;
+  stats_.iterations += summary.iterations;
+  stats_.unconverged_blocks += summary.usable && !summary.converged ? 1 : 0;
+  stats_.seconds += watch.ElapsedMs() / 1000.0;
+}
+
+}  // namespace stereovo
