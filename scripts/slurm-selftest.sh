@@ -9,8 +9,8 @@
 # temporary folder, starts munged, slurmctld and slurmd there (no systemd, no cgroups), renders
 # a small dataset with `stereovo synth`, submits `stereovo benchmark --shard K/N` as an array job
 # and `stereovo benchmark --merge` as a job depending on it (afterok), then runs the same
-# benchmark unsharded and checks that the submission files and benchmark.json are identical
-# (benchmark.json after dropping timing keys, if it has any). The daemons it started are
+# benchmark unsharded and checks that the submission files, benchmark.json (after dropping
+# timing keys, if it has any) and the printed table are identical. The daemons it started are
 # always stopped. Exit status: 0 identical, 1 a job failed or the outputs differ, 2 bad usage
 # or a binary without --shard, 77 Slurm cannot run on this machine (the reason is printed).
 set -euo pipefail
@@ -20,7 +20,8 @@ readonly exit_cannot_run=77
 stereovo=${STEREOVO:-$root/build/bin/stereovo}
 shards=2
 keep=0
-mode=pnp
+mode=ba
+lengths=5,10     # metres: the synthetic drives are 15-35 m long, too short for KITTI's 100-800
 job_timeout_s=900
 
 usage_error() { echo "slurm-selftest: $*" >&2; exit 2; }
@@ -34,13 +35,24 @@ while [[ $# -gt 0 ]]; do
         usage_error "--shards needs an integer in 1..16"
       shards=$2; shift 2 ;;
     --keep) keep=1; shift ;;
-    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) usage_error "unknown option '$1' (see --help)" ;;
   esac
 done
 
 say() { echo "slurm-selftest: $*" >&2; }
-fail() { say "FAILED: $*"; exit 1; }
+fail() {
+  say "FAILED: $*"
+  [[ $keep -eq 1 ]] || say "(run with --keep to keep the logs and outputs)"
+  exit 1
+}
+# Prints the last lines of a log file, then fails with the message.
+fail_with_log() {
+  local log=$1
+  shift
+  if [[ -s "$log" ]]; then say "--- last lines of $log"; tail -n 15 "$log" >&2; fi
+  fail "$@"
+}
 
 [[ -x "$stereovo" ]] || usage_error "no stereovo binary at '$stereovo' (build it or pass --stereovo)"
 stereovo=$(cd "$(dirname "$stereovo")" && pwd)/$(basename "$stereovo")
@@ -73,6 +85,10 @@ fi
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/slurm-selftest.XXXXXX")
 chmod 0700 "$tmp"
 mkdir -p "$tmp"/{munge,state,spool,log,data,out}
+# Every step runs this copy, so a rebuild of the tree while the test runs cannot mix two builds.
+cp "$stereovo" "$tmp/stereovo"
+say "testing $stereovo (copied to $tmp/stereovo)"
+stereovo=$tmp/stereovo
 conf=$tmp/slurm.conf
 export SLURM_CONF=$conf
 daemon_pids=()   # munged, slurmctld, slurmd, in start order
@@ -217,7 +233,8 @@ for ((i = 0; i < seq_count; i++)); do
   name=$(printf '%02d' "$i")
   names+=("$name")
   "$stereovo" synth --output "$tmp/data" --frames $((20 + 8 * (i % 3))) --seed $((i + 1)) \
-    --name "$name" >"$tmp/log/synth-$name.txt" 2>&1 || fail "stereovo synth failed (see $tmp/log)"
+    --name "$name" >"$tmp/log/synth-$name.txt" 2>&1 ||
+    fail_with_log "$tmp/log/synth-$name.txt" "stereovo synth failed"
 done
 sequences=$(IFS=,; echo "${names[*]}")
 say "rendered sequences $sequences into $tmp/data"
@@ -233,7 +250,7 @@ cat >"$tmp/shard.sbatch" <<EOF
 #SBATCH --error=$(q "$tmp/log")/shard-%a.err
 set -euo pipefail
 exec $(q "$stereovo") benchmark --dataset $(q "$tmp/data") --sequences $sequences --mode $mode \\
-  --shard \$((SLURM_ARRAY_TASK_ID + 1))/$shards --out $(q "$tmp/out")/shard-\$SLURM_ARRAY_TASK_ID
+  --lengths $lengths --shard \$((SLURM_ARRAY_TASK_ID + 1))/$shards --out $(q "$tmp/out")/shard-\$SLURM_ARRAY_TASK_ID
 EOF
 shard_dirs=()
 for ((i = 0; i < shards; i++)); do shard_dirs+=("$tmp/out/shard-$i"); done
@@ -288,8 +305,8 @@ fi
 
 # The same benchmark, unsharded, here.
 "$stereovo" benchmark --dataset "$tmp/data" --sequences "$sequences" --mode "$mode" \
-  --out "$tmp/out/local" >"$tmp/log/local.out" 2>"$tmp/log/local.err" ||
-  fail "unsharded benchmark failed (see $tmp/log/local.err)"
+  --lengths "$lengths" --out "$tmp/out/local" >"$tmp/log/local.out" 2>"$tmp/log/local.err" ||
+  fail_with_log "$tmp/log/local.err" "the unsharded benchmark failed"
 
 # Each submission file: written by exactly one shard, byte-identical to the unsharded one.
 for name in "${names[@]}"; do
@@ -320,5 +337,9 @@ else
     fail "benchmark.json of the merge differs from the unsharded run"
   fi
 fi
+# The printed table: the merge job's stdout against the unsharded run's.
+cmp -s "$tmp/log/merge.out" "$tmp/log/local.out" ||
+  { diff "$tmp/log/merge.out" "$tmp/log/local.out" >&2 || true; fail "the merge's table differs"; }
+say "table identical:"
 cat "$tmp/log/merge.out" >&2
 say "PASSED: $shards shards on Slurm equal the unsharded run ($SECONDS s)"
