@@ -1,11 +1,35 @@
 #include "core/eval/evaluation_json.h"
 
 #include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "core/util/error.h"
 
 namespace stereovo {
 
 namespace {
 constexpr double kDegPer100mPerRadPerM = 180.0 / M_PI * 100.0;
+
+// A number of a segment object; null (how JsonReportText writes NaN) reads as NaN.
+double SegmentDouble(const nlohmann::ordered_json& segment, const char* key,
+                     const std::string& where) {
+  const auto it = segment.find(key);
+  if (it == segment.end()) throw InputError(where + "." + key + ": missing");
+  if (it->is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!it->is_number()) throw InputError(where + "." + key + ": expected a number");
+  return it->get<double>();
+}
+
+int SegmentFrame(const nlohmann::ordered_json& segment, const char* key, const std::string& where) {
+  const auto it = segment.find(key);
+  if (it == segment.end()) throw InputError(where + "." + key + ": missing");
+  if (!it->is_number_integer() || *it < 0 || *it > std::numeric_limits<int>::max()) {
+    throw InputError(where + "." + key + ": expected a frame number");
+  }
+  return it->get<int>();
+}
 }  // namespace
 
 nlohmann::ordered_json EvaluationToJson(const TrajectoryEvaluation& ev) {
@@ -34,10 +58,54 @@ nlohmann::ordered_json EvaluationToJson(const TrajectoryEvaluation& ev) {
   return out;
 }
 
+nlohmann::ordered_json KittiSegmentsToJson(const std::vector<KittiSegmentError>& segments) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const KittiSegmentError& s : segments) {
+    out.push_back({{"first_frame", s.first_frame},
+                   {"last_frame", s.last_frame},
+                   {"length_m", s.length_m},
+                   {"t_err", s.t_err},
+                   {"r_err", s.r_err}});
+  }
+  return out;
+}
+
+std::vector<KittiSegmentError> KittiSegmentsFromJson(const nlohmann::ordered_json& json) {
+  if (!json.is_array()) throw InputError("expected an array of segments");
+  std::vector<KittiSegmentError> segments;
+  segments.reserve(json.size());
+  for (size_t i = 0; i < json.size(); ++i) {
+    const nlohmann::ordered_json& item = json[i];
+    const std::string where = "[" + std::to_string(i) + "]";
+    if (!item.is_object()) throw InputError(where + ": expected an object");
+    KittiSegmentError s;
+    s.first_frame = SegmentFrame(item, "first_frame", where);
+    s.last_frame = SegmentFrame(item, "last_frame", where);
+    s.length_m = SegmentDouble(item, "length_m", where);
+    s.t_err = SegmentDouble(item, "t_err", where);
+    s.r_err = SegmentDouble(item, "r_err", where);
+    segments.push_back(s);
+  }
+  return segments;
+}
+
 std::string JsonReportText(const nlohmann::ordered_json& report) {
   // nlohmann writes NaN and infinities as null itself; `replace` keeps dump() from throwing on
   // bytes that are not UTF-8.
   return report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
+
+nlohmann::ordered_json ReadJsonReport(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInputError(path, 0, "cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) ThrowInputError(path, 0, "cannot read file");
+  try {
+    return nlohmann::ordered_json::parse(text.str());
+  } catch (const nlohmann::ordered_json::parse_error& e) {
+    ThrowInputError(path, 0, std::string("not valid JSON: ") + e.what());
+  }
 }
 
 }  // namespace stereovo

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,9 +16,23 @@ namespace stereovo {
 // in the object and null in the text of JsonReportText.
 nlohmann::ordered_json EvaluationToJson(const TrajectoryEvaluation& evaluation);
 
+// The devkit segments of a KITTI evaluation (KittiMetricResult::segments, what pooling over
+// sequences needs) as an array of {first_frame, last_frame, length_m, t_err, r_err}, in order.
+// Written by JsonReportText and read back by KittiSegmentsFromJson the doubles are bit-identical;
+// a non-finite value is written as null and reads back as NaN.
+nlohmann::ordered_json KittiSegmentsToJson(const std::vector<KittiSegmentError>& segments);
+
+// The inverse of KittiSegmentsToJson. Throws InputError naming the element and key ("[3].t_err:
+// expected a number") when `json` is not such an array; callers put the file name in front.
+std::vector<KittiSegmentError> KittiSegmentsFromJson(const nlohmann::ordered_json& json);
+
 // The text of a report file: 2-space indentation, a final newline, non-finite numbers as null,
 // doubles in the shortest form that reads back to the same value, and bytes that are not UTF-8
 // (a file name in another encoding) replaced by U+FFFD, so the file is always valid JSON.
 std::string JsonReportText(const nlohmann::ordered_json& report);
+
+// The JSON document in file `path`, keys in file order. Throws InputError naming the file when
+// it cannot be read or is not valid JSON.
+nlohmann::ordered_json ReadJsonReport(const std::string& path);
 
 }  // namespace stereovo

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -9,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "core/eval/trajectory_metrics.h"
+#include "core/util/error.h"
 #include "test_support.h"
 
 namespace stereovo {
@@ -70,6 +73,108 @@ TEST(EvaluationJson, UndefinedMetricsAreNullInTheText) {
   EXPECT_TRUE(back["r_err_deg_per_100m"].is_null());
   EXPECT_TRUE(back["per_length"][0]["t_err_pct"].is_null());
   EXPECT_TRUE(back["ate_rmse_m"].is_number());
+}
+
+TEST(KittiSegmentsJson, RoundTripIsBitIdenticalAndNullIsNaN) {
+  EvaluationOptions options;
+  options.kitti.lengths_m = {10, 20};
+  const TrajectoryEvaluation ev =
+      EvaluateTrajectory(Straight(60, 1.0), Straight(60, 1.0137), options);
+  std::vector<KittiSegmentError> segments = ev.kitti.segments;
+  ASSERT_GT(segments.size(), 3u);
+  // Values whose shortest decimal form is long, tiny or huge, and the non-finite ones.
+  segments[0].t_err = 1.0 / 3.0;
+  segments[0].r_err = 4.9406564584124654e-324;  // the smallest subnormal
+  segments[1].length_m = 1.7976931348623157e308;
+  segments[1].t_err = kNaN;
+  segments[2].r_err = kInf;  // written as null too: reads back as NaN
+  segments[2].first_frame = 2147483647;
+
+  const std::string text = JsonReportText(KittiSegmentsToJson(segments));
+  const std::vector<KittiSegmentError> back = KittiSegmentsFromJson(ordered_json::parse(text));
+  ASSERT_EQ(back.size(), segments.size());
+  auto same_bits = [](double a, double b) {
+    return std::memcmp(&a, &b, sizeof(double)) == 0 || (std::isnan(a) && std::isnan(b));
+  };
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const KittiSegmentError& a = segments[i];
+    const KittiSegmentError& b = back[i];
+    EXPECT_EQ(a.first_frame, b.first_frame) << i;
+    EXPECT_EQ(a.last_frame, b.last_frame) << i;
+    EXPECT_TRUE(same_bits(a.length_m, b.length_m)) << i;
+    EXPECT_TRUE(same_bits(a.t_err, b.t_err)) << i;
+    if (std::isfinite(a.r_err)) EXPECT_TRUE(same_bits(a.r_err, b.r_err)) << i;
+  }
+  EXPECT_TRUE(std::isnan(back[1].t_err));
+  EXPECT_TRUE(std::isnan(back[2].r_err));
+  // The finite doubles are bit-identical, not only equal.
+  EXPECT_EQ(std::memcmp(&back[0].r_err, &segments[0].r_err, sizeof(double)), 0);
+  EXPECT_EQ(JsonReportText(KittiSegmentsToJson(back)), text);  // the text is stable too
+  EXPECT_EQ(test::JsonKeys(ordered_json::parse(text)[0]),
+            (std::vector<std::string>{"first_frame", "last_frame", "length_m", "t_err", "r_err"}));
+  // Pooling what was read back gives the pooled numbers of the original segments.
+  KittiMetricResult original;
+  original.segments = ev.kitti.segments;
+  KittiMetricResult read;
+  read.segments = KittiSegmentsFromJson(
+      ordered_json::parse(JsonReportText(KittiSegmentsToJson(ev.kitti.segments))));
+  const KittiMetricResult a = PoolKittiResults({original, original}, options.kitti);
+  const KittiMetricResult b = PoolKittiResults({read, read}, options.kitti);
+  EXPECT_EQ(std::memcmp(&a.t_err, &b.t_err, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&a.r_err, &b.r_err, sizeof(double)), 0);
+  EXPECT_TRUE(KittiSegmentsFromJson(ordered_json::array()).empty());
+}
+
+TEST(KittiSegmentsJson, MalformedInputNamesTheElementAndKey) {
+  auto message = [](const std::string& text) {
+    try {
+      KittiSegmentsFromJson(ordered_json::parse(text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string good = R"({"first_frame": 0, "last_frame": 9, "length_m": 10.0, )"
+                           R"("t_err": 0.01, "r_err": 0.001})";
+  EXPECT_EQ(message("{}"), "expected an array of segments");
+  EXPECT_EQ(message("[1]"), "[0]: expected an object");
+  EXPECT_EQ(message("[" + good +
+                    R"(, {"first_frame": 0, "last_frame": 9, "length_m": 10.0, )"
+                    R"("t_err": "x", "r_err": 0.001}])"),
+            "[1].t_err: expected a number");
+  EXPECT_EQ(message(R"([{"first_frame": 0, "length_m": 10.0, "t_err": 0.01, "r_err": 0.001}])"),
+            "[0].last_frame: missing");
+  EXPECT_EQ(message(R"([{"first_frame": 1.5, "last_frame": 9, "length_m": 10.0, )"
+                    R"("t_err": 0.01, "r_err": 0.001}])"),
+            "[0].first_frame: expected a frame number");
+  EXPECT_EQ(message(R"([{"first_frame": -1, "last_frame": 9, "length_m": 10.0, )"
+                    R"("t_err": 0.01, "r_err": 0.001}])"),
+            "[0].first_frame: expected a frame number");
+}
+
+TEST(ReadJsonReport, ReadsAFileAndNamesABadOne) {
+  test::TempDir dir;
+  auto write = [](const std::string& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+  };
+  const ordered_json j = {{"b", 1}, {"a", kNaN}};
+  write(dir / "ok.json", JsonReportText(j));
+  const ordered_json back = ReadJsonReport(dir / "ok.json");
+  EXPECT_EQ(test::JsonKeys(back), (std::vector<std::string>{"b", "a"}));
+  EXPECT_TRUE(back["a"].is_null());
+  write(dir / "bad.json", "{\"a\": ");
+  EXPECT_THROW(ReadJsonReport(dir / "bad.json"), InputError);
+  try {
+    ReadJsonReport(dir / "bad.json");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir / "bad.json"), std::string::npos) << e.what();
+  }
+  try {
+    ReadJsonReport(dir / "missing.json");
+    ADD_FAILURE() << "no error for a missing file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir / "missing.json"), std::string::npos) << e.what();
+  }
 }
 
 TEST(JsonReportText, NonFiniteNumbersAreNull) {
