@@ -30,3 +30,7 @@ stereovo_test_suite(test_core core)
 stereovo_test_suite(test_frontend frontend)
 stereovo_test_suite(test_backend backend)
 stereovo_test_suite(test_integration integration)
+# The command line's own logic that is worth a unit test (the shard plan of `benchmark`); the
+# stereovo executable compiles these sources too.
+stereovo_test_suite(test_apps apps)
+target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/shard_plan.cc)
