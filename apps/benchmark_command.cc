@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "apps/benchmark_results.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "backend/odometry_config.h"
@@ -74,6 +76,41 @@ pid_t Spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
+// Evaluates each run of `names` against its ground truth (when there is one) and writes
+// DIR/NN.result.json.
+void WriteSequenceResults(const std::string& root, const std::vector<std::string>& names,
+                          const std::vector<int>& status, const EvaluationOptions& eval_options,
+                          const std::string& out_dir) {
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string est_path = TrajectoryFile(out_dir, names[i]);
+    const std::string gt_path = (fs::path(root) / "poses" / (names[i] + ".txt")).string();
+    std::error_code ec;
+    const bool has_gt = fs::is_regular_file(gt_path, ec);
+    std::optional<TrajectoryEvaluation> evaluation;
+    if (status[i] == 0 && has_gt) {
+      const std::vector<Pose> gt = ReadKittiPoses(gt_path);
+      WarnAboutGroundTruth(gt_path, gt, 0);
+      const std::vector<Pose> est = ReadKittiPoses(est_path);
+      if (gt.size() != est.size()) {
+        throw InputError(gt_path + ": has " + std::to_string(gt.size()) + " poses, " + est_path +
+                         " has " + std::to_string(est.size()));
+      }
+      evaluation = EvaluateTrajectory(gt, est, eval_options);
+    }
+    WriteFileAtomically(ResultFile(out_dir, names[i]),
+                        JsonReportText(SequenceResultToJson(names[i], status[i], has_gt,
+                                                            evaluation ? &*evaluation : nullptr)));
+  }
+}
+
+// The result files of `names` in `dir`, in that order.
+std::vector<SequenceResult> ReadSequenceResults(const std::string& dir,
+                                                const std::vector<std::string>& names) {
+  std::vector<SequenceResult> results;
+  for (const std::string& n : names) results.push_back(ReadSequenceResult(ResultFile(dir, n), n));
+  return results;
+}
+
 }  // namespace
 
 int BenchmarkCommand(const BenchmarkArgs& args) {
@@ -90,11 +127,16 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
   for (const std::string& n : names) {
     const fs::path dir = fs::path(root) / "sequences" / n;
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) ThrowInputError(dir.string(), 0, "sequence folder does not exist");
+    if (!fs::is_directory(dir, ec))
+      ThrowInputError(dir.string(), 0, "sequence folder does not exist");
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  // A folder reused from an earlier run must not show that run's manifest or table if this one
+  // stops early.
+  fs::remove(ManifestFile(out_dir), ec);
+  fs::remove(BenchmarkReportFile(out_dir), ec);
 
   // Run the sequences, `jobs` processes at a time.
   const std::string self = SelfPath();
@@ -103,15 +145,18 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
   size_t next = 0;
   while (next < names.size() || !running.empty()) {
     while (next < names.size() && static_cast<int>(running.size()) < jobs) {
-      std::vector<std::string> cmd = {self, "run", "--quiet", "--mode", mode, "--sequence",
-                                      (fs::path(root) / "sequences" / names[next]).string(),
-                                      "--output", out_dir + "/" + names[next] + ".txt",
-                                      "--report", out_dir + "/" + names[next] + ".json"};
+      const std::string& n = names[next];
+      const std::string sequence_dir = (fs::path(root) / "sequences" / n).string();
+      const std::string output = TrajectoryFile(out_dir, n);
+      const std::string report = RunReportFile(out_dir, n);
+      std::vector<std::string> cmd = {self,   "run",        "--quiet",    "--mode",
+                                      mode,   "--sequence", sequence_dir, "--output",
+                                      output, "--report",   report};
       if (args.config_path) {
         cmd.push_back("--config");
         cmd.push_back(*args.config_path);
       }
-      std::fprintf(stderr, "benchmark: sequence %s started\n", names[next].c_str());
+      std::fprintf(stderr, "benchmark: sequence %s started\n", n.c_str());
       running[Spawn(cmd)] = next++;
     }
     int wstatus = 0;
@@ -124,51 +169,20 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
                  status[idx]);
   }
 
-  std::printf("%-6s %7s %10s %9s %12s %9s %9s\n", "seq", "frames", "length m", "t_err %",
-              "r_err", "ATE m", "drift %");
-  std::vector<TrajectoryEvaluation> evaluations;
-  nlohmann::ordered_json per_sequence = nlohmann::ordered_json::array();
-  bool all_ok = true;
-  for (size_t i = 0; i < names.size(); ++i) {
-    const std::string est_path = out_dir + "/" + names[i] + ".txt";
-    const std::string gt_path = (fs::path(root) / "poses" / (names[i] + ".txt")).string();
-    if (status[i] != 0) {
-      std::printf("%-6s failed (exit status %d)\n", names[i].c_str(), status[i]);
-      all_ok = false;
-      continue;
-    }
-    if (!fs::is_regular_file(gt_path, ec)) {
-      std::printf("%-6s %s written (no ground truth)\n", names[i].c_str(), est_path.c_str());
-      continue;
-    }
-    const std::vector<Pose> gt = ReadKittiPoses(gt_path);
-    WarnAboutGroundTruth(gt_path, gt, 0);
-    const std::vector<Pose> est = ReadKittiPoses(est_path);
-    if (gt.size() != est.size()) {
-      throw InputError(gt_path + ": has " + std::to_string(gt.size()) + " poses, " + est_path +
-                       " has " + std::to_string(est.size()));
-    }
-    const TrajectoryEvaluation e = EvaluateTrajectory(gt, est, eval_options);
-    std::printf("%-6s %7d %10.1f %9.3f %12.4f %9.3f %9.3f\n", names[i].c_str(), e.frames,
-                e.path_length_m, e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(), e.ate.rmse_m,
-                e.drift_pct);
-    nlohmann::ordered_json entry = EvaluationToJson(e);
-    entry["sequence"] = names[i];
-    per_sequence.push_back(std::move(entry));
-    evaluations.push_back(e);
-  }
-  nlohmann::ordered_json report = {{"mode", mode}, {"sequences", std::move(per_sequence)}};
-  if (!evaluations.empty()) {
-    const KittiMetricResult pooled = PoolKittiMetric(evaluations, eval_options);
-    std::printf("%-6s %7s %10s %9.3f %12.4f   (%d segments pooled)\n", "all", "", "",
-                pooled.t_err_pct(), pooled.r_err_deg_per_100m(), pooled.segment_count());
-    report["t_err_pct"] = pooled.t_err_pct();
-    report["r_err_deg_per_100m"] = pooled.r_err_deg_per_100m();
-    report["segments"] = pooled.segment_count();
-  }
-  std::printf("(r_err in deg/100 m)\n");
-  WriteFileAtomically(out_dir + "/benchmark.json", JsonReportText(report));
-  return all_ok ? kExitOk : kExitFailure;
+  // The table and benchmark.json are built from the result files as written, the same way a
+  // merge of shards builds them.
+  WriteSequenceResults(root, names, status, eval_options, out_dir);
+  ShardManifest manifest;
+  manifest.mode = mode;
+  manifest.sequences = names;
+  manifest.lengths_m = eval_options.kitti.lengths_m;
+  manifest.ran = names;
+  WriteFileAtomically(ManifestFile(out_dir), JsonReportText(ShardManifestToJson(manifest)));
+  const BenchmarkSummary summary = SummarizeBenchmark(ReadSequenceResults(out_dir, names), mode,
+                                                      eval_options.kitti, out_dir, "all");
+  std::fputs(summary.table.c_str(), stdout);
+  WriteFileAtomically(BenchmarkReportFile(out_dir), JsonReportText(summary.report));
+  return summary.all_ok ? kExitOk : kExitFailure;
 }
 
 }  // namespace stereovo
