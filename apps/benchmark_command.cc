@@ -1,20 +1,25 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "apps/benchmark_results.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "apps/shard_plan.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
+#include "core/io/kitti_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
@@ -53,6 +58,11 @@ std::vector<std::string> ParseSequences(const std::string& spec) {
       }
     }
     start = comma + 1;
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (std::find(names.begin(), names.begin() + i, names[i]) != names.begin() + i) {
+      throw InputError("--sequences: '" + spec + "' lists sequence " + names[i] + " twice");
+    }
   }
   return names;
 }
@@ -111,11 +121,134 @@ std::vector<SequenceResult> ReadSequenceResults(const std::string& dir,
   return results;
 }
 
+std::string ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  if (!in || in.bad()) ThrowInputError(path, 0, "cannot read file");
+  return bytes.str();
+}
+
+// The end of a run, of a shard and of a merge: writes DIR/shard.json, prints the table of
+// `results` (in the order of the manifest's `ran`) and, when they are the whole benchmark (shard
+// 1/1), writes DIR/benchmark.json.
+int FinishBenchmark(const ShardManifest& manifest, const std::vector<SequenceResult>& results,
+                    const KittiMetricOptions& kitti, const std::string& out_dir) {
+  WriteFileAtomically(ManifestFile(out_dir), JsonReportText(ShardManifestToJson(manifest)));
+  const bool whole = manifest.shard.count == 1;
+  const BenchmarkSummary summary =
+      SummarizeBenchmark(results, manifest.mode, kitti, out_dir, whole ? "all" : "shard");
+  std::fputs(summary.table.c_str(), stdout);
+  if (whole) {
+    WriteFileAtomically(BenchmarkReportFile(out_dir), JsonReportText(summary.report));
+  } else {
+    std::printf(
+        "shard %d/%d: %zu of %zu sequences; the table of all: stereovo benchmark --merge "
+        "DIR1,DIR2,.. --out DIR\n",
+        manifest.shard.index, manifest.shard.count, manifest.ran.size(), manifest.sequences.size());
+  }
+  return summary.all_ok ? kExitOk : kExitFailure;
+}
+
+// `--merge D1,D2,..`: checks that the shard folders are the parts of one benchmark, each sequence
+// in exactly one, copies their files into `out_dir` and builds the table and benchmark.json from
+// their result files, as the whole run does from its own.
+int MergeShards(const BenchmarkArgs& args) {
+  const std::vector<std::string>& dirs = args.merge_dirs;
+  const std::string& out_dir = args.out_dir;
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    if (fs::equivalent(d, out_dir, ec)) {
+      throw InputError("--out " + out_dir + " is one of the --merge folders; give a new folder");
+    }
+  }
+  std::vector<ShardManifest> manifests;
+  for (const std::string& d : dirs) manifests.push_back(ReadShardManifest(d));
+  const ShardManifest& first = manifests[0];
+  auto describe = [&](size_t i) {
+    return dirs[i] + " (shard " + std::to_string(manifests[i].shard.index) + "/" +
+           std::to_string(manifests[i].shard.count) + ")";
+  };
+  for (size_t i = 1; i < manifests.size(); ++i) {
+    const ShardManifest& m = manifests[i];
+    auto differs = [&](const std::string& what) {
+      throw InputError("--merge: " + ManifestFile(dirs[0]) + " and " + ManifestFile(dirs[i]) +
+                       " differ in " + what + ": not shards of one benchmark");
+    };
+    if (m.shard.count != first.shard.count) differs("the number of shards");
+    if (m.mode != first.mode) differs("the mode");
+    if (m.sequences != first.sequences) differs("the sequences requested");
+    if (m.lengths_m != first.lengths_m) differs("the segment lengths");
+  }
+  // Which folder holds each requested sequence.
+  std::map<std::string, size_t> holder;
+  for (size_t i = 0; i < manifests.size(); ++i) {
+    for (const std::string& n : manifests[i].ran) {
+      if (std::find(first.sequences.begin(), first.sequences.end(), n) == first.sequences.end()) {
+        ThrowInputError(ManifestFile(dirs[i]), 0, "ran sequence " + n + ", which is not requested");
+      }
+      const auto [it, inserted] = holder.emplace(n, i);
+      if (!inserted) {
+        throw InputError("--merge: sequence " + n + " is in " + describe(it->second) + " and in " +
+                         describe(i));
+      }
+    }
+  }
+  std::string missing;
+  for (const std::string& n : first.sequences) {
+    if (holder.count(n) == 0) missing += (missing.empty() ? "" : ", ") + n;
+  }
+  if (!missing.empty()) {
+    throw InputError("--merge: sequence" +
+                     std::string(missing.find(',') == std::string::npos ? "" : "s") + " " +
+                     missing + " missing: in none of the shard folders given (of " +
+                     std::to_string(first.shard.count) + " shards)");
+  }
+
+  KittiMetricOptions kitti;
+  kitti.lengths_m = first.lengths_m;
+  try {
+    kitti.Validate();
+  } catch (const InputError& e) {
+    ThrowInputError(ManifestFile(dirs[0]), 0, std::string("lengths_m: ") + e.what());
+  }
+
+  // Everything is read and checked before anything is written.
+  std::vector<SequenceResult> results;
+  for (const std::string& n : first.sequences) {
+    const std::string& dir = dirs[holder.at(n)];
+    results.push_back(ReadSequenceResult(ResultFile(dir, n), n));
+    if (results.back().exit_status == 0 && !fs::is_regular_file(TrajectoryFile(dir, n))) {
+      ThrowInputError(TrajectoryFile(dir, n), 0, "missing (its result says the run succeeded)");
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  for (const std::string& n : first.sequences) {
+    const std::string& dir = dirs[holder.at(n)];
+    for (const std::string& from :
+         {TrajectoryFile(dir, n), RunReportFile(dir, n), ResultFile(dir, n)}) {
+      if (!fs::is_regular_file(from, ec)) continue;  // a failed run may have left no file
+      WriteFileAtomically((fs::path(out_dir) / fs::path(from).filename()).string(),
+                          ReadFileBytes(from));
+    }
+  }
+  // The merged folder is the whole benchmark, as a run without --shard writes it.
+  ShardManifest merged = first;
+  merged.shard = ShardSpec{};
+  merged.ran = first.sequences;
+  return FinishBenchmark(merged, results, kitti, out_dir);
+}
+
 }  // namespace
 
 int BenchmarkCommand(const BenchmarkArgs& args) {
+  if (!args.merge_dirs.empty()) return MergeShards(args);
   const std::string& root = args.dataset_root;
+  if (root.empty()) throw InputError("--dataset is required (unless --merge DIR1,DIR2,..)");
   const std::vector<std::string> names = ParseSequences(args.sequences);
+  const ShardSpec shard = args.shard ? ParseShardSpec(*args.shard) : ShardSpec{};
   const std::string& mode = args.mode;
   const int jobs = args.jobs;
   if (jobs < 1 || jobs > 64) throw InputError("--jobs must be in [1, 64]");
@@ -127,8 +260,19 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
   for (const std::string& n : names) {
     const fs::path dir = fs::path(root) / "sequences" / n;
     std::error_code ec;
-    if (!fs::is_directory(dir, ec))
+    if (!fs::is_directory(dir, ec)) {
       ThrowInputError(dir.string(), 0, "sequence folder does not exist");
+    }
+  }
+  // This shard's sequences, from the frame counts of all requested ones (opening a sequence
+  // checks its layout and reads only its first image pair).
+  std::vector<std::string> ran = names;
+  if (shard.count > 1) {
+    std::vector<size_t> frames;
+    for (const std::string& n : names) {
+      frames.push_back(KittiSequence::Open((fs::path(root) / "sequences" / n).string()).size());
+    }
+    ran = PlanShards(names, frames, shard.count)[shard.index - 1];
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -141,11 +285,11 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
   // Run the sequences, `jobs` processes at a time.
   const std::string self = SelfPath();
   std::map<pid_t, size_t> running;
-  std::vector<int> status(names.size(), -1);
+  std::vector<int> status(ran.size(), -1);
   size_t next = 0;
-  while (next < names.size() || !running.empty()) {
-    while (next < names.size() && static_cast<int>(running.size()) < jobs) {
-      const std::string& n = names[next];
+  while (next < ran.size() || !running.empty()) {
+    while (next < ran.size() && static_cast<int>(running.size()) < jobs) {
+      const std::string& n = ran[next];
       const std::string sequence_dir = (fs::path(root) / "sequences" / n).string();
       const std::string output = TrajectoryFile(out_dir, n);
       const std::string report = RunReportFile(out_dir, n);
@@ -165,24 +309,20 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
     const size_t idx = running[done];
     running.erase(done);
     status[idx] = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-    std::fprintf(stderr, "benchmark: sequence %s finished (status %d)\n", names[idx].c_str(),
+    std::fprintf(stderr, "benchmark: sequence %s finished (status %d)\n", ran[idx].c_str(),
                  status[idx]);
   }
 
-  // The table and benchmark.json are built from the result files as written, the same way a
-  // merge of shards builds them.
-  WriteSequenceResults(root, names, status, eval_options, out_dir);
+  // The table and benchmark.json are built from the result files as written, as a merge of
+  // shards builds them.
+  WriteSequenceResults(root, ran, status, eval_options, out_dir);
   ShardManifest manifest;
+  manifest.shard = shard;
   manifest.mode = mode;
   manifest.sequences = names;
   manifest.lengths_m = eval_options.kitti.lengths_m;
-  manifest.ran = names;
-  WriteFileAtomically(ManifestFile(out_dir), JsonReportText(ShardManifestToJson(manifest)));
-  const BenchmarkSummary summary = SummarizeBenchmark(ReadSequenceResults(out_dir, names), mode,
-                                                      eval_options.kitti, out_dir, "all");
-  std::fputs(summary.table.c_str(), stdout);
-  WriteFileAtomically(BenchmarkReportFile(out_dir), JsonReportText(summary.report));
-  return summary.all_ok ? kExitOk : kExitFailure;
+  manifest.ran = ran;
+  return FinishBenchmark(manifest, ReadSequenceResults(out_dir, ran), eval_options.kitti, out_dir);
 }
 
 }  // namespace stereovo

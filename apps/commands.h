@@ -70,13 +70,15 @@ struct CompareArgs {
 int CompareCommand(const CompareArgs& args);  // stereovo compare
 
 struct BenchmarkArgs {
-  std::string dataset_root;
+  std::string dataset_root;  // required unless merge_dirs is given
   std::string sequences = "00-10";
   std::string mode = "ba";  // pnp or ba
   int jobs = 1;
   std::string out_dir = "benchmark_output";
   std::optional<std::string> config_path;
-  std::vector<double> lengths_m;  // empty: the default KITTI lengths
+  std::vector<double> lengths_m;        // empty: the default KITTI lengths
+  std::optional<std::string> shard;     // "K/N": run only part K of N (apps/shard_plan.h)
+  std::vector<std::string> merge_dirs;  // combine these shard folders instead of running
 };
 int BenchmarkCommand(const BenchmarkArgs& args);  // stereovo benchmark
 

@@ -185,16 +185,48 @@ Subcommand AddBenchmark(CLI::App* stereovo, BenchmarkArgs* a) {
   c->footer(
       "ROOT holds sequences/NN/ and poses/NN.txt (the KITTI odometry layout). Each sequence runs\n"
       "in its own process (N at a time); DIR/NN.txt is written in the KITTI submission format and\n"
-      "a table per sequence and over all (segments pooled as the devkit does) is printed.");
-  AddText(c, "--dataset", &a->dataset_root, "dataset root", "ROOT")->required();
-  AddText(c, "--sequences", &a->sequences,
-          "sequences to run: 00-10, 00,03,07 or a mix (default 00-10)", "LIST");
-  AddChoice(c, "--mode", &a->mode, AllNames<OdometryMode>(), "odometry mode (default ba)");
-  AddInteger(c, "--jobs", &a->jobs, "sequences run at a time, 1 to 64 (default 1)", "N");
+      "a table per sequence and over all (segments pooled as the devkit does) is printed.\n"
+      "DIR/NN.result.json holds each sequence's evaluation and segments, DIR/shard.json what ran.\n"
+      "\n"
+      "--shard K/N runs part K of N, the same split on every machine (by frame count: longest\n"
+      "first to the part with the fewest frames); --merge DIR1,DIR2,.. --out DIR checks that the\n"
+      "parts hold every sequence once, copies their files and prints the table and writes the\n"
+      "benchmark.json of the whole run.");
+  CLI::Option* dataset =
+      AddText(c, "--dataset", &a->dataset_root, "dataset root (required unless --merge)", "ROOT");
+  CLI::Option* sequences =
+      AddText(c, "--sequences", &a->sequences,
+              "sequences to run: 00-10, 00,03,07 or a mix (default 00-10)", "LIST");
+  CLI::Option* mode =
+      AddChoice(c, "--mode", &a->mode, AllNames<OdometryMode>(), "odometry mode (default ba)");
+  CLI::Option* jobs =
+      AddInteger(c, "--jobs", &a->jobs, "sequences run at a time, 1 to 64 (default 1)", "N");
   AddText(c, "--out", &a->out_dir, "output folder (default benchmark_output)", "DIR");
-  AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
-  AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");
-  return {c, [a] { return BenchmarkCommand(*a); }};
+  CLI::Option* config =
+      AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
+  CLI::Option* lengths =
+      AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");
+  CLI::Option* shard =
+      AddText(c, "--shard", &a->shard, "run part K of N of the sequences (1 <= K <= N)", "K/N");
+  CLI::Option* merge =
+      c->add_option("--merge", a->merge_dirs,
+                    "combine the --out folders of the shards of one benchmark into --out")
+          ->delimiter(',')
+          ->allow_extra_args(false)
+          ->type_name("DIR1,DIR2,..");
+  // Flags of a run, not of a merge.
+  const std::vector<CLI::Option*> not_with_merge = {dataset, sequences, mode, jobs,
+                                                    config,  lengths,   shard};
+  return {c, [a, merge, not_with_merge] {
+            for (const CLI::Option* o : not_with_merge) {
+              if (merge->count() > 0 && o->count() > 0) {
+                throw InputError("--merge and " + o->get_name() +
+                                 " exclude each other (a merge runs nothing; the shards' "
+                                 "shard.json files describe the benchmark)");
+              }
+            }
+            return BenchmarkCommand(*a);
+          }};
 }
 
 // Errors are reported as one line: trailing newlines are dropped and control characters that

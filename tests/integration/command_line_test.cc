@@ -73,7 +73,8 @@ TEST(CommandLine, EachCommandsHelpNamesEveryFlag) {
       {"demo", {"--output", "--frames", "--seed", "--config"}},
       {"compare", {"--sequence", "--gt", "--out", "--config", "--lengths", "--first", "--last"}},
       {"benchmark",
-       {"--dataset", "--sequences", "--mode", "--jobs", "--out", "--config", "--lengths"}},
+       {"--dataset", "--sequences", "--mode", "--jobs", "--out", "--config", "--lengths", "--shard",
+        "--merge"}},
   };
   for (const auto& [command, flags] : commands) {
     for (const char* help : {" --help", " -h"}) {
@@ -133,6 +134,17 @@ TEST(CommandLine, ValuesOutOfRangeOrChoices) {
   ExpectFlagError("demo", "--frames 9", "--frames");
   ExpectFlagError("run", "--sequence s --output o --mode pnp --refine", "--refine");
   ExpectFlagError("run", "--sequence s --output o --mode ba --mode pnp", "--mode");
+  for (const char* shard : {"0/2", "3/2", "1/0", "abc", "1/", "-1/2"}) {
+    ExpectFlagError("benchmark",
+                    "--dataset /nonexistent --sequences 00 --shard " + std::string(shard),
+                    "--shard: '" + std::string(shard) + "'");
+  }
+  // --merge takes everything from the shards' manifests.
+  ExpectFlagError("benchmark", "--merge a,b --shard 1/2", "--shard");
+  ExpectFlagError("benchmark", "--merge a,b --dataset d", "--dataset");
+  ExpectFlagError("benchmark", "--merge a,b --mode pnp", "--mode");
+  ExpectFlagError("benchmark", "--sequences 00", "--dataset is required");
+  ExpectFlagError("benchmark", "--dataset /nonexistent --sequences 00,01,00", "sequence 00 twice");
 }
 
 TEST(CommandLine, IntegersAreDecimal) {
