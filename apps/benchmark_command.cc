@@ -1,18 +1,25 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "apps/benchmark_results.h"
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "apps/shard_plan.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
+#include "core/io/kitti_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
@@ -52,6 +59,11 @@ std::vector<std::string> ParseSequences(const std::string& spec) {
     }
     start = comma + 1;
   }
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (std::find(names.begin(), names.begin() + i, names[i]) != names.begin() + i) {
+      throw InputError("--sequences: '" + spec + "' lists sequence " + names[i] + " twice");
+    }
+  }
   return names;
 }
 
@@ -74,11 +86,169 @@ pid_t Spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
+// Evaluates each run of `names` against its ground truth (when there is one) and writes
+// DIR/NN.result.json.
+void WriteSequenceResults(const std::string& root, const std::vector<std::string>& names,
+                          const std::vector<int>& status, const EvaluationOptions& eval_options,
+                          const std::string& out_dir) {
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string est_path = TrajectoryFile(out_dir, names[i]);
+    const std::string gt_path = (fs::path(root) / "poses" / (names[i] + ".txt")).string();
+    std::error_code ec;
+    const bool has_gt = fs::is_regular_file(gt_path, ec);
+    std::optional<TrajectoryEvaluation> evaluation;
+    if (status[i] == 0 && has_gt) {
+      const std::vector<Pose> gt = ReadKittiPoses(gt_path);
+      WarnAboutGroundTruth(gt_path, gt, 0);
+      const std::vector<Pose> est = ReadKittiPoses(est_path);
+      if (gt.size() != est.size()) {
+        throw InputError(gt_path + ": has " + std::to_string(gt.size()) + " poses, " + est_path +
+                         " has " + std::to_string(est.size()));
+      }
+      evaluation = EvaluateTrajectory(gt, est, eval_options);
+    }
+    WriteFileAtomically(ResultFile(out_dir, names[i]),
+                        JsonReportText(SequenceResultToJson(names[i], status[i], has_gt,
+                                                            evaluation ? &*evaluation : nullptr)));
+  }
+}
+
+// The result files of `names` in `dir`, in that order.
+std::vector<SequenceResult> ReadSequenceResults(const std::string& dir,
+                                                const std::vector<std::string>& names) {
+  std::vector<SequenceResult> results;
+  for (const std::string& n : names) results.push_back(ReadSequenceResult(ResultFile(dir, n), n));
+  return results;
+}
+
+std::string ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  if (!in || in.bad()) ThrowInputError(path, 0, "cannot read file");
+  return bytes.str();
+}
+
+// The end of a run, of a shard and of a merge: writes DIR/shard.json, prints the table of
+// `results` (in the order of the manifest's `ran`) and, when they are the whole benchmark (shard
+// 1/1), writes DIR/benchmark.json.
+int FinishBenchmark(const ShardManifest& manifest, const std::vector<SequenceResult>& results,
+                    const KittiMetricOptions& kitti, const std::string& out_dir) {
+  WriteFileAtomically(ManifestFile(out_dir), JsonReportText(ShardManifestToJson(manifest)));
+  const bool whole = manifest.shard.count == 1;
+  const BenchmarkSummary summary =
+      SummarizeBenchmark(results, manifest.mode, kitti, out_dir, whole ? "all" : "shard");
+  std::fputs(summary.table.c_str(), stdout);
+  if (whole) {
+    WriteFileAtomically(BenchmarkReportFile(out_dir), JsonReportText(summary.report));
+  } else {
+    std::printf(
+        "shard %d/%d: %zu of %zu sequences; the table of all: stereovo benchmark --merge "
+        "DIR1,DIR2,.. --out DIR\n",
+        manifest.shard.index, manifest.shard.count, manifest.ran.size(), manifest.sequences.size());
+  }
+  return summary.all_ok ? kExitOk : kExitFailure;
+}
+
+// `--merge D1,D2,..`: checks that the shard folders are the parts of one benchmark, each sequence
+// in exactly one, copies their files into `out_dir` and builds the table and benchmark.json from
+// their result files, as the whole run does from its own.
+int MergeShards(const BenchmarkArgs& args) {
+  const std::vector<std::string>& dirs = args.merge_dirs;
+  const std::string& out_dir = args.out_dir;
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    if (fs::equivalent(d, out_dir, ec)) {
+      throw InputError("--out " + out_dir + " is one of the --merge folders; give a new folder");
+    }
+  }
+  std::vector<ShardManifest> manifests;
+  for (const std::string& d : dirs) manifests.push_back(ReadShardManifest(d));
+  const ShardManifest& first = manifests[0];
+  auto describe = [&](size_t i) {
+    return dirs[i] + " (shard " + std::to_string(manifests[i].shard.index) + "/" +
+           std::to_string(manifests[i].shard.count) + ")";
+  };
+  for (size_t i = 1; i < manifests.size(); ++i) {
+    const ShardManifest& m = manifests[i];
+    auto differs = [&](const std::string& what) {
+      throw InputError("--merge: " + ManifestFile(dirs[0]) + " and " + ManifestFile(dirs[i]) +
+                       " differ in " + what + ": not shards of one benchmark");
+    };
+    if (m.shard.count != first.shard.count) differs("the number of shards");
+    if (m.mode != first.mode) differs("the mode");
+    if (m.sequences != first.sequences) differs("the sequences requested");
+    if (m.lengths_m != first.lengths_m) differs("the segment lengths");
+  }
+  // Which folder holds each requested sequence.
+  std::map<std::string, size_t> holder;
+  for (size_t i = 0; i < manifests.size(); ++i) {
+    for (const std::string& n : manifests[i].ran) {
+      if (std::find(first.sequences.begin(), first.sequences.end(), n) == first.sequences.end()) {
+        ThrowInputError(ManifestFile(dirs[i]), 0, "ran sequence " + n + ", which is not requested");
+      }
+      const auto [it, inserted] = holder.emplace(n, i);
+      if (!inserted) {
+        throw InputError("--merge: sequence " + n + " is in " + describe(it->second) + " and in " +
+                         describe(i));
+      }
+    }
+  }
+  std::string missing;
+  for (const std::string& n : first.sequences) {
+    if (holder.count(n) == 0) missing += (missing.empty() ? "" : ", ") + n;
+  }
+  if (!missing.empty()) {
+    throw InputError("--merge: sequence" +
+                     std::string(missing.find(',') == std::string::npos ? "" : "s") + " " +
+                     missing + " missing: in none of the shard folders given (of " +
+                     std::to_string(first.shard.count) + " shards)");
+  }
+
+  KittiMetricOptions kitti;
+  kitti.lengths_m = first.lengths_m;
+  try {
+    kitti.Validate();
+  } catch (const InputError& e) {
+    ThrowInputError(ManifestFile(dirs[0]), 0, std::string("lengths_m: ") + e.what());
+  }
+
+  // Everything is read and checked before anything is written.
+  std::vector<SequenceResult> results;
+  for (const std::string& n : first.sequences) {
+    const std::string& dir = dirs[holder.at(n)];
+    results.push_back(ReadSequenceResult(ResultFile(dir, n), n));
+    if (results.back().exit_status == 0 && !fs::is_regular_file(TrajectoryFile(dir, n))) {
+      ThrowInputError(TrajectoryFile(dir, n), 0, "missing (its result says the run succeeded)");
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  for (const std::string& n : first.sequences) {
+    const std::string& dir = dirs[holder.at(n)];
+    for (const std::string& from :
+         {TrajectoryFile(dir, n), RunReportFile(dir, n), ResultFile(dir, n)}) {
+      if (!fs::is_regular_file(from, ec)) continue;  // a failed run may have left no file
+      WriteFileAtomically((fs::path(out_dir) / fs::path(from).filename()).string(),
+                          ReadFileBytes(from));
+    }
+  }
+  // The merged folder is the whole benchmark, as a run without --shard writes it.
+  ShardManifest merged = first;
+  merged.shard = ShardSpec{};
+  merged.ran = first.sequences;
+  return FinishBenchmark(merged, results, kitti, out_dir);
+}
+
 }  // namespace
 
 int BenchmarkCommand(const BenchmarkArgs& args) {
+  if (!args.merge_dirs.empty()) return MergeShards(args);
   const std::string& root = args.dataset_root;
+  if (root.empty()) throw InputError("--dataset is required (unless --merge DIR1,DIR2,..)");
   const std::vector<std::string> names = ParseSequences(args.sequences);
+  const ShardSpec shard = args.shard ? ParseShardSpec(*args.shard) : ShardSpec{};
   const std::string& mode = args.mode;
   const int jobs = args.jobs;
   if (jobs < 1 || jobs > 64) throw InputError("--jobs must be in [1, 64]");
@@ -90,28 +260,47 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
   for (const std::string& n : names) {
     const fs::path dir = fs::path(root) / "sequences" / n;
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) ThrowInputError(dir.string(), 0, "sequence folder does not exist");
+    if (!fs::is_directory(dir, ec)) {
+      ThrowInputError(dir.string(), 0, "sequence folder does not exist");
+    }
+  }
+  // This shard's sequences, from the frame counts of all requested ones (opening a sequence
+  // checks its layout and reads only its first image pair).
+  std::vector<std::string> ran = names;
+  if (shard.count > 1) {
+    std::vector<size_t> frames;
+    for (const std::string& n : names) {
+      frames.push_back(KittiSequence::Open((fs::path(root) / "sequences" / n).string()).size());
+    }
+    ran = PlanShards(names, frames, shard.count)[shard.index - 1];
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  // A folder reused from an earlier run must not show that run's manifest or table if this one
+  // stops early.
+  fs::remove(ManifestFile(out_dir), ec);
+  fs::remove(BenchmarkReportFile(out_dir), ec);
 
   // Run the sequences, `jobs` processes at a time.
   const std::string self = SelfPath();
   std::map<pid_t, size_t> running;
-  std::vector<int> status(names.size(), -1);
+  std::vector<int> status(ran.size(), -1);
   size_t next = 0;
-  while (next < names.size() || !running.empty()) {
-    while (next < names.size() && static_cast<int>(running.size()) < jobs) {
-      std::vector<std::string> cmd = {self, "run", "--quiet", "--mode", mode, "--sequence",
-                                      (fs::path(root) / "sequences" / names[next]).string(),
-                                      "--output", out_dir + "/" + names[next] + ".txt",
-                                      "--report", out_dir + "/" + names[next] + ".json"};
+  while (next < ran.size() || !running.empty()) {
+    while (next < ran.size() && static_cast<int>(running.size()) < jobs) {
+      const std::string& n = ran[next];
+      const std::string sequence_dir = (fs::path(root) / "sequences" / n).string();
+      const std::string output = TrajectoryFile(out_dir, n);
+      const std::string report = RunReportFile(out_dir, n);
+      std::vector<std::string> cmd = {self,   "run",        "--quiet",    "--mode",
+                                      mode,   "--sequence", sequence_dir, "--output",
+                                      output, "--report",   report};
       if (args.config_path) {
         cmd.push_back("--config");
         cmd.push_back(*args.config_path);
       }
-      std::fprintf(stderr, "benchmark: sequence %s started\n", names[next].c_str());
+      std::fprintf(stderr, "benchmark: sequence %s started\n", n.c_str());
       running[Spawn(cmd)] = next++;
     }
     int wstatus = 0;
@@ -120,55 +309,20 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
     const size_t idx = running[done];
     running.erase(done);
     status[idx] = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-    std::fprintf(stderr, "benchmark: sequence %s finished (status %d)\n", names[idx].c_str(),
+    std::fprintf(stderr, "benchmark: sequence %s finished (status %d)\n", ran[idx].c_str(),
                  status[idx]);
   }
 
-  std::printf("%-6s %7s %10s %9s %12s %9s %9s\n", "seq", "frames", "length m", "t_err %",
-              "r_err", "ATE m", "drift %");
-  std::vector<TrajectoryEvaluation> evaluations;
-  nlohmann::ordered_json per_sequence = nlohmann::ordered_json::array();
-  bool all_ok = true;
-  for (size_t i = 0; i < names.size(); ++i) {
-    const std::string est_path = out_dir + "/" + names[i] + ".txt";
-    const std::string gt_path = (fs::path(root) / "poses" / (names[i] + ".txt")).string();
-    if (status[i] != 0) {
-      std::printf("%-6s failed (exit status %d)\n", names[i].c_str(), status[i]);
-      all_ok = false;
-      continue;
-    }
-    if (!fs::is_regular_file(gt_path, ec)) {
-      std::printf("%-6s %s written (no ground truth)\n", names[i].c_str(), est_path.c_str());
-      continue;
-    }
-    const std::vector<Pose> gt = ReadKittiPoses(gt_path);
-    WarnAboutGroundTruth(gt_path, gt, 0);
-    const std::vector<Pose> est = ReadKittiPoses(est_path);
-    if (gt.size() != est.size()) {
-      throw InputError(gt_path + ": has " + std::to_string(gt.size()) + " poses, " + est_path +
-                       " has " + std::to_string(est.size()));
-    }
-    const TrajectoryEvaluation e = EvaluateTrajectory(gt, est, eval_options);
-    std::printf("%-6s %7d %10.1f %9.3f %12.4f %9.3f %9.3f\n", names[i].c_str(), e.frames,
-                e.path_length_m, e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(), e.ate.rmse_m,
-                e.drift_pct);
-    nlohmann::ordered_json entry = EvaluationToJson(e);
-    entry["sequence"] = names[i];
-    per_sequence.push_back(std::move(entry));
-    evaluations.push_back(e);
-  }
-  nlohmann::ordered_json report = {{"mode", mode}, {"sequences", std::move(per_sequence)}};
-  if (!evaluations.empty()) {
-    const KittiMetricResult pooled = PoolKittiMetric(evaluations, eval_options);
-    std::printf("%-6s %7s %10s %9.3f %12.4f   (%d segments pooled)\n", "all", "", "",
-                pooled.t_err_pct(), pooled.r_err_deg_per_100m(), pooled.segment_count());
-    report["t_err_pct"] = pooled.t_err_pct();
-    report["r_err_deg_per_100m"] = pooled.r_err_deg_per_100m();
-    report["segments"] = pooled.segment_count();
-  }
-  std::printf("(r_err in deg/100 m)\n");
-  WriteFileAtomically(out_dir + "/benchmark.json", JsonReportText(report));
-  return all_ok ? kExitOk : kExitFailure;
+  // The table and benchmark.json are built from the result files as written, as a merge of
+  // shards builds them.
+  WriteSequenceResults(root, ran, status, eval_options, out_dir);
+  ShardManifest manifest;
+  manifest.shard = shard;
+  manifest.mode = mode;
+  manifest.sequences = names;
+  manifest.lengths_m = eval_options.kitti.lengths_m;
+  manifest.ran = ran;
+  return FinishBenchmark(manifest, ReadSequenceResults(out_dir, ran), eval_options.kitti, out_dir);
 }
 
 }  // namespace stereovo
