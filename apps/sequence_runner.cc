@@ -91,9 +91,12 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
     }
   }
   if (settings.progress && tty) std::fprintf(stderr, "\n");
-  if (settings.progress && options.refine && options.mode == OdometryMode::kBa) {
-    const int left = odometry.num_keyframes() - odometry.backend_stats().refine.keyframes;
-    std::fprintf(stderr, "%srefining the last %d keyframes\n", prefix.c_str(), left);
+  // A refinement of this many keyframes takes seconds or more: say what the wait is for.
+  constexpr int kAnnouncedRefinement = 100;
+  const int unrefined = odometry.num_keyframes() - odometry.backend_stats().refine.keyframes;
+  if (settings.progress && options.refine && options.mode == OdometryMode::kBa &&
+      unrefined >= kAnnouncedRefinement) {
+    std::fprintf(stderr, "%srefining the last %d keyframes\n", prefix.c_str(), unrefined);
   }
   Stopwatch finish;
   odometry.Finish();

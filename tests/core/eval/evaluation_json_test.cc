@@ -103,7 +103,9 @@ TEST(KittiSegmentsJson, RoundTripIsBitIdenticalAndNullIsNaN) {
     EXPECT_EQ(a.last_frame, b.last_frame) << i;
     EXPECT_TRUE(same_bits(a.length_m, b.length_m)) << i;
     EXPECT_TRUE(same_bits(a.t_err, b.t_err)) << i;
-    if (std::isfinite(a.r_err)) EXPECT_TRUE(same_bits(a.r_err, b.r_err)) << i;
+    if (std::isfinite(a.r_err)) {
+      EXPECT_TRUE(same_bits(a.r_err, b.r_err)) << i;
+    }
   }
   EXPECT_TRUE(std::isnan(back[1].t_err));
   EXPECT_TRUE(std::isnan(back[2].r_err));
