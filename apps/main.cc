@@ -94,8 +94,9 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
           "YAML configuration (configs/kitti.yaml documents every key)");
   AddChoice(c, "--mode", &a->mode, AllNames<OdometryMode>(),
             "frontend only, or with the sliding-window bundle adjustment");
-  c->add_flag("--refine", a->refine,
-              "after the run, batch bundle adjustment over all keyframes (ba)");
+  c->add_flag(
+      "--refine", a->refine,
+      "batch bundle adjustment over all keyframes, in blocks as they leave the window (ba)");
   AddChoice(c, "--format", &a->format, {"kitti", "tum"}, "output format (default kitti)");
   AddText(c, "--gt", &a->gt_path, "ground truth: the summary includes the evaluation");
   AddLengths(c, &a->lengths_m, "KITTI segment lengths for --gt (default 100,...,800 m)");

@@ -17,7 +17,7 @@ struct BatchRefinerOptions {
   // Off by default, by measurement on synthetic windows (docs/measurements.md, "Alignment
   // residual in a window solve"): the alignment term re-uses the information of the
   // reprojection term it accompanies and its Gaussian approximation of the triangulated depth is
-  // biased for far points. OdometryOptions turns it on at half weight.
+  // biased for far points. OdometryOptions leaves it off too (its weight 0.5 when turned on).
   bool use_alignment_residual = false;
   double alignment_weight = 1.0;
   double alignment_min_disparity_px = 1.0;
@@ -33,7 +33,7 @@ struct BatchRefinerOptions {
   // the block_overlap keyframes before it, fixed, and leaves its last block_overlap keyframes to
   // the next block. 0: one problem over the whole run at its end.
   int block_keyframes = 150;
-  int block_overlap = 30;
+  int block_overlap = 10;
 
   void Validate() const;  // throws InputError naming "backend.batch.<key>"
 };

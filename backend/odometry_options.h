@@ -47,22 +47,25 @@ struct WindowOptions {
 
 struct OdometryOptions {
   // Deterministic by default: a solver time budget would make results depend on machine load.
-  // The 3D alignment residual is on at half weight. It is whitened by the covariance of the
-  // *measured* point, which pulls landmarks towards the camera under disparity noise and
-  // shrinks the trajectory: that costs accuracy on exact synthetic ground truth, and offsets
-  // part of the scale that KITTI 06 shows against its ground truth (calibration). Half weight is
-  // the compromise (docs/measurements.md, "Alignment residual weight").
+  // The 3D alignment residual is on at half weight in the window. It is whitened by the
+  // covariance of the *measured* point, which pulls landmarks towards the camera under disparity
+  // noise and shrinks the trajectory: that costs accuracy on exact synthetic ground truth, and
+  // offsets part of the scale that KITTI 06 shows against its ground truth (calibration). Half
+  // weight is the compromise (docs/measurements.md, "Alignment residual weight"). The batch
+  // refinement, whose tracks are longer, leaves it out: on the synthetic replays it shrank the
+  // trajectory and cost t_err (docs/measurements.md, "Batch refinement in blocks").
   OdometryOptions() {
     optimizer.max_solver_time_s = 0.0;
     optimizer.use_alignment_residual = true;
     optimizer.alignment_weight = 0.5;
-    batch.use_alignment_residual = true;
-    batch.alignment_weight = 0.5;
+    batch.use_alignment_residual = false;
+    batch.alignment_weight = 0.5;  // when turned on
   }
 
   OdometryMode mode = OdometryMode::kBa;
   uint64_t seed = 1;
-  bool refine = false;  // ba: batch bundle adjustment over all keyframes after the run
+  // ba: batch bundle adjustment over all keyframes, in blocks (backend/block_refinement.h)
+  bool refine = false;
   FrontendOptions frontend;
   KeyframeOptions keyframes;
   WindowOptions window;

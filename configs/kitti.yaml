@@ -7,7 +7,7 @@ odometry:
   mode: ba
   # RANSAC seed; same input + config + seed = same trajectory, bit for bit
   seed: 1
-  # ba: batch bundle adjustment over all keyframes after the run
+  # ba: batch bundle adjustment over all keyframes, in blocks as they leave the window
   refine: false
 
 frontend:
@@ -144,7 +144,7 @@ backend:
     max_iterations: 100
     loss: huber
     loss_scale: 2.7955
-    use_alignment_residual: true
+    use_alignment_residual: false
     alignment_weight: 0.5
     alignment_min_disparity_px: 1.0
     chi2_threshold: 7.815
@@ -158,7 +158,7 @@ backend:
     # grow with the drive; 0: one problem over the whole run at its end
     block_keyframes: 150
     # keyframes shared by consecutive blocks (fixed before a block, re-refined after it)
-    block_overlap: 30
+    block_overlap: 10
 
 # `stereovo synth --config FILE` reads synth.* keys instead; `run` rejects them, so they are not
 # listed above. The one about the image files, with its default:

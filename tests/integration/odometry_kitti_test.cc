@@ -65,7 +65,10 @@ TEST_F(KittiClipTest, BundleAdjustmentBeatsPnp) {
 TEST_F(KittiClipTest, RefinementKeepsAccuracyAndReportsCost) {
   test::TempDir dir;
   const ClipResult refined = RunClip("--mode ba --refine --report " + (dir / "r.json"), dir);
-  EXPECT_LE(refined.evaluation.ate.rmse_m, 0.05);
+  // 0.057 m: without the 3D alignment residual the refinement no longer shrinks the trajectory,
+  // a shrink that on this clip happens to offset its calibration's scale offset (0.048 m with
+  // it). On exact synthetic drives leaving it out is the more accurate (README, "Measured").
+  EXPECT_LE(refined.evaluation.ate.rmse_m, 0.06);
   nlohmann::ordered_json report = test::ReadJsonFile(dir / "r.json");
   EXPECT_EQ(
       test::JsonKeys(report),
