@@ -4,13 +4,27 @@
 #include <unordered_map>
 
 #include "core/util/stage_timer.h"
+#include "core/util/thread_attributes.h"
 
 namespace stereovo {
 
-BlockRefinement::BlockRefinement(const BatchRefinerOptions& options)
+struct BlockRefinement::Block {
+  WindowProblem problem;  // solved in place
+  int end = 0;
+  bool last = false;
+  Pose map_T_w_last = Pose::Identity();  // the map pose of keyframe end - 1 when built
+  double build_s = 0.0;
+  std::future<BatchRefineSummary> summary;
+};
+
+BlockRefinement::BlockRefinement(const BatchRefinerOptions& options, bool background)
     : refiner_(options),
+      background_(background),
       block_keyframes_(options.block_keyframes),
       overlap_(options.block_keyframes > 0 ? options.block_overlap : 0) {}
+
+// A block still being solved is waited for (std::future's destructor): it only reads its own data.
+BlockRefinement::~BlockRefinement() = default;
 
 Pose BlockRefinement::StartPose(int k, const Pose& map_T_w_c) const {
   if (k < static_cast<int>(refined_T_w_c_.size())) return refined_T_w_c_[static_cast<size_t>(k)];
@@ -19,18 +33,25 @@ Pose BlockRefinement::StartPose(int k, const Pose& map_T_w_c) const {
 
 void BlockRefinement::Advance(const StereoCamera& camera, WindowMap* map) {
   if (block_keyframes_ == 0) return;
-  while (map->num_archived_keyframes() >= finalized_ + block_keyframes_) {
-    RefineBlock(camera, finalized_ + block_keyframes_, false, map);
+  for (;;) {
+    const int next_first = started_ ? started_->end - overlap_ : finalized_;
+    if (map->num_archived_keyframes() < next_first + block_keyframes_) return;
+    if (started_) LandBlock(map);  // its result is where the next block starts
+    StartBlock(camera, finalized_ + block_keyframes_, false, *map);
+    if (!background_) LandBlock(map);
   }
 }
 
 void BlockRefinement::Finish(const StereoCamera& camera, WindowMap* map) {
+  if (started_) LandBlock(map);
   const int n = map->num_keyframes();
   if (n - finalized_ < 1) return;
   while (block_keyframes_ > 0 && n - finalized_ > block_keyframes_) {
-    RefineBlock(camera, finalized_ + block_keyframes_, false, map);
+    StartBlock(camera, finalized_ + block_keyframes_, false, *map);
+    LandBlock(map);
   }
-  RefineBlock(camera, n, true, map);
+  StartBlock(camera, n, true, *map);
+  LandBlock(map);
   for (int k = 0; k < n; ++k) map->SetKeyframePose(k, refined_T_w_c_[static_cast<size_t>(k)]);
   for (const int id : map->LandmarkIds()) {
     auto it = refined_points_.find(id);
@@ -38,10 +59,16 @@ void BlockRefinement::Finish(const StereoCamera& camera, WindowMap* map) {
   }
 }
 
-void BlockRefinement::RefineBlock(const StereoCamera& camera, int end, bool last, WindowMap* map) {
+void BlockRefinement::StartBlock(const StereoCamera& camera, int end, bool last,
+                                 const WindowMap& map) {
   Stopwatch watch;
+  started_ = std::make_unique<Block>();
+  started_->end = end;
+  started_->last = last;
+  started_->map_T_w_last = map.keyframe(end - 1).T_w_c;
+  WindowProblem& problem = started_->problem;
   const int first = std::max(0, finalized_ - overlap_);
-  WindowProblem problem = map->RefinementProblem(first, finalized_, end);
+  problem = map.RefinementProblem(first, finalized_, end);
   // Start values. A landmark moves with the newest keyframe observing it in the block: the
   // window solve placed it consistently with that keyframe's map pose.
   std::unordered_map<int, Pose> moved;  // keyframe id -> start pose * map pose^-1
@@ -61,7 +88,28 @@ void BlockRefinement::RefineBlock(const StereoCamera& camera, int end, bool last
     l.p_w = it != refined_points_.end() ? it->second : moved.at(newest.at(l.id)) * l.p_w;
   }
 
-  const BatchRefineSummary summary = refiner_.Refine(camera, &problem);
+  started_->build_s = watch.ElapsedMs() / 1000.0;
+  const BatchRefiner& refiner = refiner_;
+  WindowProblem* solved = &problem;
+  if (background_) {
+    started_->summary = std::async(std::launch::async, [&refiner, camera, solved] {
+      NameCurrentThread("block-refine");
+      LowerCurrentThreadPriority(10);  // after tracking and the window solves
+      return refiner.Refine(camera, solved);
+    });
+  } else {
+    std::promise<BatchRefineSummary> done;
+    done.set_value(refiner.Refine(camera, solved));
+    started_->summary = done.get_future();
+  }
+}
+
+void BlockRefinement::LandBlock(WindowMap* map) {
+  Stopwatch watch;
+  const std::unique_ptr<Block> block = std::move(started_);
+  const BatchRefineSummary summary = block->summary.get();
+  const WindowProblem& problem = block->problem;
+  const int end = block->end;
   // Not usable: the problem is as it was, at the start values, which are then kept.
   refined_T_w_c_.resize(static_cast<size_t>(end));
   for (const WindowKeyframe& kf : problem.keyframes) {
@@ -69,8 +117,8 @@ void BlockRefinement::RefineBlock(const StereoCamera& camera, int end, bool last
   }
   refined_points_.clear();
   for (const WindowLandmark& l : problem.landmarks) refined_points_.emplace(l.id, l.p_w);
-  correction_ = refined_T_w_c_.back() * map->keyframe(end - 1).T_w_c.inverse();
-  finalized_ = last ? end : end - overlap_;
+  correction_ = refined_T_w_c_.back() * block->map_T_w_last.inverse();
+  finalized_ = block->last ? end : end - overlap_;
   map->DropArchivedBefore(std::max(0, finalized_ - overlap_));
 
   ++stats_.blocks;
@@ -81,7 +129,8 @@ void BlockRefinement::RefineBlock(const StereoCamera& camera, int end, bool last
   stats_.final_cost += summary.final_cost;
   stats_.iterations += summary.iterations;
   stats_.unconverged_blocks += summary.usable && !summary.converged ? 1 : 0;
-  stats_.seconds += watch.ElapsedMs() / 1000.0;
+  // Building, solving (wherever it ran) and taking the result.
+  stats_.seconds += block->build_s + summary.solve_time_s + watch.ElapsedMs() / 1000.0;
 }
 
 }  // namespace stereovo

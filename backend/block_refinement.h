@@ -1,6 +1,8 @@
 #pragma once
 
+#include <future>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,9 +39,14 @@ struct BlockRefinementStats {
 // The map's poses are not touched until Finish(): tracking sees the same map as without the
 // refinement, and the result depends only on the map's content, so it is as deterministic as
 // the run. With block_keyframes = 0 there is one block, over the whole run, at Finish().
+//
+// With `background`, a block is solved on a thread of its own (at a lower priority, named
+// block-refine) while the run goes on; it lands when the next block is due or at Finish(). The
+// next block is built only after it landed, so the result is the same as without.
 class BlockRefinement {
  public:
-  explicit BlockRefinement(const BatchRefinerOptions& options);  // validates
+  BlockRefinement(const BatchRefinerOptions& options, bool background);  // validates
+  ~BlockRefinement();
 
   // Refines every block whose keyframes have all left the window; drops from the map's archive
   // what no later block needs. Call after each new keyframe.
@@ -51,12 +58,17 @@ class BlockRefinement {
   const BlockRefinementStats& stats() const { return stats_; }
 
  private:
-  // Refines free keyframes [finalized_, end); `last`: all of them become final.
-  void RefineBlock(const StereoCamera& camera, int end, bool last, WindowMap* map);
+  struct Block;
+  // Starts refining free keyframes [finalized_, end); `last`: all of them become final.
+  void StartBlock(const StereoCamera& camera, int end, bool last, const WindowMap& map);
+  // Waits for the started block and takes its result.
+  void LandBlock(WindowMap* map);
   // Where keyframe k starts in a block (its pose in the map is `map_T_w_c`).
   Pose StartPose(int k, const Pose& map_T_w_c) const;
 
   BatchRefiner refiner_;
+  bool background_;
+  std::unique_ptr<Block> started_;  // the block being solved, if any
   int block_keyframes_;
   int overlap_;
   int finalized_ = 0;                   // keyframes [0, finalized_) are final

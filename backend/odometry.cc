@@ -57,7 +57,9 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
                     &options_.batch.alignment_min_disparity_px}) {
     *d = std::max(*d, trusted_disparity);
   }
-  if (ba() && options_.refine) refinement_ = std::make_unique<BlockRefinement>(options_.batch);
+  if (ba() && options_.refine) {
+    refinement_ = std::make_unique<BlockRefinement>(options_.batch, options_.frontend.threads > 1);
+  }
 }
 
 Odometry::~Odometry() = default;

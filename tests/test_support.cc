@@ -86,4 +86,14 @@ std::vector<std::string> JsonKeys(const nlohmann::ordered_json& object) {
   return keys;
 }
 
+std::vector<Pose> StraightDrive(int frames, double scale) {
+  std::vector<Pose> poses;
+  for (int i = 0; i < frames; ++i) {
+    Pose T = Pose::Identity();
+    T.translation() = Eigen::Vector3d(0.0, 0.0, scale * i);
+    poses.push_back(T);
+  }
+  return poses;
+}
+
 }  // namespace stereovo::test

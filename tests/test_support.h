@@ -5,7 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/geometry/se3.h"
+
 namespace stereovo::test {
+
+// A straight drive of `frames` poses along z, `scale` metres apart.
+std::vector<Pose> StraightDrive(int frames, double scale);
 
 // Absolute path of the project's source tree and of the built stereovo binary.
 std::string SourceDir();
@@ -45,15 +50,15 @@ std::vector<std::string> JsonKeys(const nlohmann::ordered_json& object);
 }  // namespace stereovo::test
 
 // Skips (or, under CI=true, fails) the current test when shared data is missing.
-#define STEREOVO_REQUIRE_SHARED_DATA(path)                                             \
-  do {                                                                                 \
-    if (!::stereovo::test::SharedDataAvailable(path)) {                                \
-      if (::stereovo::test::InCi()) {                                                  \
-        FAIL() << "shared data missing under CI=true: " << (path);                     \
-      } else {                                                                         \
-        GTEST_SKIP() << "shared data not found, test skipped: " << (path);             \
-      }                                                                                \
-    }                                                                                  \
+#define STEREOVO_REQUIRE_SHARED_DATA(path)                                 \
+  do {                                                                     \
+    if (!::stereovo::test::SharedDataAvailable(path)) {                    \
+      if (::stereovo::test::InCi()) {                                      \
+        FAIL() << "shared data missing under CI=true: " << (path);         \
+      } else {                                                             \
+        GTEST_SKIP() << "shared data not found, test skipped: " << (path); \
+      }                                                                    \
+    }                                                                      \
   } while (0)
 
 namespace stereovo::test {

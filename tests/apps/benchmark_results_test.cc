@@ -17,17 +17,6 @@ namespace {
 
 using nlohmann::ordered_json;
 
-// A straight drive of `frames` poses, 1 m apart, and a copy stretched by `scale`.
-std::vector<Pose> Straight(int frames, double scale) {
-  std::vector<Pose> poses;
-  for (int i = 0; i < frames; ++i) {
-    Pose T = Pose::Identity();
-    T.translation() = Eigen::Vector3d(0.0, 0.0, scale * i);
-    poses.push_back(T);
-  }
-  return poses;
-}
-
 void Write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
@@ -36,8 +25,8 @@ class BenchmarkResultsTest : public ::testing::Test {
  protected:
   BenchmarkResultsTest() {
     options_.kitti.lengths_m = {10, 20};
-    a_ = EvaluateTrajectory(Straight(60, 1.0), Straight(60, 1.013), options_);
-    b_ = EvaluateTrajectory(Straight(40, 1.0), Straight(40, 0.991), options_);
+    a_ = EvaluateTrajectory(test::StraightDrive(60, 1.0), test::StraightDrive(60, 1.013), options_);
+    b_ = EvaluateTrajectory(test::StraightDrive(40, 1.0), test::StraightDrive(40, 0.991), options_);
   }
   // Writes the result of `sequence` and reads it back.
   SequenceResult RoundTrip(const std::string& sequence, int status, bool gt,

@@ -54,11 +54,11 @@ struct Result {
   BlockRefinementStats stats;
 };
 
-Result Replay(const Drive& d, const BatchRefinerOptions& options) {
+Result Replay(const Drive& d, const BatchRefinerOptions& options, bool background = false) {
   WindowOptions window;
   window.size = 5;
   WindowMap map(window, true, [](int) { return 1.0; });
-  BlockRefinement refinement(options);
+  BlockRefinement refinement(options, background);
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, 0.4);
   std::map<int, int> landmark_of;  // true point -> landmark id
@@ -134,7 +134,8 @@ TEST(BlockRefinement, BlocksRefineAsWellAsOneProblemInBoundedMemory) {
   // The archive holds at most a block, its overlap and what is waiting, not the whole drive.
   EXPECT_LT(blocked.max_archived, one.max_archived / 2);
 
-  const Result again = Replay(drive, blocks);  // deterministic, bit for bit
+  // Deterministic, bit for bit, also with the blocks solved on a thread of their own.
+  const Result again = Replay(drive, blocks, true);
   for (size_t k = 0; k < again.T_w_c.size(); ++k) {
     EXPECT_TRUE(again.T_w_c[k].matrix() == blocked.T_w_c[k].matrix()) << "keyframe " << k;
   }

@@ -26,12 +26,8 @@ class BenchmarkCommandTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_dir_ = new test::TempDir();
-    const std::string shared = test::SharedDataDir() + "/kitti";
-    if (!fs::is_regular_file(shared + "/poses/06.txt")) return;  // SetUp skips or fails
-    fs::create_directories(*root_dir_ / "sequences");
-    fs::create_directories(*root_dir_ / "poses");
-    fs::create_directory_symlink(shared + "/sequences/06", *root_dir_ / "sequences/06");
-    fs::create_symlink(shared + "/poses/06.txt", *root_dir_ / "poses/06.txt");
+    test::LinkClipIntoDatasetRoot(root_dir_->path());
+    if (!fs::is_directory(*root_dir_ / "sequences/06")) return;  // SetUp skips or fails
     SyntheticSequenceOptions synth;
     synth.frames = 40;
     synth.world.seed = 2;

@@ -25,12 +25,7 @@ class BenchmarkShardTest : public ::testing::Test {
   // ROOT/sequences/06 and ROOT/poses/06.txt link to the shared clip (51 frames).
   static void SetUpTestSuite() {
     root_dir_ = new test::TempDir();
-    const std::string shared = test::SharedDataDir() + "/kitti";
-    if (!fs::is_regular_file(shared + "/poses/06.txt")) return;  // SetUp skips or fails
-    fs::create_directories(*root_dir_ / "sequences");
-    fs::create_directories(*root_dir_ / "poses");
-    fs::create_directory_symlink(shared + "/sequences/06", *root_dir_ / "sequences/06");
-    fs::create_symlink(shared + "/poses/06.txt", *root_dir_ / "poses/06.txt");
+    test::LinkClipIntoDatasetRoot(root_dir_->path());
   }
   // Adds 91 (36 frames) and 92 (30 frames), synthetic drives with their ground truth, at half
   // the KITTI image size to keep the test quick.

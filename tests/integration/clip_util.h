@@ -18,6 +18,19 @@ namespace stereovo::test {
 
 inline std::string ClipDir() { return SharedDataDir() + "/kitti/sequences/06"; }
 
+// Makes `root` a KITTI dataset root holding the shared clip as sequence 06: sequences/06 and
+// poses/06.txt are links to the shared data. Does nothing (the test's SetUp then skips or
+// fails) when the shared data is missing.
+inline void LinkClipIntoDatasetRoot(const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  const std::string shared = SharedDataDir() + "/kitti";
+  if (!fs::is_regular_file(shared + "/poses/06.txt")) return;
+  fs::create_directories(root / "sequences");
+  fs::create_directories(root / "poses");
+  fs::create_directory_symlink(shared + "/sequences/06", root / "sequences/06");
+  fs::create_symlink(shared + "/poses/06.txt", root / "poses/06.txt");
+}
+
 inline std::string FrameName(int i) {
   char buf[16];
   std::snprintf(buf, sizeof(buf), "%06d.png", i);

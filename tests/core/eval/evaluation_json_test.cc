@@ -22,22 +22,11 @@ using nlohmann::ordered_json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A straight drive of `frames` poses, 1 m apart, and a copy stretched by `scale`.
-std::vector<Pose> Straight(int frames, double scale) {
-  std::vector<Pose> poses;
-  for (int i = 0; i < frames; ++i) {
-    Pose T = Pose::Identity();
-    T.translation() = Eigen::Vector3d(0.0, 0.0, scale * i);
-    poses.push_back(T);
-  }
-  return poses;
-}
-
 TEST(EvaluationJson, KeysInDocumentedOrderWithTheMetrics) {
   EvaluationOptions options;
   options.kitti.lengths_m = {10, 20};
   const TrajectoryEvaluation ev =
-      EvaluateTrajectory(Straight(60, 1.0), Straight(60, 1.01), options);
+      EvaluateTrajectory(test::StraightDrive(60, 1.0), test::StraightDrive(60, 1.01), options);
   ASSERT_GT(ev.kitti.segment_count(), 0);
   ordered_json j = EvaluationToJson(ev);
   EXPECT_EQ(test::JsonKeys(j),
@@ -65,7 +54,8 @@ TEST(EvaluationJson, KeysInDocumentedOrderWithTheMetrics) {
 TEST(EvaluationJson, UndefinedMetricsAreNullInTheText) {
   EvaluationOptions options;
   options.kitti.lengths_m = {100};  // longer than the 19 m drive: no segments
-  const TrajectoryEvaluation ev = EvaluateTrajectory(Straight(20, 1.0), Straight(20, 1.0), options);
+  const TrajectoryEvaluation ev =
+      EvaluateTrajectory(test::StraightDrive(20, 1.0), test::StraightDrive(20, 1.0), options);
   ASSERT_EQ(ev.kitti.segment_count(), 0);
   ordered_json back = ordered_json::parse(JsonReportText(EvaluationToJson(ev)));
   EXPECT_EQ(back["segments"], 0);
@@ -79,7 +69,7 @@ TEST(KittiSegmentsJson, RoundTripIsBitIdenticalAndNullIsNaN) {
   EvaluationOptions options;
   options.kitti.lengths_m = {10, 20};
   const TrajectoryEvaluation ev =
-      EvaluateTrajectory(Straight(60, 1.0), Straight(60, 1.0137), options);
+      EvaluateTrajectory(test::StraightDrive(60, 1.0), test::StraightDrive(60, 1.0137), options);
   std::vector<KittiSegmentError> segments = ev.kitti.segments;
   ASSERT_GT(segments.size(), 3u);
   // Values whose shortest decimal form is long, tiny or huge, and the non-finite ones.
