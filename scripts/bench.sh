@@ -5,9 +5,9 @@
 #     --quick      1 run, the 51-frame KITTI clip only (no synthetic sequence)
 #     --no-micro   skip the Google Benchmark micro-benchmarks
 # Builds Release (scripts/build.sh), renders a 500-frame synthetic sequence once into
-# bench_output/synth (reused when it is complete), runs `stereovo run` in pnp and ba modes on the
-# shared clip ../shared/data/kitti/sequences/06 and on the synthetic sequence, each run under
-# /usr/bin/time -v (peak RSS) with --report (per-stage times), and prints a table. Then runs
+# bench_output/synth (reused when it is complete), runs `stereovo run` in pnp, ba and ba --refine
+# modes on the shared clip ../shared/data/kitti/sequences/06 and on the synthetic sequence, each
+# run under /usr/bin/time -v (peak RSS) with --report (per-stage times), and prints a table. Runs
 # build/bin/stereovo_bench. Raw outputs stay in bench_output/. Timings are wall times: on a
 # shared machine they depend on what else runs.
 set -euo pipefail
@@ -67,13 +67,16 @@ fi
 
 # Runs. Each leaves NAME_MODE_I.json (report), .time (/usr/bin/time -v) and .txt (trajectory).
 rm -f "$out"/runs/*
+# ba_refine: ba with the batch refinement (its peak RSS is the refinement's memory).
 for d in "${!data_names[@]}"; do
-  for mode in pnp ba; do
+  for mode in pnp ba ba_refine; do
+    args=(--mode "${mode%_refine}")
+    [[ $mode == ba_refine ]] && args+=(--refine)
     for ((i = 1; i <= runs; i++)); do
       tag=${data_names[$d]}_${mode}_$i
       echo "bench: $tag" >&2
       /usr/bin/time -v -o "$out/runs/$tag.time" \
-        "$bin" run --sequence "${data_dirs[$d]}" --mode $mode --quiet \
+        "$bin" run --sequence "${data_dirs[$d]}" "${args[@]}" --quiet \
         --output "$out/runs/$tag.txt" --report "$out/runs/$tag.json"
     done
   done
@@ -101,7 +104,7 @@ header = ["data", "mode", "runs", "frames", "fps", "fps min", "fps max", "report
 header += [s + " ms" for s in stages] + ["peak RSS MB"]
 rows = []
 for name in names:
-    for mode in ["pnp", "ba"]:
+    for mode in ["pnp", "ba", "ba_refine"]:
         fps, report_fps, rss, frames = [], [], [], None
         med = {s: [] for s in stages}
         p95 = {s: [] for s in stages}
