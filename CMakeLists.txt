@@ -30,14 +30,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # small PGM/PPM reader, which keeps opencv_imgcodecs and the many libraries it loads out of the
 # process start-up. Only the tests and benchmarks link it, to check the project's decoding
 # against it.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d video)
 # flann comes in as a dependency of features2d.
-set(STEREOVO_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
+set(STEREOVO_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_video)
 find_package(Ceres 2.0 REQUIRED)
 find_package(Threads REQUIRED)
 # Report files (run --report, eval --json, ...) are written with nlohmann's JSON library; it is
 # header-only and in core/eval's public headers, so the installed package asks for it too.
 find_package(nlohmann_json 3 REQUIRED)
+# Kalibr's camchain.yaml is plain YAML with block sequences that cv::FileStorage's parser
+# rejects; yaml-cpp reads it (core/io/rig_layout.cc, a private dependency of core/io).
+find_package(yaml-cpp 0.6 REQUIRED)
 # The command line's flags are parsed by CLI11 (header-only; only apps/main.cc includes it).
 find_package(CLI11 2 REQUIRED)
 include(cmake/stereovoImageCodecs.cmake)
@@ -75,7 +78,7 @@ target_link_libraries(stereovo_geometry PUBLIC stereovo_util Eigen3::Eigen)
 
 stereovo_library(stereovo_io core/io)
 target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS}
-                      PRIVATE PNG::PNG PkgConfig::STEREOVO_TURBOJPEG)
+                      PRIVATE PNG::PNG PkgConfig::STEREOVO_TURBOJPEG yaml-cpp)
 target_include_directories(stereovo_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 stereovo_library(stereovo_eval core/eval)

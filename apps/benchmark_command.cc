@@ -19,7 +19,7 @@
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
-#include "core/io/kitti_sequence.h"
+#include "core/io/kitti_layout.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
@@ -270,7 +270,7 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
   if (shard.count > 1) {
     std::vector<size_t> frames;
     for (const std::string& n : names) {
-      frames.push_back(KittiSequence::Open((fs::path(root) / "sequences" / n).string()).size());
+      frames.push_back(OpenKittiSequence((fs::path(root) / "sequences" / n).string()).size());
     }
     ran = PlanShards(names, frames, shard.count)[shard.index - 1];
   }

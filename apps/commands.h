@@ -14,6 +14,9 @@ namespace stereovo {
 
 struct RunArgs {
   std::string sequence_dir;
+  std::string layout = "auto";  // auto, kitti, euroc or rig (core/io/sequence_layout.h)
+  std::string rig_path;         // Kalibr camchain.yaml of a rig; empty: DIR/camchain.yaml
+  std::string frame = "camera";  // camera: the left camera's poses | body: the body frame's
   std::string output;
   std::string config_path;          // empty: the defaults
   std::optional<std::string> mode;  // pnp or ba; default from the config

@@ -5,6 +5,7 @@
 
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "core/io/kitti_layout.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
@@ -30,7 +31,7 @@ int CompareCommand(const CompareArgs& args) {
   EvaluationOptions eval_options;
   if (!args.lengths_m.empty()) eval_options.kitti.lengths_m = args.lengths_m;
   eval_options.Validate();
-  const KittiSequence seq = KittiSequence::Open(args.sequence_dir);
+  const StereoSequence seq = OpenKittiSequence(args.sequence_dir);
   RunSettings settings;
   settings.first = args.first;
   settings.last = args.last.value_or(static_cast<int>(seq.size()) - 1);

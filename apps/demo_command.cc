@@ -5,6 +5,7 @@
 
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "core/io/kitti_layout.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
@@ -35,7 +36,7 @@ int DemoCommand(const DemoArgs& args) {
   std::fflush(stdout);
   const SyntheticSequenceInfo info = WriteSyntheticSequence(out_dir + "/synthetic", synth);
   std::printf("rendered in %.1f s -> %s\n", info.render_seconds, info.sequence_dir.c_str());
-  const KittiSequence seq = KittiSequence::Open(info.sequence_dir);
+  const StereoSequence seq = OpenKittiSequence(info.sequence_dir);
   const std::vector<Pose> gt = ReadKittiPoses(info.poses_path);
 
   InstallStopSignals();

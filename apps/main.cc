@@ -14,6 +14,7 @@
 
 #include "apps/commands.h"
 #include "backend/odometry_options.h"
+#include "core/io/sequence_layout.h"
 #include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
@@ -84,10 +85,27 @@ struct Subcommand {
 };
 
 Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
-  CLI::App* c = stereovo->add_subcommand("run", "run the odometry on a KITTI-layout sequence");
+  CLI::App* c = stereovo->add_subcommand("run", "run the odometry on a stereo sequence");
+  c->footer(
+      "Reads the KITTI odometry layout (image_0/, image_1/, calib.txt, times.txt; rectified),\n"
+      "the EuRoC/ASL layout (mav0/cam0, mav0/cam1: data.csv, data/, sensor.yaml) or a rig's\n"
+      "left/ and right/ folders with a Kalibr camchain (--rig); raw cameras are undistorted and\n"
+      "rectified on load (cv::stereoRectify). The poses written are of the left camera in its own\n"
+      "raw (unrectified) frame, relative to the first frame; --frame body writes the body frame's\n"
+      "(EuRoC's T_BS, a camchain's T_cam_imu) to compare with EuRoC's ground truth. TUM output\n"
+      "carries the dataset's timestamps (EuRoC's nanoseconds as seconds with 9 decimals).");
   AddText(c, "--sequence", &a->sequence_dir,
-          "KITTI odometry sequence folder (image_0/, image_1/, calib.txt)", "DIR")
+          "sequence folder: KITTI (image_0/, image_1/, calib.txt), EuRoC (mav0/) or a rig "
+          "(left/, right/)",
+          "DIR")
       ->required();
+  AddChoice(c, "--layout", &a->layout, AllNames<SequenceLayout>(),
+            "folder layout (default auto: detected from the folder)");
+  AddText(c, "--rig", &a->rig_path,
+          "Kalibr camchain of a rig (cam0, cam1, T_cn_cnm1; default DIR/camchain.yaml)",
+          "camchain.yaml");
+  AddChoice(c, "--frame", &a->frame, {"camera", "body"},
+            "poses of the left camera (default) or of the body frame");
   AddText(c, "--output", &a->output, "trajectory, one pose per input frame, the first the identity")
       ->required();
   AddText(c, "--config", &a->config_path,

@@ -9,6 +9,7 @@
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
+#include "core/io/sequence_layout.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -46,15 +47,23 @@ int RunCommand(const RunArgs& args) {
   if (!args.lengths_m.empty()) eval_options.kitti.lengths_m = args.lengths_m;
   eval_options.Validate();
 
-  const KittiSequence seq = KittiSequence::Open(sequence_dir);
+  SequenceLayout layout = SequenceLayout::kAuto;
+  if (!FromName(args.layout, &layout)) throw InputError("--layout: unknown '" + args.layout + "'");
+  const StereoSequence seq = OpenSequence(sequence_dir, layout, args.rig_path);
   if (!seq.has_times_file() && !quiet) {
     std::fprintf(stderr, "warning: %s/times.txt is missing; assuming 0.1 s between frames\n",
                  sequence_dir.c_str());
+  }
+  const bool body_frame = args.frame == "body";
+  if (body_frame && !seq.T_body_cam0()) {
+    throw InputError("--frame body: " + sequence_dir +
+                     " has no body frame (EuRoC's T_BS, or a camchain's T_cam_imu)");
   }
   RunSettings settings;
   settings.first = args.first;
   settings.last = args.last.value_or(static_cast<int>(seq.size()) - 1);
   settings.progress = !quiet;
+  settings.body_frame = body_frame;
   const int n = static_cast<int>(seq.size());
   if (settings.first < 0 || settings.first >= n) {
     throw InputError("--first must be in [0, " + std::to_string(n - 1) + "]");
@@ -78,6 +87,9 @@ int RunCommand(const RunArgs& args) {
 
   nlohmann::ordered_json report;
   report["sequence"] = sequence_dir;
+  report["layout"] = seq.layout();
+  report["frame"] = body_frame ? "body" : "camera";
+  report["rectification"] = RectificationToJson(seq, run);
   report["output"] = output;
   report["mode"] = ToName(options.mode);
   report["refine"] = options.refine;

@@ -24,7 +24,7 @@ void InstallStopSignals() {
   std::signal(SIGTERM, OnStopSignal);
 }
 
-RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& options,
+RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& options,
                       const RunSettings& settings) {
   const int last = settings.last < 0 ? static_cast<int>(sequence.size()) - 1 : settings.last;
   const int total = last - settings.first + 1;
@@ -40,16 +40,24 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   struct Prepared {
     double timestamp = 0.0;
     StereoFeatures features;  // the images are not needed after extraction
+    std::vector<RowOffset> row_offsets;
     StageTimes times;
   };
+  // The rectification check (row offsets of stereo matches) on at most kRowOffsetFrames frames
+  // spread over the run.
+  constexpr int kRowOffsetFrames = 500;
+  const int row_offset_every = std::max(1, total / kRowOffsetFrames);
   const Frontend& frontend = odometry.frontend();
   OrderedPrefetcher<Prepared> frames(
       settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, kPrefetchWorkers,
       [&](int index) {
-        const StereoFrame frame = sequence.Read(static_cast<size_t>(index));
         Prepared p;
+        const StereoFrame frame = sequence.Read(static_cast<size_t>(index), &p.times);
         p.timestamp = frame.timestamp;
         p.features = frontend.Extract(frame, &p.times);
+        if ((index - settings.first) % row_offset_every == 0) {
+          p.row_offsets = MeasureRowOffsets(frame.left, frame.right, p.features);
+        }
         return p;
       },
       "extract-frames");
@@ -72,6 +80,9 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
     odometry.ProcessFeatures(prepared.features, &result.times);
     result.times.Add("frame", step.ElapsedMs() + result.times.samples().at("decode").back());
     result.trajectory.timestamps.push_back(prepared.timestamp);
+    if ((result.frames % row_offset_every) == 0) ++result.row_offset_frames;
+    result.row_offsets.insert(result.row_offsets.end(), prepared.row_offsets.begin(),
+                              prepared.row_offsets.end());
     ++result.frames;
     if (settings.progress) {
       const double fps = result.frames / std::max(1e-9, wall.ElapsedMs() / 1000.0);
@@ -102,6 +113,10 @@ RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& opti
   odometry.Finish();
   if (odometry.num_frames() > 0) result.times.Add("finish", finish.ElapsedMs());
   result.trajectory.poses = odometry.Poses();
+  // The odometry tracks the rectified left camera; the files hold the raw one's (or the body's).
+  if (sequence.rectified_on_load() || settings.body_frame) {
+    for (Pose& p : result.trajectory.poses) p = sequence.OutputPose(p, settings.body_frame);
+  }
   result.seconds = wall.ElapsedMs() / 1000.0;
   result.keyframes = odometry.num_keyframes();
   result.lost_frames = odometry.lost_frames();
@@ -145,7 +160,7 @@ std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int l
 
 nlohmann::ordered_json StageTimesToJson(const StageTimes& times) {
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
-  for (const char* stage : {"decode", "detect", "stereo", "associate", "pose", "backend",
+  for (const char* stage : {"decode", "rectify", "detect", "stereo", "associate", "pose", "backend",
                             "backend_wait", "frame", "finish"}) {
     if (!times.samples().count(stage)) continue;
     stages[stage] = {{"median_ms", times.Percentile(stage, 50)},
@@ -153,6 +168,32 @@ nlohmann::ordered_json StageTimesToJson(const StageTimes& times) {
                      {"samples", times.samples().at(stage).size()}};
   }
   return stages;
+}
+
+nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const RunResult& run) {
+  const StereoCamera& c = sequence.camera();
+  nlohmann::ordered_json out = {{"rectified_on_load", sequence.rectified_on_load()},
+                                {"focal_px", c.fx},
+                                {"fy_px", c.fy},
+                                {"cx_px", c.cx},
+                                {"cy_px", c.cy},
+                                {"baseline_m", c.baseline},
+                                {"width", c.width},
+                                {"height", c.height}};
+  if (sequence.rectified_on_load()) {
+    out["raw_to_rectified_deg"] =
+        RotationAngle(sequence.T_cam0_rect().linear()) * 180.0 / 3.14159265358979323846;
+  }
+  const RowOffsetStats rows =
+      SummarizeRowOffsets(run.row_offsets, run.row_offset_frames, c.cx, c.cy);
+  out["row_offset"] = {{"frames", rows.frames},
+                       {"samples", rows.samples},
+                       {"median_px", rows.median_px},
+                       {"median_abs_px", rows.median_abs_px},
+                       {"mad_px", rows.mad_px},
+                       {"slope_u_per_100px", rows.slope_u_per_100px},
+                       {"slope_v_per_100px", rows.slope_v_per_100px}};
+  return out;
 }
 
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {

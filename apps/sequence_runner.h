@@ -8,9 +8,10 @@
 
 #include "backend/odometry.h"
 #include "core/eval/ground_truth_check.h"
-#include "core/io/kitti_sequence.h"
+#include "core/io/stereo_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/stage_timer.h"
+#include "frontend/row_offset.h"
 
 namespace stereovo {
 
@@ -19,6 +20,8 @@ struct RunSettings {
   int last = -1;  // inclusive; -1: the last frame
   bool progress = true;
   std::string label;  // shown in progress lines
+  // Poses of the body frame (StereoSequence::T_body_cam0) instead of the left camera's.
+  bool body_frame = false;
 };
 
 struct RunResult {
@@ -29,15 +32,18 @@ struct RunResult {
   int keyframes = 0;
   int lost_frames = 0;
   BackendStats backend;
-  int interrupted_by = 0;       // signal number, 0 when the run completed
-  std::string failure;          // InputError met while reading a frame (empty: none)
+  int interrupted_by = 0;  // signal number, 0 when the run completed
+  std::string failure;     // InputError met while reading a frame (empty: none)
+  // Vertical offsets of stereo matches (the rectification check), from row_offset_frames frames.
+  std::vector<RowOffset> row_offsets;
+  int row_offset_frames = 0;
   double fps() const { return frames / std::max(1e-9, seconds); }
 };
 
 // Runs the odometry over frames [first, last] of the sequence, one at a time. Stops early on
 // SIGINT/SIGTERM (see InstallStopSignals) or when a frame cannot be read; what was processed up
 // to then is in the result.
-RunResult RunOdometry(const KittiSequence& sequence, const OdometryOptions& options,
+RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& options,
                       const RunSettings& settings);
 
 // Ground truth for frames [first, last] of a pose file, re-expressed relative to frame `first`
@@ -54,6 +60,11 @@ void InstallStopSignals();
 
 // Median and 95th percentile time per stage, and the frame totals, as JSON.
 nlohmann::ordered_json StageTimesToJson(const StageTimes& times);
+
+// The camera the odometry ran with: rectified focal length, principal point and baseline, and
+// for a raw rig rectified on load the rotation between the raw and rectified left camera.
+// Also the row offsets of the stereo matches (frontend/row_offset.h) the run measured.
+nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const RunResult& run);
 
 // Window solve counts and the offline refinement's cost before/after and time, as JSON.
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats);

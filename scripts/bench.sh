@@ -6,7 +6,8 @@
 #     --no-micro   skip the Google Benchmark micro-benchmarks
 # Builds Release (scripts/build.sh), renders a 500-frame synthetic sequence once into
 # bench_output/synth (reused when it is complete), runs `stereovo run` in pnp, ba and ba --refine
-# modes on the shared clip ../shared/data/kitti/sequences/06 and on the synthetic sequence, each
+# modes on the shared clips ../shared/data/kitti/sequences/06 and euroc/V1_01_micro (raw cameras,
+# rectified on load) and on the synthetic sequence, each
 # run under /usr/bin/time -v (peak RSS) with --report (per-stage times), and prints a table. Runs
 # build/bin/stereovo_bench. Raw outputs stay in bench_output/. Timings are wall times: on a
 # shared machine they depend on what else runs.
@@ -33,6 +34,7 @@ synth_frames=500
 build_dir=${BUILD_DIR:-$root/build}
 out=$root/bench_output
 clip=$root/../shared/data/kitti/sequences/06
+euroc=$root/../shared/data/euroc/V1_01_micro
 
 "$root/scripts/setup.sh" --bench
 BUILD_TYPE=Release JOBS=${JOBS:-2} "$root/scripts/build.sh"
@@ -46,6 +48,12 @@ if [[ -f "$clip/calib.txt" ]]; then
   data_names+=(kitti06); data_dirs+=("$(cd "$clip" && pwd)")
 else
   echo "bench: shared clip not found ($clip), skipped" >&2
+fi
+# The EuRoC clip: raw 752x480 cameras, rectified on load (its "rectify" column is the remap).
+if [[ -f "$euroc/mav0/cam0/data.csv" ]]; then
+  data_names+=(euroc_v101); data_dirs+=("$(cd "$euroc" && pwd)")
+else
+  echo "bench: shared EuRoC clip not found ($euroc), skipped" >&2
 fi
 if [[ $quick -eq 0 ]]; then
   synth_dir=$out/synth/sequences/00
@@ -87,7 +95,7 @@ import json, os, re, statistics, sys
 
 runs_dir, runs = sys.argv[1], int(sys.argv[2])
 names = sys.argv[3:]
-stages = ["decode", "detect", "stereo", "associate", "pose", "backend", "frame"]
+stages = ["decode", "rectify", "detect", "stereo", "associate", "pose", "backend", "frame"]
 
 def elapsed_seconds(text):
     m = re.search(r"Elapsed \(wall clock\) time.*: (?:(\d+):)?(\d+):(\d+(?:\.\d+)?)", text)

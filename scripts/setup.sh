@@ -7,7 +7,7 @@ packages=(cmake g++ make libceres-dev libeigen3-dev libopencv-dev libsuitesparse
           libpng-dev pkg-config libturbojpeg0-dev
           libgoogle-glog-dev libgflags-dev libgtest-dev libbenchmark-dev
           zlib1g-dev
-          nlohmann-json3-dev
+          nlohmann-json3-dev libyaml-cpp-dev
           libcli11-dev)
 if [[ "${1:-}" == "--sanitize" || "${1:-}" == "--fuzz" ]]; then
   packages+=(clang libclang-rt-14-dev)

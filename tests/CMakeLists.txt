@@ -8,8 +8,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
 find_package(ZLIB REQUIRED)
 
 # One test executable per area; each file below the folder is one component's tests, in
-# sub-folders that mirror the sources (tests/core/io/kitti_sequence_test.cc tests
-# core/io/kitti_sequence.cc).
+# sub-folders that mirror the sources (tests/core/io/kitti_layout_test.cc tests
+# core/io/kitti_layout.cc).
 function(stereovo_test_suite name folder)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
   if(NOT srcs)

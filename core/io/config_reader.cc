@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/io/yaml_file.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -26,28 +27,9 @@ ConfigReader ConfigReader::FromFile(const std::string& path) {
   ConfigReader reader;
   reader.path_ = path;
   reader.storage_ = std::make_unique<cv::FileStorage>();
-  // cv::FileStorage insists on the "%YAML:1.0" directive; plain YAML files get it prepended.
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (!in.good() && !in.eof()) ThrowInputError(path, 0, "cannot read configuration file");
-  std::string text = buffer.str();
-  if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
-  if (text.find_first_not_of(" \t\r\n", text.find('\n')) == std::string::npos) {
+  if (!OpenYamlFile(path, reader.storage_.get())) {
     reader.storage_.reset();  // only the directive: an empty configuration
     return reader;
-  }
-  try {
-    if (!reader.storage_->open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |
-                                         cv::FileStorage::FORMAT_YAML)) {
-      ThrowInputError(path, 0, "cannot read configuration file");
-    }
-  } catch (const cv::Exception& e) {
-    ThrowInputError(path, 0, "not valid YAML: " + e.err);
-  } catch (const std::exception& e) {
-    // The parser also lets other exceptions through, e.g. std::length_error for an empty key
-    // ("  : value"), found by tests/fuzz/config_fuzzer.
-    ThrowInputError(path, 0, std::string("not valid YAML (") + e.what() + ")");
   }
   const cv::FileNode root = reader.storage_->root();
   if (!root.empty() && !root.isMap() && !root.isNone()) {
@@ -75,7 +57,8 @@ bool ConfigReader::Find(const std::string& key, std::string* text, bool* is_numb
   if (node.isMap() || node.isSeq()) Fail(key, "expected a single value, found a list or map");
   if (node.isInt() || node.isReal()) {
     *is_number = true;
-    *number = node.isInt() ? static_cast<double>(static_cast<int>(node)) : static_cast<double>(node);
+    *number =
+        node.isInt() ? static_cast<double>(static_cast<int>(node)) : static_cast<double>(node);
     std::ostringstream s;
     s << *number;
     *text = s.str();
@@ -83,7 +66,8 @@ bool ConfigReader::Find(const std::string& key, std::string* text, bool* is_numb
     *is_number = false;
     // cv::FileStorage keeps a trailing "# comment" in plain scalars; YAML says it is a comment.
     std::string value = static_cast<std::string>(node);
-    for (size_t hash = value.find('#'); hash != std::string::npos; hash = value.find('#', hash + 1)) {
+    for (size_t hash = value.find('#'); hash != std::string::npos;
+         hash = value.find('#', hash + 1)) {
       if (hash > 0 && (value[hash - 1] == ' ' || value[hash - 1] == '\t')) {
         value.erase(hash);
         break;
@@ -100,7 +84,8 @@ void ConfigReader::Get(const std::string& key, int* value) {
   bool is_number = false;
   double number = 0.0;
   if (!Find(key, &text, &is_number, &number)) return;
-  if (!is_number || number != std::floor(number)) Fail(key, "expected an integer, got '" + text + "'");
+  if (!is_number || number != std::floor(number))
+    Fail(key, "expected an integer, got '" + text + "'");
   // Converting a double outside the int range is undefined behaviour: reject it first.
   if (!(number >= std::numeric_limits<int>::min() && number <= std::numeric_limits<int>::max())) {
     Fail(key, "integer out of range, got '" + text + "'");

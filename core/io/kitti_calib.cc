@@ -33,8 +33,9 @@ StereoCamera LoadKittiCalib(const std::string& path) {
       continue;  // other entries (Tr, R_rect, ...) are not used here
     }
     if (needed && values.size() != 12) {
-      ThrowInputError(path, line_no, label + " must have 12 numbers (a 3x4 matrix), found " +
-                                         std::to_string(values.size()));
+      ThrowInputError(
+          path, line_no,
+          label + " must have 12 numbers (a 3x4 matrix), found " + std::to_string(values.size()));
     }
     matrices[label] = values;
     line_of[label] = line_no;

@@ -22,9 +22,11 @@
 
 #include "backend/sliding_window_optimizer.h"
 #include "backend/synthetic_scene.h"
+#include "core/io/euroc_layout.h"
 #include "core/io/gray_image.h"
-#include "core/io/kitti_sequence.h"
+#include "core/io/kitti_layout.h"
 #include "core/io/png_image.h"
+#include "core/io/stereo_rectifier.h"
 #include "core/io/trajectory_io.h"
 #include "core/synth/options.h"
 #include "core/synth/renderer.h"
@@ -59,13 +61,13 @@ std::string ClipPoses() {
 
 // Frames 0 and 1 of the clip, decoded once, with frame 0's stereo features as the map.
 struct Clip {
-  std::optional<KittiSequence> seq;
+  std::optional<StereoSequence> seq;
   StereoFrame frame0, frame1;
   FrontendOptions options;  // the defaults (configs/kitti.yaml)
   StereoFeatures features0, features1;
-  std::vector<MapPoint> map;  // frame 0's stereo points; world = camera 0
+  std::vector<MapPoint> map;          // frame 0's stereo points; world = camera 0
   Pose gt_T_c1_w = Pose::Identity();  // ground-truth pose of frame 1 in the world of frame 0
-  std::string error;  // non-empty: the data is unusable
+  std::string error;                  // non-empty: the data is unusable
 };
 
 const Clip& GetClip() {
@@ -78,7 +80,7 @@ const Clip& GetClip() {
       return c;
     }
     try {
-      c.seq.emplace(KittiSequence::Open(dir));
+      c.seq.emplace(OpenKittiSequence(dir));
       c.frame0 = c.seq->Read(0);
       c.frame1 = c.seq->Read(1);
       const Frontend frontend(c.seq->camera(), c.options);
@@ -129,6 +131,38 @@ void BM_DecodePair(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DecodePair)->Unit(benchmark::kMillisecond);
+
+// The remap of a raw EuRoC pair (752x480, radtan lenses) into the rectified pair, as the
+// prefetch workers do it for every frame of a raw rig: one frame of the shared EuRoC clip.
+void BM_RectifyEurocPair(benchmark::State& state) {
+  const std::string dir = (std::filesystem::path(STEREOVO_SOURCE_DIR) / ".." / "shared" / "data" /
+                           "euroc" / "V1_01_micro")
+                              .lexically_normal()
+                              .string();
+  std::error_code ec;
+  if (!std::filesystem::exists(dir + "/mav0/cam0/data.csv", ec)) {
+    state.SkipWithError(("shared EuRoC clip not found (" + dir + "), benchmark skipped").c_str());
+    return;
+  }
+  const StereoSequence seq = OpenEurocSequence(dir);
+  Pose T_bs;
+  ReadEurocSensorYaml(dir + "/mav0/cam0/sensor.yaml", &T_bs);
+  StereoRig rig;
+  Pose T_b_c1;
+  rig.cam0 = ReadEurocSensorYaml(dir + "/mav0/cam0/sensor.yaml", &T_bs);
+  rig.cam1 = ReadEurocSensorYaml(dir + "/mav0/cam1/sensor.yaml", &T_b_c1);
+  rig.T_cam0_cam1 = T_bs.inverse() * T_b_c1;
+  const StereoRectifier rectifier(rig, dir);
+  const cv::Mat left = ReadGrayImage(seq.left_path(1));
+  const cv::Mat right = ReadGrayImage(seq.right_path(1));
+  cv::Mat l, r;
+  for (auto _ : state) {
+    rectifier.Rectify(left, right, &l, &r);
+    benchmark::DoNotOptimize(l.data);
+    benchmark::DoNotOptimize(r.data);
+  }
+}
+BENCHMARK(BM_RectifyEurocPair)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------- image codecs
 
@@ -245,7 +279,12 @@ void BM_ExtractPair(benchmark::State& state) {
   }
   state.counters["with_depth"] = with_depth;
 }
-BENCHMARK(BM_ExtractPair)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExtractPair)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // Stereo matching of frame 0 given its extracted (default fast_orb) features: sparse row search
 // with subpixel refinement, or a dense StereoBM / StereoSGBM disparity sampled at the keypoints.

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/io/kitti_sequence.h"
+#include "core/io/kitti_layout.h"
 #include "core/util/error.h"
 #include "fuzz_support.h"
 

@@ -320,6 +320,15 @@ TEST_F(BadInputTest, BadFrameRangeArguments) {
   ExpectRejected("--first 10", {"--first must be in [0, 9]"});
 }
 
+TEST_F(BadInputTest, LayoutArgumentsThatDoNotFitTheFolder) {
+  // A KITTI folder has no body frame and takes no camchain; a forced layout it does not have
+  // names what is missing.
+  ExpectRejected("--frame body", {"--frame body", "no body frame"});
+  ExpectRejected("--rig " + dir_ / "camchain.yaml", {"--rig", "kitti"});
+  ExpectRejected("--layout euroc", {seq_ + "/cam0/sensor.yaml", "missing"});
+  ExpectRejected("--layout rig", {seq_ + "/camchain.yaml", "missing"});
+}
+
 TEST_F(BadInputTest, OutputPathIsAFolder) {
   std::string out;
   const int status = test::RunShell(

@@ -70,11 +70,11 @@ TEST_F(KittiClipTest, RefinementKeepsAccuracyAndReportsCost) {
   // it). On exact synthetic drives leaving it out is the more accurate (README, "Measured").
   EXPECT_LE(refined.evaluation.ate.rmse_m, 0.06);
   nlohmann::ordered_json report = test::ReadJsonFile(dir / "r.json");
-  EXPECT_EQ(
-      test::JsonKeys(report),
-      (std::vector<std::string>{"sequence", "output", "mode", "refine", "config", "seed", "frames",
-                                "seconds", "fps", "keyframes", "lost_frames", "interrupted",
-                                "stages", "frame_ms", "peak_rss_mb", "backend"}));
+  EXPECT_EQ(test::JsonKeys(report),
+            (std::vector<std::string>{"sequence", "layout", "frame", "rectification", "output",
+                                      "mode", "refine", "config", "seed", "frames", "seconds",
+                                      "fps", "keyframes", "lost_frames", "interrupted", "stages",
+                                      "frame_ms", "peak_rss_mb", "backend"}));
   EXPECT_EQ(report["mode"], "ba");
   EXPECT_EQ(report["refine"], true);
   EXPECT_TRUE(report["config"].is_null());
@@ -94,9 +94,9 @@ TEST_F(KittiClipTest, DocumentedConfigIsTheDefault) {
   const std::string common =
       test::StereovoBinary() + " run --quiet --last 8 --sequence " + ClipDir() + " --output ";
   ASSERT_EQ(test::RunShell(common + (dir / "a.txt"), &log), 0) << log;
-  ASSERT_EQ(test::RunShell(common + (dir / "b.txt") + " --config " + test::SourceDir() +
-                               "/configs/kitti.yaml",
-                           &log),
+  ASSERT_EQ(test::RunShell(
+                common + (dir / "b.txt") + " --config " + test::SourceDir() + "/configs/kitti.yaml",
+                &log),
             0)
       << log;
   ASSERT_EQ(test::RunShell("cmp " + (dir / "a.txt") + " " + (dir / "b.txt"), &log), 0) << log;

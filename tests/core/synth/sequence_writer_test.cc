@@ -11,7 +11,7 @@
 
 #include "core/geometry/camera.h"
 #include "core/io/kitti_calib.h"
-#include "core/io/kitti_sequence.h"
+#include "core/io/kitti_layout.h"
 #include "core/io/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/synth/renderer.h"
@@ -73,7 +73,7 @@ TEST(SyntheticSequenceWriter, WritesKittiLayout) {
   EXPECT_GT(poses[5].translation().z(), 2.0);  // driving forward at >= 5 m/s
 
   // The project's own reader accepts it.
-  const KittiSequence seq = KittiSequence::Open(info.sequence_dir);
+  const StereoSequence seq = OpenKittiSequence(info.sequence_dir);
   EXPECT_EQ(seq.size(), 6u);
   EXPECT_EQ(seq.timestamps().size(), 6u);
 }

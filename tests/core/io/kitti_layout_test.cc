@@ -1,6 +1,6 @@
-// KittiSequence::Open on the image folders: PNG, JPEG, PGM and PPM files, any case of the
+// OpenKittiSequence on the image folders: PNG, JPEG, PGM and PPM files, any case of the
 // extension, one extension per folder (the two folders may differ).
-#include "core/io/kitti_sequence.h"
+#include "core/io/kitti_layout.h"
 
 #include <filesystem>
 #include <string>
@@ -44,7 +44,7 @@ class KittiSequenceTest : public ::testing::Test {
 
   std::string OpenError() const {
     try {
-      KittiSequence::Open(seq_);
+      OpenKittiSequence(seq_);
     } catch (const InputError& e) {
       return e.what();
     }
@@ -62,7 +62,7 @@ TEST_F(KittiSequenceTest, ReadsJpegSequences) {
     WriteFrame("image_1", name);
     left.push_back(cv::imread(seq_ + "/image_0/" + name, cv::IMREAD_GRAYSCALE));
   }
-  const KittiSequence seq = KittiSequence::Open(seq_);
+  const StereoSequence seq = OpenKittiSequence(seq_);
   ASSERT_EQ(seq.size(), 2u);
   EXPECT_EQ(seq.camera().width, 40);
   EXPECT_EQ(seq.left_path(1), seq_ + "/image_0/000001.jpg");
@@ -77,7 +77,7 @@ TEST_F(KittiSequenceTest, ExtensionsInAnyCaseAndOnePerFolder) {
     right.push_back(WriteFrame("image_1", std::string(stem) + ".pgm"));
   }
   test::WriteFileBytes(seq_ + "/image_0/notes.txt", "not an image");
-  const KittiSequence seq = KittiSequence::Open(seq_);
+  const StereoSequence seq = OpenKittiSequence(seq_);
   ASSERT_EQ(seq.size(), 3u);
   EXPECT_TRUE(test::SamePixels(seq.Read(2).right, right[2]));
 }

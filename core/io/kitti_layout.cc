@@ -1,0 +1,77 @@
+#include "core/io/kitti_layout.h"
+
+#include <filesystem>
+
+#include "core/io/image_folder.h"
+#include "core/io/kitti_calib.h"
+#include "core/io/text_parsing.h"
+#include "core/util/error.h"
+
+namespace stereovo {
+
+namespace fs = std::filesystem;
+
+std::vector<double> ReadTimes(const std::string& path) {
+  const std::vector<std::string> lines = ReadLines(path);
+  std::vector<double> times;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const int line_no = static_cast<int>(i) + 1;
+    if (IsBlank(lines[i])) continue;
+    const std::vector<std::string> tokens = SplitWhitespace(lines[i]);
+    double t = 0.0;
+    if (tokens.size() != 1 || !ParseFiniteDouble(tokens[0], &t)) {
+      ThrowInputError(path, line_no, "expected one finite number (seconds)");
+    }
+    if (!times.empty() && t < times.back()) {
+      ThrowInputError(path, line_no, "timestamps must not decrease");
+    }
+    times.push_back(t);
+  }
+  if (times.empty()) ThrowInputError(path, 0, "no timestamps in file (empty)");
+  return times;
+}
+
+bool IsKittiLayout(const std::string& dir) {
+  std::error_code ec;
+  const fs::path root(dir);
+  return fs::is_directory(root / "image_0", ec) || fs::is_directory(root / "image_1", ec) ||
+         fs::is_regular_file(root / "calib.txt", ec);
+}
+
+StereoSequence OpenKittiSequence(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) ThrowInputError(dir, 0, "sequence folder does not exist");
+  SequenceContents contents;
+  contents.dir = dir;
+  contents.layout = "kitti";
+  const fs::path root(dir);
+  contents.left_paths = ListImageFolder((root / "image_0").string(), /*numbered=*/true);
+  contents.right_paths = ListImageFolder((root / "image_1").string(), /*numbered=*/true);
+  const size_t n = contents.left_paths.size();
+  if (n != contents.right_paths.size()) {
+    ThrowInputError(dir, 0,
+                    "left and right image counts differ: image_0 has " + std::to_string(n) +
+                        ", image_1 has " + std::to_string(contents.right_paths.size()));
+  }
+  const std::string calib = (root / "calib.txt").string();
+  if (!fs::is_regular_file(calib, ec)) ThrowInputError(calib, 0, "calibration file is missing");
+  contents.camera = LoadKittiCalib(calib);
+  contents.calibration_source = calib;
+
+  const std::string times = (root / "times.txt").string();
+  if (fs::is_regular_file(times, ec)) {
+    contents.timestamps = ReadTimes(times);
+    contents.has_times = true;
+    if (contents.timestamps.size() != n) {
+      ThrowInputError(times, 0,
+                      "has " + std::to_string(contents.timestamps.size()) + " timestamps for " +
+                          std::to_string(n) + " frames");
+    }
+  } else {
+    contents.timestamps.resize(n);
+    for (size_t i = 0; i < n; ++i) contents.timestamps[i] = 0.1 * static_cast<double>(i);
+  }
+  return StereoSequence::Open(std::move(contents));
+}
+
+}  // namespace stereovo
