@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/synth/materials.h"
+#include "core/synth/pixel_rays.h"
 #include "core/synth/procedural_texture.h"
 #include "core/synth/view_bins.h"
 #include "core/util/error.h"
@@ -24,13 +25,54 @@ uint32_t TextureSeed(const SyntheticWorld& world) {
   return static_cast<uint32_t>(HashU64(world.seed(), 0x74657874ULL));
 }
 
-void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose& T_w_cam,
+// The rays of a pinhole camera at T_w_cam, row by row: pixel (u, v) sees along
+// R * ((u - cx) / fx, (v - cy) / fy, 1), whose parameter is the depth, computed as the KITTI-layout
+// renders always have (their images stay bit-identical).
+class PinholeRowRays {
+ public:
+  PinholeRowRays(const StereoCamera& cam, const Pose& T_w_cam)
+      : cam_(cam), R_(T_w_cam.linear()), col_x_(R_.col(0) / cam.fx), inv_focal_(1.0 / cam.fx) {}
+  void SetRow(int v) {
+    v_ = v;
+    row_base_ = R_ * Eigen::Vector3d(-cam_.cx / cam_.fx, (v - cam_.cy) / cam_.fy, 1.0);
+  }
+  Eigen::Vector3d Direction(int u) const { return row_base_ + u * col_x_; }
+  int BinU(int u) const { return u; }
+  int BinV(int) const { return v_; }
+  double AngularFootprint(int) const { return inv_focal_; }
+
+ private:
+  const StereoCamera& cam_;
+  Eigen::Matrix3d R_;
+  Eigen::Vector3d col_x_;
+  double inv_focal_;
+  Eigen::Vector3d row_base_ = Eigen::Vector3d::Zero();
+  int v_ = 0;
+};
+
+// The tabulated rays of a (distorted) camera at T_w_cam: R * (x, y, 1), parameter the depth.
+class TableRowRays {
+ public:
+  TableRowRays(const PixelRays& rays, const Pose& T_w_cam) : rays_(rays), R_(T_w_cam.linear()) {}
+  void SetRow(int v) { row_ = &rays_.at(0, v); }
+  Eigen::Vector3d Direction(int u) const { return R_ * Eigen::Vector3d(row_[u].x, row_[u].y, 1.0); }
+  int BinU(int u) const { return row_[u].bin_u; }
+  int BinV(int u) const { return row_[u].bin_v; }
+  double AngularFootprint(int u) const { return row_[u].footprint; }
+
+ private:
+  const PixelRays& rays_;
+  Eigen::Matrix3d R_;
+  const PixelRays::Ray* row_ = nullptr;
+};
+
+// Rows v with (v / 8) % threads == thread of the radiance image; `rays` (a copy per thread) give
+// each pixel's ray direction, its pixel in `bins` and its angular footprint.
+template <typename RowRays>
+void RenderRows(const SyntheticWorld& world, RowRays rays,
                 const std::vector<ScenePrimitive>& dynamic, const SceneViewBins& bins, int thread,
                 int threads, cv::Mat* out) {
   const SyntheticScene& scene = world.scene();
-  const Eigen::Matrix3d R = T_w_cam.linear();
-  const Eigen::Vector3d col_x = R.col(0) / cam.fx;
-  const double inv_focal = 1.0 / cam.fx;
   const uint32_t seed = TextureSeed(world);
   constexpr int kChunk = 8;
   // A row is done in runs of pixels: all rays traced, then the footprints (independent
@@ -41,28 +83,26 @@ void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose
   double lens[kRun], footprints[kRun];
   for (int v = 0; v < out->rows; ++v) {
     if ((v / kChunk) % threads != thread) continue;
-    // Ray of pixel (u, v): R * ((u - cx) / fx, (v - cy) / fy, 1); its parameter is the depth.
-    const Eigen::Vector3d row_base =
-        R * Eigen::Vector3d(-cam.cx / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+    rays.SetRow(v);
     float* dst = out->ptr<float>(v);
     for (int u0 = 0; u0 < out->cols; u0 += kRun) {
       const int n = std::min(kRun, out->cols - u0);
       for (int k = 0; k < n; ++k) {
-        const Eigen::Vector3d d = row_base + (u0 + k) * col_x;
+        const Eigen::Vector3d d = rays.Direction(u0 + k);
         lens[k] = d.norm();
-        seen[k] = bins.Trace(u0 + k, v, d, &hits[k]);
+        seen[k] = bins.Trace(rays.BinU(u0 + k), rays.BinV(u0 + k), d, &hits[k]);
       }
       for (int k = 0; k < n; ++k) {
         if (!seen[k]) continue;
-        const Eigen::Vector3d d = row_base + (u0 + k) * col_x;
+        const Eigen::Vector3d d = rays.Direction(u0 + k);
         const double distance = hits[k].t * lens[k];
         const double cosine = std::max(std::abs(hits[k].normal.dot(d)) / lens[k], 0.05);
-        footprints[k] = distance * inv_focal / std::sqrt(cosine);
+        footprints[k] = distance * rays.AngularFootprint(u0 + k) / std::sqrt(cosine);
       }
       for (int k = 0; k < n; ++k) {
         if (!seen[k]) {
-          const Eigen::Vector3d d = row_base + (u0 + k) * col_x;
-          dst[u0 + k] = BackgroundRadiance(d / lens[k], inv_focal, seed);
+          const Eigen::Vector3d d = rays.Direction(u0 + k);
+          dst[u0 + k] = BackgroundRadiance(d / lens[k], rays.AngularFootprint(u0 + k), seed);
           continue;
         }
         const SurfaceHit& hit = hits[k];
@@ -74,6 +114,23 @@ void RenderRows(const SyntheticWorld& world, const StereoCamera& cam, const Pose
       }
     }
   }
+}
+
+// Renders the radiance image `out` through `rays` with `threads` threads.
+template <typename RowRays>
+void RenderImage(const SyntheticWorld& world, const RowRays& rays, const StereoCamera& bin_camera,
+                 const Pose& T_w_cam, int frame_index, int threads, cv::Mat* out) {
+  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
+  const SceneViewBins bins(world.scene(), bin_camera, T_w_cam, dynamic.data(),
+                           static_cast<int>(dynamic.size()), kTMin, kTMax);
+  threads = std::max(1, threads);
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) {
+    pool.emplace_back(RenderRows<RowRays>, std::cref(world), rays, std::cref(dynamic),
+                      std::cref(bins), k, threads, out);
+  }
+  RenderRows(world, rays, dynamic, bins, 0, threads, out);
+  for (std::thread& t : pool) t.join();
 }
 
 // std::clamp(std::lround(value), 0, 255) without the libm call: for 0 < value the sum in double
@@ -106,6 +163,66 @@ cv::Mat FinishImage(const cv::Mat& radiance, double gain, double sigma, uint64_t
     }
   }
   return out;
+}
+
+// The pair of frame `frame_index` of a rig at pose T (T_previous: the frame before, for motion
+// blur) from radiance(cam, T_rig), the noise-free radiance of camera `cam` (0: left, 1: right)
+// with the rig at T_rig: the blur's sub-frame renders, then exposure drift, gain mismatch and
+// noise.
+template <typename Radiance>
+StereoImages RenderPair(uint64_t world_seed, const Pose& T, const Pose* T_previous, int frame_index,
+                        const SyntheticImageOptions& options, const Radiance& radiance) {
+  cv::Mat sum[2];
+  const int samples = (options.motion_blur && T_previous) ? options.motion_blur_samples : 1;
+  for (int k = 0; k < samples; ++k) {
+    const Pose T_k =
+        samples == 1 ? T : InterpolatePose(*T_previous, T, 1.0 - 0.5 * (k + 0.5) / samples);
+    for (int cam = 0; cam < 2; ++cam) {
+      const cv::Mat r = radiance(cam, T_k);
+      if (k == 0) {
+        sum[cam] = r;
+      } else {
+        sum[cam] += r;
+      }
+    }
+  }
+  const uint64_t seed = HashU64(world_seed, 0x6e6f697365ULL);
+  const double drift =
+      options.exposure_jitter * ValueNoise1(frame_index / 20.0, static_cast<uint32_t>(seed));
+  StereoImages images;
+  auto finish = [&](int cam) {
+    const double mismatch = (cam == 0 ? -0.5 : 0.5) * options.gain_mismatch;
+    const double gain = options.brightness * (1.0 + drift) * (1.0 + mismatch) / samples;
+    const uint64_t noise_seed = HashU64(HashU64(seed, static_cast<uint64_t>(frame_index)), cam);
+    (cam == 0 ? images.left : images.right) =
+        FinishImage(sum[cam], gain, options.noise_sigma, noise_seed);
+  };
+  // The noise is a hash of the pixel, so finishing both images at once gives the same bytes.
+  if (options.threads > 1) {
+    std::thread left(finish, 0);
+    try {
+      finish(1);
+    } catch (...) {
+      left.join();
+      throw;
+    }
+    left.join();
+  } else {
+    finish(0);
+    finish(1);
+  }
+  return images;
+}
+
+double TraceDepth(const SyntheticWorld& world, const Pose& T_w_c, const Eigen::Vector3d& ray,
+                  int frame_index) {
+  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
+  SurfaceHit hit;
+  if (!world.scene().Trace(T_w_c.translation(), T_w_c.linear() * ray, kTMin, kTMax, dynamic.data(),
+                           static_cast<int>(dynamic.size()), &hit)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return hit.t;
 }
 
 }  // namespace
@@ -143,17 +260,15 @@ cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, 
     ThrowInputError("synthetic camera", 0, "the image size must be positive");
   }
   cv::Mat out(camera.height, camera.width, CV_32FC1);
-  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
-  const SceneViewBins bins(world.scene(), camera, T_w_cam, dynamic.data(),
-                           static_cast<int>(dynamic.size()), kTMin, kTMax);
-  threads = std::max(1, threads);
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) {
-    pool.emplace_back(RenderRows, std::cref(world), std::cref(camera), std::cref(T_w_cam),
-                      std::cref(dynamic), std::cref(bins), k, threads, &out);
-  }
-  RenderRows(world, camera, T_w_cam, dynamic, bins, 0, threads, &out);
-  for (std::thread& t : pool) t.join();
+  RenderImage(world, PinholeRowRays(camera, T_w_cam), camera, T_w_cam, frame_index, threads, &out);
+  return out;
+}
+
+cv::Mat RenderRadiance(const SyntheticWorld& world, const PixelRays& rays, const Pose& T_w_cam,
+                       int frame_index, int threads) {
+  cv::Mat out(rays.camera().height, rays.camera().width, CV_32FC1);
+  RenderImage(world, TableRowRays(rays, T_w_cam), rays.bin_camera(), T_w_cam, frame_index, threads,
+              &out);
   return out;
 }
 
@@ -163,61 +278,38 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
   options.Validate();
   Pose right_offset = Pose::Identity();
   right_offset.translation() = Eigen::Vector3d(camera.baseline, 0.0, 0.0);
-  cv::Mat radiance[2];
-  const int samples = (options.motion_blur && T_w_c_previous) ? options.motion_blur_samples : 1;
-  for (int k = 0; k < samples; ++k) {
-    const Pose T = samples == 1
-                       ? T_w_c
-                       : InterpolatePose(*T_w_c_previous, T_w_c, 1.0 - 0.5 * (k + 0.5) / samples);
-    for (int cam = 0; cam < 2; ++cam) {
-      const cv::Mat r = RenderRadiance(world, camera, cam == 0 ? T : T * right_offset, frame_index,
-                                       options.threads);
-      if (k == 0) {
-        radiance[cam] = r;
-      } else {
-        radiance[cam] += r;
-      }
-    }
-  }
-  const uint64_t seed = HashU64(world.seed(), 0x6e6f697365ULL);
-  const double drift =
-      options.exposure_jitter * ValueNoise1(frame_index / 20.0, static_cast<uint32_t>(seed));
-  StereoImages images;
-  auto finish = [&](int cam) {
-    const double mismatch = (cam == 0 ? -0.5 : 0.5) * options.gain_mismatch;
-    const double gain = options.brightness * (1.0 + drift) * (1.0 + mismatch) / samples;
-    const uint64_t noise_seed = HashU64(HashU64(seed, static_cast<uint64_t>(frame_index)), cam);
-    (cam == 0 ? images.left : images.right) =
-        FinishImage(radiance[cam], gain, options.noise_sigma, noise_seed);
-  };
-  // The noise is a hash of the pixel, so finishing both images at once gives the same bytes.
-  if (options.threads > 1) {
-    std::thread left(finish, 0);
-    try {
-      finish(1);
-    } catch (...) {
-      left.join();
-      throw;
-    }
-    left.join();
-  } else {
-    finish(0);
-    finish(1);
-  }
-  return images;
+  return RenderPair(world.seed(), T_w_c, T_w_c_previous, frame_index, options,
+                    [&](int cam, const Pose& T) {
+                      return RenderRadiance(world, camera, cam == 0 ? T : T * right_offset,
+                                            frame_index, options.threads);
+                    });
+}
+
+StereoImages RenderRigPair(const SyntheticWorld& world, const PixelRays& cam0,
+                           const PixelRays& cam1, const Pose& T_cam0_cam1, const Pose& T_w_cam0,
+                           int frame_index, const SyntheticImageOptions& options,
+                           const Pose* T_w_cam0_previous) {
+  options.Validate();
+  return RenderPair(
+      world.seed(), T_w_cam0, T_w_cam0_previous, frame_index, options, [&](int cam, const Pose& T) {
+        return cam == 0
+                   ? RenderRadiance(world, cam0, T, frame_index, options.threads)
+                   : RenderRadiance(world, cam1, T * T_cam0_cam1, frame_index, options.threads);
+      });
 }
 
 double RenderDepth(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_c,
                    double u, double v, int frame_index) {
-  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
-  const Eigen::Vector3d d = T_w_c.linear() * Eigen::Vector3d((u - camera.cx) / camera.fx,
-                                                             (v - camera.cy) / camera.fy, 1.0);
-  SurfaceHit hit;
-  if (!world.scene().Trace(T_w_c.translation(), d, kTMin, kTMax, dynamic.data(),
-                           static_cast<int>(dynamic.size()), &hit)) {
-    return std::numeric_limits<double>::infinity();
-  }
-  return hit.t;
+  return TraceDepth(world, T_w_c,
+                    Eigen::Vector3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0),
+                    frame_index);
+}
+
+double RenderDepth(const SyntheticWorld& world, const RadtanCamera& camera, const Pose& T_w_c,
+                   double u, double v, int frame_index) {
+  Eigen::Vector2d xy;
+  if (!camera.Undistort(u, v, &xy)) return std::numeric_limits<double>::quiet_NaN();
+  return TraceDepth(world, T_w_c, Eigen::Vector3d(xy.x(), xy.y(), 1.0), frame_index);
 }
 
 }  // namespace stereovo

@@ -4,6 +4,8 @@
 
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
+#include "core/synth/pixel_rays.h"
+#include "core/synth/radtan_camera.h"
 #include "core/synth/world.h"
 
 namespace stereovo {
@@ -36,13 +38,28 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
                               const SyntheticImageOptions& options = {},
                               const Pose* T_w_c_previous = nullptr);
 
+// Renders the raw pair of a rig of two distorted cameras: cam0 at T_w_cam0, cam1 at
+// T_w_cam0 * T_cam0_cam1, each pixel seeing along its ray (PixelRays). The sensor effects are
+// those of RenderStereoPair (left = cam0), motion blur interpolating cam0's pose.
+StereoImages RenderRigPair(const SyntheticWorld& world, const PixelRays& cam0,
+                           const PixelRays& cam1, const Pose& T_cam0_cam1, const Pose& T_w_cam0,
+                           int frame_index, const SyntheticImageOptions& options = {},
+                           const Pose* T_w_cam0_previous = nullptr);
+
 // Noise-free radiance (CV_32FC1, 1 = white surface in full sun) of one pinhole camera at T_w_cam.
 cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_cam,
+                       int frame_index, int threads);
+// The same for a camera whose pixels see along `rays`.
+cv::Mat RenderRadiance(const SyntheticWorld& world, const PixelRays& rays, const Pose& T_w_cam,
                        int frame_index, int threads);
 
 // Exact depth (z in the left camera frame) of the surface seen through left pixel (u, v);
 // +infinity for the background.
 double RenderDepth(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_c,
+                   double u, double v, int frame_index);
+// The same for a distorted camera: depth along the ray camera.Undistort(u, v) (NaN where the
+// distortion cannot be inverted).
+double RenderDepth(const SyntheticWorld& world, const RadtanCamera& camera, const Pose& T_w_c,
                    double u, double v, int frame_index);
 
 }  // namespace stereovo

@@ -4,8 +4,12 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/synth/options.h"
+#include "core/synth/pixel_rays.h"
+#include "core/synth/synthetic_rig.h"
 #include "core/synth/trajectory.h"
 #include "core/synth/world.h"
 #include "core/util/error.h"
@@ -207,6 +211,135 @@ TEST(SyntheticRenderer, NoiseAndGainKnobs) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("synth.noise_sigma"), std::string::npos) << e.what();
   }
+}
+
+// A textured room around the camera looking along +z: walls 3 to 6 m away, ceiling and floor.
+SyntheticWorld RoomWorld() {
+  auto slab = [](double y, uint32_t seed) {
+    return ScenePrimitive::Box({0.0, y, 0.0}, {30.0, 0.05, 30.0}, 0.0, Material::kTestPattern, 0.5f,
+                               seed);
+  };
+  return WallWorld({Wall({0.0, 0.0, 6.0}, 0.0, 11), Wall({-3.0, 0.0, 0.0}, 0.5 * M_PI, 12),
+                    Wall({3.5, 0.0, 0.0}, -0.5 * M_PI, 13), slab(-3.05, 14), slab(2.05, 15)});
+}
+
+double MeanAbsDifference(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  return cv::mean(diff, mask)[0];
+}
+
+// What cv::undistort (the remap that rectification does) makes of the distorted render is the
+// pinhole render of the same camera: the pixels see the rays the coefficients say.
+TEST(SyntheticRenderer, UndistortingTheRadtanRenderGivesThePinholeRender) {
+  const SyntheticWorld world = RoomWorld();
+  const RadtanCamera c = SyntheticRig::EurocLike().cam0;
+  const Pose T = Pose::Identity();
+  const cv::Mat distorted = RenderRadiance(world, PixelRays(c), T, 0, 2);
+  const cv::Mat pinhole = RenderRadiance(world, PixelRays(c.WithoutDistortion()), T, 0, 2);
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0);
+  auto coefficients = [&](double k1) {
+    return cv::Mat((cv::Mat_<double>(1, 4) << k1, c.k2, c.p1, c.p2));
+  };
+  auto undistorted = [&](double k1) {
+    cv::Mat out;
+    cv::undistort(distorted, out, K, coefficients(k1));
+    return out;
+  };
+  // The pinhole pixels whose rays the distorted image holds, away from object edges.
+  cv::Mat valid;
+  cv::undistort(cv::Mat(distorted.size(), CV_32F, cv::Scalar(1.0f)), valid, K, coefficients(c.k1));
+  cv::Mat mask = valid > 0.999f;
+  cv::erode(mask, mask, cv::Mat::ones(5, 5, CV_8U));
+  ASSERT_GT(cv::countNonZero(mask), distorted.total() / 2);
+  cv::Scalar mean, texture;
+  cv::meanStdDev(pinhole, mean, texture, mask);
+  const double right = MeanAbsDifference(undistorted(c.k1), pinhole, mask);
+  const double wrong = MeanAbsDifference(undistorted(c.k1 + 0.02), pinhole, mask);
+  const double none = MeanAbsDifference(distorted, pinhole, mask);
+  EXPECT_LT(right, 0.1 * texture[0]) << right << " vs texture " << texture[0];
+  EXPECT_GT(wrong, 2.0 * right);
+  EXPECT_GT(none, 4.0 * right);
+}
+
+// The centre of a small bright ball on a dark wall near pixel `uv` (mask centroid).
+Eigen::Vector2d BlobCentre(const cv::Mat& image, const Eigen::Vector2d& uv) {
+  double su = 0, sv = 0, n = 0;
+  for (int v = static_cast<int>(uv.y()) - 14; v <= static_cast<int>(uv.y()) + 14; ++v) {
+    for (int u = static_cast<int>(uv.x()) - 14; u <= static_cast<int>(uv.x()) + 14; ++u) {
+      if (u < 0 || v < 0 || u >= image.cols || v >= image.rows) continue;
+      if (image.at<uint8_t>(v, u) > 40) {
+        su += u;
+        sv += v;
+        n += 1;
+      }
+    }
+  }
+  return n > 0 ? Eigen::Vector2d(su / n, sv / n) : Eigen::Vector2d(-1e9, -1e9);
+}
+
+// Balls seen at chosen pixels of both raw cameras of the rig, corners included, appear there:
+// RenderRigPair puts cam1 at T_w_cam0 * T_cam0_cam1 and both project with their distortion.
+TEST(SyntheticRenderer, RigPairProjectsWorldPointsThroughTheDistortion) {
+  const SyntheticRig rig = SyntheticRig::EurocLike();
+  const Pose T_w_cam0 = Pose::Identity();
+  const Pose T_w_cam1 = T_w_cam0 * rig.T_cam0_cam1();
+  std::vector<ScenePrimitive> prims = {
+      ScenePrimitive::Box({0.0, 0.0, 4.0}, {20.0, 20.0, 0.05}, 0.0, Material::kMetal, 0.02f, 1)};
+  struct Target {
+    int cam;
+    Eigen::Vector2d uv;
+    Eigen::Vector3d world;
+  };
+  std::vector<Target> targets;
+  for (int cam : {0, 1}) {
+    const RadtanCamera& c = cam == 0 ? rig.cam0 : rig.cam1;
+    const Pose& T = cam == 0 ? T_w_cam0 : T_w_cam1;
+    // Apart from where the other camera's balls appear (about 20 px along the rows).
+    const std::vector<Eigen::Vector2d> pixels =
+        cam == 0 ? std::vector<Eigen::Vector2d>{{40.3, 30.6},
+                                                {710.5, 455.2},
+                                                {700.8, 35.4},
+                                                {45.1, 440.7},
+                                                {380.4, 250.5}}
+                 : std::vector<Eigen::Vector2d>{
+                       {90.6, 90.2}, {660.3, 400.9}, {650.5, 90.5}, {95.8, 390.1}, {420.2, 200.7}};
+    for (const Eigen::Vector2d& uv : pixels) {
+      Eigen::Vector2d xy;
+      ASSERT_TRUE(c.Undistort(uv.x(), uv.y(), &xy));
+      const Eigen::Vector3d p = T * Eigen::Vector3d(2.5 * xy.x(), 2.5 * xy.y(), 2.5);
+      targets.push_back({cam, uv, p});
+      prims.push_back(ScenePrimitive::Sphere(p, 0.025, Material::kMetal, 1.0f, 2));
+    }
+  }
+  const SyntheticWorld world = WallWorld(prims);
+  SyntheticImageOptions clean;
+  clean.noise_sigma = 0.0;
+  clean.exposure_jitter = 0.0;
+  clean.gain_mismatch = 0.0;
+  const StereoImages im = RenderRigPair(world, PixelRays(rig.cam0), PixelRays(rig.cam1),
+                                        rig.T_cam0_cam1(), T_w_cam0, 0, clean);
+  for (const Target& t : targets) {
+    const cv::Mat& image = t.cam == 0 ? im.left : im.right;
+    const RadtanCamera& c = t.cam == 0 ? rig.cam0 : rig.cam1;
+    const Pose& T = t.cam == 0 ? T_w_cam0 : T_w_cam1;
+    const Eigen::Vector2d projected = c.Project(T.inverse() * t.world);
+    EXPECT_NEAR((projected - t.uv).norm(), 0.0, 1e-9);
+    const Eigen::Vector2d found = BlobCentre(image, t.uv);
+    EXPECT_LT((found - t.uv).norm(), 0.3)
+        << "cam" << t.cam << " at " << t.uv.transpose() << ": found " << found.transpose();
+    // A pinhole camera would put the corner balls tens of pixels further out.
+    const Eigen::Vector3d p = T.inverse() * t.world;
+    const Eigen::Vector2d pinhole(c.fx * p.x() / p.z() + c.cx, c.fy * p.y() / p.z() + c.cy);
+    if (std::abs(t.uv.x() - c.cx) > 250) {
+      EXPECT_GT((pinhole - t.uv).norm(), 20.0);
+    }
+  }
+  // The depth along a distorted pixel's ray.
+  const Eigen::Vector2d corner(3.0, 4.0);
+  Eigen::Vector2d xy;
+  ASSERT_TRUE(rig.cam0.Undistort(corner.x(), corner.y(), &xy));
+  EXPECT_NEAR(RenderDepth(world, rig.cam0, T_w_cam0, corner.x(), corner.y(), 0), 3.95, 1e-9);
 }
 
 }  // namespace
