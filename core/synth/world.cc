@@ -13,8 +13,6 @@ namespace stereovo {
 
 namespace {
 
-constexpr double kFrameInterval = 0.1;
-
 // Uniform numbers from an explicit engine, independent of the standard library's distributions.
 class Random {
  public:
@@ -146,6 +144,9 @@ void SyntheticWorldOptions::Validate() const {
   }
   CheckProbability("synth.building_probability", building_probability);
   CheckProbability("synth.parked_car_probability", parked_car_probability);
+  if (!(frame_interval > 0.0 && frame_interval < 10.0)) {
+    ThrowConfigError("synth.frame_interval", "must be within (0, 10) s");
+  }
   grid.Validate();
 }
 
@@ -183,10 +184,11 @@ Eigen::Vector2d RoadPath::TangentAt(double s) const {
 }
 
 SyntheticWorld SyntheticWorld::FromPrimitives(std::vector<ScenePrimitive> primitives,
-                                              const GroundSpec& ground, uint64_t seed) {
+                                              const GroundSpec& ground, uint64_t seed,
+                                              const SceneGridOptions& grid) {
   SyntheticWorld world;
   world.seed_ = seed;
-  world.scene_ = SyntheticScene(std::move(primitives), {}, ground, {{0.0, 0.0}});
+  world.scene_ = SyntheticScene(std::move(primitives), {}, ground, {{0.0, 0.0}}, grid);
   return world;
 }
 
@@ -196,6 +198,7 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
   if (T_w_c.empty()) ThrowInputError("synthetic world", 0, "the camera path is empty");
   SyntheticWorld world;
   world.seed_ = options.seed;
+  world.frame_interval_ = options.frame_interval;
   const Eigen::Vector3d down(0.0, options.camera_height, 0.0);
 
   // Ground points under the cameras, at least 2 m apart, and the road beyond both ends.
@@ -421,7 +424,7 @@ std::vector<ScenePrimitive> SyntheticWorld::DynamicPrimitives(int frame_index) c
   const double length = road_.length();
   if (length <= 0.0) return out;
   for (const Mover& m : movers_) {
-    double s = std::fmod(m.s0 - m.speed * kFrameInterval * frame_index, length);
+    double s = std::fmod(m.s0 - m.speed * frame_interval_ * frame_index, length);
     if (s < 0) s += length;
     const Eigen::Vector3d p = road_.PointAt(s);
     const Eigen::Vector2d t = road_.TangentAt(s);

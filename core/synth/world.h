@@ -22,6 +22,7 @@ struct SyntheticWorldOptions {
   double building_probability = 0.6;    // share of the roadside lots with a building
   double parked_car_probability = 0.3;  // per 6 m parking slot
   SceneGridOptions grid;
+  double frame_interval = 0.1;  // s from one frame to the next, for the moving cars
   // Throws InputError naming the synth.* key of the bad field.
   void Validate() const;
 };
@@ -61,15 +62,16 @@ class SyntheticWorld {
   static SyntheticWorld AlongPath(const std::vector<Pose>& T_w_c,
                                   const SyntheticWorldOptions& options);
 
-  // A world made of the given primitives only (tests); the ground is optional.
+  // A world made of the given primitives only (tests, the courtyard); the ground is optional.
   static SyntheticWorld FromPrimitives(std::vector<ScenePrimitive> primitives,
-                                       const GroundSpec& ground, uint64_t seed);
+                                       const GroundSpec& ground, uint64_t seed,
+                                       const SceneGridOptions& grid = {});
 
   const SyntheticScene& scene() const { return scene_; }
   const RoadPath& road() const { return road_; }
   uint64_t seed() const { return seed_; }
 
-  // The moving cars (boxes) at the time of frame `frame_index` (10 Hz).
+  // The moving cars (boxes) at the time of frame `frame_index` (options.frame_interval apart).
   std::vector<ScenePrimitive> DynamicPrimitives(int frame_index) const;
 
  private:
@@ -83,6 +85,7 @@ class SyntheticWorld {
   SyntheticScene scene_;
   RoadPath road_;
   std::vector<Mover> movers_;
+  double frame_interval_ = 0.1;
   uint64_t seed_ = 1;
 };
 
