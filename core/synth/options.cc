@@ -6,6 +6,23 @@
 
 namespace stereovo {
 
+namespace {
+
+struct UsedField {
+  const char* key;
+  double value, default_value;
+};
+
+// A field the format does not read must keep its default: a key of the other format in a
+// configuration is reported, not silently ignored.
+void RejectChanged(std::initializer_list<UsedField> fields, const std::string& why) {
+  for (const UsedField& f : fields) {
+    if (f.value != f.default_value) ThrowConfigError(f.key, why);
+  }
+}
+
+}  // namespace
+
 StereoCamera SyntheticSequenceOptions::DefaultCamera() {
   StereoCamera c;
   c.fx = 718.856;
@@ -18,11 +35,25 @@ StereoCamera SyntheticSequenceOptions::DefaultCamera() {
   return c;
 }
 
+std::string SyntheticSequenceOptions::SequenceName() const {
+  if (!name.empty()) return name;
+  return format == SyntheticFormat::kEuroc ? "synthetic_euroc" : "00";
+}
+
+void SyntheticEurocOptions::Validate() const {
+  rig.Validate();
+  courtyard.Validate();
+  flight.Validate();
+  if (!(clearance >= 0.2 && clearance < 10.0)) {
+    ThrowConfigError("synth.clearance", "must be within [0.2, 10) m");
+  }
+}
+
 void SyntheticSequenceOptions::Validate() const {
   if (frames == 0 || frames < -1) {
     ThrowConfigError("synth.frames", "must be at least 1, got " + std::to_string(frames));
   }
-  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") {
+  if (name.find('/') != std::string::npos || name == "." || name == "..") {
     ThrowConfigError("synth.name", "must be a plain folder name, got '" + name + "'");
   }
   if (png_compression < 0 || png_compression > 9) {
@@ -46,6 +77,63 @@ void SyntheticSequenceOptions::Validate() const {
   world.Validate();
   image.Validate();
   trajectory.Validate();
+  euroc.Validate();
+
+  if (format == SyntheticFormat::kKitti) {
+    const SyntheticEurocOptions d;
+    RejectChanged({{"synth.courtyard_width", euroc.courtyard.width, d.courtyard.width},
+                   {"synth.courtyard_depth", euroc.courtyard.depth, d.courtyard.depth},
+                   {"synth.flight_speed", euroc.flight.speed, d.flight.speed},
+                   {"synth.flight_height", euroc.flight.height, d.flight.height}},
+                  "applies to the euroc format only");
+    if (euroc.distortion != SyntheticDistortion::kRadtan) {
+      throw InputError("--distortion applies to --format euroc only");
+    }
+    return;
+  }
+  const StereoCamera c = DefaultCamera();
+  const std::string rig = "does not apply to the euroc format (its rig is EuRoC's)";
+  RejectChanged(
+      {{"synth.width", static_cast<double>(camera.width), static_cast<double>(c.width)},
+       {"synth.height", static_cast<double>(camera.height), static_cast<double>(c.height)},
+       {"synth.fx", camera.fx, c.fx},
+       {"synth.fy", camera.fy, c.fy},
+       {"synth.cx", camera.cx, c.cx},
+       {"synth.cy", camera.cy, c.cy},
+       {"synth.baseline", camera.baseline, c.baseline}},
+      rig);
+  const SyntheticTrajectoryOptions t;
+  RejectChanged({{"synth.min_speed", trajectory.min_speed, t.min_speed},
+                 {"synth.max_speed", trajectory.max_speed, t.max_speed},
+                 {"synth.turn_speed", trajectory.turn_speed, t.turn_speed},
+                 {"synth.min_turn_radius", trajectory.min_turn_radius, t.min_turn_radius},
+                 {"synth.max_turn_radius", trajectory.max_turn_radius, t.max_turn_radius},
+                 {"synth.min_straight", trajectory.min_straight, t.min_straight},
+                 {"synth.max_straight", trajectory.max_straight, t.max_straight},
+                 {"synth.slope", trajectory.slope, t.slope}},
+                "the street drive does not apply to the euroc format (it flies "
+                "synth.flight_speed through a courtyard, or replays --trajectory)");
+  if (!trajectory_path.empty()) {
+    RejectChanged({{"synth.courtyard_width", euroc.courtyard.width, CourtyardOptions().width},
+                   {"synth.courtyard_depth", euroc.courtyard.depth, CourtyardOptions().depth},
+                   {"synth.flight_speed", euroc.flight.speed, FlightTrajectoryOptions().speed},
+                   {"synth.flight_height", euroc.flight.height, FlightTrajectoryOptions().height}},
+                  "does not apply to a replayed trajectory (the street is laid out along it)");
+    return;
+  }
+  const SyntheticWorldOptions w;
+  RejectChanged(
+      {{"synth.camera_height", world.camera_height, w.camera_height},
+       {"synth.moving_objects", static_cast<double>(world.moving_objects),
+        static_cast<double>(w.moving_objects)},
+       {"synth.road_extension", world.road_extension, w.road_extension},
+       {"synth.object_clearance", world.object_clearance, w.object_clearance},
+       {"synth.building_probability", world.building_probability, w.building_probability},
+       {"synth.parked_car_probability", world.parked_car_probability, w.parked_car_probability},
+       {"synth.cell_size", world.grid.cell_size, w.grid.cell_size},
+       {"synth.margin", world.grid.margin, w.grid.margin}},
+      "the street does not apply to the euroc format's courtyard (only with "
+      "--trajectory)");
 }
 
 }  // namespace stereovo

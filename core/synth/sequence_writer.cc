@@ -3,14 +3,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <thread>
 
 #include "core/io/atomic_file.h"
-#include "core/io/png_image.h"
 #include "core/io/trajectory_io.h"
+#include "core/synth/background_png_writer.h"
+#include "core/synth/courtyard.h"
+#include "core/synth/euroc_sequence_writer.h"
+#include "core/synth/flight_trajectory.h"
 #include "core/synth/renderer.h"
 #include "core/synth/trajectory.h"
-#include "core/synth/world.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -23,8 +24,46 @@ void MakeDirs(const std::string& dir) {
   if (ec) ThrowInputError(dir, 0, "cannot create folder: " + ec.message());
 }
 
-void WritePng(const std::string& path, const cv::Mat& image, int compression) {
-  WriteFileAtomically(path, EncodePng(image, compression));
+SyntheticSequenceInfo WriteKittiSequence(const std::string& root,
+                                         const SyntheticSequenceOptions& options,
+                                         const std::function<void(int, int)>& progress) {
+  const std::vector<Pose> poses = SyntheticSequencePoses(options);
+  SyntheticSequenceInfo info;
+  const std::string name = options.SequenceName();
+  info.sequence_dir = root + "/sequences/" + name;
+  info.poses_path = root + "/poses/" + name + ".txt";
+  info.frames = static_cast<int>(poses.size());
+  const std::string left_dir = info.sequence_dir + "/image_0";
+  const std::string right_dir = info.sequence_dir + "/image_1";
+  MakeDirs(left_dir);
+  MakeDirs(right_dir);
+  MakeDirs(root + "/poses");
+  CheckWritable(info.sequence_dir + "/calib.txt");
+
+  const SyntheticWorld world = SyntheticSequenceWorld(options, poses);
+  const double interval = options.trajectory.frame_interval;
+  WriteFileAtomically(info.sequence_dir + "/calib.txt", FormatKittiCalib(options.camera));
+  WriteFileAtomically(info.sequence_dir + "/times.txt", FormatKittiTimes(info.frames, interval));
+
+  const auto start = std::chrono::steady_clock::now();
+  // Frame i's PNGs are encoded while frame i + 1 renders.
+  BackgroundPngWriter writer(options.png_compression);
+  for (int i = 0; i < info.frames; ++i) {
+    StereoImages images = RenderStereoPair(world, options.camera, poses[i], i, options.image,
+                                           i > 0 ? &poses[i - 1] : nullptr);
+    char file[32];
+    std::snprintf(file, sizeof(file), "/%06d.png", i);
+    writer.Write(
+        {{left_dir + file, std::move(images.left)}, {right_dir + file, std::move(images.right)}});
+    if (progress && i > 0) progress(i, info.frames);
+  }
+  writer.Finish();
+  if (progress && info.frames > 0) progress(info.frames, info.frames);
+  info.render_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Ground truth last, so that a complete poses file means a complete sequence.
+  WriteKittiPoses(info.poses_path, poses);
+  return info;
 }
 
 }  // namespace
@@ -57,6 +96,10 @@ std::vector<Pose> SyntheticSequencePoses(const SyntheticSequenceOptions& options
   if (options.trajectory_path.empty()) {
     const int frames =
         options.frames > 0 ? options.frames : SyntheticSequenceOptions::kDefaultFrames;
+    if (options.format == SyntheticFormat::kEuroc) {
+      return GenerateFlightTrajectory(frames, options.world.seed, options.euroc.courtyard,
+                                      options.euroc.flight);
+    }
     return GenerateSyntheticTrajectory(frames, options.world.seed, options.trajectory);
   }
   std::vector<Pose> poses = ReadKittiPoses(options.trajectory_path);
@@ -80,65 +123,29 @@ std::vector<Pose> SyntheticSequencePoses(const SyntheticSequenceOptions& options
   return poses;
 }
 
+SyntheticWorld SyntheticSequenceWorld(const SyntheticSequenceOptions& options,
+                                      const std::vector<Pose>& poses) {
+  options.Validate();
+  if (options.format == SyntheticFormat::kEuroc && options.trajectory_path.empty()) {
+    const SyntheticEurocOptions& e = options.euroc;
+    return CourtyardWorld(e.courtyard, FlightLoop(options.world.seed, e.courtyard), e.clearance,
+                          options.world.seed);
+  }
+  SyntheticWorldOptions world = options.world;
+  if (options.format == SyntheticFormat::kEuroc) {
+    world.frame_interval = 1.0 / options.euroc.rig.rate_hz;
+  }
+  return SyntheticWorld::AlongPath(poses, world);
+}
+
 SyntheticSequenceInfo WriteSyntheticSequence(const std::string& root,
                                              const SyntheticSequenceOptions& options,
                                              const std::function<void(int, int)>& progress) {
   options.Validate();
-  const std::vector<Pose> poses = SyntheticSequencePoses(options);
-  SyntheticSequenceInfo info;
-  info.sequence_dir = root + "/sequences/" + options.name;
-  info.poses_path = root + "/poses/" + options.name + ".txt";
-  info.frames = static_cast<int>(poses.size());
-  const std::string left_dir = info.sequence_dir + "/image_0";
-  const std::string right_dir = info.sequence_dir + "/image_1";
-  MakeDirs(left_dir);
-  MakeDirs(right_dir);
-  MakeDirs(root + "/poses");
-  CheckWritable(info.sequence_dir + "/calib.txt");
-
-  const SyntheticWorld world = SyntheticWorld::AlongPath(poses, options.world);
-  const double interval = options.trajectory.frame_interval;
-  WriteFileAtomically(info.sequence_dir + "/calib.txt", FormatKittiCalib(options.camera));
-  WriteFileAtomically(info.sequence_dir + "/times.txt", FormatKittiTimes(info.frames, interval));
-
-  const auto start = std::chrono::steady_clock::now();
-  // Frame i's PNGs are encoded by a writer thread while frame i + 1 renders; the files are the
-  // same bytes as when written in turn. Errors of the writer are rethrown here, in frame order.
-  std::thread writer;
-  std::exception_ptr writer_error;
-  auto finish_writer = [&] {
-    if (writer.joinable()) writer.join();
-    if (writer_error) std::rethrow_exception(writer_error);
-  };
-  struct JoinOnExit {
-    std::thread* t;
-    ~JoinOnExit() {
-      if (t->joinable()) t->join();
-    }
-  } join_on_exit{&writer};
-  for (int i = 0; i < info.frames; ++i) {
-    StereoImages images = RenderStereoPair(world, options.camera, poses[i], i, options.image,
-                                           i > 0 ? &poses[i - 1] : nullptr);
-    finish_writer();
-    if (progress && i > 0) progress(i, info.frames);
-    char name[32];
-    std::snprintf(name, sizeof(name), "/%06d.png", i);
-    writer = std::thread([&, images = std::move(images), file = std::string(name)] {
-      try {
-        WritePng(left_dir + file, images.left, options.png_compression);
-        WritePng(right_dir + file, images.right, options.png_compression);
-      } catch (...) {
-        writer_error = std::current_exception();
-      }
-    });
+  if (options.format == SyntheticFormat::kEuroc) {
+    return WriteSyntheticEurocSequence(root, options, progress);
   }
-  finish_writer();
-  if (progress && info.frames > 0) progress(info.frames, info.frames);
-  info.render_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // Ground truth last, so that a complete poses file means a complete sequence.
-  WriteKittiPoses(info.poses_path, poses);
-  return info;
+  return WriteKittiSequence(root, options, progress);
 }
 
 }  // namespace stereovo

@@ -6,22 +6,33 @@
 
 #include "core/geometry/se3.h"
 #include "core/synth/options.h"
+#include "core/synth/world.h"
 
 namespace stereovo {
 
 struct SyntheticSequenceInfo {
-  std::string sequence_dir;  // ROOT/sequences/NAME
-  std::string poses_path;    // ROOT/poses/NAME.txt
+  std::string sequence_dir;  // kitti: ROOT/sequences/NAME; euroc: ROOT/NAME (holding mav0/)
+  // kitti: ROOT/poses/NAME.txt; euroc: ROOT/NAME/mav0/state_groundtruth_estimate0/data.csv
+  std::string poses_path;
   int frames = 0;
   double render_seconds = 0.0;  // wall time of rendering and writing the images
 };
 
-// The camera path of a sequence: the built-in drive, or the first `frames` poses of
-// options.trajectory_path re-expressed relative to its first pose. Throws InputError.
+// The camera path of a sequence, T_world_camera of the left camera (cam0): the built-in drive
+// (kitti: the street drive, world = first camera; euroc: the courtyard flight, world = the
+// courtyard's frame), or the first `frames` poses of options.trajectory_path re-expressed
+// relative to its first pose. Throws InputError.
 std::vector<Pose> SyntheticSequencePoses(const SyntheticSequenceOptions& options);
 
-// Renders a whole sequence in the KITTI odometry layout: ROOT/sequences/NAME/{image_0,image_1}/
-// 000000.png ..., calib.txt (P0..P3), times.txt, and the ground truth ROOT/poses/NAME.txt.
+// The world the sequence is rendered in, for the path `poses` (SyntheticSequencePoses): the
+// courtyard for the built-in euroc flight, else the street along the path.
+SyntheticWorld SyntheticSequenceWorld(const SyntheticSequenceOptions& options,
+                                      const std::vector<Pose>& poses);
+
+// Renders a whole sequence in the layout of options.format:
+//  kitti: ROOT/sequences/NAME/{image_0,image_1}/000000.png ..., calib.txt (P0..P3), times.txt,
+//         and the ground truth ROOT/poses/NAME.txt;
+//  euroc: ROOT/NAME/mav0/... (WriteSyntheticEurocSequence).
 // `progress(done, total)` is called after each frame when given. Throws InputError.
 SyntheticSequenceInfo WriteSyntheticSequence(
     const std::string& root, const SyntheticSequenceOptions& options,

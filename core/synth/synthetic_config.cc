@@ -60,13 +60,20 @@ void ReadSyntheticKeys(ConfigReader* config, SyntheticSequenceOptions* o) {
   config->Get("synth.min_straight", &t.min_straight);
   config->Get("synth.max_straight", &t.max_straight);
   config->Get("synth.slope", &t.slope);
+
+  SyntheticEurocOptions& e = o->euroc;
+  config->Get("synth.flight_speed", &e.flight.speed);
+  config->Get("synth.flight_height", &e.flight.height);
+  config->Get("synth.courtyard_width", &e.courtyard.width);
+  config->Get("synth.courtyard_depth", &e.courtyard.depth);
 }
 
 }  // namespace
 
-SyntheticSequenceOptions LoadSyntheticOptions(const std::string& path) {
+SyntheticSequenceOptions LoadSyntheticOptions(const std::string& path,
+                                              const SyntheticSequenceOptions& defaults) {
   ConfigReader config = ConfigReader::FromFile(path);
-  SyntheticSequenceOptions options;
+  SyntheticSequenceOptions options = defaults;
   ReadSyntheticKeys(&config, &options);
   options.Validate();
   config.RejectUnknownKeys();

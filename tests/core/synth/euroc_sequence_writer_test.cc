@@ -1,0 +1,283 @@
+#include "core/synth/euroc_sequence_writer.h"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/io/text_parsing.h"
+#include "core/io/trajectory_io.h"
+#include "core/synth/synthetic_config.h"
+#include "core/util/error.h"
+#include "test_support.h"
+
+namespace stereovo {
+namespace {
+
+namespace fs = std::filesystem;
+
+SyntheticSequenceOptions EurocOptions(int frames) {
+  SyntheticSequenceOptions o;
+  o.format = SyntheticFormat::kEuroc;
+  o.frames = frames;
+  o.world.seed = 4;
+  return o;
+}
+
+std::vector<std::string> SplitCommas(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  return fields;
+}
+
+// The numbers of fields [first, end) of a CSV row.
+std::vector<double> Numbers(const std::vector<std::string>& fields, size_t first, size_t end) {
+  std::vector<double> x;
+  for (size_t k = first; k < end; ++k) {
+    double v = 0.0;
+    EXPECT_TRUE(ParseFiniteDouble(fields[k], &v)) << fields[k];
+    x.push_back(v);
+  }
+  return x;
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A sensor.yaml's lines with the numbers and the comment's text replaced, the spaces collapsed
+// and no blank lines at the end (EuRoC's cam0 file has one, its cam1 file none): what must agree
+// with EuRoC's own files.
+std::vector<std::string> YamlShape(const std::string& path) {
+  std::vector<std::string> shape;
+  const std::regex number("-?[0-9]+(\\.[0-9]+)?(e[-+]?[0-9]+)?"), spaces(" +");
+  for (std::string line : ReadLines(path)) {
+    if (line.rfind("comment:", 0) == 0) line = "comment: C";
+    line = std::regex_replace(std::regex_replace(line, number, "N"), spaces, " ");
+    shape.push_back(line);
+  }
+  while (!shape.empty() && shape.back().empty()) shape.pop_back();
+  return shape;
+}
+
+void ExpectSensorYaml(const std::string& path, const RadtanCamera& c, const Pose& T_BS) {
+  const std::vector<std::string> lines = ReadLines(path);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0], "%YAML:1.0");
+  cv::FileStorage fs(path, cv::FileStorage::READ);
+  ASSERT_TRUE(fs.isOpened()) << path;
+  EXPECT_EQ(static_cast<std::string>(fs["sensor_type"]), "camera");
+  EXPECT_EQ(static_cast<int>(fs["T_BS"]["cols"]), 4);
+  EXPECT_EQ(static_cast<int>(fs["T_BS"]["rows"]), 4);
+  std::vector<double> data;
+  fs["T_BS"]["data"] >> data;
+  ASSERT_EQ(data.size(), 16u);
+  for (int k = 0; k < 16; ++k) EXPECT_EQ(data[k], T_BS.matrix()(k / 4, k % 4)) << k;
+  EXPECT_EQ(static_cast<double>(fs["rate_hz"]), 20.0);
+  std::vector<int> resolution;
+  fs["resolution"] >> resolution;
+  EXPECT_EQ(resolution, (std::vector<int>{752, 480}));
+  EXPECT_EQ(static_cast<std::string>(fs["camera_model"]), "pinhole");
+  std::vector<double> intrinsics, coefficients;
+  fs["intrinsics"] >> intrinsics;
+  EXPECT_EQ(intrinsics, (std::vector<double>{c.fx, c.fy, c.cx, c.cy}));
+  EXPECT_EQ(static_cast<std::string>(fs["distortion_model"]), "radial-tangential");
+  fs["distortion_coefficients"] >> coefficients;
+  EXPECT_EQ(coefficients, (std::vector<double>{c.k1, c.k2, c.p1, c.p2}));
+}
+
+TEST(SyntheticEurocWriter, WritesTheEurocLayout) {
+  test::TempDir dir;
+  const SyntheticSequenceOptions o = EurocOptions(3);
+  const SyntheticSequenceInfo info = WriteSyntheticSequence(dir.path(), o);
+  EXPECT_EQ(info.frames, 3);
+  EXPECT_EQ(info.sequence_dir, dir / "synthetic_euroc");
+  const std::string mav = info.sequence_dir + "/mav0";
+  EXPECT_EQ(info.poses_path, mav + "/state_groundtruth_estimate0/data.csv");
+  EXPECT_TRUE(fs::exists(mav + "/body.yaml"));
+  EXPECT_TRUE(fs::exists(mav + "/state_groundtruth_estimate0/sensor.yaml"));
+  const SyntheticRig rig = SyntheticRig::EurocLike();
+  ExpectSensorYaml(mav + "/cam0/sensor.yaml", rig.cam0, rig.T_body_cam0);
+  ExpectSensorYaml(mav + "/cam1/sensor.yaml", rig.cam1, rig.T_body_cam1);
+
+  // The image lists name the files, 50 ms apart from an epoch-like start.
+  const std::vector<int64_t> stamps = EurocTimestamps(3, 20.0);
+  EXPECT_EQ(stamps[0], 1403715273262142976);
+  EXPECT_EQ(stamps[2] - stamps[1], 50000000);
+  for (const std::string cam : {"cam0", "cam1"}) {
+    const std::vector<std::string> rows = ReadLines(mav + "/" + cam + "/data.csv");
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(rows[0], "#timestamp [ns],filename");
+    size_t files = 0;
+    for (const auto& e : fs::directory_iterator(mav + "/" + cam + "/data"))
+      files += e.is_regular_file();
+    EXPECT_EQ(files, 3u);
+    for (int i = 0; i < 3; ++i) {
+      const std::string t = std::to_string(stamps[i]);
+      EXPECT_EQ(rows[i + 1], t + "," + t + ".png");
+      const cv::Mat image =
+          cv::imread(mav + "/" + cam + "/data/" + t + ".png", cv::IMREAD_UNCHANGED);
+      ASSERT_FALSE(image.empty());
+      EXPECT_EQ(image.type(), CV_8UC1);
+      EXPECT_EQ(image.cols, 752);
+      EXPECT_EQ(image.rows, 480);
+    }
+  }
+
+  // The ground truth is the body: the camera path composed with cam0's T_BS, in the z-up world.
+  const std::vector<Pose> cam0_path = SyntheticSequencePoses(o);
+  const std::vector<std::string> gt = ReadLines(info.poses_path);
+  ASSERT_EQ(gt.size(), 4u);
+  EXPECT_EQ(gt[0].rfind("#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], ", 0),
+            0u);
+  EXPECT_EQ(SplitCommas(gt[0]).size(), 17u);
+  std::vector<Eigen::Vector3d> positions;
+  for (int i = 0; i < 3; ++i) {
+    const std::vector<std::string> f = SplitCommas(gt[i + 1]);
+    ASSERT_EQ(f.size(), 17u);
+    EXPECT_EQ(f[0], std::to_string(stamps[i]));
+    const std::vector<double> x = Numbers(f, 1, f.size());
+    const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+    EXPECT_GE(q.w(), 0.0);
+    Pose T_R_B = Pose::Identity();
+    T_R_B.linear() = q.toRotationMatrix();
+    T_R_B.translation() = Eigen::Vector3d(x[0], x[1], x[2]);
+    const Pose expected = EurocWorldFromSynthetic() * cam0_path[i] * rig.T_body_cam0.inverse();
+    EXPECT_LT((T_R_B.matrix() - expected.matrix()).norm(), 1e-12) << "frame " << i;
+    // The z-up world: the camera (looking along body z) is about 1.4 m above the ground.
+    EXPECT_NEAR(x[2], 1.4, 0.4);
+    for (int k = 10; k < 16; ++k) EXPECT_EQ(x[k], 0.0);  // biases
+    positions.push_back(T_R_B.translation());
+  }
+  // Velocities: central differences inside, one-sided at the ends.
+  auto velocity = [&](int i) {
+    const std::vector<double> x = Numbers(SplitCommas(gt[i + 1]), 8, 11);
+    return Eigen::Vector3d(x[0], x[1], x[2]);
+  };
+  EXPECT_LT((velocity(0) - (positions[1] - positions[0]) / 0.05).norm(), 1e-12);
+  EXPECT_LT((velocity(1) - (positions[2] - positions[0]) / 0.1).norm(), 1e-12);
+  EXPECT_LT((velocity(2) - (positions[2] - positions[1]) / 0.05).norm(), 1e-12);
+  EXPECT_GT(velocity(1).norm(), 0.3);
+  EXPECT_LT(velocity(1).norm(), 1.5);
+}
+
+TEST(SyntheticEurocWriter, SensorYamlHasEurocsShape) {
+  const std::string real = test::SharedDataDir() + "/euroc/V1_01_micro/mav0";
+  STEREOVO_REQUIRE_SHARED_DATA(real + "/cam0/sensor.yaml");
+  test::TempDir dir;
+  const SyntheticRig rig = SyntheticRig::EurocLike();
+  for (int k = 0; k < 2; ++k) {
+    const std::string ours = dir / ("cam" + std::to_string(k) + ".yaml");
+    std::ofstream(ours) << FormatEurocCameraYaml(k == 0 ? rig.cam0 : rig.cam1,
+                                                 k == 0 ? rig.T_body_cam0 : rig.T_body_cam1, 20.0,
+                                                 "synthetic");
+    const std::string theirs = real + "/cam" + std::to_string(k) + "/sensor.yaml";
+    EXPECT_EQ(YamlShape(ours), YamlShape(theirs)) << FileBytes(ours);
+  }
+}
+
+TEST(SyntheticEurocWriter, DeterministicAndDistortionTheOnlyDifference) {
+  test::TempDir dir;
+  SyntheticSequenceOptions o = EurocOptions(2);
+  o.name = "a";
+  o.image.threads = 1;
+  WriteSyntheticSequence(dir.path(), o);
+  o.name = "b";
+  o.image.threads = 3;
+  WriteSyntheticSequence(dir.path(), o);
+  o.name = "none";
+  o.euroc.distortion = SyntheticDistortion::kNone;
+  WriteSyntheticSequence(dir.path(), o);
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "a")) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), dir / "a").string();
+    EXPECT_EQ(FileBytes(e.path()), FileBytes(dir / ("b/" + rel))) << rel;
+    ++files;
+  }
+  // body.yaml; per camera sensor.yaml, data.csv and 2 images; the ground truth's two files.
+  EXPECT_EQ(files, 11u);
+  // Without distortion: the same path, body and timestamps; zero coefficients; other pixels.
+  for (const std::string rel :
+       {"mav0/state_groundtruth_estimate0/data.csv", "mav0/cam0/data.csv"}) {
+    EXPECT_EQ(FileBytes(dir / ("a/" + rel)), FileBytes(dir / ("none/" + rel))) << rel;
+  }
+  cv::FileStorage yaml(dir / "none/mav0/cam1/sensor.yaml", cv::FileStorage::READ);
+  std::vector<double> coefficients;
+  yaml["distortion_coefficients"] >> coefficients;
+  EXPECT_EQ(coefficients, (std::vector<double>{0.0, 0.0, 0.0, 0.0}));
+  EXPECT_EQ(static_cast<std::string>(yaml["distortion_model"]), "radial-tangential");
+  const std::string image = "mav0/cam0/data/" + std::to_string(kEurocFirstTimestampNs) + ".png";
+  const cv::Mat radtan = cv::imread(dir / ("a/" + image), cv::IMREAD_UNCHANGED);
+  const cv::Mat pinhole = cv::imread(dir / ("none/" + image), cv::IMREAD_UNCHANGED);
+  EXPECT_GT(cv::countNonZero(radtan != pinhole), static_cast<int>(radtan.total() / 2));
+}
+
+TEST(SyntheticEurocWriter, ReplaysAPoseFileThroughTheStreet) {
+  test::TempDir dir;
+  std::vector<Pose> poses;
+  for (int i = 0; i < 4; ++i) {
+    Pose T = Pose::Identity();
+    T.translation() = Eigen::Vector3d(0.0, 0.0, 10.0 + 0.05 * i);
+    poses.push_back(T);
+  }
+  WriteKittiPoses(dir / "in.txt", poses);
+  SyntheticSequenceOptions o = EurocOptions(-1);
+  o.trajectory_path = dir / "in.txt";
+  const SyntheticSequenceInfo info = WriteSyntheticSequence(dir / "out", o);
+  EXPECT_EQ(info.frames, 4);
+  const std::vector<std::string> gt = ReadLines(info.poses_path);
+  ASSERT_EQ(gt.size(), 5u);
+  const std::vector<std::string> f = SplitCommas(gt[4]);
+  const std::vector<double> last = Numbers(f, 1, f.size());
+  // 15 cm forward along the first camera's z, which is the z-up world's y.
+  const Pose T_R_B0 = EurocWorldFromSynthetic() * SyntheticRig::EurocLike().T_body_cam0.inverse();
+  EXPECT_NEAR(last[0] - T_R_B0.translation().x(), 0.0, 1e-12);
+  EXPECT_NEAR(last[1] - T_R_B0.translation().y(), 0.15, 1e-12);
+  EXPECT_NEAR(last[2] - T_R_B0.translation().z(), 0.0, 1e-12);
+}
+
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST(SyntheticEurocOptions, KeysOfTheOtherFormatAreErrors) {
+  test::TempDir dir;
+  auto error = [&](const std::string& yaml, SyntheticFormat format) {
+    WriteText(dir / "c.yaml", "%YAML:1.0\nsynth:\n" + yaml);
+    SyntheticSequenceOptions defaults;
+    defaults.format = format;
+    try {
+      LoadSyntheticOptions(dir / "c.yaml", defaults);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("  fx: 400\n", SyntheticFormat::kEuroc).find("synth.fx"), std::string::npos);
+  EXPECT_NE(error("  max_speed: 20\n", SyntheticFormat::kEuroc).find("synth.max_speed"),
+            std::string::npos);
+  EXPECT_NE(error("  moving_objects: 3\n", SyntheticFormat::kEuroc).find("synth.moving_objects"),
+            std::string::npos);
+  EXPECT_NE(error("  flight_speed: 1.2\n", SyntheticFormat::kKitti).find("synth.flight_speed"),
+            std::string::npos);
+  EXPECT_NE(error("  flight_speed: -1\n", SyntheticFormat::kEuroc).find("synth.flight_speed"),
+            std::string::npos);
+  EXPECT_NE(error("  courtyard_width: 5\n", SyntheticFormat::kEuroc).find("synth.courtyard_width"),
+            std::string::npos);
+  EXPECT_EQ(error("  flight_speed: 1.2\n  flight_height: 1.0\n  courtyard_depth: 12\n  "
+                  "noise_sigma: 2\n",
+                  SyntheticFormat::kEuroc),
+            "");
+}
+
+}  // namespace
+}  // namespace stereovo
