@@ -42,7 +42,9 @@ int EvalCommand(const EvalArgs& args);  // stereovo eval
 
 struct SynthArgs {
   std::string root;
-  std::optional<int> frames;  // default from the options, or the whole trajectory
+  std::string format = "kitti";           // kitti or euroc
+  std::optional<std::string> distortion;  // radtan or none (euroc only; default radtan)
+  std::optional<int> frames;              // default from the options, or the whole trajectory
   std::optional<int> seed;
   std::optional<std::string> trajectory_path;
   std::optional<std::string> name;

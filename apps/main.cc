@@ -136,17 +136,29 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
   CLI::App* c = stereovo->add_subcommand(
       "synth", "render a synthetic stereo sequence with exact ground truth");
   c->footer(
-      "Renders a synthetic street in the KITTI odometry layout: ROOT/sequences/NAME/image_0,\n"
-      "image_1, calib.txt, times.txt and the ground truth ROOT/poses/NAME.txt.");
+      "--format kitti (default): a street drive seen by a rectified KITTI-like pair (1241x376,\n"
+      "f 718.9 px, baseline 0.54 m, 10 Hz) in the KITTI odometry layout: ROOT/sequences/NAME/\n"
+      "image_0, image_1, calib.txt, times.txt and the ground truth ROOT/poses/NAME.txt.\n"
+      "\n"
+      "--format euroc: a raw, unrectified EuRoC-like rig (752x480, f ~458 px, radial-tangential\n"
+      "distortion, baseline 0.11 m, cam1 turned 0.8 deg, 20 Hz; EuRoC V1's calibration) flying\n"
+      "at ~0.8 m/s through a walled courtyard, in the EuRoC/ASL layout: ROOT/NAME/mav0/body.yaml,\n"
+      "cam0/ and cam1/ (sensor.yaml, data.csv, data/<ns>.png) and the body's ground truth\n"
+      "state_groundtruth_estimate0/data.csv (z-up world). --distortion none renders the same\n"
+      "world, path and noise through pinhole cameras and writes zero coefficients.");
   AddText(c, "--output", &a->root, "root folder of the sequence", "ROOT")->required();
+  AddChoice(c, "--format", &a->format, {"kitti", "euroc"}, "output layout and rig (default kitti)");
+  AddChoice(c, "--distortion", &a->distortion, {"radtan", "none"},
+            "lens distortion of the euroc rig (default radtan; euroc only)");
   AddInteger(c, "--frames", &a->frames, "frames to render (default 300, or the whole --trajectory)",
              "N");
-  AddInteger(c, "--seed", &a->seed, "seed of the world, the drive and the noise (default 1)", "S");
+  AddInteger(c, "--seed", &a->seed, "seed of the world, the path and the noise (default 1)", "S");
   AddText(c, "--trajectory", &a->trajectory_path,
-          "replay a KITTI pose file; the street is laid out along it", "POSES.txt");
-  AddText(c, "--name", &a->name, "sequence name (default 00)", "NAME");
+          "replay a KITTI pose file as the (left) camera path; the street is laid out along it",
+          "POSES.txt");
+  AddText(c, "--name", &a->name, "sequence name (default 00; euroc: synthetic_euroc)", "NAME");
   AddText(c, "--config", &a->config_path,
-          "YAML with synth.* keys (image size, noise, exposure, blur, ...)");
+          "YAML with synth.* keys (image size, noise, exposure, blur, flight speed, ...)");
   return {c, [a] { return SynthCommand(*a); }};
 }
 

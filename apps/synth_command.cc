@@ -5,13 +5,27 @@
 #include "apps/commands.h"
 #include "core/synth/sequence_writer.h"
 #include "core/synth/synthetic_config.h"
+#include "core/util/enum_names.h"
 #include "core/util/error.h"
 
 namespace stereovo {
 
 int SynthCommand(const SynthArgs& args) {
+  SyntheticSequenceOptions defaults;
+  if (!FromName(args.format, &defaults.format)) {
+    throw InputError("--format must be kitti or euroc, got '" + args.format + "'");
+  }
+  if (args.distortion) {
+    if (defaults.format != SyntheticFormat::kEuroc) {
+      throw InputError("--distortion applies to --format euroc only");
+    }
+    if (!FromName(*args.distortion, &defaults.euroc.distortion)) {
+      throw InputError("--distortion must be radtan or none, got '" + *args.distortion + "'");
+    }
+  }
+  if (args.trajectory_path) defaults.trajectory_path = *args.trajectory_path;
   SyntheticSequenceOptions options =
-      args.config_path ? LoadSyntheticOptions(*args.config_path) : SyntheticSequenceOptions();
+      args.config_path ? LoadSyntheticOptions(*args.config_path, defaults) : defaults;
   if (args.frames) {
     options.frames = *args.frames;
     if (options.frames < 1) throw InputError("--frames must be at least 1");

@@ -279,5 +279,33 @@ TEST(SyntheticEurocOptions, KeysOfTheOtherFormatAreErrors) {
             "");
 }
 
+TEST(SyntheticEurocCommand, WritesAndRejectsBadFlags) {
+  test::TempDir dir;
+  const std::string bin = test::StereovoBinary();
+  std::string out;
+  ASSERT_EQ(test::RunShell(bin + " synth --output " + (dir / "root") +
+                               " --format euroc --distortion none --frames 2 --seed 4",
+                           &out),
+            0)
+      << out;
+  EXPECT_TRUE(fs::exists(dir / "root/synthetic_euroc/mav0/cam1/data.csv"));
+  EXPECT_NE(out.find("synthetic_euroc"), std::string::npos) << out;
+  for (const auto& [flags, flag] :
+       {std::pair<std::string, std::string>{"--distortion none", "--distortion"},
+        {"--format euroc --distortion fisheye", "--distortion"},
+        {"--format tum", "--format"}}) {
+    EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "x") + " --frames 1 " + flags, &out),
+              2)
+        << flags;
+    EXPECT_NE(out.find(flag), std::string::npos) << flags << ": " << out;
+  }
+  WriteText(dir / "kitti.yaml", "%YAML:1.0\nsynth:\n  width: 640\n");
+  EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "x") +
+                               " --format euroc --frames 1 --config " + (dir / "kitti.yaml"),
+                           &out),
+            2);
+  EXPECT_NE(out.find("synth.width"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace stereovo
