@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,17 @@ bool ParseFiniteDouble(const std::string& token, double* value);
 // Parses every token of `line` as a finite double. On failure returns false and sets *bad_token.
 bool ParseNumbers(const std::vector<std::string>& tokens, std::vector<double>* values,
                   std::string* bad_token);
+
+// Parses a time in seconds written as a plain decimal ("1403715273.262142976", "-0.5", "12")
+// into integer nanoseconds, exactly: digits after the ninth decimal must be zeros. False for
+// anything else (an exponent, text, more than 9.2e9 s).
+bool ParseDecimalSecondsAsNs(const std::string& token, int64_t* ns);
+
+// Parses a plain non-negative integer of digits only ("1403715273262142976") that fits int64_t.
+bool ParseNonNegativeInt64(const std::string& token, int64_t* value);
+
+// Splits a line on commas, trimming spaces and tabs around each field ("a, b,c" -> a|b|c).
+std::vector<std::string> SplitCommas(const std::string& line);
 
 // Reads a whole text file into lines (without line terminators; '\r' stripped).
 // Throws InputError naming the file when it cannot be opened.

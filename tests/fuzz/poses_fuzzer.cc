@@ -1,4 +1,5 @@
-// libFuzzer target for the pose file readers (ReadKittiPoses, ReadTrajectory: KITTI or TUM).
+// libFuzzer target for the pose file readers (ReadKittiPoses, ReadTrajectory: KITTI, TUM or the
+// EuRoC ground-truth CSV).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -27,6 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const stereovo::Trajectory traj = stereovo::ReadTrajectory(path);
     CheckFinite(traj.poses);
     if (!traj.timestamps.empty() && traj.timestamps.size() != traj.poses.size()) __builtin_trap();
+    if (!traj.timestamps_ns.empty() && traj.timestamps_ns.size() != traj.poses.size()) {
+      __builtin_trap();
+    }
   } catch (const stereovo::InputError&) {
   }
   return 0;
