@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/util/enum_names.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -55,6 +56,14 @@ nlohmann::ordered_json EvaluationToJson(const TrajectoryEvaluation& ev) {
   out["endpoint_error_m"] = ev.endpoint_error_m;
   out["drift_pct"] = ev.drift_pct;
   out["per_length"] = std::move(per_length);
+  out["ate_alignment"] = ToName(ev.ate.alignment);
+  out["ate_scale"] = ev.ate.scale;
+  out["rpe_1m_pairs"] = ev.rpe_1m.pairs;
+  out["rpe_1m_trans_rmse_m"] = ev.rpe_1m.trans_rmse_m;
+  out["rpe_1m_rot_rmse_deg"] = ev.rpe_1m.rot_rmse_deg;
+  out["rpe_1s_pairs"] = ev.rpe_1s.pairs;
+  out["rpe_1s_trans_rmse_m"] = ev.rpe_1s.trans_rmse_m;
+  out["rpe_1s_rot_rmse_deg"] = ev.rpe_1s.rot_rmse_deg;
   return out;
 }
 

@@ -11,9 +11,12 @@ namespace stereovo {
 
 // The metrics of one evaluation as a flat JSON object: frames, path_length_m, segments,
 // t_err_pct, r_err_deg_per_100m, ate_rmse_m, ate_mean_m, ate_max_m, rpe_pairs, rpe_trans_rmse_m,
-// rpe_rot_rmse_deg, endpoint_error_m, drift_pct and per_length (an array of {length_m, segments,
-// t_err_pct, r_err_deg_per_100m}). Keys keep this order. Undefined values (no segments) are NaN
-// in the object and null in the text of JsonReportText.
+// rpe_rot_rmse_deg, endpoint_error_m, drift_pct, per_length (an array of {length_m, segments,
+// t_err_pct, r_err_deg_per_100m}), then ate_alignment ("se3", "sim3" or "none"), ate_scale,
+// and the RPE over 1 m of ground-truth path and over 1 s: rpe_1m_pairs, rpe_1m_trans_rmse_m,
+// rpe_1m_rot_rmse_deg, rpe_1s_pairs, rpe_1s_trans_rmse_m, rpe_1s_rot_rmse_deg. Keys keep this
+// order. Undefined values (no segments, no pairs, no timestamps) are NaN in the object and null
+// in the text of JsonReportText.
 nlohmann::ordered_json EvaluationToJson(const TrajectoryEvaluation& evaluation);
 
 // The devkit segments of a KITTI evaluation (KittiMetricResult::segments, what pooling over

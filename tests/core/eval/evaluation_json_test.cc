@@ -29,11 +29,28 @@ TEST(EvaluationJson, KeysInDocumentedOrderWithTheMetrics) {
       EvaluateTrajectory(test::StraightDrive(60, 1.0), test::StraightDrive(60, 1.01), options);
   ASSERT_GT(ev.kitti.segment_count(), 0);
   ordered_json j = EvaluationToJson(ev);
-  EXPECT_EQ(test::JsonKeys(j),
-            (std::vector<std::string>{"frames", "path_length_m", "segments", "t_err_pct",
-                                      "r_err_deg_per_100m", "ate_rmse_m", "ate_mean_m", "ate_max_m",
-                                      "rpe_pairs", "rpe_trans_rmse_m", "rpe_rot_rmse_deg",
-                                      "endpoint_error_m", "drift_pct", "per_length"}));
+  EXPECT_EQ(test::JsonKeys(j), (std::vector<std::string>{"frames",
+                                                         "path_length_m",
+                                                         "segments",
+                                                         "t_err_pct",
+                                                         "r_err_deg_per_100m",
+                                                         "ate_rmse_m",
+                                                         "ate_mean_m",
+                                                         "ate_max_m",
+                                                         "rpe_pairs",
+                                                         "rpe_trans_rmse_m",
+                                                         "rpe_rot_rmse_deg",
+                                                         "endpoint_error_m",
+                                                         "drift_pct",
+                                                         "per_length",
+                                                         "ate_alignment",
+                                                         "ate_scale",
+                                                         "rpe_1m_pairs",
+                                                         "rpe_1m_trans_rmse_m",
+                                                         "rpe_1m_rot_rmse_deg",
+                                                         "rpe_1s_pairs",
+                                                         "rpe_1s_trans_rmse_m",
+                                                         "rpe_1s_rot_rmse_deg"}));
   EXPECT_EQ(j["frames"], 60);
   EXPECT_EQ(j["segments"], ev.kitti.segment_count());
   EXPECT_EQ(j["t_err_pct"].get<double>(), ev.kitti.t_err_pct());
@@ -41,6 +58,11 @@ TEST(EvaluationJson, KeysInDocumentedOrderWithTheMetrics) {
   EXPECT_EQ(j["ate_rmse_m"].get<double>(), ev.ate.rmse_m);
   EXPECT_EQ(j["rpe_pairs"], 59);
   EXPECT_EQ(j["drift_pct"].get<double>(), ev.drift_pct);
+  EXPECT_EQ(j["ate_alignment"], "se3");
+  EXPECT_EQ(j["ate_scale"].get<double>(), 1.0);
+  EXPECT_EQ(j["rpe_1m_pairs"], 59);  // the poses are 1 m apart
+  EXPECT_EQ(j["rpe_1m_trans_rmse_m"].get<double>(), ev.rpe_1m.trans_rmse_m);
+  EXPECT_EQ(j["rpe_1s_pairs"], 0);  // no timestamps
   ASSERT_EQ(j["per_length"].size(), 2u);
   ordered_json first = j["per_length"][0];
   EXPECT_EQ(test::JsonKeys(first),
@@ -63,6 +85,10 @@ TEST(EvaluationJson, UndefinedMetricsAreNullInTheText) {
   EXPECT_TRUE(back["r_err_deg_per_100m"].is_null());
   EXPECT_TRUE(back["per_length"][0]["t_err_pct"].is_null());
   EXPECT_TRUE(back["ate_rmse_m"].is_number());
+  // Without timestamps there is no 1-second RPE.
+  EXPECT_EQ(back["rpe_1s_pairs"], 0);
+  EXPECT_TRUE(back["rpe_1s_trans_rmse_m"].is_null());
+  EXPECT_TRUE(back["rpe_1s_rot_rmse_deg"].is_null());
 }
 
 TEST(KittiSegmentsJson, RoundTripIsBitIdenticalAndNullIsNaN) {

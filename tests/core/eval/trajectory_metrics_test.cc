@@ -1,7 +1,10 @@
 #include "core/eval/trajectory_metrics.h"
 
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/SVD>
@@ -181,6 +184,110 @@ TEST(TrajectoryMetrics, PoolsSegmentsOfSequences) {
   const KittiMetricResult pooled = PoolKittiMetric({a, b}, o);
   EXPECT_EQ(pooled.segment_count(), a.kitti.segment_count() + b.kitti.segment_count());
   EXPECT_NEAR(pooled.t_err, 0.5 * (a.kitti.t_err + b.kitti.t_err), 1e-6);
+}
+
+TEST(TrajectoryAlignment, Sim3RecoversScaleAndSe3IsTheDefault) {
+  const std::vector<Pose> gt = Wavy(120);
+  // The estimate: half the size, in another world frame.
+  const Pose world = MakePose(ExpSO3(Eigen::Vector3d(0.3, -1.0, 0.2)), Eigen::Vector3d(4, -2, 1));
+  std::vector<Pose> est;
+  for (const Pose& T : gt) {
+    Pose half = T;
+    half.translation() *= 0.5;
+    est.push_back(world * half);
+  }
+  const AteResult sim3 = ComputeAte(gt, est, TrajectoryAlignment::kSim3);
+  EXPECT_EQ(sim3.alignment, TrajectoryAlignment::kSim3);
+  EXPECT_NEAR(sim3.scale, 2.0, 1e-9);
+  EXPECT_LT(sim3.rmse_m, 1e-9);
+  EXPECT_TRUE(sim3.T_gt_est.linear().isApprox(world.linear().transpose(), 1e-9));
+  const AteResult se3 = ComputeAte(gt, est, TrajectoryAlignment::kSe3);
+  EXPECT_EQ(se3.scale, 1.0);
+  EXPECT_GT(se3.rmse_m, 1.0);
+  // The default: the rigid alignment, bit for bit as before.
+  const AteResult plain = ComputeAte(gt, est);
+  EXPECT_EQ(plain.rmse_m, se3.rmse_m);
+  EXPECT_EQ(plain.max_m, se3.max_m);
+  EXPECT_EQ(plain.alignment, TrajectoryAlignment::kSe3);
+  EvaluationOptions o;
+  o.kitti.lengths_m = {20};
+  EXPECT_EQ(EvaluateTrajectory(gt, est, o).ate.rmse_m, se3.rmse_m);
+  o.alignment = TrajectoryAlignment::kSim3;
+  const TrajectoryEvaluation ev = EvaluateTrajectory(gt, est, o);
+  EXPECT_NEAR(ev.ate.scale, 2.0, 1e-9);
+  // Only the ATE depends on the alignment.
+  o.alignment = TrajectoryAlignment::kSe3;
+  EXPECT_EQ(ev.rpe.trans_rmse_m, EvaluateTrajectory(gt, est, o).rpe.trans_rmse_m);
+  EXPECT_EQ(ev.kitti.t_err, EvaluateTrajectory(gt, est, o).kitti.t_err);
+}
+
+TEST(TrajectoryAlignment, NoneComparesBothRelativeToTheirFirstPose) {
+  const std::vector<Pose> gt = Wavy(80);
+  const Pose world = MakePose(ExpSO3(Eigen::Vector3d(0.0, 0.7, 0.0)), Eigen::Vector3d(3, 0, 5));
+  std::vector<Pose> est;
+  for (const Pose& T : gt) est.push_back(world * T);
+  // A rigid copy: nothing to see, with or without fitting.
+  EXPECT_LT(ComputeAte(gt, est, TrajectoryAlignment::kNone).rmse_m, 1e-9);
+  // An error at the start shows in full without fitting; Umeyama spreads it.
+  est[0] = est[0] * MakePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.5, 0, 0));
+  const AteResult none = ComputeAte(gt, est, TrajectoryAlignment::kNone);
+  double sum_sq = 0.0;
+  for (size_t i = 0; i < gt.size(); ++i) {
+    const Eigen::Vector3d e =
+        (est[0].inverse() * est[i]).translation() - (gt[0].inverse() * gt[i]).translation();
+    sum_sq += e.squaredNorm();
+  }
+  EXPECT_NEAR(none.rmse_m, std::sqrt(sum_sq / gt.size()), 1e-9);
+  EXPECT_EQ(none.scale, 1.0);
+  EXPECT_GT(none.rmse_m, ComputeAte(gt, est, TrajectoryAlignment::kSe3).rmse_m);
+  EXPECT_EQ(AllNames<TrajectoryAlignment>(), (std::vector<std::string>{"se3", "sim3", "none"}));
+}
+
+TEST(RelativePoseError, PairsByPathAndByTime) {
+  // Poses 0.4 m apart: a pair every third pose (1.2 m >= 1 m), from pose 0.
+  const std::vector<Pose> drive = test::StraightDrive(10, 0.4);
+  EXPECT_EQ(RpePairsByPath(drive, 1.0), (PosePairs{{0, 3}, {3, 6}, {6, 9}}));
+  EXPECT_TRUE(RpePairsByPath(drive, 10.0).empty());
+  // 0.25 s apart with a gap: each pair ends at the first pose at least 1 s after its start.
+  const std::vector<int64_t> ns = {0,          250000000,  500000000, 750000000,
+                                   1000000000, 2500000000, 2750000000};
+  EXPECT_EQ(RpePairsByTime(ns, 1.0), (PosePairs{{0, 4}, {4, 5}}));
+  EXPECT_TRUE(RpePairsByTime({}, 1.0).empty());
+}
+
+TEST(RelativePoseError, OverOneMetreAndOneSecond) {
+  const std::vector<Pose> gt = test::StraightDrive(31, 0.5);
+  // Each step 10 % too long, and a yaw of 0.01 rad per step.
+  std::vector<Pose> est{gt[0]};
+  for (size_t i = 1; i < gt.size(); ++i) {
+    est.push_back(est.back() *
+                  MakePose(ExpSO3(Eigen::Vector3d(0, 0.01, 0)), Eigen::Vector3d(0, 0, 0.55)));
+  }
+  std::vector<int64_t> ns;
+  for (int i = 0; i < 31; ++i) ns.push_back(int64_t{100000000} * i);  // 10 Hz
+  EvaluationOptions o;
+  o.kitti.lengths_m = {5};
+  const TrajectoryEvaluation ev = EvaluateTrajectory(gt, est, ns, o);
+  EXPECT_EQ(ev.rpe.pairs, 30);
+  EXPECT_EQ(ev.rpe_1m.pairs, 15);  // every second pose
+  EXPECT_EQ(ev.rpe_1s.pairs, 3);   // every tenth
+  // Over two steps the estimate turns by 0.02 rad; over ten by 0.1 rad.
+  EXPECT_NEAR(ev.rpe_1m.rot_rmse_deg, 0.02 * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(ev.rpe_1s.rot_rmse_deg, 0.1 * 180 / M_PI, 1e-9);
+  // The per-pair errors against a direct computation.
+  EXPECT_EQ(ComputeRpe(gt, est, RpePairsByPath(gt, 1.0)).trans_rmse_m, ev.rpe_1m.trans_rmse_m);
+  const Pose e = (est[0].inverse() * est[10]).inverse() * (gt[0].inverse() * gt[10]);
+  EXPECT_NEAR(ComputeRpe(gt, est, {{0, 10}}).trans_rmse_m, e.translation().norm(), 1e-12);
+  EXPECT_GT(ev.rpe_1s.trans_rmse_m, 0.5);  // 10 % of 5 m, bent
+  // The 1-frame RPE is unchanged by the new pairs, and the 1 s one needs times.
+  EXPECT_EQ(ev.rpe.trans_rmse_m, ComputeRpe(gt, est).trans_rmse_m);
+  const TrajectoryEvaluation untimed = EvaluateTrajectory(gt, est, o);
+  EXPECT_EQ(untimed.rpe_1s.pairs, 0);
+  EXPECT_TRUE(std::isnan(untimed.rpe_1s.trans_rmse_m));
+  EXPECT_TRUE(std::isnan(untimed.rpe_1s.rot_rmse_deg));
+  EXPECT_EQ(untimed.rpe_1m.trans_rmse_m, ev.rpe_1m.trans_rmse_m);
+  EXPECT_EQ(untimed.ate.rmse_m, ev.ate.rmse_m);
+  EXPECT_THROW(EvaluateTrajectory(gt, est, {0, 1}, o), InputError);
 }
 
 TEST(TrajectoryMetrics, Sequence00AteMatchesDirectSvd) {
