@@ -30,13 +30,18 @@ struct RunArgs {
 int RunCommand(const RunArgs& args);  // stereovo run
 
 struct EvalArgs {
-  std::string gt_path;
+  std::string gt_path;  // a pose file, a EuRoC data.csv or a EuRoC sequence folder
+  std::optional<std::string> gt_times_path;  // times.txt for a ground truth without times
   std::vector<std::string> est_paths;
   std::vector<std::string> labels;  // one per estimate, or none
   std::vector<double> lengths_m;    // empty: the default KITTI lengths
   std::optional<std::string> json_path;
   std::optional<std::string> plot_path;
   bool allow_truncate = false;
+  std::string associate = "auto";  // auto, time or index
+  double t_max_diff_s = 0.01;
+  double t_offset_s = 0.0;
+  std::string align = "se3";  // se3, sim3 or none
 };
 int EvalCommand(const EvalArgs& args);  // stereovo eval
 

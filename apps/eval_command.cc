@@ -1,4 +1,7 @@
-// stereovo eval: KITTI devkit metric, ATE, RPE and drift of estimates against a ground truth.
+// stereovo eval: KITTI devkit metric, ATE, RPE and drift of estimates against a ground truth,
+// paired frame by frame or by timestamp.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -9,23 +12,35 @@
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
 #include "core/eval/evaluation_json.h"
+#include "core/eval/trajectory_association.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
+#include "core/io/euroc_ground_truth.h"
 #include "core/io/text_parsing.h"
 #include "core/io/trajectory_io.h"
+#include "core/util/enum_names.h"
 #include "core/util/error.h"
 
 namespace stereovo {
 
 namespace {
 
+// How an estimate's poses are paired with the ground truth's.
+enum class Pairing { kAuto, kTime, kIndex };
+constexpr std::array<EnumName<Pairing>, 3> EnumNames(Pairing) {
+  return {{{Pairing::kAuto, "auto"}, {Pairing::kTime, "time"}, {Pairing::kIndex, "index"}}};
+}
+
 struct Estimate {
   std::string path;
   std::string label;
   size_t file_frames = 0;
   bool truncated = false;
-  std::vector<Pose> poses;
+  Pairing pairing = Pairing::kIndex;  // kTime or kIndex: how it was paired
+  double max_time_diff_s = 0.0;       // of the time association
+  std::vector<int> gt_indices;        // the ground-truth pose of each evaluated pose
+  std::vector<Pose> poses;            // the evaluated poses, in time order
   TrajectoryEvaluation evaluation;
 };
 
@@ -49,45 +64,74 @@ std::string JoinLengths(const std::vector<double>& lengths) {
   return out;
 }
 
+const char* AlignmentDescription(TrajectoryAlignment alignment) {
+  switch (alignment) {
+    case TrajectoryAlignment::kSe3:
+      return "se3 (Umeyama: rotation and translation)";
+    case TrajectoryAlignment::kSim3:
+      return "sim3 (Umeyama: rotation, translation and scale)";
+    case TrajectoryAlignment::kNone:
+      return "none (first poses made to coincide)";
+  }
+  return "?";
+}
+
 void PrintTable(const std::string& gt_path, size_t gt_frames, const EvaluationOptions& options,
                 const std::vector<Estimate>& estimates) {
   std::printf("ground truth: %s (%zu frames)\n", gt_path.c_str(), gt_frames);
-  std::printf("KITTI segments: lengths %s m, one start every %d frames\n\n",
+  std::printf("KITTI segments: lengths %s m, one start every %d frames\n",
               JoinLengths(options.kitti.lengths_m).c_str(), options.kitti.step_frames);
+  std::printf("ATE alignment: %s\n\n", AlignmentDescription(options.alignment));
   struct Row {
     const char* name;
-    std::string (*value)(const TrajectoryEvaluation&);
+    std::string (*value)(const Estimate&);
   };
-  const Row rows[] = {
-      {"frames", [](const TrajectoryEvaluation& e) { return std::to_string(e.frames); }},
-      {"path length [m]", [](const TrajectoryEvaluation& e) { return Fixed(e.path_length_m, 2); }},
+  std::vector<Row> rows = {
+      {"paired by", [](const Estimate& e) { return std::string(ToName(e.pairing)); }},
+      {"frames", [](const Estimate& e) { return std::to_string(e.evaluation.frames); }},
+      {"path length [m]", [](const Estimate& e) { return Fixed(e.evaluation.path_length_m, 2); }},
       {"KITTI segments",
-       [](const TrajectoryEvaluation& e) { return std::to_string(e.kitti.segment_count()); }},
-      {"t_err [%]", [](const TrajectoryEvaluation& e) { return Fixed(e.kitti.t_err_pct(), 4); }},
+       [](const Estimate& e) { return std::to_string(e.evaluation.kitti.segment_count()); }},
+      {"t_err [%]", [](const Estimate& e) { return Fixed(e.evaluation.kitti.t_err_pct(), 4); }},
       {"r_err [deg/100m]",
-       [](const TrajectoryEvaluation& e) { return Fixed(e.kitti.r_err_deg_per_100m(), 4); }},
-      {"ATE RMSE [m]", [](const TrajectoryEvaluation& e) { return Fixed(e.ate.rmse_m, 4); }},
-      {"RPE trans RMSE [m]",
-       [](const TrajectoryEvaluation& e) { return Fixed(e.rpe.trans_rmse_m, 4); }},
-      {"RPE rot RMSE [deg]",
-       [](const TrajectoryEvaluation& e) { return Fixed(e.rpe.rot_rmse_deg, 4); }},
-      {"endpoint error [m]",
-       [](const TrajectoryEvaluation& e) { return Fixed(e.endpoint_error_m, 4); }},
-      {"drift [%]", [](const TrajectoryEvaluation& e) { return Fixed(e.drift_pct, 4); }},
+       [](const Estimate& e) { return Fixed(e.evaluation.kitti.r_err_deg_per_100m(), 4); }},
+      {"ATE RMSE [m]", [](const Estimate& e) { return Fixed(e.evaluation.ate.rmse_m, 4); }},
   };
+  if (options.alignment == TrajectoryAlignment::kSim3) {
+    rows.push_back(
+        {"ATE scale", [](const Estimate& e) { return Fixed(e.evaluation.ate.scale, 6); }});
+  }
+  const std::vector<Row> rpe_rows = {
+      {"RPE 1f trans RMSE [m]",
+       [](const Estimate& e) { return Fixed(e.evaluation.rpe.trans_rmse_m, 4); }},
+      {"RPE 1f rot RMSE [deg]",
+       [](const Estimate& e) { return Fixed(e.evaluation.rpe.rot_rmse_deg, 4); }},
+      {"RPE 1m trans RMSE [m]",
+       [](const Estimate& e) { return Fixed(e.evaluation.rpe_1m.trans_rmse_m, 4); }},
+      {"RPE 1m rot RMSE [deg]",
+       [](const Estimate& e) { return Fixed(e.evaluation.rpe_1m.rot_rmse_deg, 4); }},
+      {"RPE 1s trans RMSE [m]",
+       [](const Estimate& e) { return Fixed(e.evaluation.rpe_1s.trans_rmse_m, 4); }},
+      {"RPE 1s rot RMSE [deg]",
+       [](const Estimate& e) { return Fixed(e.evaluation.rpe_1s.rot_rmse_deg, 4); }},
+      {"endpoint error [m]",
+       [](const Estimate& e) { return Fixed(e.evaluation.endpoint_error_m, 4); }},
+      {"drift [%]", [](const Estimate& e) { return Fixed(e.evaluation.drift_pct, 4); }},
+  };
+  rows.insert(rows.end(), rpe_rows.begin(), rpe_rows.end());
   std::vector<int> widths;
   for (const Estimate& e : estimates) {
     widths.push_back(std::max(12, static_cast<int>(e.label.size()) + 2));
   }
-  std::printf("%-20s", "");
+  std::printf("%-22s", "");
   for (size_t i = 0; i < estimates.size(); ++i) {
     std::printf("%*s", widths[i], estimates[i].label.c_str());
   }
   std::printf("\n");
   for (const Row& row : rows) {
-    std::printf("%-20s", row.name);
+    std::printf("%-22s", row.name);
     for (size_t i = 0; i < estimates.size(); ++i) {
-      std::printf("%*s", widths[i], row.value(estimates[i].evaluation).c_str());
+      std::printf("%*s", widths[i], row.value(estimates[i]).c_str());
     }
     std::printf("\n");
   }
@@ -100,14 +144,18 @@ nlohmann::ordered_json EstimateJson(const std::string& gt_path, const Estimate& 
                                 {"est_file_frames", e.file_frames},
                                 {"truncated", e.truncated}};
   out.update(EvaluationToJson(e.evaluation));
+  out["paired_by"] = ToName(e.pairing);
+  out["associated_poses"] = e.evaluation.frames;
+  out["association_max_diff_s"] = e.max_time_diff_s;
   return out;
 }
 
-nlohmann::ordered_json ReportJson(const std::string& gt_path, size_t gt_frames,
-                                  const EvaluationOptions& options,
+nlohmann::ordered_json ReportJson(const EvalArgs& args, const std::string& gt_file,
+                                  size_t gt_frames, const EvaluationOptions& options,
+                                  const TimeAssociationOptions& association,
                                   const std::vector<Estimate>& estimates,
                                   const std::vector<FrameRange>& interpolated) {
-  nlohmann::ordered_json report = EstimateJson(gt_path, estimates.front());
+  nlohmann::ordered_json report = EstimateJson(args.gt_path, estimates.front());
   report["gt_file_frames"] = gt_frames;
   // Stretches of the ground truth with a constant rotation rate (see ground_truth_check.h).
   nlohmann::ordered_json stretches = nlohmann::ordered_json::array();
@@ -117,18 +165,98 @@ nlohmann::ordered_json ReportJson(const std::string& gt_path, size_t gt_frames,
   report["step_frames"] = options.kitti.step_frames;
   report["kitti_precision"] =
       options.kitti.precision == KittiPrecision::kDevkitFloat ? "devkit_float" : "double";
+  report["gt_file"] = gt_file;
+  report["gt_times"] =
+      args.gt_times_path ? nlohmann::ordered_json(*args.gt_times_path) : nlohmann::ordered_json();
+  report["associate"] = args.associate;
+  report["t_max_diff_s"] = association.max_diff_s;
+  report["t_offset_s"] = association.offset_s;
+  report["align"] = ToName(options.alignment);
   if (estimates.size() > 1) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const Estimate& e : estimates) list.push_back(EstimateJson(gt_path, e));
+    for (const Estimate& e : estimates) list.push_back(EstimateJson(args.gt_path, e));
     report["estimates"] = std::move(list);
   }
   return report;
 }
 
+// Pairs the estimate with the ground truth by timestamp; fills e->gt_indices and e->poses.
+void PairByTime(const std::string& gt_path, const Trajectory& gt, const Trajectory& est,
+                const TimeAssociationOptions& options, Estimate* e) {
+  const std::vector<AssociatedPair> pairs =
+      AssociateByTime(TimestampsInNs(gt), TimestampsInNs(est), options);
+  if (pairs.size() < 2) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf),
+                  "%zu of %zu poses are within --t-max-diff %g s of a ground-truth time "
+                  "(--t-offset %g s); at least 2 are needed",
+                  pairs.size(), est.size(), options.max_diff_s, options.offset_s);
+    throw InputError(e->path + ": " + buf + " (ground truth " + gt_path + ")");
+  }
+  for (const AssociatedPair& p : pairs) {
+    e->gt_indices.push_back(p.gt);
+    e->poses.push_back(est.poses[p.est]);
+  }
+  e->max_time_diff_s = MaxTimeDifferenceSeconds(pairs);
+  std::fprintf(stderr,
+               "stereovo eval: %s: %zu of %zu poses associated by time with %s (largest "
+               "difference %.6f s)\n",
+               e->path.c_str(), pairs.size(), est.size(), gt_path.c_str(), e->max_time_diff_s);
+}
+
+// Pairs pose i with ground-truth pose i, as the KITTI devkit does; fills e->gt_indices and
+// e->poses.
+void PairByIndex(const std::string& gt_path, const Trajectory& gt, const Trajectory& est,
+                 bool allow_truncate, Estimate* e) {
+  size_t count = est.size();
+  if (est.size() != gt.size()) {
+    if (!allow_truncate) {
+      throw InputError("frame count mismatch: ground truth " + gt_path + " has " +
+                       std::to_string(gt.size()) + " poses, estimate " + e->path + " has " +
+                       std::to_string(est.size()) +
+                       " (--allow-truncate evaluates the common prefix)");
+    }
+    count = std::min(gt.size(), est.size());
+    std::fprintf(stderr,
+                 "stereovo eval: note: %s has %zu poses and %s has %zu; evaluating the first "
+                 "%zu frames\n",
+                 gt_path.c_str(), gt.size(), e->path.c_str(), est.size(), count);
+    e->truncated = true;
+  }
+  for (size_t i = 0; i < count; ++i) {
+    e->gt_indices.push_back(static_cast<int>(i));
+    e->poses.push_back(est.poses[i]);
+  }
+}
+
+// Each estimate is drawn with its first evaluated pose on the ground truth's (for KITTI files,
+// both the identity: the poses as they are). The ground truth is drawn whole, or over the time
+// the estimates cover when all are paired by time.
+void WritePlot(const std::string& path, const std::vector<Pose>& gt,
+               const std::vector<Estimate>& estimates) {
+  bool all_by_time = true;
+  int gt_first = static_cast<int>(gt.size()) - 1;
+  int gt_last = 0;
+  std::vector<PlotSeries> series;
+  for (const Estimate& e : estimates) {
+    all_by_time = all_by_time && e.pairing == Pairing::kTime;
+    const auto [lo, hi] = std::minmax_element(e.gt_indices.begin(), e.gt_indices.end());
+    gt_first = std::min(gt_first, *lo);
+    gt_last = std::max(gt_last, *hi);
+    Pose place = Pose::Identity();
+    place.matrix() = gt[e.gt_indices.front()].matrix() * e.poses.front().matrix().inverse();
+    std::vector<Pose> placed;
+    for (const Pose& T : e.poses) placed.push_back(place * T);
+    series.push_back({e.label, std::move(placed), e.evaluation.kitti.per_length});
+  }
+  const std::vector<Pose> gt_drawn =
+      all_by_time ? std::vector<Pose>(gt.begin() + gt_first, gt.begin() + gt_last + 1) : gt;
+  WritePlotImage(path, RenderTrajectoryPlot(gt_drawn, series, TrajectoryPlotOptions()));
+}
+
 }  // namespace
 
 int EvalCommand(const EvalArgs& args) {
-  const std::string& gt_path = args.gt_path;
   const std::vector<std::string>& est_paths = args.est_paths;
   const std::vector<std::string>& labels = args.labels;
   if (!labels.empty() && labels.size() != est_paths.size()) {
@@ -137,37 +265,76 @@ int EvalCommand(const EvalArgs& args) {
   }
   EvaluationOptions options;
   if (!args.lengths_m.empty()) options.kitti.lengths_m = args.lengths_m;
+  if (!FromName(args.align, &options.alignment)) {
+    throw InputError("--align must be se3, sim3 or none, got '" + args.align + "'");
+  }
   options.Validate();
+  Pairing pairing = Pairing::kAuto;
+  if (!FromName(args.associate, &pairing)) {
+    throw InputError("--associate must be auto, time or index, got '" + args.associate + "'");
+  }
+  TimeAssociationOptions association;
+  association.max_diff_s = args.t_max_diff_s;
+  association.offset_s = args.t_offset_s;
+  association.Validate();
   const bool allow_truncate = args.allow_truncate;
   if (args.json_path) CheckWritable(*args.json_path);
   if (args.plot_path) CheckWritable(*args.plot_path);
 
-  const std::vector<Pose> gt = ReadTrajectory(gt_path).poses;
-  const std::vector<FrameRange> interpolated = WarnAboutGroundTruth(gt_path, gt, 0);
+  const std::string gt_path = ResolveGroundTruthPath(args.gt_path);
+  Trajectory gt = ReadTrajectory(gt_path);
+  if (args.gt_times_path) {
+    if (gt.has_timestamps()) {
+      throw InputError("--gt-times " + *args.gt_times_path + ": the ground truth " + gt_path +
+                       " has timestamps of its own");
+    }
+    ReadTimesInto(*args.gt_times_path, &gt);
+  }
+  const std::vector<FrameRange> interpolated = WarnAboutGroundTruth(gt_path, gt.poses, 0);
+  const std::vector<int64_t> gt_ns =
+      gt.has_timestamps() ? TimestampsInNs(gt) : std::vector<int64_t>();
   std::vector<Estimate> estimates;
   for (size_t i = 0; i < est_paths.size(); ++i) {
     Estimate e;
     e.path = est_paths[i];
     e.label = labels.empty() ? Stem(e.path) : labels[i];
-    e.poses = ReadTrajectory(e.path).poses;
-    e.file_frames = e.poses.size();
-    if (e.poses.size() != gt.size()) {
-      if (!allow_truncate) {
-        throw InputError("frame count mismatch: ground truth " + gt_path + " has " +
-                         std::to_string(gt.size()) + " poses, estimate " + e.path + " has " +
-                         std::to_string(e.poses.size()) +
-                         " (--allow-truncate evaluates the common prefix)");
+    const Trajectory est = ReadTrajectory(e.path);
+    e.file_frames = est.size();
+    if (pairing == Pairing::kTime) {
+      if (!gt.has_timestamps()) {
+        throw InputError("--associate time: the ground truth " + gt_path +
+                         " has no timestamps (give a KITTI pose file its times.txt with "
+                         "--gt-times)");
       }
-      const size_t common = std::min(gt.size(), e.poses.size());
-      std::fprintf(stderr,
-                   "stereovo eval: note: %s has %zu poses and %s has %zu; evaluating the first "
-                   "%zu frames\n",
-                   gt_path.c_str(), gt.size(), e.path.c_str(), e.poses.size(), common);
-      e.poses.resize(common);
-      e.truncated = true;
+      if (!est.has_timestamps()) {
+        throw InputError("--associate time: " + e.path + " has no timestamps (KITTI format)");
+      }
     }
-    const std::vector<Pose> gt_part(gt.begin(), gt.begin() + e.poses.size());
-    e.evaluation = EvaluateTrajectory(gt_part, e.poses, options);
+    const bool by_time = pairing == Pairing::kTime ||
+                         (pairing == Pairing::kAuto && gt.has_timestamps() && est.has_timestamps());
+    std::vector<int64_t> times_ns;  // of the evaluated poses, for the 1-second RPE
+    if (by_time) {
+      e.pairing = Pairing::kTime;
+      PairByTime(gt_path, gt, est, association, &e);
+      for (const int g : e.gt_indices) times_ns.push_back(gt_ns[g]);
+    } else {
+      e.pairing = Pairing::kIndex;
+      if (pairing == Pairing::kAuto && est.has_timestamps()) {
+        std::fprintf(stderr,
+                     "stereovo eval: note: %s has no timestamps; pairing %s with it line by line "
+                     "(--gt-times gives a KITTI ground truth its times.txt)\n",
+                     gt_path.c_str(), e.path.c_str());
+      }
+      PairByIndex(gt_path, gt, est, allow_truncate, &e);
+      const std::vector<int64_t> source =
+          gt.has_timestamps()
+              ? gt_ns
+              : (est.has_timestamps() ? TimestampsInNs(est) : std::vector<int64_t>());
+      if (!source.empty()) times_ns.assign(source.begin(), source.begin() + e.poses.size());
+    }
+    std::vector<Pose> gt_part;
+    for (const int g : e.gt_indices) gt_part.push_back(gt.poses[g]);
+    e.evaluation = EvaluateTrajectory(gt_part, e.poses, times_ns, options);
     if (e.evaluation.kitti.segment_count() == 0) {
       std::fprintf(stderr,
                    "stereovo eval: warning: %s: no KITTI segments (ground-truth path %.2f m is "
@@ -180,16 +347,11 @@ int EvalCommand(const EvalArgs& args) {
   PrintTable(gt_path, gt.size(), options, estimates);
 
   if (args.json_path) {
-    WriteFileAtomically(*args.json_path, JsonReportText(ReportJson(gt_path, gt.size(), options,
-                                                                   estimates, interpolated)));
+    WriteFileAtomically(*args.json_path,
+                        JsonReportText(ReportJson(args, gt_path, gt.size(), options, association,
+                                                  estimates, interpolated)));
   }
-  if (args.plot_path) {
-    std::vector<PlotSeries> series;
-    for (const Estimate& e : estimates) {
-      series.push_back({e.label, e.poses, e.evaluation.kitti.per_length});
-    }
-    WritePlotImage(*args.plot_path, RenderTrajectoryPlot(gt, series, TrajectoryPlotOptions()));
-  }
+  if (args.plot_path) WritePlot(*args.plot_path, gt.poses, estimates);
   return kExitOk;
 }
 

@@ -14,6 +14,7 @@
 
 #include "apps/commands.h"
 #include "backend/odometry_options.h"
+#include "core/eval/trajectory_metrics.h"
 #include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
@@ -70,6 +71,19 @@ CLI::Option* AddLengths(CLI::App* command, std::vector<double>* lengths, const s
       ->type_name("L1,L2,..");
 }
 
+// A flag with a value in seconds: a finite number.
+CLI::Option* AddSeconds(CLI::App* command, const std::string& flag, double* value,
+                        const std::string& help) {
+  const CLI::Validator number(
+      [](std::string& text) {
+        double v = 0.0;
+        return ParseFiniteDouble(text, &v) ? std::string()
+                                           : "expects a number of seconds, got '" + text + "'";
+      },
+      "", "number");
+  return command->add_option(flag, *value, help)->check(number)->type_name("SECONDS");
+}
+
 // A flag with a text value (a path, a name), shown in the help as "--flag TYPE_NAME".
 template <typename T>
 CLI::Option* AddText(CLI::App* command, const std::string& flag, T* value, const std::string& help,
@@ -113,9 +127,27 @@ Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
   CLI::App* c = stereovo->add_subcommand(
       "eval", "evaluate trajectories against ground truth (KITTI metric, ATE, RPE)");
   c->footer(
-      "Evaluates estimated trajectories against a ground truth, frame by frame (KITTI: 12 numbers\n"
-      "a line; TUM: 'time tx ty tz qx qy qz qw', paired by line order, not by timestamp).");
-  AddText(c, "--gt", &a->gt_path, "ground-truth poses")->required();
+      "Pose files: KITTI (12 numbers a line, no times), TUM ('time tx ty tz qx qy qz qw') or the\n"
+      "EuRoC/ASL ground truth CSV (timestamp_ns, p x y z, q w x y z[, v, bw, ba]; --gt may name\n"
+      "the sequence folder holding mav0/state_groundtruth_estimate0/data.csv).\n"
+      "\n"
+      "Pairing (--associate auto): when both files have times (TUM, EuRoC, or KITTI with\n"
+      "--gt-times), each estimate pose is paired with the nearest ground-truth time within\n"
+      "--t-max-diff, one to one, closest pairs first (as the TUM benchmark's associate.py; evo\n"
+      "pairs alike unless two poses compete for one); otherwise pose i with pose i, the frame\n"
+      "counts equal (or --allow-truncate).\n"
+      "All metrics are computed over the paired poses in time order: the KITTI segments (one\n"
+      "start every 10 paired poses), ATE, RPE over 1 frame, over 1 m of ground-truth path and\n"
+      "over 1 s (n/a without times), and the endpoint drift.\n"
+      "\n"
+      "--align places the estimate for the ATE only: se3 (default) fits rotation and translation\n"
+      "(Umeyama), sim3 also a scale (reported), none fits nothing and makes the first poses\n"
+      "coincide (both trajectories relative to their first pose, the convention of the KITTI\n"
+      "metric, RPE and drift, which --align does not change).");
+  AddText(c, "--gt", &a->gt_path, "ground truth: pose file, EuRoC data.csv or EuRoC folder", "PATH")
+      ->required();
+  AddText(c, "--gt-times", &a->gt_times_path,
+          "times of a KITTI-format ground truth, one a line (KITTI times.txt)");
   c->add_option("--est", a->est_paths, "estimated poses (repeat for several estimates)")
       ->allow_extra_args(false)
       ->type_name("FILE")
@@ -128,7 +160,15 @@ Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
   AddText(c, "--json", &a->json_path, "write the metrics as JSON");
   AddText(c, "--plot", &a->plot_path, "write a top-view and error-vs-length plot", "FILE.png");
   c->add_flag("--allow-truncate", a->allow_truncate,
-              "evaluate the common prefix when the frame counts differ");
+              "paired by index: evaluate the common prefix when the frame counts differ");
+  AddChoice(c, "--associate", &a->associate, {"auto", "time", "index"},
+            "pair poses by time or by line (default auto: by time when both have times)");
+  AddSeconds(c, "--t-max-diff", &a->t_max_diff_s,
+             "largest time difference of a pair, seconds (default 0.01)");
+  AddSeconds(c, "--t-offset", &a->t_offset_s,
+             "seconds added to the estimates' times before pairing (default 0)");
+  AddChoice(c, "--align", &a->align, AllNames<TrajectoryAlignment>(),
+            "ATE alignment: se3, sim3 (with scale) or none (default se3)");
   return {c, [a] { return EvalCommand(*a); }};
 }
 

@@ -68,7 +68,9 @@ TEST(CommandLine, EachCommandsHelpNamesEveryFlag) {
       {"run",
        {"--sequence", "--output", "--config", "--mode", "--refine", "--format", "--gt", "--lengths",
         "--report", "--first", "--last", "--seed", "--quiet"}},
-      {"eval", {"--gt", "--est", "--label", "--lengths", "--json", "--plot", "--allow-truncate"}},
+      {"eval",
+       {"--gt", "--gt-times", "--est", "--label", "--lengths", "--json", "--plot",
+        "--allow-truncate", "--associate", "--t-max-diff", "--t-offset", "--align"}},
       {"synth", {"--output", "--frames", "--seed", "--trajectory", "--name", "--config"}},
       {"demo", {"--output", "--frames", "--seed", "--config"}},
       {"compare", {"--sequence", "--gt", "--out", "--config", "--lengths", "--first", "--last"}},
@@ -129,6 +131,10 @@ TEST(CommandLine, ValuesOutOfRangeOrChoices) {
   ExpectFlagError("run", "--sequence s --output o --mode foo", "--mode");
   ExpectFlagError("benchmark", "--dataset d --mode BA", "--mode");
   ExpectFlagError("run", "--sequence s --output o --format png", "--format");
+  ExpectFlagError("eval", "--gt g --est e --align umeyama", "--align");
+  ExpectFlagError("eval", "--gt g --est e --associate nearest", "--associate");
+  ExpectFlagError("eval", "--gt g --est e --t-max-diff 10ms", "--t-max-diff");
+  ExpectFlagError("eval", "--gt g --est e --t-offset nan", "--t-offset");
   ExpectFlagError("run", "--sequence s --output o --seed -1", "--seed");
   ExpectFlagError("synth", "--output x --seed -3", "--seed");
   ExpectFlagError("demo", "--frames 9", "--frames");

@@ -87,11 +87,20 @@ TEST_F(EvalCommandTest, WritesJsonWithAllKeys) {
                                          "rpe_1s_pairs",
                                          "rpe_1s_trans_rmse_m",
                                          "rpe_1s_rot_rmse_deg",
+                                         "paired_by",
+                                         "associated_poses",
+                                         "association_max_diff_s",
                                          "gt_file_frames",
                                          "gt_constant_rate_frames",
                                          "lengths_m",
                                          "step_frames",
-                                         "kitti_precision"};
+                                         "kitti_precision",
+                                         "gt_file",
+                                         "gt_times",
+                                         "associate",
+                                         "t_max_diff_s",
+                                         "t_offset_s",
+                                         "align"};
   EXPECT_EQ(test::JsonKeys(j), keys) << j.dump(2);
   EXPECT_FALSE(j.contains("estimates"));
   EXPECT_EQ(j["label"], "est");
