@@ -55,33 +55,32 @@ CLI::Option* AddChoice(CLI::App* command, const std::string& flag, T* value,
       ->type_name(type_name);
 }
 
-// --lengths L1,L2,..: KITTI segment lengths, each a finite number.
-CLI::Option* AddLengths(CLI::App* command, std::vector<double>* lengths, const std::string& help) {
-  const CLI::Validator number(
-      [](std::string& text) {
+// Accepts a finite number; otherwise the error says "expects <expected>, got '<text>'".
+CLI::Validator FiniteNumberText(const std::string& expected) {
+  return CLI::Validator(
+      [expected](std::string& text) {
         double v = 0.0;
         return ParseFiniteDouble(text, &v) ? std::string()
-                                           : "expects comma-separated numbers, got '" + text + "'";
+                                           : "expects " + expected + ", got '" + text + "'";
       },
       "", "number");
+}
+
+// --lengths L1,L2,..: KITTI segment lengths, each a finite number.
+CLI::Option* AddLengths(CLI::App* command, std::vector<double>* lengths, const std::string& help) {
   return command->add_option("--lengths", *lengths, help)
       ->delimiter(',')
       ->allow_extra_args(false)
-      ->check(number)
+      ->check(FiniteNumberText("comma-separated numbers"))
       ->type_name("L1,L2,..");
 }
 
 // A flag with a value in seconds: a finite number.
 CLI::Option* AddSeconds(CLI::App* command, const std::string& flag, double* value,
                         const std::string& help) {
-  const CLI::Validator number(
-      [](std::string& text) {
-        double v = 0.0;
-        return ParseFiniteDouble(text, &v) ? std::string()
-                                           : "expects a number of seconds, got '" + text + "'";
-      },
-      "", "number");
-  return command->add_option(flag, *value, help)->check(number)->type_name("SECONDS");
+  return command->add_option(flag, *value, help)
+      ->check(FiniteNumberText("a number of seconds"))
+      ->type_name("SECONDS");
 }
 
 // A flag with a text value (a path, a name), shown in the help as "--flag TYPE_NAME".

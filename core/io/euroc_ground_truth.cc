@@ -15,11 +15,6 @@ namespace {
 constexpr size_t kPoseColumns = 8;     // timestamp, position, quaternion
 constexpr size_t kAllColumns = 8 + 9;  // and velocity, gyroscope bias, accelerometer bias
 
-bool IsCommentOrBlank(const std::string& line) {
-  const size_t p = line.find_first_not_of(" \t");
-  return p == std::string::npos || line[p] == '#';
-}
-
 }  // namespace
 
 Trajectory ReadEurocGroundTruth(const std::string& path) {
@@ -27,7 +22,7 @@ Trajectory ReadEurocGroundTruth(const std::string& path) {
   Trajectory traj;
   for (size_t i = 0; i < lines.size(); ++i) {
     const int line_no = static_cast<int>(i) + 1;
-    if (IsCommentOrBlank(lines[i])) continue;
+    if (IsBlank(lines[i]) || IsComment(lines[i])) continue;
     const std::vector<std::string> fields = SplitCommas(lines[i]);
     if (fields.size() != kPoseColumns && fields.size() != kAllColumns) {
       ThrowInputError(path, line_no,

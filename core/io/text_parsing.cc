@@ -120,4 +120,9 @@ bool IsBlank(const std::string& line) {
   return line.find_first_not_of(" \t\r\n") == std::string::npos;
 }
 
+bool IsComment(const std::string& line) {
+  const size_t p = line.find_first_not_of(" \t");
+  return p != std::string::npos && line[p] == '#';
+}
+
 }  // namespace stereovo

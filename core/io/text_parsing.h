@@ -34,4 +34,7 @@ std::vector<std::string> ReadLines(const std::string& path);
 // True when the line holds nothing but whitespace.
 bool IsBlank(const std::string& line);
 
+// True when the first character that is not a space or tab is '#'.
+bool IsComment(const std::string& line);
+
 }  // namespace stereovo

@@ -21,11 +21,6 @@ TrajectoryFormat ParseTrajectoryFormat(const std::string& name) {
 
 namespace {
 
-bool IsComment(const std::string& line) {
-  const size_t p = line.find_first_not_of(" \t");
-  return p != std::string::npos && line[p] == '#';
-}
-
 struct NumberRow {
   int line_no = 0;
   std::string first_token;  // as written, for times that must be read exactly
@@ -134,7 +129,7 @@ Trajectory ReadTrajectory(const std::string& path) {
   return traj;
 }
 
-void ReadTimesInto(const std::string& path, Trajectory* trajectory) {
+std::vector<double> ReadTimesFile(const std::string& path, std::vector<int64_t>* exact_ns) {
   const std::vector<std::string> lines = ReadLines(path);
   std::vector<double> times;
   std::vector<int64_t> times_ns;
@@ -156,13 +151,20 @@ void ReadTimesInto(const std::string& path, Trajectory* trajectory) {
     if (exact) times_ns.push_back(ns);
   }
   if (times.empty()) ThrowInputError(path, 0, "no timestamps in file (empty)");
+  if (exact_ns != nullptr) *exact_ns = exact ? std::move(times_ns) : std::vector<int64_t>();
+  return times;
+}
+
+void ReadTimesInto(const std::string& path, Trajectory* trajectory) {
+  std::vector<int64_t> times_ns;
+  std::vector<double> times = ReadTimesFile(path, &times_ns);
   if (times.size() != trajectory->poses.size()) {
     ThrowInputError(path, 0,
                     "has " + std::to_string(times.size()) + " timestamps for " +
                         std::to_string(trajectory->poses.size()) + " poses");
   }
   trajectory->timestamps = std::move(times);
-  trajectory->timestamps_ns = exact ? std::move(times_ns) : std::vector<int64_t>();
+  trajectory->timestamps_ns = std::move(times_ns);
 }
 
 std::string FormatKittiPoses(const std::vector<Pose>& poses) {

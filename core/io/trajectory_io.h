@@ -44,9 +44,12 @@ Trajectory ReadTumTrajectory(const std::string& path);
 Trajectory ReadTrajectory(const std::string& path);
 
 // Reads a times file (KITTI times.txt: one time in seconds a line, blank lines skipped, not
-// decreasing) into trajectory->timestamps, and into timestamps_ns when every time is a plain
-// decimal. Throws InputError naming the file (and line): malformed or decreasing times, or a
-// count that differs from the trajectory's poses.
+// decreasing): the seconds, and in *exact_ns (when given) the same times in nanoseconds when
+// every one is a plain decimal, else nothing. Throws InputError naming the file and line.
+std::vector<double> ReadTimesFile(const std::string& path,
+                                  std::vector<int64_t>* exact_ns = nullptr);
+// ReadTimesFile into trajectory->timestamps and timestamps_ns; also throws InputError when the
+// count differs from the trajectory's poses.
 void ReadTimesInto(const std::string& path, Trajectory* trajectory);
 
 std::string FormatKittiPoses(const std::vector<Pose>& poses);
