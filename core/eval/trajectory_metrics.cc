@@ -120,12 +120,16 @@ AteResult ComputeAte(const std::vector<Pose>& gt, const std::vector<Pose>& est,
   return result;
 }
 
-PosePairs RpePairsByPath(const std::vector<Pose>& gt, double delta_m) {
-  const std::vector<double> dist = TrajectoryDistances(gt);
+namespace {
+
+// Consecutive pairs along a non-decreasing coordinate (path length, time): from index 0, each
+// pair ends at the first index at least `delta` further on, where the next one starts.
+template <typename T>
+PosePairs ConsecutivePairs(const std::vector<T>& along, T delta) {
   PosePairs pairs;
   int first = 0;
-  for (int j = 1; j < static_cast<int>(dist.size()); ++j) {
-    if (dist[j] - dist[first] >= delta_m) {
+  for (int j = 1; j < static_cast<int>(along.size()); ++j) {
+    if (along[j] - along[first] >= delta) {
       pairs.emplace_back(first, j);
       first = j;
     }
@@ -133,17 +137,14 @@ PosePairs RpePairsByPath(const std::vector<Pose>& gt, double delta_m) {
   return pairs;
 }
 
+}  // namespace
+
+PosePairs RpePairsByPath(const std::vector<Pose>& gt, double delta_m) {
+  return ConsecutivePairs(TrajectoryDistances(gt), delta_m);
+}
+
 PosePairs RpePairsByTime(const std::vector<int64_t>& times_ns, double delta_s) {
-  const int64_t delta_ns = std::llround(delta_s * 1e9);
-  PosePairs pairs;
-  int first = 0;
-  for (int j = 1; j < static_cast<int>(times_ns.size()); ++j) {
-    if (times_ns[j] - times_ns[first] >= delta_ns) {
-      pairs.emplace_back(first, j);
-      first = j;
-    }
-  }
-  return pairs;
+  return ConsecutivePairs(times_ns, static_cast<int64_t>(std::llround(delta_s * 1e9)));
 }
 
 RpeResult ComputeRpe(const std::vector<Pose>& gt, const std::vector<Pose>& est,
