@@ -113,6 +113,12 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
   odometry.Finish();
   if (odometry.num_frames() > 0) result.times.Add("finish", finish.ElapsedMs());
   result.trajectory.poses = odometry.Poses();
+  // Exact times (EuRoC's nanoseconds) of the frames processed, for the TUM output.
+  const std::vector<int64_t>& ns = sequence.timestamps_ns();
+  if (!ns.empty()) {
+    result.trajectory.timestamps_ns.assign(ns.begin() + settings.first,
+                                           ns.begin() + settings.first + result.frames);
+  }
   // The odometry tracks the rectified left camera; the files hold the raw one's (or the body's).
   if (sequence.rectified_on_load() || settings.body_frame) {
     for (Pose& p : result.trajectory.poses) p = sequence.OutputPose(p, settings.body_frame);

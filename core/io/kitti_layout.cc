@@ -4,32 +4,12 @@
 
 #include "core/io/image_folder.h"
 #include "core/io/kitti_calib.h"
-#include "core/io/text_parsing.h"
+#include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
 namespace stereovo {
 
 namespace fs = std::filesystem;
-
-std::vector<double> ReadTimes(const std::string& path) {
-  const std::vector<std::string> lines = ReadLines(path);
-  std::vector<double> times;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const int line_no = static_cast<int>(i) + 1;
-    if (IsBlank(lines[i])) continue;
-    const std::vector<std::string> tokens = SplitWhitespace(lines[i]);
-    double t = 0.0;
-    if (tokens.size() != 1 || !ParseFiniteDouble(tokens[0], &t)) {
-      ThrowInputError(path, line_no, "expected one finite number (seconds)");
-    }
-    if (!times.empty() && t < times.back()) {
-      ThrowInputError(path, line_no, "timestamps must not decrease");
-    }
-    times.push_back(t);
-  }
-  if (times.empty()) ThrowInputError(path, 0, "no timestamps in file (empty)");
-  return times;
-}
 
 bool IsKittiLayout(const std::string& dir) {
   std::error_code ec;
@@ -60,7 +40,7 @@ StereoSequence OpenKittiSequence(const std::string& dir) {
 
   const std::string times = (root / "times.txt").string();
   if (fs::is_regular_file(times, ec)) {
-    contents.timestamps = ReadTimes(times);
+    contents.timestamps = ReadTimesFile(times);
     contents.has_times = true;
     if (contents.timestamps.size() != n) {
       ThrowInputError(times, 0,

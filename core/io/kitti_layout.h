@@ -18,7 +18,4 @@ StereoSequence OpenKittiSequence(const std::string& dir);
 // True when `dir` looks like a KITTI sequence (it has image_0/, image_1/ or calib.txt).
 bool IsKittiLayout(const std::string& dir);
 
-// Reads times.txt: one finite, non-decreasing number a line. Throws InputError with the line.
-std::vector<double> ReadTimes(const std::string& path);
-
 }  // namespace stereovo

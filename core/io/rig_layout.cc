@@ -6,7 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/io/image_folder.h"
-#include "core/io/kitti_layout.h"
+#include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -174,7 +174,8 @@ StereoSequence OpenRigSequence(const std::string& dir, const std::string& camcha
   }
   const std::string times = (root / "times.txt").string();
   if (fs::is_regular_file(times, ec)) {
-    contents.timestamps = ReadTimes(times);
+    // Plain decimals are kept to the nanosecond for the TUM output.
+    contents.timestamps = ReadTimesFile(times, &contents.timestamps_ns);
     contents.has_times = true;
     if (contents.timestamps.size() != n) {
       ThrowInputError(times, 0,

@@ -1,16 +1,16 @@
-// libFuzzer target for ReadTimes (times.txt).
+// libFuzzer target for ReadTimesFile (times.txt).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
-#include "core/io/kitti_layout.h"
+#include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string& path = stereovo::fuzz::WriteInput("times", ".txt", data, size);
   try {
-    const std::vector<double> times = stereovo::ReadTimes(path);
+    const std::vector<double> times = stereovo::ReadTimesFile(path);
     // Accepted times are non-empty, finite and non-decreasing.
     if (times.empty()) __builtin_trap();
     for (size_t i = 0; i < times.size(); ++i) {
