@@ -43,10 +43,11 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
     std::vector<RowOffset> row_offsets;
     StageTimes times;
   };
-  // The rectification check (row offsets of stereo matches) on at most kRowOffsetFrames frames
-  // spread over the run.
+  // The rectification check (row offsets of stereo matches): every 5th frame, and on at most
+  // kRowOffsetFrames frames spread over a long run. Each costs about 1 ms of a prefetch worker
+  // (150 Lucas-Kanade tracks, 21x21); every frame cost the 06 clip 5 % of its ba fps.
   constexpr int kRowOffsetFrames = 500;
-  const int row_offset_every = std::max(1, total / kRowOffsetFrames);
+  const int row_offset_every = std::max(5, total / kRowOffsetFrames);
   const Frontend& frontend = odometry.frontend();
   OrderedPrefetcher<Prepared> frames(
       settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, kPrefetchWorkers,
