@@ -39,7 +39,7 @@ find_package(Threads REQUIRED)
 # header-only and in core/eval's public headers, so the installed package asks for it too.
 find_package(nlohmann_json 3 REQUIRED)
 # Kalibr's camchain.yaml is plain YAML with block sequences that cv::FileStorage's parser
-# rejects; yaml-cpp reads it (core/io/rig_layout.cc, a private dependency of core/io).
+# rejects; yaml-cpp reads the calibration files (core/io/calibration_yaml.h).
 find_package(yaml-cpp 0.6 REQUIRED)
 # The command line's flags are parsed by CLI11 (header-only; only apps/main.cc includes it).
 find_package(CLI11 2 REQUIRED)
@@ -77,8 +77,8 @@ stereovo_library(stereovo_geometry core/geometry)
 target_link_libraries(stereovo_geometry PUBLIC stereovo_util Eigen3::Eigen)
 
 stereovo_library(stereovo_io core/io)
-target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS}
-                      PRIVATE PNG::PNG PkgConfig::STEREOVO_TURBOJPEG yaml-cpp)
+target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS} yaml-cpp
+                      PRIVATE PNG::PNG PkgConfig::STEREOVO_TURBOJPEG)
 target_include_directories(stereovo_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 stereovo_library(stereovo_eval core/eval)

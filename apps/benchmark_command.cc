@@ -223,8 +223,7 @@ int MergeShards(const BenchmarkArgs& args) {
     }
   }
   std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  CreateFolders(out_dir);
   for (const std::string& n : first.sequences) {
     const std::string& dir = dirs[holder.at(n)];
     for (const std::string& from :
@@ -275,8 +274,7 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
     ran = PlanShards(names, frames, shard.count)[shard.index - 1];
   }
   std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  CreateFolders(out_dir);
   // A folder reused from an earlier run must not show that run's manifest or table if this one
   // stops early.
   fs::remove(ManifestFile(out_dir), ec);

@@ -5,12 +5,12 @@
 
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
-#include "core/io/kitti_layout.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
+#include "core/io/kitti_layout.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -41,9 +41,7 @@ int CompareCommand(const CompareArgs& args) {
                      std::to_string(seq.size() - 1) + "]");
   }
   const std::vector<Pose> gt = ReadGroundTruthRange(args.gt_path, settings.first, settings.last);
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  CreateFolders(out_dir);
 
   InstallStopSignals();
   const Variant variants[] = {{"pnp", OdometryMode::kPnp, false},

@@ -5,12 +5,12 @@
 
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
-#include "core/io/kitti_layout.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
+#include "core/io/kitti_layout.h"
 #include "core/synth/options.h"
 #include "core/synth/sequence_writer.h"
 #include "core/util/error.h"
@@ -28,9 +28,7 @@ int DemoCommand(const DemoArgs& args) {
     synth.world.seed = static_cast<uint64_t>(*args.seed);
   }
   synth.Validate();
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw InputError(out_dir + ": cannot create output folder: " + ec.message());
+  CreateFolders(out_dir);
 
   std::printf("rendering %d synthetic stereo frames ...\n", synth.frames);
   std::fflush(stdout);
@@ -72,8 +70,8 @@ int DemoCommand(const DemoArgs& args) {
     runs.push_back(std::move(entry));
     series.push_back({mode, run.trajectory.poses, e.kitti.per_length});
   }
-  std::printf("\n%-5s %7s %7s %9s %12s %9s %9s %5s\n", "mode", "frames", "fps", "t_err %",
-              "r_err", "ATE m", "drift %", "lost");
+  std::printf("\n%-5s %7s %7s %9s %12s %9s %9s %5s\n", "mode", "frames", "fps", "t_err %", "r_err",
+              "ATE m", "drift %", "lost");
   for (const std::string& l : lines) std::printf("%s\n", l.c_str());
   std::printf("(synthetic drive of %.0f m; t_err/r_err over %s m segments; r_err in deg/100 m)\n",
               EvaluateTrajectory(gt, gt, eval_options).path_length_m, "25-200");

@@ -60,4 +60,10 @@ void CheckWritable(const std::string& path) {
   ::unlink(tmp.c_str());
 }
 
+void CreateFolders(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) ThrowInputError(dir, 0, "cannot create folder: " + ec.message());
+}
+
 }  // namespace stereovo

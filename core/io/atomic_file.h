@@ -12,4 +12,7 @@ void WriteFileAtomically(const std::string& path, const std::string& content);
 // run starts, so that a typo in --output fails at once).
 void CheckWritable(const std::string& path);
 
+// Creates folder `dir` and its parents (nothing when it exists). Throws InputError naming `dir`.
+void CreateFolders(const std::string& dir);
+
 }  // namespace stereovo

@@ -5,9 +5,9 @@
 #include <map>
 #include <set>
 
+#include "core/io/calibration_yaml.h"
 #include "core/io/image_folder.h"
 #include "core/io/text_parsing.h"
-#include "core/io/yaml_file.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -91,22 +91,12 @@ CameraStream ReadCameraCsv(const fs::path& cam_dir) {
   return stream;
 }
 
-}  // namespace
-
-bool IsEurocLayout(const std::string& dir) {
-  std::error_code ec;
-  return fs::is_directory(fs::path(dir) / "mav0" / "cam0", ec) ||
-         fs::is_regular_file(fs::path(dir) / "cam0" / "sensor.yaml", ec);
-}
-
-CameraCalibration ReadEurocSensorYaml(const std::string& path, Pose* T_body_cam) {
-  cv::FileStorage storage;
-  if (!OpenYamlFile(path, &storage)) ThrowInputError(path, 0, "empty sensor file");
-  const cv::FileNode root = storage.root();
+CameraCalibration ReadSensorYaml(const std::string& path, Pose* T_body_cam) {
+  const YAML::Node root = LoadCalibrationYaml(path);
   CameraCalibration c;
   const std::string model = YamlText(root, "camera_model", path, "camera_model");
   if (model != "pinhole") {
-    ThrowInputError(path, 0, "key 'camera_model': '" + model + "' is not supported (pinhole is)");
+    ThrowKeyError(path, "camera_model", "'" + model + "' is not supported (pinhole is)");
   }
   const std::vector<double> k = YamlNumbers(root, "intrinsics", path, "intrinsics", 4);
   c.fx = k[0];
@@ -117,21 +107,36 @@ CameraCalibration ReadEurocSensorYaml(const std::string& path, Pose* T_body_cam)
   c.width = static_cast<int>(res[0]);
   c.height = static_cast<int>(res[1]);
   if (res[0] != c.width || res[1] != c.height) {
-    ThrowInputError(path, 0, "key 'resolution': expected two whole numbers");
+    ThrowKeyError(path, "resolution", "expected two whole numbers");
   }
   const std::string distortion = YamlText(root, "distortion_model", path, "distortion_model");
   if (!ParseDistortionModel(distortion, &c.distortion)) {
-    ThrowInputError(path, 0,
-                    "key 'distortion_model': unknown model '" + distortion +
-                        "' (radial-tangential, equidistant or none)");
+    ThrowKeyError(path, "distortion_model",
+                  "unknown model '" + distortion + "' (radial-tangential, equidistant or none)");
   }
   c.coefficients = YamlNumbers(root, "distortion_coefficients", path, "distortion_coefficients", 0);
   if (c.distortion == DistortionModel::kNone) c.coefficients.clear();
   c.rate_hz = YamlNumber(root, "rate_hz", path, "rate_hz");
-  if (!(c.rate_hz > 0.0)) ThrowInputError(path, 0, "key 'rate_hz': must be positive");
+  if (!(c.rate_hz > 0.0)) ThrowKeyError(path, "rate_hz", "must be positive");
   *T_body_cam = YamlTransform(root, "T_BS", path, "T_BS");
   c.Validate(path);
   return c;
+}
+
+}  // namespace
+
+bool IsEurocLayout(const std::string& dir) {
+  std::error_code ec;
+  return fs::is_directory(fs::path(dir) / "mav0" / "cam0", ec) ||
+         fs::is_regular_file(fs::path(dir) / "cam0" / "sensor.yaml", ec);
+}
+
+CameraCalibration ReadEurocSensorYaml(const std::string& path, Pose* T_body_cam) {
+  try {
+    return ReadSensorYaml(path, T_body_cam);
+  } catch (const YAML::Exception& e) {
+    ThrowInputError(path, 0, std::string("malformed sensor file: ") + e.what());
+  }
 }
 
 StereoSequence OpenEurocSequence(const std::string& dir) {

@@ -38,19 +38,7 @@ StereoSequence OpenKittiSequence(const std::string& dir) {
   contents.camera = LoadKittiCalib(calib);
   contents.calibration_source = calib;
 
-  const std::string times = (root / "times.txt").string();
-  if (fs::is_regular_file(times, ec)) {
-    contents.timestamps = ReadTimesFile(times);
-    contents.has_times = true;
-    if (contents.timestamps.size() != n) {
-      ThrowInputError(times, 0,
-                      "has " + std::to_string(contents.timestamps.size()) + " timestamps for " +
-                          std::to_string(n) + " frames");
-    }
-  } else {
-    contents.timestamps.resize(n);
-    for (size_t i = 0; i < n; ++i) contents.timestamps[i] = 0.1 * static_cast<double>(i);
-  }
+  ReadSequenceTimes((root / "times.txt").string(), /*exact_ns=*/false, &contents);
   return StereoSequence::Open(std::move(contents));
 }
 

@@ -1,6 +1,9 @@
 #include "core/io/stereo_sequence.h"
 
+#include <filesystem>
+
 #include "core/io/gray_image.h"
+#include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -10,6 +13,23 @@ namespace {
 std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 }  // namespace
+
+void ReadSequenceTimes(const std::string& path, bool exact_ns, SequenceContents* contents) {
+  const size_t n = contents->left_paths.size();
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    contents->timestamps = ReadTimesFile(path, exact_ns ? &contents->timestamps_ns : nullptr);
+    contents->has_times = true;
+    if (contents->timestamps.size() != n) {
+      ThrowInputError(path, 0,
+                      "has " + std::to_string(contents->timestamps.size()) + " timestamps for " +
+                          std::to_string(n) + " frames");
+    }
+  } else {
+    contents->timestamps.resize(n);
+    for (size_t i = 0; i < n; ++i) contents->timestamps[i] = 0.1 * static_cast<double>(i);
+  }
+}
 
 StereoSequence StereoSequence::Open(SequenceContents contents) {
   if (contents.left_paths.empty()) ThrowInputError(contents.dir, 0, "no image pairs");

@@ -33,6 +33,11 @@ struct SequenceContents {
   std::optional<StereoRig> rig;
 };
 
+// Fills contents->timestamps (and has_times) from the times file `path` when it exists, checked
+// to have one time per left image; else 0.1 s steps. With `exact_ns` a file of plain decimals
+// also fills timestamps_ns. Throws InputError naming the file.
+void ReadSequenceTimes(const std::string& path, bool exact_ns, SequenceContents* contents);
+
 // A stereo sequence of any layout, read one pair at a time (never held in memory). Opening
 // decodes the first pair and checks its size; a raw rig is rectified with StereoRectifier, the
 // remap done by Read() (on the prefetch workers in a run, off the tracking thread). Poses the

@@ -6,24 +6,12 @@
 #include <string>
 
 #include "core/synth/procedural_texture.h"
+#include "core/synth/seeded_random.h"
 #include "core/util/error.h"
 
 namespace stereovo {
 
 namespace {
-
-class Random {
- public:
-  explicit Random(uint64_t seed) : engine_(seed) {}
-  double Uniform(double a, double b) {
-    return a + (b - a) * static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);
-  }
-  bool Chance(double p) { return Uniform(0.0, 1.0) < p; }
-  uint32_t Seed() { return static_cast<uint32_t>(engine_() >> 32); }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 // Distance in x-z from point p to the axis-aligned rectangle (min x, min z, max x, max z).
 double RectDistance(const Eigen::Vector2d& p, const Eigen::Vector4d& b) {
@@ -91,7 +79,7 @@ SyntheticWorld CourtyardWorld(const CourtyardOptions& options,
                               const std::vector<Eigen::Vector2d>& keep_clear, double clearance,
                               uint64_t seed) {
   options.Validate();
-  Random rng(HashU64(seed, 0x79617264ULL));
+  SeededRandom rng(HashU64(seed, 0x79617264ULL));
   const double hw = 0.5 * options.width, hd = 0.5 * options.depth;
   std::vector<ScenePrimitive> prims;
 

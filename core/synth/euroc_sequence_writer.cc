@@ -15,12 +15,6 @@ namespace stereovo {
 
 namespace {
 
-void MakeDirs(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) ThrowInputError(dir, 0, "cannot create folder: " + ec.message());
-}
-
 // The shortest text that reads back as the same double.
 std::string Shortest(double v) {
   char buf[64];
@@ -141,8 +135,8 @@ SyntheticSequenceInfo WriteSyntheticEurocSequence(const std::string& root,
   info.poses_path = mav + "/state_groundtruth_estimate0/data.csv";
   info.frames = static_cast<int>(poses.size());
   const std::string cam_dirs[2] = {mav + "/cam0", mav + "/cam1"};
-  for (const std::string& dir : cam_dirs) MakeDirs(dir + "/data");
-  MakeDirs(mav + "/state_groundtruth_estimate0");
+  for (const std::string& dir : cam_dirs) CreateFolders(dir + "/data");
+  CreateFolders(mav + "/state_groundtruth_estimate0");
   CheckWritable(mav + "/body.yaml");
 
   const std::vector<int64_t> stamps = EurocTimestamps(info.frames, rig.rate_hz);

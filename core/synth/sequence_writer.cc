@@ -18,12 +18,6 @@ namespace stereovo {
 
 namespace {
 
-void MakeDirs(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) ThrowInputError(dir, 0, "cannot create folder: " + ec.message());
-}
-
 SyntheticSequenceInfo WriteKittiSequence(const std::string& root,
                                          const SyntheticSequenceOptions& options,
                                          const std::function<void(int, int)>& progress) {
@@ -35,9 +29,9 @@ SyntheticSequenceInfo WriteKittiSequence(const std::string& root,
   info.frames = static_cast<int>(poses.size());
   const std::string left_dir = info.sequence_dir + "/image_0";
   const std::string right_dir = info.sequence_dir + "/image_1";
-  MakeDirs(left_dir);
-  MakeDirs(right_dir);
-  MakeDirs(root + "/poses");
+  CreateFolders(left_dir);
+  CreateFolders(right_dir);
+  CreateFolders(root + "/poses");
   CheckWritable(info.sequence_dir + "/calib.txt");
 
   const SyntheticWorld world = SyntheticSequenceWorld(options, poses);

@@ -7,25 +7,12 @@
 #include <string>
 
 #include "core/synth/procedural_texture.h"
+#include "core/synth/seeded_random.h"
 #include "core/util/error.h"
 
 namespace stereovo {
 
 namespace {
-
-// Uniform numbers from an explicit engine, independent of the standard library's distributions.
-class Random {
- public:
-  explicit Random(uint64_t seed) : engine_(seed) {}
-  double Uniform(double a, double b) {
-    return a + (b - a) * static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);
-  }
-  bool Chance(double p) { return Uniform(0.0, 1.0) < p; }
-  uint32_t Seed() { return static_cast<uint32_t>(engine_() >> 32); }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 double PointRectDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& h) {
   const double ex = std::max(std::abs(p.x()) - h.x(), 0.0);
@@ -261,7 +248,7 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
   }
 
   // Roadside objects, lot by lot on each side.
-  Random rng(HashU64(options.seed, 0x776f726c64ULL));
+  SeededRandom rng(HashU64(options.seed, 0x776f726c64ULL));
   PathClearance clearance(road);
   const double min_clear = options.object_clearance;
   std::vector<ScenePrimitive> prims;
