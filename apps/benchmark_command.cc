@@ -20,6 +20,7 @@
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
 #include "core/io/kitti_layout.h"
+#include "core/io/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
@@ -119,14 +120,6 @@ std::vector<SequenceResult> ReadSequenceResults(const std::string& dir,
   std::vector<SequenceResult> results;
   for (const std::string& n : names) results.push_back(ReadSequenceResult(ResultFile(dir, n), n));
   return results;
-}
-
-std::string ReadFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  if (!in || in.bad()) ThrowInputError(path, 0, "cannot read file");
-  return bytes.str();
 }
 
 // The end of a run, of a shard and of a merge: writes DIR/shard.json, prints the table of
@@ -230,7 +223,7 @@ int MergeShards(const BenchmarkArgs& args) {
          {TrajectoryFile(dir, n), RunReportFile(dir, n), ResultFile(dir, n)}) {
       if (!fs::is_regular_file(from, ec)) continue;  // a failed run may have left no file
       WriteFileAtomically((fs::path(out_dir) / fs::path(from).filename()).string(),
-                          ReadFileBytes(from));
+                          ReadFileText(from));
     }
   }
   // The merged folder is the whole benchmark, as a run without --shard writes it.

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/io/text_parsing.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"
 
@@ -105,13 +106,9 @@ std::string JsonReportText(const nlohmann::ordered_json& report) {
 }
 
 nlohmann::ordered_json ReadJsonReport(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path, 0, "cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) ThrowInputError(path, 0, "cannot read file");
+  const std::string text = ReadFileText(path);
   try {
-    return nlohmann::ordered_json::parse(text.str());
+    return nlohmann::ordered_json::parse(text);
   } catch (const nlohmann::ordered_json::parse_error& e) {
     ThrowInputError(path, 0, std::string("not valid JSON: ") + e.what());
   }

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -33,11 +32,7 @@ double NodeNumber(const YAML::Node& node, const std::string& path, const std::st
 YAML::Node LoadCalibrationYaml(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) ThrowInputError(path, 0, "file is missing");
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (!in.good() && !in.eof()) ThrowInputError(path, 0, "cannot read file");
-  std::string text = buffer.str();
+  std::string text = ReadFileText(path);
   if (text.rfind("%YAML:", 0) == 0) {
     // Emptied, not removed: the parser's line numbers stay those of the file.
     text.replace(0, std::min(text.find('\n'), text.size()), "");

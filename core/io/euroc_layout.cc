@@ -27,23 +27,6 @@ struct CameraStream {
   std::vector<std::string> paths;
 };
 
-bool ParseNanoseconds(const std::string& text, int64_t* ns) {
-  if (text.empty() || text.size() > 19) return false;
-  int64_t v = 0;
-  for (const char c : text) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  *ns = v;
-  return true;
-}
-
-std::string Trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
-}
-
 // data.csv: "timestamp_ns,filename" a row, checked against the files of data/.
 CameraStream ReadCameraCsv(const fs::path& cam_dir) {
   const std::string csv = (cam_dir / "data.csv").string();
@@ -56,18 +39,14 @@ CameraStream ReadCameraCsv(const fs::path& cam_dir) {
   const std::vector<std::string> lines = ReadLines(csv);
   for (size_t i = 0; i < lines.size(); ++i) {
     const int line_no = static_cast<int>(i) + 1;
-    const std::string line = Trim(lines[i]);
-    if (line.empty() || line[0] == '#') continue;
-    const size_t comma = line.find(',');
+    if (IsBlank(lines[i]) || IsComment(lines[i])) continue;
+    const std::vector<std::string> fields = SplitCommas(lines[i]);
     int64_t ns = 0;
-    if (comma == std::string::npos || !ParseNanoseconds(Trim(line.substr(0, comma)), &ns)) {
+    if (fields.size() != 2 || !ParseNonNegativeInt64(fields[0], &ns) || fields[1].empty() ||
+        fields[1].find('/') != std::string::npos) {
       ThrowInputError(csv, line_no, "expected 'timestamp_ns,filename'");
     }
-    const std::string name = Trim(line.substr(comma + 1));
-    if (name.empty() || name.find(',') != std::string::npos ||
-        name.find('/') != std::string::npos) {
-      ThrowInputError(csv, line_no, "expected 'timestamp_ns,filename'");
-    }
+    const std::string& name = fields[1];
     if (!stream.times_ns.empty() && ns <= stream.times_ns.back()) {
       ThrowInputError(csv, line_no, "timestamps must increase");
     }

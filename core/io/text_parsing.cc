@@ -103,6 +103,15 @@ std::vector<std::string> SplitCommas(const std::string& line) {
   return fields;
 }
 
+std::string ReadFileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInputError(path, 0, "cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) ThrowInputError(path, 0, "cannot read file");
+  return text.str();
+}
+
 std::vector<std::string> ReadLines(const std::string& path) {
   std::ifstream in(path);
   if (!in) ThrowInputError(path, 0, "cannot open file");

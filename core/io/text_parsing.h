@@ -27,6 +27,10 @@ bool ParseNonNegativeInt64(const std::string& token, int64_t* value);
 // Splits a line on commas, trimming spaces and tabs around each field ("a, b,c" -> a|b|c).
 std::vector<std::string> SplitCommas(const std::string& line);
 
+// The whole content of a file, byte for byte. Throws InputError naming the file when it cannot
+// be opened or read.
+std::string ReadFileText(const std::string& path);
+
 // Reads a whole text file into lines (without line terminators; '\r' stripped).
 // Throws InputError naming the file when it cannot be opened.
 std::vector<std::string> ReadLines(const std::string& path);

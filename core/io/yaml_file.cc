@@ -1,9 +1,8 @@
 #include "core/io/yaml_file.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -11,11 +10,7 @@ namespace stereovo {
 bool OpenYamlFile(const std::string& path, cv::FileStorage* storage) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) ThrowInputError(path, 0, "file is missing");
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (!in.good() && !in.eof()) ThrowInputError(path, 0, "cannot read file");
-  std::string text = buffer.str();
+  std::string text = ReadFileText(path);
   if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
   // Only the directive (and blank lines): nothing to parse.
   if (text.find_first_not_of(" \t\r\n", text.find('\n')) == std::string::npos) return false;
