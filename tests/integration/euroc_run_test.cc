@@ -3,6 +3,7 @@
 // load; the estimate must stay still, carry data.csv's timestamps, and the rectified rows must
 // agree to a tenth of a pixel.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -118,6 +119,36 @@ TEST_F(EurocRunTest, BodyFramePosesAreTheCameraPosesThroughTBS) {
     const Pose expected = T_bs * camera[i] * T_bs.inverse();
     EXPECT_LT((expected.matrix() - body[i].matrix()).cwiseAbs().maxCoeff(), 1e-6) << "pose " << i;
   }
+}
+
+// A broken EuRoC folder (the clip's images linked, a sensor.yaml without its distortion model)
+// ends with exit status 2 and one line naming the file and the key, and writes nothing.
+TEST(EurocBadInput, MissingSensorKeyExitsWithTwo) {
+  STEREOVO_REQUIRE_SHARED_DATA(ClipDir());
+  namespace fs = std::filesystem;
+  test::TempDir dir;
+  const fs::path mav = fs::path(dir.path()) / "seq" / "mav0";
+  for (const char* cam : {"cam0", "cam1"}) {
+    const fs::path from = fs::path(ClipDir()) / "mav0" / cam;
+    fs::create_directories(mav / cam);
+    fs::create_directory_symlink(from / "data", mav / cam / "data");
+    fs::copy_file(from / "data.csv", mav / cam / "data.csv");
+    std::ifstream in(from / "sensor.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    if (std::string(cam) == "cam1") yaml.erase(yaml.find("distortion_model:"), 35);
+    std::ofstream(mav / cam / "sensor.yaml") << yaml;
+  }
+  std::string out;
+  const std::string output = dir / "out.txt";
+  const int status = test::RunShell(test::StereovoBinary() + " run --sequence " + dir / "seq" +
+                                        " --output " + output + " --mode pnp",
+                                    &out);
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_NE(out.find((mav / "cam1" / "sensor.yaml").string()), std::string::npos) << out;
+  EXPECT_NE(out.find("key 'distortion_model': missing"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(output));
 }
 
 }  // namespace
