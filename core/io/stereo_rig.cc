@@ -1,6 +1,7 @@
 #include "core/io/stereo_rig.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/util/error.h"
 
