@@ -1,8 +1,8 @@
 #include "core/synth/euroc_sequence_writer.h"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,16 +54,45 @@ std::string FileBytes(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// `line` with every number (-?D+(.D+)?(e[-+]?D+)?) replaced by N and runs of spaces by one
+// space. (Not std::regex: its headers warn under GCC 12 with the sanitizers.)
+std::string NumbersAsN(const std::string& line) {
+  auto digits = [&](size_t i) {
+    while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
+    return i;
+  };
+  auto is_digit = [&](size_t i) {
+    return i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]));
+  };
+  std::string out;
+  for (size_t i = 0; i < line.size();) {
+    const size_t start = line[i] == '-' && is_digit(i + 1) ? i + 1 : i;
+    if (!is_digit(start)) {
+      if (!(line[i] == ' ' && !out.empty() && out.back() == ' ')) out += line[i];
+      ++i;
+      continue;
+    }
+    size_t end = digits(start);
+    if (end < line.size() && line[end] == '.' && is_digit(end + 1)) end = digits(end + 1);
+    if (end < line.size() && line[end] == 'e') {
+      size_t exp = end + 1;
+      if (exp < line.size() && (line[exp] == '-' || line[exp] == '+')) ++exp;
+      if (is_digit(exp)) end = digits(exp);
+    }
+    out += 'N';
+    i = end;
+  }
+  return out;
+}
+
 // A sensor.yaml's lines with the numbers and the comment's text replaced, the spaces collapsed
 // and no blank lines at the end (EuRoC's cam0 file has one, its cam1 file none): what must agree
 // with EuRoC's own files.
 std::vector<std::string> YamlShape(const std::string& path) {
   std::vector<std::string> shape;
-  const std::regex number("-?[0-9]+(\\.[0-9]+)?(e[-+]?[0-9]+)?"), spaces(" +");
   for (std::string line : ReadLines(path)) {
     if (line.rfind("comment:", 0) == 0) line = "comment: C";
-    line = std::regex_replace(std::regex_replace(line, number, "N"), spaces, " ");
-    shape.push_back(line);
+    shape.push_back(NumbersAsN(line));
   }
   while (!shape.empty() && shape.back().empty()) shape.pop_back();
   return shape;
