@@ -207,6 +207,13 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
   nlohmann::ordered_json b = {{"window_solves", stats.window_solves},
                               {"failed_solves", stats.failed_solves},
                               {"outliers_removed", stats.outliers_removed}};
+  if (stats.disparity_offset.estimated) {
+    const DisparityOffsetEstimate& d = stats.disparity_offset;
+    b["disparity_offset_px"] = d.px;
+    b["disparity_offset_sigma_px"] = d.sigma_px;
+    b["disparity_offset_windows"] = d.windows_used;
+    b["disparity_offset_frames"] = d.frames_used;
+  }
   if (stats.refined) {
     const BlockRefinementStats& r = stats.refine;
     b["refine"] = {{"keyframes", r.keyframes},

@@ -27,6 +27,16 @@ struct FrameStatus {
   std::string note;
 };
 
+// The disparity offset the window solves estimated (OdometryOptions::disparity_offset), in
+// pixels: measured minus implied disparity, negative when measured disparities are too small.
+struct DisparityOffsetEstimate {
+  bool estimated = false;  // estimation was on (ba) and at least one window could observe it
+  double px = 0.0;
+  double sigma_px = 0.0;   // 1-sigma uncertainty of px (0 when not estimated)
+  int windows_used = 0;    // window solves that observed it
+  int frames_used = 0;     // distinct keyframes in those windows
+};
+
 // Summary of the last window solve and of the offline refinement, for reports.
 struct BackendStats {
   int window_solves = 0;
@@ -34,6 +44,7 @@ struct BackendStats {
   int outliers_removed = 0;
   bool refined = false;  // the batch refinement ran (refine.blocks > 0)
   BlockRefinementStats refine;
+  DisparityOffsetEstimate disparity_offset;
 };
 
 // The odometry pipeline: frames go in one at a time and every frame gets a pose.

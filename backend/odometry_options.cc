@@ -31,12 +31,22 @@ void WindowOptions::Validate() const {
   }
 }
 
+void DisparityOffsetOptions::Validate() const {
+  if (!(prior_sigma_px > 0.0 && prior_sigma_px <= 100.0)) {
+    ThrowConfigError("backend.disparity_offset_prior_sigma_px", "must be in (0, 100]");
+  }
+  if (!(min_travel_baselines >= 0.0 && min_travel_baselines <= 1000.0)) {
+    ThrowConfigError("backend.disparity_offset_min_travel_baselines", "must be in [0, 1000]");
+  }
+}
+
 void OdometryOptions::Validate() const {
   frontend.Validate();
   keyframes.Validate();
   window.Validate();
   optimizer.Validate();
   batch.Validate();
+  disparity_offset.Validate();
 }
 
 }  // namespace stereovo

@@ -45,6 +45,20 @@ struct WindowOptions {
   void Validate() const;
 };
 
+// ba: the right camera's disparity offset, estimated where motion makes it observable
+// (backend/disparity_offset.h). The offset is the measured disparity minus the one the geometry
+// implies (negative: measured disparities are too small, e.g. a right principal point stated
+// too small by that many pixels).
+struct DisparityOffsetOptions {
+  bool estimate = false;          // backend.estimate_disparity_offset
+  double prior_sigma_px = 2.0;    // backend.disparity_offset_prior_sigma_px, around 0
+  // A window solve adds to the estimate only when its keyframes span at least this many stereo
+  // baselines of travel (backend.disparity_offset_min_travel_baselines).
+  double min_travel_baselines = 4.0;
+
+  void Validate() const;
+};
+
 struct OdometryOptions {
   // Deterministic by default: a solver time budget would make results depend on machine load.
   // The 3D alignment residual is on at half weight in the window. It is whitened by the
@@ -71,6 +85,7 @@ struct OdometryOptions {
   WindowOptions window;
   WindowOptimizerOptions optimizer;
   BatchRefinerOptions batch;
+  DisparityOffsetOptions disparity_offset;
 
   void Validate() const;
 };

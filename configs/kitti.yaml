@@ -123,6 +123,12 @@ backend:
   max_iterations: 4
   # <= 0: no time limit (a limit makes results load-dependent)
   max_solver_time_s: 0.0
+  # Estimate the right camera's disparity offset (measured minus implied disparity, px) in the
+  # window solves, from motion parallax against stereo disparity; prior N(0, sigma^2); a window
+  # adds to the estimate only when its keyframes travelled this many baselines
+  estimate_disparity_offset: false
+  disparity_offset_prior_sigma_px: 2.0
+  disparity_offset_min_travel_baselines: 4.0
   # huber | cauchy | none
   loss: huber
   # in sigma units (sqrt of the 95% chi-square, 3 dof)
