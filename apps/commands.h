@@ -14,8 +14,8 @@ namespace stereovo {
 
 struct RunArgs {
   std::string sequence_dir;
-  std::string layout = "auto";  // auto, kitti, euroc or rig (core/io/sequence_layout.h)
-  std::string rig_path;         // Kalibr camchain.yaml of a rig; empty: DIR/camchain.yaml
+  std::string layout = "auto";   // auto, kitti, euroc or rig (core/io/sequence_layout.h)
+  std::string rig_path;          // Kalibr camchain.yaml of a rig; empty: DIR/camchain.yaml
   std::string frame = "camera";  // camera: the left camera's poses | body: the body frame's
   std::string output;
   std::string config_path;          // empty: the defaults
@@ -57,6 +57,11 @@ struct SynthArgs {
   std::optional<std::string> trajectory_path;
   std::optional<std::string> name;
   std::optional<std::string> config_path;
+  // The rendered right camera's errors (RightCameraError), over the configuration's.
+  std::optional<double> right_cx_offset;
+  std::optional<double> right_cy_offset;
+  std::vector<double> right_rotation_deg;  // empty or x, y, z
+  std::optional<double> baseline_error_m;
 };
 int SynthCommand(const SynthArgs& args);  // stereovo synth
 

@@ -76,6 +76,15 @@ CLI::Option* AddLengths(CLI::App* command, std::vector<double>* lengths, const s
       ->type_name("L1,L2,..");
 }
 
+// A flag with a finite number as its value, shown as "--flag TYPE_NAME".
+template <typename T>
+CLI::Option* AddNumber(CLI::App* command, const std::string& flag, T* value,
+                       const std::string& help, const std::string& type_name) {
+  return command->add_option(flag, *value, help)
+      ->check(FiniteNumberText("a number"))
+      ->type_name(type_name);
+}
+
 // A flag with a value in seconds: a finite number.
 CLI::Option* AddSeconds(CLI::App* command, const std::string& flag, double* value,
                         const std::string& help) {
@@ -202,7 +211,14 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
       "at ~0.8 m/s through a walled courtyard, in the EuRoC/ASL layout: ROOT/NAME/mav0/body.yaml,\n"
       "cam0/ and cam1/ (sensor.yaml, data.csv, data/<ns>.png) and the body's ground truth\n"
       "state_groundtruth_estimate0/data.csv (z-up world). --distortion none renders the same\n"
-      "world, path and noise through pinhole cameras and writes zero coefficients.");
+      "world, path and noise through pinhole cameras and writes zero coefficients.\n"
+      "\n"
+      "Calibration errors (kitti): the right camera is rendered off the calibration that\n"
+      "calib.txt states. --right-cx-offset PX moves its principal point by PX, so measured\n"
+      "disparities come out PX too small; --right-cy-offset and --right-rotation-deg offset the\n"
+      "rows (and a rotation about y shifts disparities by about f*tan(angle)). --baseline-error-m\n"
+      "scales every stereo depth and so the whole trajectory: a pure scale that no image can\n"
+      "reveal, only ground truth (or another sensor) can.");
   AddText(c, "--output", &a->root, "root folder of the sequence", "ROOT")->required();
   AddChoice(c, "--format", &a->format, {"kitti", "euroc"}, "output layout and rig (default kitti)");
   AddChoice(c, "--distortion", &a->distortion, {"radtan", "none"},
@@ -214,6 +230,17 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
           "replay a KITTI pose file as the (left) camera path; the street is laid out along it",
           "POSES.txt");
   AddText(c, "--name", &a->name, "sequence name (default 00; euroc: synthetic_euroc)", "NAME");
+  AddNumber(c, "--right-cx-offset", &a->right_cx_offset,
+            "render the right camera with principal point cx + PX (calib.txt keeps cx)", "PX");
+  AddNumber(c, "--right-cy-offset", &a->right_cy_offset,
+            "render the right camera with principal point cy + PX (calib.txt keeps cy)", "PX");
+  AddNumber(c, "--right-rotation-deg", &a->right_rotation_deg,
+            "turn the rendered right camera about its x, y and z axes (degrees)", "X,Y,Z")
+      ->delimiter(',')
+      ->expected(3)
+      ->allow_extra_args(false);
+  AddNumber(c, "--baseline-error-m", &a->baseline_error_m,
+            "render with baseline = stated + M (a pure scale of the trajectory)", "M");
   AddText(c, "--config", &a->config_path,
           "YAML with synth.* keys (image size, noise, exposure, blur, flight speed, ...)");
   return {c, [a] { return SynthCommand(*a); }};

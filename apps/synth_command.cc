@@ -36,6 +36,15 @@ int SynthCommand(const SynthArgs& args) {
   }
   if (args.trajectory_path) options.trajectory_path = *args.trajectory_path;
   if (args.name) options.name = *args.name;
+  RightCameraError& r = options.right_error;
+  if (args.right_cx_offset) r.cx_offset_px = *args.right_cx_offset;
+  if (args.right_cy_offset) r.cy_offset_px = *args.right_cy_offset;
+  if (args.right_rotation_deg.size() == 3) {
+    r.rotation_x_deg = args.right_rotation_deg[0];
+    r.rotation_y_deg = args.right_rotation_deg[1];
+    r.rotation_z_deg = args.right_rotation_deg[2];
+  }
+  if (args.baseline_error_m) r.baseline_error_m = *args.baseline_error_m;
   options.Validate();
 
   const SyntheticSequenceInfo info =
@@ -43,6 +52,13 @@ int SynthCommand(const SynthArgs& args) {
         if (done % 50 == 0 || done == total) std::fprintf(stderr, "\rrendered %d/%d", done, total);
         if (done == total) std::fputc('\n', stderr);
       });
+  if (!r.IsExact()) {
+    std::printf(
+        "right camera rendered off calib.txt: cx %+g px, cy %+g px, rotation (%g, %g, %g) deg, "
+        "baseline %+g m\n",
+        r.cx_offset_px, r.cy_offset_px, r.rotation_x_deg, r.rotation_y_deg, r.rotation_z_deg,
+        r.baseline_error_m);
+  }
   std::printf("wrote %d frames to %s (ground truth %s) in %.1f s, %.2f frames/s\n", info.frames,
               info.sequence_dir.c_str(), info.poses_path.c_str(), info.render_seconds,
               info.render_seconds > 0 ? info.frames / info.render_seconds : 0.0);

@@ -74,6 +74,17 @@ void SyntheticSequenceOptions::Validate() const {
   if (!(camera.cy >= 0.0 && camera.cy < camera.height)) {
     ThrowConfigError("synth.cy", "must lie inside the image, got " + std::to_string(camera.cy));
   }
+  right_error.Validate(camera);
+  if (format != SyntheticFormat::kKitti) {
+    const RightCameraError& r = right_error;
+    RejectChanged({{"synth.right_cx_offset", r.cx_offset_px, 0.0},
+                   {"synth.right_cy_offset", r.cy_offset_px, 0.0},
+                   {"synth.right_rotation_x_deg", r.rotation_x_deg, 0.0},
+                   {"synth.right_rotation_y_deg", r.rotation_y_deg, 0.0},
+                   {"synth.right_rotation_z_deg", r.rotation_z_deg, 0.0},
+                   {"synth.baseline_error_m", r.baseline_error_m, 0.0}},
+                  "calibration errors are rendered for --format kitti only");
+  }
   world.Validate();
   image.Validate();
   trajectory.Validate();

@@ -8,6 +8,7 @@
 #include "core/synth/courtyard.h"
 #include "core/synth/flight_trajectory.h"
 #include "core/synth/renderer.h"
+#include "core/synth/right_camera_error.h"
 #include "core/synth/synthetic_rig.h"
 #include "core/synth/trajectory.h"
 #include "core/synth/world.h"
@@ -50,7 +51,8 @@ struct SyntheticSequenceOptions {
   // them (no filtering, no compression, 468 KB per 1241x376 frame), 1 is the fastest (263 KB),
   // 4 to 9 give 226-228 KB on these noisy frames at 2 to 5 times the time of 1.
   int png_compression = 1;
-  StereoCamera camera = DefaultCamera();  // kitti
+  StereoCamera camera = DefaultCamera();  // kitti: the calibration written to calib.txt
+  RightCameraError right_error;           // kitti: how the rendered right camera differs from it
   // The street (kitti, and euroc with a trajectory file); world.seed is the seed of everything.
   SyntheticWorldOptions world;
   SyntheticImageOptions image;

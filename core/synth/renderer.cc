@@ -274,15 +274,18 @@ cv::Mat RenderRadiance(const SyntheticWorld& world, const PixelRays& rays, const
 
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
-                              const SyntheticImageOptions& options, const Pose* T_w_c_previous) {
+                              const SyntheticImageOptions& options, const Pose* T_w_c_previous,
+                              const RightCameraError& right_error) {
   options.Validate();
-  Pose right_offset = Pose::Identity();
-  right_offset.translation() = Eigen::Vector3d(camera.baseline, 0.0, 0.0);
-  return RenderPair(world.seed(), T_w_c, T_w_c_previous, frame_index, options,
-                    [&](int cam, const Pose& T) {
-                      return RenderRadiance(world, camera, cam == 0 ? T : T * right_offset,
-                                            frame_index, options.threads);
-                    });
+  right_error.Validate(camera);
+  const StereoCamera right_camera = right_error.RenderedIntrinsics(camera);
+  const Pose right_offset = right_error.RenderedLeftToRight(camera);
+  return RenderPair(
+      world.seed(), T_w_c, T_w_c_previous, frame_index, options, [&](int cam, const Pose& T) {
+        return cam == 0 ? RenderRadiance(world, camera, T, frame_index, options.threads)
+                        : RenderRadiance(world, right_camera, T * right_offset, frame_index,
+                                         options.threads);
+      });
 }
 
 StereoImages RenderRigPair(const SyntheticWorld& world, const PixelRays& cam0,

@@ -6,6 +6,7 @@
 #include "core/geometry/se3.h"
 #include "core/synth/pixel_rays.h"
 #include "core/synth/radtan_camera.h"
+#include "core/synth/right_camera_error.h"
 #include "core/synth/world.h"
 
 namespace stereovo {
@@ -32,11 +33,13 @@ struct StereoImages {
 
 // Renders the pair seen by `camera` with the left camera at T_w_c at the time of
 // `frame_index`. With motion blur on and `T_w_c_previous` given, the exposure spans the second
-// half of the interval from the previous pose.
+// half of the interval from the previous pose. The right camera is rendered with `right_error`
+// applied to it (exact by default).
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
                               const SyntheticImageOptions& options = {},
-                              const Pose* T_w_c_previous = nullptr);
+                              const Pose* T_w_c_previous = nullptr,
+                              const RightCameraError& right_error = {});
 
 // Renders the raw pair of a rig of two distorted cameras: cam0 at T_w_cam0, cam1 at
 // T_w_cam0 * T_cam0_cam1, each pixel seeing along its ray (PixelRays). The sensor effects are

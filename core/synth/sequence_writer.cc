@@ -44,7 +44,7 @@ SyntheticSequenceInfo WriteKittiSequence(const std::string& root,
   BackgroundPngWriter writer(options.png_compression);
   for (int i = 0; i < info.frames; ++i) {
     StereoImages images = RenderStereoPair(world, options.camera, poses[i], i, options.image,
-                                           i > 0 ? &poses[i - 1] : nullptr);
+                                           i > 0 ? &poses[i - 1] : nullptr, options.right_error);
     char file[32];
     std::snprintf(file, sizeof(file), "/%06d.png", i);
     writer.Write(

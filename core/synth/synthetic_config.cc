@@ -31,6 +31,13 @@ void ReadSyntheticKeys(ConfigReader* config, SyntheticSequenceOptions* o) {
   config->Get("synth.cx", &c.cx);
   config->Get("synth.cy", &c.cy);
   config->Get("synth.baseline", &c.baseline);
+  RightCameraError& r = o->right_error;
+  config->Get("synth.right_cx_offset", &r.cx_offset_px);
+  config->Get("synth.right_cy_offset", &r.cy_offset_px);
+  config->Get("synth.right_rotation_x_deg", &r.rotation_x_deg);
+  config->Get("synth.right_rotation_y_deg", &r.rotation_y_deg);
+  config->Get("synth.right_rotation_z_deg", &r.rotation_z_deg);
+  config->Get("synth.baseline_error_m", &r.baseline_error_m);
 
   SyntheticImageOptions& im = o->image;
   config->Get("synth.noise_sigma", &im.noise_sigma);

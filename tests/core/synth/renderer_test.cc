@@ -182,6 +182,56 @@ TEST(SyntheticRenderer, DeterministicForSeedAndThreadCount) {
   EXPECT_FALSE(Same(b1.left, ia.left));
 }
 
+// A right principal point moved by an integer number of pixels shifts the noise-free right
+// image by exactly that many columns (rows for cy), and leaves the left image as it was.
+TEST(SyntheticRenderer, RightCameraErrorsShiftTheRightImage) {
+  const StereoCamera cam = KittiLikeCamera();
+  const SyntheticWorld world = WallWorld({Wall({0.0, 0.0, 10.0}, 0.0, 3)});
+  SyntheticImageOptions clean;
+  clean.noise_sigma = 0.0;
+  clean.exposure_jitter = 0.0;
+  const Pose I = Pose::Identity();
+  const StereoImages exact = RenderStereoPair(world, cam, I, 0, clean);
+  RightCameraError error;
+  error.cx_offset_px = 2.0;
+  error.cy_offset_px = -1.0;
+  const StereoImages off = RenderStereoPair(world, cam, I, 0, clean, nullptr, error);
+  EXPECT_EQ(cv::norm(off.left, exact.left, cv::NORM_INF), 0.0);
+  // off(u + 2, v - 1) == exact(u, v)
+  const cv::Rect inner(10, 10, cam.width - 20, cam.height - 20);
+  const cv::Mat shifted = off.right(inner + cv::Point(2, -1));
+  EXPECT_EQ(cv::norm(shifted, exact.right(inner), cv::NORM_INF), 0.0);
+  // A measured disparity 2 px too small.
+  const Eigen::Vector2d uv = cam.Project(Eigen::Vector3d(0.3, 0.0, 10.0));
+  const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+  RightCameraError cx_only;
+  cx_only.cx_offset_px = 2.0;
+  const StereoImages cx_off = RenderStereoPair(world, cam, I, 0, clean, nullptr, cx_only);
+  EXPECT_NEAR(MatchDisparity(cx_off, u, v, 80), cam.fx * cam.baseline / 10.0 - 2.0, 0.5);
+}
+
+TEST(SyntheticRenderer, RightCameraErrorPoseAndValidation) {
+  const StereoCamera cam = KittiLikeCamera();
+  RightCameraError error;
+  EXPECT_TRUE(error.IsExact());
+  EXPECT_TRUE(
+      error.RenderedLeftToRight(cam).isApprox(Pose(Eigen::Translation3d(cam.baseline, 0.0, 0.0))));
+  error.baseline_error_m = 0.01;
+  error.rotation_x_deg = 0.1;
+  EXPECT_FALSE(error.IsExact());
+  const Pose T = error.RenderedLeftToRight(cam);
+  EXPECT_NEAR(T.translation().x(), cam.baseline + 0.01, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(T.linear()).angle(), 0.1 * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(error.RenderedIntrinsics(cam).cx, cam.cx, 0.0);
+  for (auto bad : {+[](RightCameraError* e) { e->cx_offset_px = 80.0; },
+                   +[](RightCameraError* e) { e->rotation_z_deg = 6.0; },
+                   +[](RightCameraError* e) { e->baseline_error_m = -0.5; }}) {
+    RightCameraError e;
+    bad(&e);
+    EXPECT_THROW(e.Validate(cam), InputError);
+  }
+}
+
 TEST(SyntheticRenderer, NoiseAndGainKnobs) {
   const StereoCamera cam = KittiLikeCamera();
   const SyntheticWorld world = WallWorld({Wall({0.0, 0.0, 10.0}, 0.0, 3)});
