@@ -33,6 +33,20 @@ struct StereoReprojectionFunctor {
   }
 };
 
+struct StereoReprojectionOffsetFunctor {
+  StereoIntrinsics k;
+  Eigen::Vector3d uvu;
+  double sigma_px = 1.0;
+
+  template <typename T>
+  bool operator()(const T* q, const T* t, const T* p, const T* offset, T* residuals) const {
+    const StereoReprojectionFunctor plain{k, uvu, sigma_px};
+    if (!plain(q, t, p, residuals)) return false;
+    residuals[2] += offset[0] / T(sigma_px);  // the measured u_r + offset
+    return true;
+  }
+};
+
 struct MonoReprojectionFunctor {
   StereoIntrinsics k;
   Eigen::Vector2d uv;

@@ -69,6 +69,7 @@ void BlockRefinement::StartBlock(const StereoCamera& camera, int end, bool last,
   WindowProblem& problem = started_->problem;
   const int first = std::max(0, finalized_ - overlap_);
   problem = map.RefinementProblem(first, finalized_, end);
+  problem.disparity_offset = disparity_offset_;
   // Start values. A landmark moves with the newest keyframe observing it in the block: the
   // window solve placed it consistently with that keyframe's map pose.
   std::unordered_map<int, Pose> moved;  // keyframe id -> start pose * map pose^-1

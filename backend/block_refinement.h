@@ -56,6 +56,8 @@ class BlockRefinement {
   void Finish(const StereoCamera& camera, WindowMap* map);
 
   const BlockRefinementStats& stats() const { return stats_; }
+  // The disparity offset term of the blocks started from now on (window_problem.h).
+  void SetDisparityOffset(const DisparityOffsetTerm& term) { disparity_offset_ = term; }
 
  private:
   struct Block;
@@ -76,6 +78,7 @@ class BlockRefinement {
   Pose correction_ = Pose::Identity();  // refined * map pose of the last refined keyframe
   std::map<int, Eigen::Vector3d> refined_points_;  // the last block's landmarks
   BlockRefinementStats stats_;
+  DisparityOffsetTerm disparity_offset_;
 };
 
 }  // namespace stereovo

@@ -50,6 +50,12 @@ class BundleRun {
   void SelectObservations();
   // Builds and solves the Ceres problem over active_; false on a numerical failure.
   bool Solve(int max_iterations, BundleSummary* summary);
+  // o.uvu with the current disparity offset applied to a stereo u_right.
+  Eigen::Vector3d CorrectedMeasurement(const StereoObservation& o) const {
+    Eigen::Vector3d uvu = o.uvu;
+    if (o.IsStereo()) uvu.z() += offset_param_;
+    return uvu;
+  }
   // Flags active observations that fail the chi-square or depth test; returns how many.
   int Cull();
   bool Finite() const;
@@ -64,6 +70,7 @@ class BundleRun {
 
   std::vector<double> pose_params_;
   std::vector<double> point_params_;
+  double offset_param_ = 0.0;  // problem_->disparity_offset.value, refined when estimated
   std::vector<char> pose_ok_, point_ok_;
   std::vector<char> new_outlier_;  // per observation
   std::vector<ActiveObservation> active_;
@@ -71,7 +78,24 @@ class BundleRun {
   std::vector<char> pose_used_, pose_free_, point_free_;
 };
 
+// The prior of an estimated disparity offset: (δ - prior) / sigma.
+class OffsetPrior final : public ceres::SizedCostFunction<1, 1> {
+ public:
+  OffsetPrior(double prior, double sigma) : prior_(prior), inv_sigma_(1.0 / sigma) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    residuals[0] = (parameters[0][0] - prior_) * inv_sigma_;
+    if (jacobians && jacobians[0]) jacobians[0][0] = inv_sigma_;
+    return true;
+  }
+
+ private:
+  double prior_, inv_sigma_;
+};
+
 void BundleRun::LoadParameters() {
+  offset_param_ =
+      std::isfinite(problem_->disparity_offset.value) ? problem_->disparity_offset.value : 0.0;
   const auto& kfs = problem_->keyframes;
   pose_params_.assign(kPoseSize * kfs.size(), 0.0);
   pose_ok_.assign(kfs.size(), 0);
@@ -178,18 +202,26 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   // added once: Ceres's own checks per AddResidualBlock() cost 5 % of a window solve.
   problem_options.disable_all_safety_checks = true;
   ceres::Problem cp(problem_options);
+  const DisparityOffsetTerm& offset = problem_->disparity_offset;
+  bool offset_in_problem = false;
   for (const ActiveObservation& a : active_) {
     const StereoObservation& o = problem_->observations[a.obs];
     double* q = Quaternion(a.kf);
     double* t = Translation(a.kf);
     double* p = Point(a.lm);
     if (o.IsStereo()) {
-      cp.AddResidualBlock(new StereoReprojectionError(camera_, o.uvu, o.sigma_px), loss_.get(), q,
-                          t, p);
+      if (offset.used()) {
+        cp.AddResidualBlock(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px),
+                            loss_.get(), q, t, p, &offset_param_);
+        offset_in_problem = true;
+      } else {
+        cp.AddResidualBlock(new StereoReprojectionError(camera_, o.uvu, o.sigma_px), loss_.get(), q,
+                            t, p);
+      }
       TriangulatedPoint tp;
       if (s_.use_alignment_residual &&
-          TriangulateStereoObservation(camera_, o.uvu, o.sigma_px, s_.alignment_min_disparity_px,
-                                       &tp)) {
+          TriangulateStereoObservation(camera_, CorrectedMeasurement(o), o.sigma_px,
+                                       s_.alignment_min_disparity_px, &tp)) {
         cp.AddResidualBlock(
             new StereoAlignmentError(tp.p_c, tp.sqrt_information, s_.alignment_weight), loss_.get(),
             q, t, p);
@@ -215,6 +247,15 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     if (first_kf[i] < 0) continue;
     if (!point_free_[i]) cp.SetParameterBlockConstant(Point(i));
     ordering->AddElementToGroup(Point(i), 0);
+  }
+  if (offset_in_problem) {
+    ordering->AddElementToGroup(&offset_param_, 1);
+    if (offset.estimate) {
+      cp.AddResidualBlock(new OffsetPrior(offset.prior, offset.prior_sigma_px), nullptr,
+                          &offset_param_);
+    } else {
+      cp.SetParameterBlockConstant(&offset_param_);
+    }
   }
 
   ceres::Solver::Options options;
@@ -293,7 +334,7 @@ int BundleRun::Cull() {
     bool inlier = p_c.z() > min_depth && p_c.z() <= s_.max_landmark_depth;
     Eigen::Vector3d predicted;
     if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
-      const Eigen::Vector3d r = (o.uvu - predicted) / o.sigma_px;
+      const Eigen::Vector3d r = (CorrectedMeasurement(o) - predicted) / o.sigma_px;
       inlier = o.IsStereo() ? r.squaredNorm() <= s_.chi2_stereo
                             : r.head<2>().squaredNorm() <= s_.chi2_mono;
     } else {
@@ -311,6 +352,7 @@ int BundleRun::Cull() {
 }
 
 bool BundleRun::Finite() const {
+  if (!std::isfinite(offset_param_)) return false;
   for (size_t i = 0; i < pose_used_.size(); ++i) {
     if (!pose_used_[i]) continue;
     for (int j = 0; j < kPoseSize; ++j) {
@@ -341,6 +383,7 @@ void BundleRun::WriteBack() {
   for (size_t i = 0; i < new_outlier_.size(); ++i) {
     if (new_outlier_[i]) problem_->observations[i].outlier = true;
   }
+  if (problem_->disparity_offset.estimate) problem_->disparity_offset.value = offset_param_;
 }
 
 BundleSummary BundleRun::Run() {

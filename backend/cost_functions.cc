@@ -101,6 +101,23 @@ bool StereoReprojectionError::Evaluate(double const* const* parameters, double* 
   return true;
 }
 
+bool StereoReprojectionOffsetError::Evaluate(double const* const* parameters, double* residuals,
+                                             double** jacobians) const {
+  const bool want_jacobians = jacobians != nullptr;
+  StereoPrediction f;
+  if (!PredictStereo(k_, parameters, want_jacobians, &f)) return false;
+  Eigen::Vector3d measured = uvu_;
+  measured.z() += parameters[3][0];
+  Eigen::Map<Eigen::Vector3d>{residuals} = (measured - f.uvu) * inv_sigma_;
+  if (want_jacobians) {
+    const Eigen::Matrix3d dr_dpc = -inv_sigma_ * f.dproj;
+    ChainPoseAndPoint<3>(dr_dpc, f.dpc_dq, f.dpc_dp, jacobians, true);
+    if (jacobians[3])
+      Eigen::Map<Eigen::Vector3d>{jacobians[3]} = Eigen::Vector3d(0.0, 0.0, inv_sigma_);
+  }
+  return true;
+}
+
 bool MonoReprojectionError::Evaluate(double const* const* parameters, double* residuals,
                                      double** jacobians) const {
   const bool want_jacobians = jacobians != nullptr;

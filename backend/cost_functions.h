@@ -47,6 +47,23 @@ class StereoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3, 3
   double inv_sigma_;
 };
 
+// The same with the right camera's disparity offset δ (measured minus true disparity, px) as a
+// fourth parameter: the measured u_r is corrected to u_r + δ, so residual = (u_l - û_l, v - v̂,
+// u_r + δ - û_r) / sigma. Parameters: q (4), t (3), p_w (3), δ (1).
+class StereoReprojectionOffsetError final : public ceres::SizedCostFunction<3, 4, 3, 3, 1> {
+ public:
+  StereoReprojectionOffsetError(const StereoCamera& camera, const Eigen::Vector3d& uvu,
+                                double sigma_px)
+      : k_(StereoIntrinsics::From(camera)), uvu_(uvu), inv_sigma_(1.0 / sigma_px) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  StereoIntrinsics k_;
+  Eigen::Vector3d uvu_;
+  double inv_sigma_;
+};
+
 // Left image only: residual = (u_l - û_l, v - v̂, 0) / sigma. Parameters: q (4), t (3), p_w (3).
 // The third residual is identically zero (zero Jacobian row): padding monocular observations to
 // the stereo row size keeps every row block 3 wide, so Ceres can use its fixed-size <3,3,3>

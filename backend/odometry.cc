@@ -46,6 +46,7 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
       map_(options_.window, options_.refine,
            [this](int octave) { return frontend_.Sigma(octave); }),
       keyframe_policy_(options_.keyframes),
+      disparity_offset_(options_.disparity_offset, camera.baseline),
       window_scheduler_(
           [this](WindowProblem* problem) { return Optimize(camera_, options_.optimizer, problem); },
           options_.frontend.threads > 1) {
@@ -68,9 +69,18 @@ FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) 
   return ProcessFeatures(frontend_.Extract(frame, times), times);
 }
 
-FrameStatus Odometry::ProcessFeatures(const StereoFeatures& features, StageTimes* times) {
+FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes* times) {
   const int index = static_cast<int>(trajectory_.size());
   if (window_scheduler_.DueBefore(index)) LandWindowSolve(times);
+  // With an estimated disparity offset, the frame is tracked and mapped with corrected
+  // disparities (the map keeps the measured ones, see WindowMap::AddKeyframe).
+  StereoFeatures corrected;
+  const double offset = disparity_offset_.value();
+  if (offset != 0.0) {
+    corrected = CorrectDisparityOffset(measured, offset, camera_,
+                                       options_.frontend.stereo.max_depth_baselines);
+  }
+  const StereoFeatures& features = offset != 0.0 ? corrected : measured;
   if (map_.num_keyframes() == 0) return StartMap(index, features);
 
   const Pose T_w_prev = trajectory_.T_w_c(index - 1, map_);
@@ -117,8 +127,9 @@ void Odometry::AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& f
   int k = 0;
   if (ba()) {
     map_.SlideWindow();
-    k = map_.AddKeyframe(T_w_c, anchor, features, tracks);
+    k = map_.AddKeyframe(T_w_c, anchor, features, tracks, disparity_offset_.value());
     if (refinement_) {
+      refinement_->SetDisparityOffset(disparity_offset_.RefinementTerm());
       refinement_->Advance(camera_, &map_);
       stats_.refined = refinement_->stats().blocks > 0;
       stats_.refine = refinement_->stats();
@@ -138,6 +149,7 @@ void Odometry::StartWindowSolve(int index, StageTimes* times) {
   Stopwatch watch;
   std::unique_ptr<WindowSolve> solve = map_.BuildWindowSolve();
   if (!solve) return;
+  solve->problem.disparity_offset = disparity_offset_.TermFor(solve->problem);
   solve->build_ms = watch.ElapsedMs();
   // The solve reads and writes only its own data, so it can run on a second thread while the
   // next frames are tracked against the map as it is. It lands before tracking the frame
@@ -155,6 +167,8 @@ void Odometry::LandWindowSolve(StageTimes* times) {
   ++stats_.window_solves;
   if (solve->summary.usable) {
     stats_.outliers_removed += map_.ApplyWindowSolve(*solve);
+    disparity_offset_.Add(solve->problem);
+    stats_.disparity_offset = disparity_offset_.Estimate();
   } else {
     ++stats_.failed_solves;
   }
@@ -168,6 +182,7 @@ void Odometry::LandWindowSolve(StageTimes* times) {
 void Odometry::Finish() {
   LandWindowSolve(nullptr);
   if (!refinement_ || map_.num_keyframes() < 2) return;
+  refinement_->SetDisparityOffset(disparity_offset_.RefinementTerm());
   refinement_->Finish(camera_, &map_);
   stats_.refined = refinement_->stats().blocks > 0;
   stats_.refine = refinement_->stats();

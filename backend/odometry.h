@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "backend/block_refinement.h"
+#include "backend/disparity_offset.h"
 #include "backend/frame_trajectory.h"
 #include "backend/keyframe_policy.h"
 #include "backend/motion_model.h"
@@ -25,16 +26,6 @@ struct FrameStatus {
   bool keyframe = false;
   int inliers = 0;
   std::string note;
-};
-
-// The disparity offset the window solves estimated (OdometryOptions::disparity_offset), in
-// pixels: measured minus implied disparity, negative when measured disparities are too small.
-struct DisparityOffsetEstimate {
-  bool estimated = false;  // estimation was on (ba) and at least one window could observe it
-  double px = 0.0;
-  double sigma_px = 0.0;   // 1-sigma uncertainty of px (0 when not estimated)
-  int windows_used = 0;    // window solves that observed it
-  int frames_used = 0;     // distinct keyframes in those windows
 };
 
 // Summary of the last window solve and of the offline refinement, for reports.
@@ -94,6 +85,7 @@ class Odometry {
   int lost_frames_ = 0;
   int keyframes_since_solve_ = 0;
   BackendStats stats_;
+  DisparityOffsetTracker disparity_offset_;
   std::unique_ptr<BlockRefinement> refinement_;  // ba with options.refine
   WindowScheduler window_scheduler_;  // declared last: joins a running solve before the rest goes
 };

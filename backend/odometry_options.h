@@ -50,8 +50,8 @@ struct WindowOptions {
 // implies (negative: measured disparities are too small, e.g. a right principal point stated
 // too small by that many pixels).
 struct DisparityOffsetOptions {
-  bool estimate = false;          // backend.estimate_disparity_offset
-  double prior_sigma_px = 2.0;    // backend.disparity_offset_prior_sigma_px, around 0
+  bool estimate = false;        // backend.estimate_disparity_offset
+  double prior_sigma_px = 2.0;  // backend.disparity_offset_prior_sigma_px, around 0
   // A window solve adds to the estimate only when its keyframes span at least this many stereo
   // baselines of travel (backend.disparity_offset_min_travel_baselines).
   double min_travel_baselines = 4.0;

@@ -7,9 +7,11 @@ namespace stereovo {
 
 namespace {
 
-Eigen::Vector3d Measurement(const StereoFeatures& features, size_t i) {
+// The measurement as the camera took it: u_right without the disparity offset correction the
+// features carry (offset_px, see CorrectDisparityOffset).
+Eigen::Vector3d Measurement(const StereoFeatures& features, size_t i, double offset_px) {
   const cv::KeyPoint& kp = features.left.keypoints[i];
-  return {kp.pt.x, kp.pt.y, features.HasDepth(i) ? features.u_right[i] : -1.0};
+  return {kp.pt.x, kp.pt.y, features.HasDepth(i) ? features.u_right[i] - offset_px : -1.0};
 }
 
 StereoObservation ProblemObservation(int landmark_id, const WindowMap::Observation& o) {
@@ -57,7 +59,7 @@ std::vector<MapPoint> WindowMap::TrackingPoints() const {
 }
 
 int WindowMap::AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures& features,
-                           const std::vector<Track>& tracks) {
+                           const std::vector<Track>& tracks, double applied_offset_px) {
   const int k = static_cast<int>(keyframes_.size());
   Keyframe kf;
   kf.T_w_c = T_w_c;
@@ -70,8 +72,8 @@ int WindowMap::AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures&
     if (it == landmarks_.end()) continue;
     const size_t f = static_cast<size_t>(feature);
     ++it->second.track_length;
-    it->second.observations.push_back(
-        {k, Measurement(features, f), pixel_sigma_(features.left.keypoints[f].octave)});
+    it->second.observations.push_back({k, Measurement(features, f, applied_offset_px),
+                                       pixel_sigma_(features.left.keypoints[f].octave)});
     it->second.descriptor = features.left.descriptors.row(feature);  // latest appearance
     it->second.octave = features.left.keypoints[f].octave;
     used[f] = true;
@@ -82,7 +84,8 @@ int WindowMap::AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures&
     lm.p_w = T_w_c * features.points[i];
     lm.descriptor = features.left.descriptors.row(static_cast<int>(i));
     lm.octave = features.left.keypoints[i].octave;
-    lm.observations.push_back({k, Measurement(features, i), pixel_sigma_(lm.octave)});
+    lm.observations.push_back(
+        {k, Measurement(features, i, applied_offset_px), pixel_sigma_(lm.octave)});
     landmarks_.emplace(next_landmark_id_++, std::move(lm));
   }
   return k;

@@ -73,9 +73,11 @@ class WindowMap {
 
   // Adds a keyframe at T_w_c and returns its index. Its features in `tracks` extend the tracks
   // of those landmarks (where they still exist); its other features with depth become new
-  // landmarks.
+  // landmarks. `applied_offset_px`: the disparity offset the features were corrected for
+  // (CorrectDisparityOffset); the observations keep the measured u_right, the new landmarks
+  // the corrected points.
   int AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures& features,
-                  const std::vector<Track>& tracks);
+                  const std::vector<Track>& tracks, double applied_offset_px = 0.0);
   void ClearLandmarks() { landmarks_.clear(); }
   // Makes room in the window for the next keyframe: the observations of the keyframe leaving
   // it go, and so do landmarks left without any.

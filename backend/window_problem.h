@@ -36,10 +36,23 @@ struct StereoObservation {
   bool IsStereo() const { return uvu.z() >= 0.0; }
 };
 
+// The right camera's disparity offset in the stereo residuals (measured minus true disparity,
+// px): every measured u_right is taken as u_right + value. With `estimate` the solve refines it
+// under the prior N(prior, prior_sigma_px^2) and writes it back; else it is a constant.
+struct DisparityOffsetTerm {
+  double value = 0.0;
+  bool estimate = false;
+  double prior = 0.0;
+  double prior_sigma_px = 2.0;
+
+  bool used() const { return estimate || value != 0.0; }
+};
+
 struct WindowProblem {
   std::vector<WindowKeyframe> keyframes;
   std::vector<WindowLandmark> landmarks;
   std::vector<StereoObservation> observations;
+  DisparityOffsetTerm disparity_offset;
 
   // Index maps from id to position in the vectors above; rebuilt on every call, so call once
   // and keep the result while the vectors are unchanged. Duplicate ids keep the first entry.

@@ -27,7 +27,8 @@ void StereoOptions::Validate() const {
     ThrowConfigError("stereo.max_descriptor_distance_l2", "must be positive");
   }
   if (!(ratio > 0.0 && ratio <= 1.0)) ThrowConfigError("stereo.ratio", "must be in (0, 1]");
-  if (patch_radius < 1 || patch_radius > 15) ThrowConfigError("stereo.patch_radius", "must be in [1, 15]");
+  if (patch_radius < 1 || patch_radius > 15)
+    ThrowConfigError("stereo.patch_radius", "must be in [1, 15]");
   if (!(max_depth_baselines > 1.0 && max_depth_baselines <= 10000.0)) {
     ThrowConfigError("stereo.max_depth_baselines", "must be in (1, 10000]");
   }
@@ -37,8 +38,8 @@ void StereoOptions::Validate() const {
 }
 
 int StereoFeatures::CountWithDepth() const {
-  return static_cast<int>(std::count_if(u_right.begin(), u_right.end(),
-                                        [](float u) { return u >= 0.0f; }));
+  return static_cast<int>(
+      std::count_if(u_right.begin(), u_right.end(), [](float u) { return u >= 0.0f; }));
 }
 
 double DescriptorDistance(const cv::Mat& a, int row_a, const cv::Mat& b, int row_b) {
@@ -86,7 +87,8 @@ void StereoMatcher::MatchSparse(const cv::Mat& left_image, const cv::Mat& right_
     const int r1 = std::min(rows - 1, static_cast<int>(std::ceil(kp.pt.y + tol)));
     for (int r = r0; r <= r1; ++r) by_row[r].push_back(j);
   }
-  const double max_dist = binary_ ? options_.max_descriptor_distance : options_.max_descriptor_distance_l2;
+  const double max_dist =
+      binary_ ? options_.max_descriptor_distance : options_.max_descriptor_distance_l2;
   const FeatureSet& left = out->left;
   for (int i = 0; i < static_cast<int>(left.size()); ++i) {
     const cv::KeyPoint& kl = left.keypoints[i];
@@ -126,7 +128,8 @@ bool StereoMatcher::RefineSubpixel(const cv::Mat& left_image, const cv::Mat& rig
   const int ul = static_cast<int>(std::lround(kp.pt.x));
   const int v = static_cast<int>(std::lround(kp.pt.y));
   const int ur0 = static_cast<int>(std::lround(*u_right));
-  if (v - w < 0 || v + w >= left_image.rows || ul - w < 0 || ul + w >= left_image.cols) return false;
+  if (v - w < 0 || v + w >= left_image.rows || ul - w < 0 || ul + w >= left_image.cols)
+    return false;
   if (ur0 - w - window < 0 || ur0 + w + window >= right_image.cols) return false;
   // Remove the patch mean (robust to left/right gain differences).
   auto patch_sad = [&](int ur, float mean_l, float mean_r) {
@@ -203,20 +206,35 @@ void StereoMatcher::MatchDense(const cv::Mat& left_image, const cv::Mat& right_i
 }
 
 void StereoMatcher::Triangulate(StereoFeatures* out) const {
-  const double max_depth = options_.max_depth_baselines * camera_.baseline;
-  out->points.assign(out->left.size(), Eigen::Vector3d::Zero());
-  out->trusted.assign(out->left.size(), false);
-  for (size_t i = 0; i < out->left.size(); ++i) {
-    if (out->u_right[i] < 0.0f) continue;
-    const cv::Point2f& p = out->left.keypoints[i].pt;
-    const double d = p.x - out->u_right[i];
+  TriangulateStereoFeatures(camera_, options_.max_depth_baselines, out);
+}
+
+void TriangulateStereoFeatures(const StereoCamera& camera, double max_depth_baselines,
+                               StereoFeatures* features) {
+  const double max_depth = max_depth_baselines * camera.baseline;
+  features->points.assign(features->left.size(), Eigen::Vector3d::Zero());
+  features->trusted.assign(features->left.size(), false);
+  for (size_t i = 0; i < features->left.size(); ++i) {
+    if (features->u_right[i] < 0.0f) continue;
+    const cv::Point2f& p = features->left.keypoints[i].pt;
+    const double d = p.x - features->u_right[i];
     if (!(d > 0.0)) {
-      out->u_right[i] = -1.0f;
+      features->u_right[i] = -1.0f;
       continue;
     }
-    out->points[i] = camera_.Triangulate(p.x, p.y, d);
-    out->trusted[i] = out->points[i].z() <= max_depth;
+    features->points[i] = camera.Triangulate(p.x, p.y, d);
+    features->trusted[i] = features->points[i].z() <= max_depth;
   }
+}
+
+StereoFeatures CorrectDisparityOffset(const StereoFeatures& features, double offset_px,
+                                      const StereoCamera& camera, double max_depth_baselines) {
+  StereoFeatures corrected = features;
+  for (float& u_right : corrected.u_right) {
+    if (u_right >= 0.0f) u_right = std::max(-1.0f, u_right + static_cast<float>(offset_px));
+  }
+  TriangulateStereoFeatures(camera, max_depth_baselines, &corrected);
+  return corrected;
 }
 
 }  // namespace stereovo

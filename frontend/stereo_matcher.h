@@ -27,7 +27,7 @@ struct StereoOptions {
   double max_disparity_px = 160.0;
   int max_descriptor_distance = 60;  // binary (Hamming); SIFT uses max_descriptor_distance_l2
   double max_descriptor_distance_l2 = 250.0;
-  double ratio = 0.9;  // best / second-best along the row (rejects repeated texture)
+  double ratio = 0.9;    // best / second-best along the row (rejects repeated texture)
   bool subpixel = true;  // sparse: SAD patch search + parabola fit along the row
   int patch_radius = 3;
   // Depth limit for points trusted for translation, in baselines (ORB-SLAM2 uses 35-40).
@@ -64,18 +64,27 @@ class StereoMatcher {
  private:
   void MatchSparse(const cv::Mat& left_image, const cv::Mat& right_image, const FeatureSet& right,
                    StereoFeatures* out) const;
-  void MatchDense(const cv::Mat& left_image, const cv::Mat& right_image,
-                  StereoFeatures* out) const;
+  void MatchDense(const cv::Mat& left_image, const cv::Mat& right_image, StereoFeatures* out) const;
   // Refines u_right by SAD patch search along the row; returns false when the minimum lies on
   // the search border (no reliable subpixel estimate).
-  bool RefineSubpixel(const cv::Mat& left_image, const cv::Mat& right_image,
-                      const cv::KeyPoint& kp, float* u_right) const;
+  bool RefineSubpixel(const cv::Mat& left_image, const cv::Mat& right_image, const cv::KeyPoint& kp,
+                      float* u_right) const;
   void Triangulate(StereoFeatures* out) const;
 
   StereoCamera camera_;
   StereoOptions options_;
   bool binary_;
 };
+
+// Triangulates every stereo match of `features` (z = f * b / d, d = u_left - u_right); a match
+// with d <= 0 loses its depth. `trusted`: depth <= max_depth_baselines * baseline.
+void TriangulateStereoFeatures(const StereoCamera& camera, double max_depth_baselines,
+                               StereoFeatures* features);
+
+// The features with every measured disparity corrected for a disparity offset (measured minus
+// true disparity, px): d - offset_px, i.e. u_right + offset_px, and triangulated again.
+StereoFeatures CorrectDisparityOffset(const StereoFeatures& features, double offset_px,
+                                      const StereoCamera& camera, double max_depth_baselines);
 
 // Distance between two descriptors (Hamming for CV_8U rows, L2 for CV_32F rows).
 double DescriptorDistance(const cv::Mat& a, int row_a, const cv::Mat& b, int row_b);

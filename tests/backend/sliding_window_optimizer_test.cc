@@ -229,6 +229,41 @@ TEST(SlidingWindowOptimizer, FixesTheFirstKeyframeWhenNoneIsFixed) {
   EXPECT_TRUE(problem.keyframes[0].T_c_w.isApprox(scene.initial.keyframes[0].T_c_w, 0.0));
 }
 
+// Every measured u_right 1.3 px too large (disparities 1.3 px too small, as with a right
+// principal point stated 1.3 px too small): the window estimates the offset under its prior
+// and recovers the poses; with the offset ignored they come out off.
+TEST(SlidingWindowOptimizer, EstimatesADisparityOffset) {
+  test::SceneSpec spec;
+  spec.outlier_fraction = 0.0;
+  const test::Scene scene = test::MakeScene(spec);
+  WindowProblem shifted = scene.initial;
+  for (StereoObservation& o : shifted.observations) {
+    if (o.IsStereo()) o.uvu.z() += 1.3;
+  }
+  const auto worst_error = [&](const WindowProblem& p) {
+    double worst = 0.0;
+    for (size_t i = 0; i < p.keyframes.size(); ++i) {
+      worst = std::max(worst,
+                       test::PositionError(p.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
+    }
+    return worst;
+  };
+  WindowProblem ignored = shifted;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &ignored).usable);
+  WindowProblem estimated = shifted;
+  estimated.disparity_offset.estimate = true;
+  estimated.disparity_offset.prior_sigma_px = 2.0;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &estimated).usable);
+  EXPECT_NEAR(estimated.disparity_offset.value, -1.3, 0.1);
+  EXPECT_LT(worst_error(estimated), 0.5 * worst_error(ignored));
+  // Known and held constant, the offset gives the same correction.
+  WindowProblem known = shifted;
+  known.disparity_offset.value = -1.3;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &known).usable);
+  EXPECT_EQ(known.disparity_offset.value, -1.3);
+  EXPECT_LT(worst_error(known), 0.5 * worst_error(ignored));
+}
+
 TEST(WindowOptimizerOptions, ValidateNamesTheKey) {
   WindowOptimizerOptions options;
   EXPECT_NO_THROW(options.Validate());

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <vector>
+
+#include "backend/odometry_options.h"
+#include "backend/window_problem.h"
+
+namespace stereovo {
+
+// The disparity offset the window solves estimated, for reports (measured minus implied
+// disparity, px; negative when measured disparities are too small).
+struct DisparityOffsetEstimate {
+  bool estimated = false;  // estimation was on (ba) and at least one window could observe it
+  double px = 0.0;
+  double sigma_px = 0.0;  // 1-sigma uncertainty of px (0 when not estimated)
+  int windows_used = 0;   // window solves that observed it
+  int frames_used = 0;    // distinct keyframes in those windows
+};
+
+// Online self-calibration of the right camera's disparity offset (its principal point cx against
+// the calibration): every window solve that can observe it estimates it jointly with the poses and
+// points, under the prior N(0, prior_sigma_px^2); the run's estimate is the median of those
+// window estimates, and the frontend triangulates with disparities corrected by it.
+//
+// Observable means motion parallax can tell the offset from a scale: the window's keyframes
+// travelled at least min_travel_baselines stereo baselines (standing still, stereo depth alone
+// cannot tell an offset from different depths), and its stereo disparities vary (the 90th
+// percentile at least twice the 10th: at one depth an offset is a scale of the trajectory).
+// Otherwise the window uses the current estimate as a constant.
+//
+// sigma_px is the standard error by batch means: the window estimates in up to 10 consecutive
+// batches (of at least 4 windows), the spread of the batch medians over the square root of their
+// number; prior_sigma_px with fewer than 3 batches.
+class DisparityOffsetTracker {
+ public:
+  DisparityOffsetTracker(const DisparityOffsetOptions& options, double baseline_m);
+
+  bool enabled() const { return options_.estimate; }
+  // The current estimate (0 before any window observed it, or when disabled).
+  double value() const { return value_; }
+  // The term a window solve over `problem` starts from.
+  DisparityOffsetTerm TermFor(const WindowProblem& problem) const;
+  // The term of a batch refinement block: the current estimate, refined when enabled.
+  DisparityOffsetTerm RefinementTerm() const;
+  // Takes the offset a usable solve estimated (when its term had `estimate`).
+  void Add(const WindowProblem& solved);
+  DisparityOffsetEstimate Estimate() const;
+
+ private:
+  bool Observable(const WindowProblem& problem) const;
+
+  DisparityOffsetOptions options_;
+  double baseline_m_;
+  std::vector<double> estimates_;
+  std::vector<int> keyframes_seen_;  // sorted ids of the keyframes in observing windows
+  double value_ = 0.0;
+};
+
+}  // namespace stereovo

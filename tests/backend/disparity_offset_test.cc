@@ -1,0 +1,101 @@
+#include "backend/disparity_offset.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/util/error.h"
+
+namespace stereovo {
+namespace {
+
+// A window of `keyframes` keyframes `step_m` apart along z, with stereo observations whose
+// disparities run from `min_disparity` to `max_disparity`.
+WindowProblem Window(int keyframes, double step_m, double min_disparity, double max_disparity) {
+  WindowProblem p;
+  for (int k = 0; k < keyframes; ++k) {
+    WindowKeyframe kf;
+    kf.id = 10 + k;
+    kf.T_c_w = Pose(Eigen::Translation3d(0.0, 0.0, -step_m * k));
+    p.keyframes.push_back(kf);
+  }
+  for (int i = 0; i < 200; ++i) {
+    StereoObservation o;
+    const double d = min_disparity + (max_disparity - min_disparity) * i / 199.0;
+    o.uvu = Eigen::Vector3d(600.0, 200.0, 600.0 - d);
+    p.observations.push_back(o);
+  }
+  return p;
+}
+
+DisparityOffsetOptions Enabled() {
+  DisparityOffsetOptions o;
+  o.estimate = true;
+  return o;
+}
+
+TEST(DisparityOffsetTracker, DisabledLeavesTheWindowAlone) {
+  DisparityOffsetTracker tracker(DisparityOffsetOptions{}, 0.54);
+  const DisparityOffsetTerm term = tracker.TermFor(Window(8, 1.0, 2.0, 60.0));
+  EXPECT_FALSE(term.used());
+  EXPECT_FALSE(tracker.RefinementTerm().used());
+  EXPECT_FALSE(tracker.Estimate().estimated);
+}
+
+TEST(DisparityOffsetTracker, EstimatesOnlyWhereMotionAndDepthsAllowIt) {
+  DisparityOffsetTracker tracker(Enabled(), 0.54);
+  EXPECT_TRUE(tracker.TermFor(Window(8, 1.0, 2.0, 60.0)).estimate);
+  // Standing still (7 cm in all): stereo alone cannot tell an offset from the depths.
+  EXPECT_FALSE(tracker.TermFor(Window(8, 0.01, 2.0, 60.0)).estimate);
+  // One depth: an offset is then a scale of the trajectory.
+  EXPECT_FALSE(tracker.TermFor(Window(8, 1.0, 10.0, 12.0)).estimate);
+  EXPECT_FALSE(tracker.TermFor(Window(1, 1.0, 2.0, 60.0)).estimate);
+}
+
+TEST(DisparityOffsetTracker, TheEstimateIsTheMedianOfTheWindows) {
+  DisparityOffsetTracker tracker(Enabled(), 0.54);
+  WindowProblem still = Window(8, 0.0, 2.0, 60.0);
+  still.disparity_offset = tracker.TermFor(still);
+  still.disparity_offset.value = 5.0;  // not estimated: not taken
+  tracker.Add(still);
+  EXPECT_FALSE(tracker.Estimate().estimated);
+  EXPECT_EQ(tracker.value(), 0.0);
+
+  const double values[] = {-1.2,  -1.4,  -1.3, 3.0,   -1.25, -1.35, -1.3, -1.3,
+                           -1.28, -1.32, -1.3, -1.31, -1.29, -1.3,  -1.3, -1.3};
+  int i = 0;
+  for (double v : values) {
+    WindowProblem w = Window(8, 1.0, 2.0, 60.0);
+    for (WindowKeyframe& k : w.keyframes) k.id += 4 * i;
+    w.disparity_offset = tracker.TermFor(w);
+    ASSERT_TRUE(w.disparity_offset.estimate);
+    EXPECT_EQ(w.disparity_offset.value, tracker.value());
+    w.disparity_offset.value = v;
+    tracker.Add(w);
+    ++i;
+  }
+  const DisparityOffsetEstimate e = tracker.Estimate();
+  EXPECT_TRUE(e.estimated);
+  EXPECT_DOUBLE_EQ(e.px, -1.3);  // the outlier 3.0 does not move it
+  EXPECT_EQ(e.windows_used, 16);
+  EXPECT_EQ(e.frames_used, 8 + 15 * 4);
+  EXPECT_GT(e.sigma_px, 0.0);
+  EXPECT_LT(e.sigma_px, 0.1);
+  EXPECT_DOUBLE_EQ(tracker.RefinementTerm().value, -1.3);
+  EXPECT_TRUE(tracker.RefinementTerm().estimate);
+}
+
+TEST(DisparityOffsetOptions, ValidateNamesTheKey) {
+  DisparityOffsetOptions o;
+  o.prior_sigma_px = 0.0;
+  try {
+    o.Validate();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("backend.disparity_offset_prior_sigma_px"),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace stereovo
