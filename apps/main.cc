@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,27 @@ CLI::Option* AddText(CLI::App* command, const std::string& flag, T* value, const
   return command->add_option(flag, *value, help)->type_name(type_name);
 }
 
+// --sequence (required), --layout and --rig: a sequence folder of any layout and how to read it.
+void AddSequenceFlags(CLI::App* command, std::string* dir, std::string* layout,
+                      std::string* rig_path) {
+  AddText(command, "--sequence", dir,
+          "sequence folder: KITTI (image_0/, image_1/, calib.txt), EuRoC (mav0/) or a rig "
+          "(left/, right/)",
+          "DIR")
+      ->required();
+  AddChoice(command, "--layout", layout, AllNames<SequenceLayout>(),
+            "folder layout (default auto: detected from the folder)");
+  AddText(command, "--rig", rig_path,
+          "Kalibr camchain of a rig (cam0, cam1, T_cn_cnm1; default DIR/camchain.yaml)",
+          "camchain.yaml");
+}
+
+// --first and --last: the frames [first, last] of a sequence.
+void AddFrameRangeFlags(CLI::App* command, int* first, std::optional<int>* last) {
+  AddInteger(command, "--first", first, "first frame of the range (default 0)", "N");
+  AddInteger(command, "--last", last, "last frame of the range, inclusive (default the last)", "M");
+}
+
 // A subcommand: its flags, bound to an argument struct, and the function that runs it.
 struct Subcommand {
   CLI::App* app;
@@ -107,16 +129,7 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
       "raw (unrectified) frame, relative to the first frame; --frame body writes the body frame's\n"
       "(EuRoC's T_BS, a camchain's T_cam_imu) to compare with EuRoC's ground truth. TUM output\n"
       "carries the dataset's timestamps (EuRoC's nanoseconds as seconds with 9 decimals).");
-  AddText(c, "--sequence", &a->sequence_dir,
-          "sequence folder: KITTI (image_0/, image_1/, calib.txt), EuRoC (mav0/) or a rig "
-          "(left/, right/)",
-          "DIR")
-      ->required();
-  AddChoice(c, "--layout", &a->layout, AllNames<SequenceLayout>(),
-            "folder layout (default auto: detected from the folder)");
-  AddText(c, "--rig", &a->rig_path,
-          "Kalibr camchain of a rig (cam0, cam1, T_cn_cnm1; default DIR/camchain.yaml)",
-          "camchain.yaml");
+  AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
   AddChoice(c, "--frame", &a->frame, {"camera", "body"},
             "poses of the left camera (default) or of the body frame");
   AddText(c, "--output", &a->output, "trajectory, one pose per input frame, the first the identity")
@@ -133,8 +146,7 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
   AddLengths(c, &a->lengths_m, "KITTI segment lengths for --gt (default 100,...,800 m)");
   AddText(c, "--report", &a->report_path,
           "frames, fps, stage times, keyframes, lost frames, evaluation", "FILE.json");
-  AddInteger(c, "--first", &a->first, "first frame of the range (default 0)", "N");
-  AddInteger(c, "--last", &a->last, "last frame of the range, inclusive (default the last)", "M");
+  AddFrameRangeFlags(c, &a->first, &a->last);
   AddInteger(c, "--seed", &a->seed, "RANSAC seed (default from the config, 1)", "S");
   c->add_flag("--quiet", a->quiet, "no progress or summary on stderr");
   return {c, [a] { return RunCommand(*a); }};
@@ -244,8 +256,7 @@ Subcommand AddCompare(CLI::App* stereovo, CompareArgs* a) {
   AddText(c, "--out", &a->out_dir, "output folder (default compare_output)", "DIR");
   AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
   AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");
-  AddInteger(c, "--first", &a->first, "first frame of the range (default 0)", "N");
-  AddInteger(c, "--last", &a->last, "last frame of the range, inclusive (default the last)", "M");
+  AddFrameRangeFlags(c, &a->first, &a->last);
   return {c, [a] { return CompareCommand(*a); }};
 }
 

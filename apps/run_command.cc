@@ -9,7 +9,6 @@
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
-#include "core/io/sequence_layout.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -47,31 +46,16 @@ int RunCommand(const RunArgs& args) {
   if (!args.lengths_m.empty()) eval_options.kitti.lengths_m = args.lengths_m;
   eval_options.Validate();
 
-  SequenceLayout layout = SequenceLayout::kAuto;
-  if (!FromName(args.layout, &layout)) throw InputError("--layout: unknown '" + args.layout + "'");
-  const StereoSequence seq = OpenSequence(sequence_dir, layout, args.rig_path);
-  if (!seq.has_times_file() && !quiet) {
-    std::fprintf(stderr, "warning: %s/times.txt is missing; assuming 0.1 s between frames\n",
-                 sequence_dir.c_str());
-  }
+  const StereoSequence seq = OpenSequenceArgument(sequence_dir, args.layout, args.rig_path, quiet);
   const bool body_frame = args.frame == "body";
   if (body_frame && !seq.T_body_cam0()) {
     throw InputError("--frame body: " + sequence_dir +
                      " has no body frame (EuRoC's T_BS, or a camchain's T_cam_imu)");
   }
   RunSettings settings;
-  settings.first = args.first;
-  settings.last = args.last.value_or(static_cast<int>(seq.size()) - 1);
+  SetFrameRange(seq, args.first, args.last, &settings);
   settings.progress = !quiet;
   settings.body_frame = body_frame;
-  const int n = static_cast<int>(seq.size());
-  if (settings.first < 0 || settings.first >= n) {
-    throw InputError("--first must be in [0, " + std::to_string(n - 1) + "]");
-  }
-  if (settings.last < settings.first || settings.last >= n) {
-    throw InputError("--last must be in [" + std::to_string(settings.first) + ", " +
-                     std::to_string(n - 1) + "]");
-  }
   std::vector<Pose> gt;
   if (args.gt_path) gt = ReadGroundTruthRange(*args.gt_path, settings.first, settings.last);
   CheckWritable(output);

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "core/io/sequence_layout.h"
 #include "core/util/error.h"
 #include "core/util/ordered_prefetcher.h"
 
@@ -22,6 +23,32 @@ void OnStopSignal(int sig) { g_stop_signal = sig; }
 void InstallStopSignals() {
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
+}
+
+StereoSequence OpenSequenceArgument(const std::string& dir, const std::string& layout_name,
+                                    const std::string& rig_path, bool quiet) {
+  SequenceLayout layout = SequenceLayout::kAuto;
+  if (!FromName(layout_name, &layout)) throw InputError("--layout: unknown '" + layout_name + "'");
+  StereoSequence sequence = OpenSequence(dir, layout, rig_path);
+  if (!sequence.has_times_file() && !quiet) {
+    std::fprintf(stderr, "warning: %s/times.txt is missing; assuming 0.1 s between frames\n",
+                 dir.c_str());
+  }
+  return sequence;
+}
+
+void SetFrameRange(const StereoSequence& sequence, int first, std::optional<int> last,
+                   RunSettings* settings) {
+  const int n = static_cast<int>(sequence.size());
+  settings->first = first;
+  settings->last = last.value_or(n - 1);
+  if (settings->first < 0 || settings->first >= n) {
+    throw InputError("--first must be in [0, " + std::to_string(n - 1) + "]");
+  }
+  if (settings->last < settings->first || settings->last >= n) {
+    throw InputError("--last must be in [" + std::to_string(settings->first) + ", " +
+                     std::to_string(n - 1) + "]");
+  }
 }
 
 RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& options,
@@ -43,11 +70,13 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
     std::vector<RowOffset> row_offsets;
     StageTimes times;
   };
-  // The rectification check (row offsets of stereo matches): every 5th frame, and on at most
-  // kRowOffsetFrames frames spread over a long run. Each costs about 1 ms of a prefetch worker
-  // (150 Lucas-Kanade tracks, 21x21); every frame cost the 06 clip 5 % of its ba fps.
+  // The rectification check (row offsets of stereo matches), by default every 5th frame, and on
+  // at most kRowOffsetFrames frames spread over a long run. Each costs about 1 ms of a prefetch
+  // worker (150 Lucas-Kanade tracks, 21x21); every frame cost the 06 clip 5 % of its ba fps.
   constexpr int kRowOffsetFrames = 500;
-  const int row_offset_every = std::max(5, total / kRowOffsetFrames);
+  const int row_offset_every = settings.row_offset_every > 0
+                                   ? settings.row_offset_every
+                                   : std::max(5, total / kRowOffsetFrames);
   const Frontend& frontend = odometry.frontend();
   OrderedPrefetcher<Prepared> frames(
       settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, kPrefetchWorkers,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <csignal>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct RunSettings {
   std::string label;  // shown in progress lines
   // Poses of the body frame (StereoSequence::T_body_cam0) instead of the left camera's.
   bool body_frame = false;
+  // The rectification check (row offsets of stereo matches) on every n-th frame from `first`;
+  // 0: the run's default, every 5th frame and at most 500 frames spread over a long run.
+  int row_offset_every = 0;
 };
 
 struct RunResult {
@@ -39,6 +43,18 @@ struct RunResult {
   int row_offset_frames = 0;
   double fps() const { return frames / std::max(1e-9, seconds); }
 };
+
+// Opens the sequence a command names: `dir` in the layout called `layout_name` (auto, kitti,
+// euroc or rig; core/io/sequence_layout.h), `rig_path` a Kalibr camchain (empty:
+// DIR/camchain.yaml). Warns on stderr, unless `quiet`, when there is no times file. Throws
+// InputError.
+StereoSequence OpenSequenceArgument(const std::string& dir, const std::string& layout_name,
+                                    const std::string& rig_path, bool quiet);
+
+// Sets the range [first, last] (last: default the sequence's last frame) of `settings`, checked
+// against the sequence; throws InputError naming --first or --last.
+void SetFrameRange(const StereoSequence& sequence, int first, std::optional<int> last,
+                   RunSettings* settings);
 
 // Runs the odometry over frames [first, last] of the sequence, one at a time. Stops early on
 // SIGINT/SIGTERM (see InstallStopSignals) or when a frame cannot be read; what was processed up
