@@ -14,8 +14,8 @@ namespace stereovo {
 
 struct RunArgs {
   std::string sequence_dir;
-  std::string layout = "auto";  // auto, kitti, euroc or rig (core/io/sequence_layout.h)
-  std::string rig_path;         // Kalibr camchain.yaml of a rig; empty: DIR/camchain.yaml
+  std::string layout = "auto";   // auto, kitti, euroc or rig (core/io/sequence_layout.h)
+  std::string rig_path;          // Kalibr camchain.yaml of a rig; empty: DIR/camchain.yaml
   std::string frame = "camera";  // camera: the left camera's poses | body: the body frame's
   std::string output;
   std::string config_path;          // empty: the defaults
@@ -91,6 +91,20 @@ struct BenchmarkArgs {
   std::vector<std::string> merge_dirs;  // combine these shard folders instead of running
 };
 int BenchmarkCommand(const BenchmarkArgs& args);  // stereovo benchmark
+
+struct CalibCheckArgs {
+  std::string sequence_dir;
+  std::string layout = "auto";  // as for run
+  std::string rig_path;
+  std::string config_path;  // empty: the defaults; the mode is ba and the offset estimated
+  std::optional<std::string> json_path;
+  std::optional<std::string> output;  // the trajectory, when given
+  std::string format = "kitti";       // of the trajectory: kitti or tum
+  int first = 0;
+  std::optional<int> last;  // default: the last frame
+  bool quiet = false;
+};
+int CalibCheckCommand(const CalibCheckArgs& args);  // stereovo calib-check
 
 // Exit statuses.
 constexpr int kExitOk = 0;

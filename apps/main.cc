@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "apps/calib_check_verdict.h"
 #include "apps/commands.h"
 #include "backend/odometry_options.h"
 #include "core/eval/trajectory_metrics.h"
@@ -310,6 +311,41 @@ Subcommand AddBenchmark(CLI::App* stereovo, BenchmarkArgs* a) {
           }};
 }
 
+Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
+  CLI::App* c = stereovo->add_subcommand(
+      "calib-check", "check a stereo rig's calibration against what the odometry measures");
+  c->footer(
+      "Runs the odometry (mode ba, whatever the config says) over the sequence with the\n"
+      "disparity offset estimated, and measures the row offset of the stereo matches on every\n"
+      "frame. Prints a short report and a one-line verdict: \"consistent\", or which number of\n"
+      "the calibration looks off and by how much (calib.txt P1 for KITTI, cam1's intrinsics and\n"
+      "extrinsics for EuRoC and Kalibr rigs, where the amounts are in rectified pixels).\n"
+      "\n"
+      "Disparity offset: measured disparity minus the one motion parallax implies; negative means\n"
+      "the measured disparities are too small, i.e. the right camera's principal point cx is\n"
+      "stated too small by |offset|. It needs motion: a resting camera gives \"not observable\".\n"
+      "Row offset: v_right - v_left of the stereo matches (the rectification residual), its "
+      "median\n"
+      "and MAD, and its change across the image (a roll of the right camera) and down it (its\n"
+      "vertical focal length); a constant offset is the right camera's cy or a pitch.\n"
+      "\n" +
+      DescribeCalibCheckThresholds() +
+      "\n\n"
+      "--json FILE: disparity_offset_px, disparity_offset_sigma_px (null when not estimated),\n"
+      "disparity_offset_observable, row_offset_median_px, row_offset_mad_px, the trend slopes,\n"
+      "frames_used (frames processed), verdict, findings, the calibration and the thresholds.\n"
+      "The exit status is 0 whatever the verdict, 2 on bad input.");
+  AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
+  AddText(c, "--config", &a->config_path,
+          "YAML configuration (configs/kitti.yaml documents every key)");
+  AddText(c, "--json", &a->json_path, "write the measurements and the verdict as JSON");
+  AddText(c, "--output", &a->output, "also write the trajectory, as run does");
+  AddChoice(c, "--format", &a->format, {"kitti", "tum"}, "trajectory format (default kitti)");
+  AddFrameRangeFlags(c, &a->first, &a->last);
+  c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  return {c, [a] { return CalibCheckCommand(*a); }};
+}
+
 // Errors are reported as one line: trailing newlines are dropped and control characters that
 // come from the input (a quoted YAML "a\nb", a file name) are shown escaped.
 std::string OneLine(const char* text) {
@@ -342,9 +378,14 @@ int Main(int argc, char** argv) {
   DemoArgs demo;
   CompareArgs compare;
   BenchmarkArgs benchmark;
-  const Subcommand commands[] = {AddRun(&app, &run),         AddEval(&app, &eval),
-                                 AddSynth(&app, &synth),     AddDemo(&app, &demo),
-                                 AddCompare(&app, &compare), AddBenchmark(&app, &benchmark)};
+  CalibCheckArgs calib_check;
+  const Subcommand commands[] = {AddRun(&app, &run),
+                                 AddEval(&app, &eval),
+                                 AddSynth(&app, &synth),
+                                 AddDemo(&app, &demo),
+                                 AddCompare(&app, &compare),
+                                 AddBenchmark(&app, &benchmark),
+                                 AddCalibCheck(&app, &calib_check)};
   // After the subcommands, which would otherwise inherit it.
   app.footer("'stereovo <command> --help' describes a command's options.");
 

@@ -1,6 +1,7 @@
-// `stereovo run` and `stereovo eval` on broken inputs built from a few frames of the shared
-// KITTI clip: every case must end with exit status 2 and one line naming the file (and line or
-// key), leave no temporary files behind and, when a frame fails mid-run, keep the poses so far.
+// `stereovo run`, `stereovo calib-check` and `stereovo eval` on broken inputs built from a few
+// frames of the shared KITTI clip: every case must end with exit status 2 and one line naming the
+// file (and line or key), leave no temporary files behind and, when a frame fails mid-run, keep the
+// poses so far.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -335,6 +336,53 @@ TEST_F(BadInputTest, OutputPathIsAFolder) {
       test::StereovoBinary() + " run --sequence " + seq_ + " --output " + out_dir_ + " --mode pnp",
       &out);
   ExpectOneLineError(status, "run", out, {out_dir_, "directory"});
+}
+
+// calib-check reads its inputs as run does, and rejects a bad --json before any frame runs.
+class BadCalibCheckInputTest : public BadInputTest {
+ protected:
+  void ExpectCalibCheckRejects(const std::string& args, const std::vector<std::string>& needles) {
+    std::string out;
+    const int status = test::RunShell(test::StereovoBinary() + " calib-check " + args, &out);
+    ExpectOneLineError(status, "calib-check", out, needles);
+    EXPECT_EQ(out.find("verdict"), std::string::npos) << "no check may be reported\n" << out;
+    EXPECT_FALSE(fs::exists(json_)) << "no JSON expected when the input is rejected";
+  }
+  std::string json_ = out_dir_ + "/check.json";
+};
+
+TEST_F(BadCalibCheckInputTest, MissingSequenceFolder) {
+  const std::string missing = dir_ / "no_such_sequence";
+  ExpectCalibCheckRejects("--sequence " + missing + " --json " + json_,
+                          {missing, "does not exist"});
+}
+
+TEST_F(BadCalibCheckInputTest, UnwritableJsonFailsBeforeProcessing) {
+  const std::string json = "/nonexistent/dir/check.json";
+  ExpectCalibCheckRejects("--sequence " + seq_ + " --json " + json, {json, "cannot write"});
+  ExpectCalibCheckRejects("--sequence " + seq_ + " --json " + out_dir_, {out_dir_, "directory"});
+}
+
+TEST_F(BadCalibCheckInputTest, BadConfig) {
+  const std::string config = dir_ / "typo.yaml";
+  test::WriteFile(config, "features:\n  max_featurs: 500\n");
+  ExpectCalibCheckRejects("--sequence " + seq_ + " --config " + config + " --json " + json_,
+                          {config, "features.max_featurs", "unknown key"});
+}
+
+TEST_F(BadCalibCheckInputTest, BrokenCalibrationAndFrameRange) {
+  ExpectCalibCheckRejects("--sequence " + seq_ + " --last 10 --json " + json_,
+                          {"--last must be in [0, 9]"});
+  SetCalibLine(1, "P0: 0 0 6.01e+02 0 0 7.07e+02 1.83e+02 0 0 0 1 0");
+  ExpectCalibCheckRejects("--sequence " + seq_ + " --json " + json_,
+                          {seq_ + "/calib.txt:1", "focal length"});
+}
+
+TEST_F(BadCalibCheckInputTest, BadFrameMidRunWritesNoJson) {
+  test::WriteFile(LeftPath(seq_, 4), "");
+  ExpectCalibCheckRejects("--sequence " + seq_ + " --json " + json_ + " --output " + output_,
+                          {LeftPath(seq_, 4), "empty", "the 4 poses before it are in " + output_});
+  EXPECT_EQ(test::ParsePoseFile(output_).rows.size(), 4u);
 }
 
 class BadPoseFileTest : public BadInputTest {

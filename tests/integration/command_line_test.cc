@@ -41,7 +41,8 @@ TEST(CommandLine, HelpListsEveryCommand) {
     const Output o = Stereovo(help);
     EXPECT_EQ(o.status, 0) << help;
     EXPECT_EQ(o.err, "") << help;
-    for (const char* command : {"run", "eval", "synth", "demo", "compare", "benchmark"}) {
+    for (const char* command :
+         {"run", "eval", "synth", "demo", "compare", "benchmark", "calib-check"}) {
       EXPECT_NE(o.out.find("  " + std::string(command) + " "), std::string::npos) << command << "\n"
                                                                                   << o.out;
     }
@@ -77,6 +78,9 @@ TEST(CommandLine, EachCommandsHelpNamesEveryFlag) {
       {"benchmark",
        {"--dataset", "--sequences", "--mode", "--jobs", "--out", "--config", "--lengths", "--shard",
         "--merge"}},
+      {"calib-check",
+       {"--sequence", "--layout", "--rig", "--config", "--json", "--output", "--format", "--first",
+        "--last", "--quiet"}},
   };
   for (const auto& [command, flags] : commands) {
     for (const char* help : {" --help", " -h"}) {
@@ -113,6 +117,8 @@ TEST(CommandLine, MissingValuesAndRequiredFlags) {
   ExpectFlagError("synth", "--frames 10", "--output");
   ExpectFlagError("compare", "--sequence s", "--gt");
   ExpectFlagError("benchmark", "--jobs 2", "--dataset");
+  ExpectFlagError("calib-check", "--json j.json", "--sequence");
+  ExpectFlagError("calib-check", "--sequence s --json", "--json");
 }
 
 TEST(CommandLine, ValuesOfTheWrongType) {

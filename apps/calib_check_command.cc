@@ -1,0 +1,179 @@
+// stereovo calib-check: runs the odometry (ba) with the disparity offset estimated and the row
+// offsets measured on every frame, and says which number of the stated calibration looks off.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "apps/calib_check_verdict.h"
+#include "apps/commands.h"
+#include "apps/sequence_runner.h"
+#include "backend/odometry_config.h"
+#include "core/eval/evaluation_json.h"
+#include "core/io/atomic_file.h"
+#include "core/io/trajectory_io.h"
+#include "core/util/error.h"
+
+namespace stereovo {
+
+namespace {
+
+// Row offsets on every frame, not the run's every 5th: they are half of what the check reports,
+// and cost about 1 ms of a prefetch worker each.
+constexpr int kRowOffsetEvery = 1;
+
+// The largest distance of a pose from the first, in metres.
+double LargestDisplacementM(const std::vector<Pose>& poses) {
+  double largest = 0.0;
+  for (const Pose& p : poses) {
+    largest = std::max(largest, (p.translation() - poses.front().translation()).norm());
+  }
+  return largest;
+}
+
+CalibrationSource SourceOfLayout(const std::string& layout) {
+  CalibrationSource source = CalibrationSource::kKittiCalib;
+  FromName(layout, &source);  // the layouts and the sources share their names
+  return source;
+}
+
+// A number, or null when `valid` is false.
+nlohmann::ordered_json NumberOrNull(bool valid, double value) {
+  return valid ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
+}
+
+nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSequence& seq,
+                                      const RunSettings& settings, const RunResult& run,
+                                      const CalibCheckMeasurements& m, const CalibCheckVerdict& v,
+                                      const CalibCheckOptions& thresholds) {
+  const DisparityOffsetEstimate& d = m.disparity_offset;
+  const RowOffsetStats& rows = m.row_offset;
+  const bool has_rows = rows.samples > 0;
+  const StereoCamera& c = seq.camera();
+  nlohmann::ordered_json j;
+  j["sequence"] = args.sequence_dir;
+  j["layout"] = seq.layout();
+  j["disparity_offset_px"] = NumberOrNull(d.estimated, d.px);
+  j["disparity_offset_sigma_px"] = NumberOrNull(d.estimated, d.sigma_px);
+  j["disparity_offset_estimated"] = d.estimated;
+  j["disparity_offset_observable"] = v.disparity_offset_observable;
+  j["disparity_offset_windows"] = d.windows_used;
+  j["disparity_offset_keyframes"] = d.frames_used;
+  j["row_offset_median_px"] = NumberOrNull(has_rows, rows.median_px);
+  j["row_offset_mad_px"] = NumberOrNull(has_rows, rows.mad_px);
+  j["row_offset_median_abs_px"] = NumberOrNull(has_rows, rows.median_abs_px);
+  j["row_offset_slope_u_per_100px"] = NumberOrNull(has_rows, rows.slope_u_per_100px);
+  j["row_offset_slope_v_per_100px"] = NumberOrNull(has_rows, rows.slope_v_per_100px);
+  j["row_offset_samples"] = rows.samples;
+  j["row_offset_frames"] = rows.frames;
+  j["frames_used"] = run.frames;
+  j["first_frame"] = settings.first;
+  j["last_frame"] = settings.first + run.frames - 1;
+  j["displacement_baselines"] = m.displacement_baselines;
+  j["disparity_offset_check"] = ToName(v.disparity_offset);
+  j["row_offset_check"] = ToName(v.row_offset);
+  j["findings"] = v.findings;
+  j["verdict"] = v.line;
+  // The calibration the odometry ran with: for a raw rig the rectified camera made on load.
+  j["calibration"] = {{"rectified_on_load", seq.rectified_on_load()},
+                      {"fx_px", c.fx},
+                      {"fy_px", c.fy},
+                      {"cx_px", c.cx},
+                      {"cy_px", c.cy},
+                      {"baseline_m", c.baseline},
+                      {"width", c.width},
+                      {"height", c.height}};
+  j["thresholds"] = {{"min_disparity_offset_px", thresholds.min_disparity_offset_px},
+                     {"significance_sigmas", thresholds.significance_sigmas},
+                     {"max_disparity_sigma_px", thresholds.max_disparity_sigma_px},
+                     {"min_row_offset_px", thresholds.min_row_offset_px},
+                     {"min_row_slope_per_100px", thresholds.min_row_slope_per_100px},
+                     {"min_row_samples", thresholds.min_row_samples}};
+  j["config"] = args.config_path.empty() ? nlohmann::ordered_json()
+                                         : nlohmann::ordered_json(args.config_path);
+  j["output"] = args.output ? nlohmann::ordered_json(*args.output) : nlohmann::ordered_json();
+  return j;
+}
+
+void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const RunSettings& settings,
+                 const RunResult& run, const CalibCheckMeasurements& m,
+                 const CalibCheckVerdict& v) {
+  const StereoCamera& c = seq.camera();
+  std::printf(
+      "calib-check %s: %s layout, frames %d-%d (%d), the camera moved up to %.3g stereo "
+      "baselines from its start\n",
+      args.sequence_dir.c_str(), seq.layout().c_str(), settings.first,
+      settings.first + run.frames - 1, run.frames, m.displacement_baselines);
+  std::printf("%s: fx %.3f px, cx %.3f px, cy %.3f px, baseline %.4f m\n",
+              seq.rectified_on_load() ? "rectified on load" : "stated calibration", c.fx, c.cx,
+              c.cy, c.baseline);
+  const DisparityOffsetEstimate& d = m.disparity_offset;
+  if (d.estimated) {
+    std::printf("disparity offset: %+.3f +- %.3f px (%d window solves, %d keyframes)\n", d.px,
+                d.sigma_px, d.windows_used, d.frames_used);
+  } else {
+    std::printf("disparity offset: not estimated\n");
+  }
+  const RowOffsetStats& r = m.row_offset;
+  std::printf(
+      "row offset (v_right - v_left): median %+.3f px, MAD %.3f px, %d matches on %d "
+      "frames; change %+.3f px per 100 px across, %+.3f down\n",
+      r.median_px, r.mad_px, r.samples, r.frames, r.slope_u_per_100px, r.slope_v_per_100px);
+  std::printf("verdict: %s\n", v.line.c_str());
+}
+
+}  // namespace
+
+int CalibCheckCommand(const CalibCheckArgs& args) {
+  const CalibCheckOptions thresholds;
+  thresholds.Validate();
+  OdometryOptions options = LoadOdometryOptions(args.config_path);
+  // The offset is estimated in the window solves of ba, whatever the configuration's mode.
+  options.mode = OdometryMode::kBa;
+  options.disparity_offset.estimate = true;
+  options.Validate();
+  const TrajectoryFormat format = ParseTrajectoryFormat(args.format);
+
+  const StereoSequence seq =
+      OpenSequenceArgument(args.sequence_dir, args.layout, args.rig_path, args.quiet);
+  RunSettings settings;
+  SetFrameRange(seq, args.first, args.last, &settings);
+  settings.progress = !args.quiet;
+  settings.row_offset_every = kRowOffsetEvery;
+  if (args.json_path) CheckWritable(*args.json_path);
+  if (args.output) CheckWritable(*args.output);
+
+  InstallStopSignals();
+  const RunResult run = RunOdometry(seq, options, settings);
+  if (args.output) WriteTrajectory(*args.output, run.trajectory, format);
+  if (!run.failure.empty()) {
+    throw InputError(run.failure + (args.output
+                                        ? " (the " + std::to_string(run.frames) +
+                                              " poses before it are in " + *args.output + ")"
+                                        : std::string()));
+  }
+  if (run.interrupted_by != 0) {
+    std::fprintf(stderr, "interrupted by signal %d after %d frames: no calibration check\n",
+                 run.interrupted_by, run.frames);
+    return 128 + run.interrupted_by;
+  }
+
+  const StereoCamera& camera = seq.camera();
+  CalibCheckMeasurements m;
+  m.disparity_offset = run.backend.disparity_offset;
+  m.row_offset = SummarizeRowOffsets(run.row_offsets, run.row_offset_frames, camera.cx, camera.cy);
+  m.focal_px = camera.fx;
+  m.displacement_baselines = LargestDisplacementM(run.trajectory.poses) / camera.baseline;
+  m.min_travel_baselines = options.disparity_offset.min_travel_baselines;
+  m.source = SourceOfLayout(seq.layout());
+  const CalibCheckVerdict verdict = JudgeCalibration(m, thresholds);
+
+  if (args.json_path) {
+    WriteFileAtomically(*args.json_path, JsonReportText(CalibCheckJson(args, seq, settings, run, m,
+                                                                       verdict, thresholds)));
+  }
+  PrintReport(args, seq, settings, run, m, verdict);
+  return kExitOk;
+}
+
+}  // namespace stereovo

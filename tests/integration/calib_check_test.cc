@@ -1,0 +1,118 @@
+// `stereovo calib-check` end to end: on a short synthetic drive (exact calibration) and on the
+// shared resting EuRoC clip. The disparity offset's value is not asserted: whether the backend
+// estimates it is the backend's business; the JSON must say honestly when it did not.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/io/trajectory_io.h"
+#include "test_support.h"
+
+namespace stereovo {
+namespace {
+
+std::string EurocClipDir() { return test::SharedDataDir() + "/euroc/V1_01_micro"; }
+
+bool Contains(const std::string& text, const std::string& needle) {
+  return text.find(needle) != std::string::npos;
+}
+
+// Runs calib-check with --json; returns the document, and the command's output in *out.
+nlohmann::ordered_json CalibCheck(const std::string& args, const std::string& json_path,
+                                  std::string* out) {
+  const int status = test::RunShell(
+      test::StereovoBinary() + " calib-check --quiet " + args + " --json " + json_path, out);
+  EXPECT_EQ(status, 0) << *out;
+  return test::ReadJsonFile(json_path);
+}
+
+// The keys every report has, with their types; the disparity offset is a number exactly when
+// it was estimated, and a verdict that did not observe it says so.
+void ExpectReportShape(const nlohmann::ordered_json& j) {
+  for (const char* key : {"disparity_offset_px", "disparity_offset_sigma_px",
+                          "row_offset_median_px", "row_offset_mad_px", "frames_used", "verdict",
+                          "disparity_offset_observable", "row_offset_slope_u_per_100px",
+                          "row_offset_slope_v_per_100px", "row_offset_samples", "calibration"}) {
+    ASSERT_TRUE(j.contains(key)) << key << " missing in\n" << j.dump(2);
+  }
+  EXPECT_TRUE(j["frames_used"].is_number_integer());
+  EXPECT_TRUE(j["verdict"].is_string());
+  EXPECT_FALSE(j["verdict"].get<std::string>().empty());
+  EXPECT_TRUE(j["disparity_offset_observable"].is_boolean());
+  for (const char* key : {"row_offset_median_px", "row_offset_mad_px",
+                          "row_offset_slope_u_per_100px", "row_offset_slope_v_per_100px"}) {
+    ASSERT_TRUE(j[key].is_number()) << key << ": " << j[key].dump();
+    EXPECT_TRUE(std::isfinite(j[key].get<double>())) << key;
+  }
+  for (const char* key : {"fx_px", "cx_px", "cy_px", "baseline_m"}) {
+    EXPECT_TRUE(j["calibration"][key].is_number()) << key;
+  }
+  const bool estimated = j["disparity_offset_estimated"].get<bool>();
+  EXPECT_EQ(j["disparity_offset_px"].is_number(), estimated) << j.dump(2);
+  EXPECT_EQ(j["disparity_offset_sigma_px"].is_number(), estimated) << j.dump(2);
+  const std::string verdict = j["verdict"];
+  if (!j["disparity_offset_observable"].get<bool>()) {
+    EXPECT_TRUE(Contains(verdict, "disparity offset not estimated") ||
+                Contains(verdict, "disparity offset not observable") ||
+                Contains(verdict, "disparity offset poorly observed"))
+        << verdict;
+    EXPECT_NE(verdict, "consistent");
+  }
+}
+
+TEST(CalibCheck, SyntheticDriveHasAlignedRowsAndAHonestVerdict) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::RunShell(test::StereovoBinary() + " synth --output " + dir / "synth" +
+                               " --frames 40 --seed 3",
+                           &out),
+            0)
+      << out;
+  const std::string sequence = dir / "synth/sequences/00";
+  const nlohmann::ordered_json j = CalibCheck(
+      "--sequence " + sequence + " --output " + dir / "traj.txt", dir / "check.json", &out);
+  ExpectReportShape(j);
+  EXPECT_EQ(j["frames_used"], 40);
+  EXPECT_EQ(j["layout"], "kitti");
+  EXPECT_EQ(ReadKittiPoses(dir / "traj.txt").size(), 40u);
+  // Rendered through one exact pinhole pair: the rows agree to a small fraction of a pixel, with
+  // offsets measured on every frame.
+  EXPECT_EQ(j["row_offset_frames"], 40);
+  EXPECT_GT(j["row_offset_samples"].get<int>(), 1000);
+  EXPECT_LT(std::abs(j["row_offset_median_px"].get<double>()), 0.05);
+  EXPECT_LT(j["row_offset_mad_px"].get<double>(), 0.2);
+  EXPECT_LT(std::abs(j["row_offset_slope_u_per_100px"].get<double>()), 0.05);
+  EXPECT_LT(std::abs(j["row_offset_slope_v_per_100px"].get<double>()), 0.05);
+  EXPECT_EQ(j["row_offset_check"], "consistent");
+  // A drive: the camera moves far enough for the offset to be observable in principle.
+  EXPECT_GT(j["displacement_baselines"].get<double>(), 4.0);
+  // The human report ends with the same verdict.
+  EXPECT_TRUE(Contains(out, "verdict: " + j["verdict"].get<std::string>() + "\n")) << out;
+  std::printf("synthetic verdict: %s\n", j["verdict"].get<std::string>().c_str());
+}
+
+TEST(CalibCheck, RestingEurocClipCannotObserveTheOffset) {
+  STEREOVO_REQUIRE_SHARED_DATA(EurocClipDir());
+  test::TempDir dir;
+  std::string out;
+  const nlohmann::ordered_json j =
+      CalibCheck("--sequence " + EurocClipDir(), dir / "check.json", &out);
+  ExpectReportShape(j);
+  EXPECT_EQ(j["layout"], "euroc");
+  EXPECT_EQ(j["frames_used"], 60);
+  EXPECT_TRUE(j["calibration"]["rectified_on_load"].get<bool>());
+  // The drone rests: whatever the backend can estimate, this clip cannot show the offset.
+  EXPECT_FALSE(j["disparity_offset_observable"].get<bool>());
+  EXPECT_LT(j["displacement_baselines"].get<double>(), 1.0);
+  const std::string verdict = j["verdict"];
+  EXPECT_EQ(verdict.rfind("disparity offset not observable: too little motion", 0), 0u) << verdict;
+  // EuRoC's calibration rectifies the rows to a tenth of a pixel.
+  EXPECT_LE(std::abs(j["row_offset_median_px"].get<double>()), 0.1);
+  EXPECT_EQ(j["row_offset_check"], "consistent");
+  EXPECT_TRUE(Contains(verdict, "rows consistent")) << verdict;
+}
+
+}  // namespace
+}  // namespace stereovo
