@@ -97,6 +97,20 @@ struct BenchmarkArgs {
 };
 int BenchmarkCommand(const BenchmarkArgs& args);  // stereovo benchmark
 
+struct CalibCheckArgs {
+  std::string sequence_dir;
+  std::string layout = "auto";  // as for run
+  std::string rig_path;
+  std::string config_path;  // empty: the defaults; the mode is ba and the offset estimated
+  std::optional<std::string> json_path;
+  std::optional<std::string> output;  // the trajectory, when given
+  std::string format = "kitti";       // of the trajectory: kitti or tum
+  int first = 0;
+  std::optional<int> last;  // default: the last frame
+  bool quiet = false;
+};
+int CalibCheckCommand(const CalibCheckArgs& args);  // stereovo calib-check
+
 // Exit statuses.
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;

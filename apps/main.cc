@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "apps/calib_check_verdict.h"
 #include "apps/commands.h"
 #include "backend/odometry_options.h"
 #include "core/eval/trajectory_metrics.h"
@@ -100,6 +102,27 @@ CLI::Option* AddText(CLI::App* command, const std::string& flag, T* value, const
   return command->add_option(flag, *value, help)->type_name(type_name);
 }
 
+// --sequence (required), --layout and --rig: a sequence folder of any layout and how to read it.
+void AddSequenceFlags(CLI::App* command, std::string* dir, std::string* layout,
+                      std::string* rig_path) {
+  AddText(command, "--sequence", dir,
+          "sequence folder: KITTI (image_0/, image_1/, calib.txt), EuRoC (mav0/) or a rig "
+          "(left/, right/)",
+          "DIR")
+      ->required();
+  AddChoice(command, "--layout", layout, AllNames<SequenceLayout>(),
+            "folder layout (default auto: detected from the folder)");
+  AddText(command, "--rig", rig_path,
+          "Kalibr camchain of a rig (cam0, cam1, T_cn_cnm1; default DIR/camchain.yaml)",
+          "camchain.yaml");
+}
+
+// --first and --last: the frames [first, last] of a sequence.
+void AddFrameRangeFlags(CLI::App* command, int* first, std::optional<int>* last) {
+  AddInteger(command, "--first", first, "first frame of the range (default 0)", "N");
+  AddInteger(command, "--last", last, "last frame of the range, inclusive (default the last)", "M");
+}
+
 // A subcommand: its flags, bound to an argument struct, and the function that runs it.
 struct Subcommand {
   CLI::App* app;
@@ -116,16 +139,7 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
       "raw (unrectified) frame, relative to the first frame; --frame body writes the body frame's\n"
       "(EuRoC's T_BS, a camchain's T_cam_imu) to compare with EuRoC's ground truth. TUM output\n"
       "carries the dataset's timestamps (EuRoC's nanoseconds as seconds with 9 decimals).");
-  AddText(c, "--sequence", &a->sequence_dir,
-          "sequence folder: KITTI (image_0/, image_1/, calib.txt), EuRoC (mav0/) or a rig "
-          "(left/, right/)",
-          "DIR")
-      ->required();
-  AddChoice(c, "--layout", &a->layout, AllNames<SequenceLayout>(),
-            "folder layout (default auto: detected from the folder)");
-  AddText(c, "--rig", &a->rig_path,
-          "Kalibr camchain of a rig (cam0, cam1, T_cn_cnm1; default DIR/camchain.yaml)",
-          "camchain.yaml");
+  AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
   AddChoice(c, "--frame", &a->frame, {"camera", "body"},
             "poses of the left camera (default) or of the body frame");
   AddText(c, "--output", &a->output, "trajectory, one pose per input frame, the first the identity")
@@ -142,8 +156,7 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
   AddLengths(c, &a->lengths_m, "KITTI segment lengths for --gt (default 100,...,800 m)");
   AddText(c, "--report", &a->report_path,
           "frames, fps, stage times, keyframes, lost frames, evaluation", "FILE.json");
-  AddInteger(c, "--first", &a->first, "first frame of the range (default 0)", "N");
-  AddInteger(c, "--last", &a->last, "last frame of the range, inclusive (default the last)", "M");
+  AddFrameRangeFlags(c, &a->first, &a->last);
   AddInteger(c, "--seed", &a->seed, "RANSAC seed (default from the config, 1)", "S");
   c->add_flag("--quiet", a->quiet, "no progress or summary on stderr");
   return {c, [a] { return RunCommand(*a); }};
@@ -271,8 +284,7 @@ Subcommand AddCompare(CLI::App* stereovo, CompareArgs* a) {
   AddText(c, "--out", &a->out_dir, "output folder (default compare_output)", "DIR");
   AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
   AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");
-  AddInteger(c, "--first", &a->first, "first frame of the range (default 0)", "N");
-  AddInteger(c, "--last", &a->last, "last frame of the range, inclusive (default the last)", "M");
+  AddFrameRangeFlags(c, &a->first, &a->last);
   return {c, [a] { return CompareCommand(*a); }};
 }
 
@@ -326,6 +338,41 @@ Subcommand AddBenchmark(CLI::App* stereovo, BenchmarkArgs* a) {
           }};
 }
 
+Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
+  CLI::App* c = stereovo->add_subcommand(
+      "calib-check", "check a stereo rig's calibration against what the odometry measures");
+  c->footer(
+      "Runs the odometry (mode ba, whatever the config says) over the sequence with the\n"
+      "disparity offset estimated, and measures the row offset of the stereo matches on every\n"
+      "frame. Prints a short report and a one-line verdict: \"consistent\", or which number of\n"
+      "the calibration looks off and by how much (calib.txt P1 for KITTI, cam1's intrinsics and\n"
+      "extrinsics for EuRoC and Kalibr rigs, where the amounts are in rectified pixels).\n"
+      "\n"
+      "Disparity offset: measured disparity minus the one motion parallax implies; negative means\n"
+      "the measured disparities are too small, i.e. the right camera's principal point cx is\n"
+      "stated too small by |offset|. It needs motion: a resting camera gives \"not observable\".\n"
+      "Row offset: v_right - v_left of the stereo matches (the rectification residual), its "
+      "median\n"
+      "and MAD, and its change across the image (a roll of the right camera) and down it (its\n"
+      "vertical focal length); a constant offset is the right camera's cy or a pitch.\n"
+      "\n" +
+      DescribeCalibCheckThresholds() +
+      "\n\n"
+      "--json FILE: disparity_offset_px, disparity_offset_sigma_px (null when not estimated),\n"
+      "disparity_offset_observable, row_offset_median_px, row_offset_mad_px, the trend slopes,\n"
+      "frames_used (frames processed), verdict, findings, the calibration and the thresholds.\n"
+      "The exit status is 0 whatever the verdict, 2 on bad input.");
+  AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
+  AddText(c, "--config", &a->config_path,
+          "YAML configuration (configs/kitti.yaml documents every key)");
+  AddText(c, "--json", &a->json_path, "write the measurements and the verdict as JSON");
+  AddText(c, "--output", &a->output, "also write the trajectory, as run does");
+  AddChoice(c, "--format", &a->format, {"kitti", "tum"}, "trajectory format (default kitti)");
+  AddFrameRangeFlags(c, &a->first, &a->last);
+  c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  return {c, [a] { return CalibCheckCommand(*a); }};
+}
+
 // Errors are reported as one line: trailing newlines are dropped and control characters that
 // come from the input (a quoted YAML "a\nb", a file name) are shown escaped.
 std::string OneLine(const char* text) {
@@ -358,9 +405,14 @@ int Main(int argc, char** argv) {
   DemoArgs demo;
   CompareArgs compare;
   BenchmarkArgs benchmark;
-  const Subcommand commands[] = {AddRun(&app, &run),         AddEval(&app, &eval),
-                                 AddSynth(&app, &synth),     AddDemo(&app, &demo),
-                                 AddCompare(&app, &compare), AddBenchmark(&app, &benchmark)};
+  CalibCheckArgs calib_check;
+  const Subcommand commands[] = {AddRun(&app, &run),
+                                 AddEval(&app, &eval),
+                                 AddSynth(&app, &synth),
+                                 AddDemo(&app, &demo),
+                                 AddCompare(&app, &compare),
+                                 AddBenchmark(&app, &benchmark),
+                                 AddCalibCheck(&app, &calib_check)};
   // After the subcommands, which would otherwise inherit it.
   app.footer("'stereovo <command> --help' describes a command's options.");
 
