@@ -42,7 +42,7 @@ struct StereoReprojectionOffsetFunctor {
   bool operator()(const T* q, const T* t, const T* p, const T* offset, T* residuals) const {
     const StereoReprojectionFunctor plain{k, uvu, sigma_px};
     if (!plain(q, t, p, residuals)) return false;
-    residuals[2] += offset[0] / T(sigma_px);  // the measured u_r + offset
+    residuals[2] += offset[0] / T(sigma_px);  // the measured u_r + offset; offset[1, 2]: padding
     return true;
   }
 };

@@ -53,7 +53,7 @@ class BundleRun {
   // o.uvu with the current disparity offset applied to a stereo u_right.
   Eigen::Vector3d CorrectedMeasurement(const StereoObservation& o) const {
     Eigen::Vector3d uvu = o.uvu;
-    if (o.IsStereo()) uvu.z() += offset_param_;
+    if (o.IsStereo()) uvu.z() += offset_param_[0];
     return uvu;
   }
   // Flags active observations that fail the chi-square or depth test; returns how many.
@@ -70,7 +70,9 @@ class BundleRun {
 
   std::vector<double> pose_params_;
   std::vector<double> point_params_;
-  double offset_param_ = 0.0;  // problem_->disparity_offset.value, refined when estimated
+  // problem_->disparity_offset.value, refined when estimated, and two pads (see
+  // StereoReprojectionOffsetError)
+  double offset_param_[3] = {0.0, 0.0, 0.0};
   std::vector<char> pose_ok_, point_ok_;
   std::vector<char> new_outlier_;  // per observation
   std::vector<ActiveObservation> active_;
@@ -78,14 +80,21 @@ class BundleRun {
   std::vector<char> pose_used_, pose_free_, point_free_;
 };
 
-// The prior of an estimated disparity offset: (δ - prior) / sigma.
-class OffsetPrior final : public ceres::SizedCostFunction<1, 1> {
+// The prior of an estimated disparity offset block: (δ - prior) / sigma, and the two pads at 0.
+class OffsetPrior final : public ceres::SizedCostFunction<3, 3> {
  public:
   OffsetPrior(double prior, double sigma) : prior_(prior), inv_sigma_(1.0 / sigma) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     residuals[0] = (parameters[0][0] - prior_) * inv_sigma_;
-    if (jacobians && jacobians[0]) jacobians[0][0] = inv_sigma_;
+    residuals[1] = parameters[0][1];
+    residuals[2] = parameters[0][2];
+    if (jacobians && jacobians[0]) {
+      for (int i = 0; i < 9; ++i) jacobians[0][i] = 0.0;
+      jacobians[0][0] = inv_sigma_;
+      jacobians[0][4] = 1.0;
+      jacobians[0][8] = 1.0;
+    }
     return true;
   }
 
@@ -94,8 +103,9 @@ class OffsetPrior final : public ceres::SizedCostFunction<1, 1> {
 };
 
 void BundleRun::LoadParameters() {
-  offset_param_ =
+  offset_param_[0] =
       std::isfinite(problem_->disparity_offset.value) ? problem_->disparity_offset.value : 0.0;
+  offset_param_[1] = offset_param_[2] = 0.0;
   const auto& kfs = problem_->keyframes;
   pose_params_.assign(kPoseSize * kfs.size(), 0.0);
   pose_ok_.assign(kfs.size(), 0);
@@ -212,7 +222,7 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     if (o.IsStereo()) {
       if (offset.used()) {
         cp.AddResidualBlock(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px),
-                            loss_.get(), q, t, p, &offset_param_);
+                            loss_.get(), q, t, p, offset_param_);
         offset_in_problem = true;
       } else {
         cp.AddResidualBlock(new StereoReprojectionError(camera_, o.uvu, o.sigma_px), loss_.get(), q,
@@ -249,12 +259,12 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     ordering->AddElementToGroup(Point(i), 0);
   }
   if (offset_in_problem) {
-    ordering->AddElementToGroup(&offset_param_, 1);
+    ordering->AddElementToGroup(offset_param_, 1);
     if (offset.estimate) {
       cp.AddResidualBlock(new OffsetPrior(offset.prior, offset.prior_sigma_px), nullptr,
-                          &offset_param_);
+                          offset_param_);
     } else {
-      cp.SetParameterBlockConstant(&offset_param_);
+      cp.SetParameterBlockConstant(offset_param_);
     }
   }
 
@@ -352,7 +362,7 @@ int BundleRun::Cull() {
 }
 
 bool BundleRun::Finite() const {
-  if (!std::isfinite(offset_param_)) return false;
+  if (!std::isfinite(offset_param_[0])) return false;
   for (size_t i = 0; i < pose_used_.size(); ++i) {
     if (!pose_used_[i]) continue;
     for (int j = 0; j < kPoseSize; ++j) {
@@ -383,7 +393,7 @@ void BundleRun::WriteBack() {
   for (size_t i = 0; i < new_outlier_.size(); ++i) {
     if (new_outlier_[i]) problem_->observations[i].outlier = true;
   }
-  if (problem_->disparity_offset.estimate) problem_->disparity_offset.value = offset_param_;
+  if (problem_->disparity_offset.estimate) problem_->disparity_offset.value = offset_param_[0];
 }
 
 BundleSummary BundleRun::Run() {

@@ -112,8 +112,12 @@ bool StereoReprojectionOffsetError::Evaluate(double const* const* parameters, do
   if (want_jacobians) {
     const Eigen::Matrix3d dr_dpc = -inv_sigma_ * f.dproj;
     ChainPoseAndPoint<3>(dr_dpc, f.dpc_dq, f.dpc_dp, jacobians, true);
-    if (jacobians[3])
-      Eigen::Map<Eigen::Vector3d>{jacobians[3]} = Eigen::Vector3d(0.0, 0.0, inv_sigma_);
+    if (jacobians[3]) {
+      using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+      Eigen::Map<RowMajor3> j{jacobians[3]};
+      j.setZero();
+      j(2, 0) = inv_sigma_;
+    }
   }
   return true;
 }

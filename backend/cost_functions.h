@@ -49,8 +49,11 @@ class StereoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3, 3
 
 // The same with the right camera's disparity offset δ (measured minus true disparity, px) as a
 // fourth parameter: the measured u_r is corrected to u_r + δ, so residual = (u_l - û_l, v - v̂,
-// u_r + δ - û_r) / sigma. Parameters: q (4), t (3), p_w (3), δ (1).
-class StereoReprojectionOffsetError final : public ceres::SizedCostFunction<3, 4, 3, 3, 1> {
+// u_r + δ - û_r) / sigma. Parameters: q (4), t (3), p_w (3), (δ, pad, pad) (3).
+// The offset block is 3 wide, its last two entries unused (zero Jacobian columns; the solver pins
+// them with a prior): with every parameter block 3 wide in the tangent space Ceres keeps its
+// fixed-size <3,3,3> Schur eliminator; a 1-wide block made window solves 55 % slower.
+class StereoReprojectionOffsetError final : public ceres::SizedCostFunction<3, 4, 3, 3, 3> {
  public:
   StereoReprojectionOffsetError(const StereoCamera& camera, const Eigen::Vector3d& uvu,
                                 double sigma_px)

@@ -9,7 +9,7 @@ namespace {
 constexpr double kMinDisparityRatio = 2.0;  // p90 / p10 of the window's stereo disparities
 constexpr int kMinStereoObservations = 50;
 constexpr int kBatches = 10;
-constexpr int kMinWindowsPerBatch = 4;
+constexpr int kMinWindowsPerBatch = 3;
 constexpr int kMinBatches = 3;
 
 double Median(std::vector<double> values) {

@@ -29,7 +29,7 @@ struct DisparityOffsetEstimate {
 // Otherwise the window uses the current estimate as a constant.
 //
 // sigma_px is the standard error by batch means: the window estimates in up to 10 consecutive
-// batches (of at least 4 windows), the spread of the batch medians over the square root of their
+// batches (of at least 3 windows), the spread of the batch medians over the square root of their
 // number; prior_sigma_px with fewer than 3 batches.
 class DisparityOffsetTracker {
  public:

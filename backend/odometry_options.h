@@ -50,7 +50,7 @@ struct WindowOptions {
 // implies (negative: measured disparities are too small, e.g. a right principal point stated
 // too small by that many pixels).
 struct DisparityOffsetOptions {
-  bool estimate = false;        // backend.estimate_disparity_offset
+  bool estimate = true;         // backend.estimate_disparity_offset
   double prior_sigma_px = 2.0;  // backend.disparity_offset_prior_sigma_px, around 0
   // A window solve adds to the estimate only when its keyframes span at least this many stereo
   // baselines of travel (backend.disparity_offset_min_travel_baselines).
@@ -61,17 +61,19 @@ struct DisparityOffsetOptions {
 
 struct OdometryOptions {
   // Deterministic by default: a solver time budget would make results depend on machine load.
-  // The 3D alignment residual is on at half weight in the window. It is whitened by the
-  // covariance of the *measured* point, which pulls landmarks towards the camera under disparity
-  // noise and shrinks the trajectory: that costs accuracy on exact synthetic ground truth, and
-  // offsets part of the scale that KITTI 06 shows against its ground truth (calibration). Half
-  // weight is the compromise (docs/measurements.md, "Alignment residual weight"). The batch
-  // refinement, whose tracks are longer, leaves it out: on the synthetic replays it shrank the
-  // trajectory and cost t_err (docs/measurements.md, "Batch refinement in blocks").
+  // The disparity offset is estimated, and the 3D alignment residual is off in the window. The
+  // alignment residual is whitened by the covariance of the *measured* point, which pulls
+  // landmarks towards the camera under disparity noise and shrinks the trajectory; at half
+  // weight it used to offset part of the scale KITTI 06 shows against its ground truth, a
+  // disparity offset that the estimate now absorbs, and it biases that estimate (exact
+  // synthetic replay: +0.016 px without it, -0.043 px with it). docs/measurements.md,
+  // "Disparity offset self-calibration". The batch refinement, whose tracks are longer, leaves it
+  // out too: on the synthetic replays it shrank the trajectory and cost t_err
+  // (docs/measurements.md, "Batch refinement in blocks").
   OdometryOptions() {
     optimizer.max_solver_time_s = 0.0;
-    optimizer.use_alignment_residual = true;
-    optimizer.alignment_weight = 0.5;
+    optimizer.use_alignment_residual = false;
+    optimizer.alignment_weight = 0.5;  // when turned on
     batch.use_alignment_residual = false;
     batch.alignment_weight = 0.5;  // when turned on
   }

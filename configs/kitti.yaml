@@ -126,7 +126,7 @@ backend:
   # Estimate the right camera's disparity offset (measured minus implied disparity, px) in the
   # window solves, from motion parallax against stereo disparity; prior N(0, sigma^2); a window
   # adds to the estimate only when its keyframes travelled this many baselines
-  estimate_disparity_offset: false
+  estimate_disparity_offset: true
   disparity_offset_prior_sigma_px: 2.0
   disparity_offset_min_travel_baselines: 4.0
   # huber | cauchy | none
@@ -135,7 +135,7 @@ backend:
   loss_scale: 2.7955
   # 3D alignment residual, whitened by the stereo covariance; used only for points within the
   # trusted depth (disparity >= fx / stereo.max_depth_baselines, and >= the value below)
-  use_alignment_residual: true
+  use_alignment_residual: false
   alignment_weight: 0.5
   alignment_min_disparity_px: 1.0
   chi2_threshold: 7.815       # stereo observations: outlier above (95%, 3 dof)

@@ -141,14 +141,14 @@ TEST(StereoReprojectionOffsetError, JacobiansMatchNumericAndAutodiff) {
   for (int trial = 0; trial < 20; ++trial) {
     RandomState s = MakeState(&rng);
     const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c) + test::Draw3(&noise, &rng);
-    double offset = noise(rng);
+    double offset[3] = {noise(rng), 0.0, 0.0};
     StereoReprojectionOffsetError analytic(cam, uvu, 1.2);
-    ceres::AutoDiffCostFunction<StereoReprojectionOffsetFunctor, 3, 4, 3, 3, 1> autodiff(
+    ceres::AutoDiffCostFunction<StereoReprojectionOffsetFunctor, 3, 4, 3, 3, 3> autodiff(
         new StereoReprojectionOffsetFunctor{StereoIntrinsics::From(cam), uvu, 1.2});
-    ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data(), s.p_w.data(), &offset});
+    ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data(), s.p_w.data(), offset});
     // With the offset at 0 it is the plain stereo residual.
-    double zero = 0.0, with[3], plain[3];
-    const double* params[] = {s.q.data(), s.t.data(), s.p_w.data(), &zero};
+    double zero[3] = {0.0, 0.0, 0.0}, with[3], plain[3];
+    const double* params[] = {s.q.data(), s.t.data(), s.p_w.data(), zero};
     ASSERT_TRUE(analytic.Evaluate(params, with, nullptr));
     ASSERT_TRUE(StereoReprojectionError(cam, uvu, 1.2).Evaluate(params, plain, nullptr));
     for (int i = 0; i < 3; ++i) EXPECT_EQ(with[i], plain[i]);

@@ -28,14 +28,12 @@ WindowProblem Window(int keyframes, double step_m, double min_disparity, double 
   return p;
 }
 
-DisparityOffsetOptions Enabled() {
-  DisparityOffsetOptions o;
-  o.estimate = true;
-  return o;
-}
+DisparityOffsetOptions Enabled() { return DisparityOffsetOptions{}; }  // the default: on
 
 TEST(DisparityOffsetTracker, DisabledLeavesTheWindowAlone) {
-  DisparityOffsetTracker tracker(DisparityOffsetOptions{}, 0.54);
+  DisparityOffsetOptions off;
+  off.estimate = false;
+  DisparityOffsetTracker tracker(off, 0.54);
   const DisparityOffsetTerm term = tracker.TermFor(Window(8, 1.0, 2.0, 60.0));
   EXPECT_FALSE(term.used());
   EXPECT_FALSE(tracker.RefinementTerm().used());

@@ -1,6 +1,6 @@
-// `stereovo calib-check` end to end: on a short synthetic drive (exact calibration) and on the
-// shared resting EuRoC clip. The disparity offset's value is not asserted: whether the backend
-// estimates it is the backend's business; the JSON must say honestly when it did not.
+// `stereovo calib-check` end to end: on a short synthetic drive whose right camera is rendered
+// 1.3 px off its stated cx, and on the shared resting EuRoC clip, where the JSON must say
+// honestly that the offset could not be observed.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -62,11 +62,11 @@ void ExpectReportShape(const nlohmann::ordered_json& j) {
   }
 }
 
-TEST(CalibCheck, SyntheticDriveHasAlignedRowsAndAHonestVerdict) {
+TEST(CalibCheck, SyntheticDriveFindsTheRightCxOffsetAndAlignedRows) {
   test::TempDir dir;
   std::string out;
   ASSERT_EQ(test::RunShell(test::StereovoBinary() + " synth --output " + dir / "synth" +
-                               " --frames 40 --seed 3",
+                               " --frames 48 --seed 3 --right-cx-offset 1.3",
                            &out),
             0)
       << out;
@@ -74,20 +74,25 @@ TEST(CalibCheck, SyntheticDriveHasAlignedRowsAndAHonestVerdict) {
   const nlohmann::ordered_json j = CalibCheck(
       "--sequence " + sequence + " --output " + dir / "traj.txt", dir / "check.json", &out);
   ExpectReportShape(j);
-  EXPECT_EQ(j["frames_used"], 40);
+  EXPECT_EQ(j["frames_used"], 48);
   EXPECT_EQ(j["layout"], "kitti");
-  EXPECT_EQ(ReadKittiPoses(dir / "traj.txt").size(), 40u);
+  EXPECT_EQ(ReadKittiPoses(dir / "traj.txt").size(), 48u);
   // Rendered through one exact pinhole pair: the rows agree to a small fraction of a pixel, with
   // offsets measured on every frame.
-  EXPECT_EQ(j["row_offset_frames"], 40);
+  EXPECT_EQ(j["row_offset_frames"], 48);
   EXPECT_GT(j["row_offset_samples"].get<int>(), 1000);
   EXPECT_LT(std::abs(j["row_offset_median_px"].get<double>()), 0.05);
   EXPECT_LT(j["row_offset_mad_px"].get<double>(), 0.2);
   EXPECT_LT(std::abs(j["row_offset_slope_u_per_100px"].get<double>()), 0.05);
   EXPECT_LT(std::abs(j["row_offset_slope_v_per_100px"].get<double>()), 0.05);
   EXPECT_EQ(j["row_offset_check"], "consistent");
-  // A drive: the camera moves far enough for the offset to be observable in principle.
+  // A drive: the camera moves far enough for the offset to be observable, and measured
+  // disparities are 1.3 px too small (48 frames leave some of the start-up in the estimate).
   EXPECT_GT(j["displacement_baselines"].get<double>(), 4.0);
+  ASSERT_TRUE(j["disparity_offset_px"].is_number()) << j.dump(2);
+  EXPECT_NEAR(j["disparity_offset_px"].get<double>(), -1.3, 0.35);
+  EXPECT_LT(j["disparity_offset_sigma_px"].get<double>(), 0.5);
+  EXPECT_TRUE(Contains(j["verdict"], "P1[0][2]")) << j["verdict"];
   // The human report ends with the same verdict.
   EXPECT_TRUE(Contains(out, "verdict: " + j["verdict"].get<std::string>() + "\n")) << out;
   std::printf("synthetic verdict: %s\n", j["verdict"].get<std::string>().c_str());
