@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include "core/synth/path_clearance.h"
 #include "core/synth/procedural_texture.h"
 #include "core/synth/seeded_random.h"
 #include "core/util/error.h"
@@ -13,98 +14,6 @@
 namespace stereovo {
 
 namespace {
-
-double PointRectDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& h) {
-  const double ex = std::max(std::abs(p.x()) - h.x(), 0.0);
-  const double ez = std::max(std::abs(p.y()) - h.y(), 0.0);
-  return std::sqrt(ex * ex + ez * ez);
-}
-
-double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                            const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * ab - p).norm();
-}
-
-// Segments of the path in a coarse grid, to test the clearance of a new object from every part
-// of the path (including where the path passes the same place again).
-class PathClearance {
- public:
-  explicit PathClearance(const RoadPath& path) {
-    const auto& pts = path.points();
-    double min_x = 1e300, min_z = 1e300, max_x = -1e300, max_z = -1e300;
-    for (const auto& p : pts) {
-      min_x = std::min(min_x, p.x());
-      max_x = std::max(max_x, p.x());
-      min_z = std::min(min_z, p.z());
-      max_z = std::max(max_z, p.z());
-    }
-    x0_ = min_x - kCell;
-    z0_ = min_z - kCell;
-    nx_ = static_cast<int>((max_x - x0_) / kCell) + 2;
-    nz_ = static_cast<int>((max_z - z0_) / kCell) + 2;
-    cells_.resize(static_cast<size_t>(nx_) * nz_);
-    for (size_t i = 0; i + 1 < pts.size(); ++i) {
-      const Eigen::Vector2d a(pts[i].x(), pts[i].z()), b(pts[i + 1].x(), pts[i + 1].z());
-      segments_.push_back({a, b});
-      const int ix0 = Ix(std::min(a.x(), b.x())), ix1 = Ix(std::max(a.x(), b.x()));
-      const int iz0 = Iz(std::min(a.y(), b.y())), iz1 = Iz(std::max(a.y(), b.y()));
-      for (int iz = iz0; iz <= iz1; ++iz) {
-        for (int ix = ix0; ix <= ix1; ++ix) cells_[iz * nx_ + ix].push_back(segments_.size() - 1);
-      }
-    }
-  }
-
-  // True when the footprint of `p` keeps `clearance` metres from every path segment.
-  bool Clear(const ScenePrimitive& p, double clearance) const {
-    const Eigen::Vector4d b = p.FootprintBounds();
-    const double r = clearance + kCell;
-    const int ix0 = Ix(b[0] - r), ix1 = Ix(b[2] + r), iz0 = Iz(b[1] - r), iz1 = Iz(b[3] + r);
-    for (int iz = iz0; iz <= iz1; ++iz) {
-      for (int ix = ix0; ix <= ix1; ++ix) {
-        for (size_t k : cells_[iz * nx_ + ix]) {
-          if (Distance(p, segments_[k].first, segments_[k].second) < clearance) return false;
-        }
-      }
-    }
-    return true;
-  }
-
- private:
-  static constexpr double kCell = 16.0;
-  int Ix(double x) const {
-    return std::clamp(static_cast<int>(std::floor((x - x0_) / kCell)), 0, nx_ - 1);
-  }
-  int Iz(double z) const {
-    return std::clamp(static_cast<int>(std::floor((z - z0_) / kCell)), 0, nz_ - 1);
-  }
-  static double Distance(const ScenePrimitive& p, const Eigen::Vector2d& a,
-                         const Eigen::Vector2d& b) {
-    const Eigen::Vector2d c(p.center.x(), p.center.z());
-    if (p.kind != PrimitiveKind::kBox) return PointSegmentDistance(c, a, b) - p.half.x();
-    // Into the box frame (u, w), then segment-to-rectangle distance.
-    auto local = [&](const Eigen::Vector2d& q) {
-      const Eigen::Vector2d r = q - c;
-      return Eigen::Vector2d(r.x() * p.cos_yaw + r.y() * p.sin_yaw,
-                             -r.x() * p.sin_yaw + r.y() * p.cos_yaw);
-    };
-    const Eigen::Vector2d la = local(a), lb = local(b), h(p.half.x(), p.half.z());
-    double d = std::min(PointRectDistance(la, h), PointRectDistance(lb, h));
-    const Eigen::Vector2d corners[4] = {
-        {-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
-    for (const auto& q : corners) d = std::min(d, PointSegmentDistance(q, la, lb));
-    // A segment crossing the rectangle with both ends outside: its ends are then within one
-    // segment length, which is far below any clearance in use; treat it as touching.
-    if ((la - lb).norm() > d && PointRectDistance(0.5 * (la + lb), h) == 0.0) d = 0.0;
-    return d;
-  }
-  double x0_ = 0, z0_ = 0;
-  int nx_ = 1, nz_ = 1;
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segments_;
-  std::vector<std::vector<size_t>> cells_;
-};
 
 void CheckProbability(const std::string& key, double p) {
   if (!(p >= 0.0 && p <= 1.0)) {
@@ -170,23 +79,10 @@ Eigen::Vector2d RoadPath::TangentAt(double s) const {
   return n > 0 ? Eigen::Vector2d(d / n) : Eigen::Vector2d(0.0, 1.0);
 }
 
-SyntheticWorld SyntheticWorld::FromPrimitives(std::vector<ScenePrimitive> primitives,
-                                              const GroundSpec& ground, uint64_t seed,
-                                              const SceneGridOptions& grid) {
-  SyntheticWorld world;
-  world.seed_ = seed;
-  world.scene_ = SyntheticScene(std::move(primitives), {}, ground, {{0.0, 0.0}}, grid);
-  return world;
-}
-
-SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
-                                         const SyntheticWorldOptions& options) {
-  options.Validate();
+std::vector<Eigen::Vector3d> RoadPointsAlongPath(const std::vector<Pose>& T_w_c,
+                                                 double camera_height, double extension) {
   if (T_w_c.empty()) ThrowInputError("synthetic world", 0, "the camera path is empty");
-  SyntheticWorld world;
-  world.seed_ = options.seed;
-  world.frame_interval_ = options.frame_interval;
-  const Eigen::Vector3d down(0.0, options.camera_height, 0.0);
+  const Eigen::Vector3d down(0.0, camera_height, 0.0);
 
   // Ground points under the cameras, at least 2 m apart, and the road beyond both ends.
   std::vector<Eigen::Vector3d> ground;
@@ -215,29 +111,30 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
     }
     return false;
   };
-  const double ext = options.road_extension;
-  const int steps = static_cast<int>(std::ceil(ext / 4.0));
+  const int steps = static_cast<int>(std::ceil(extension / 4.0));
   const size_t skip = 40;  // ground points (>= 80 m) next to the end being extended
   std::vector<Eigen::Vector3d> before, after;
   for (int k = 1; k <= steps; ++k) {
     const Eigen::Vector3d q =
-        ground.front() - (ext * k / steps) * Eigen::Vector3d(dir_start.x(), 0.0, dir_start.y());
+        ground.front() -
+        (extension * k / steps) * Eigen::Vector3d(dir_start.x(), 0.0, dir_start.y());
     if (near_path(q, 0, skip)) break;
     before.push_back(q);
   }
   for (int k = 1; k <= steps; ++k) {
     const Eigen::Vector3d q =
-        ground.back() + (ext * k / steps) * Eigen::Vector3d(dir_end.x(), 0.0, dir_end.y());
+        ground.back() + (extension * k / steps) * Eigen::Vector3d(dir_end.x(), 0.0, dir_end.y());
     if (near_path(q, ground.size() > skip ? ground.size() - skip : 0, ground.size())) break;
     after.push_back(q);
   }
   std::vector<Eigen::Vector3d> points(before.rbegin(), before.rend());
   points.insert(points.end(), ground.begin(), ground.end());
   points.insert(points.end(), after.begin(), after.end());
-  world.road_ = RoadPath(points);
-  const RoadPath& road = world.road_;
-  const double length = road.length();
+  return points;
+}
 
+std::vector<RoadSegment> CentreLineSegments(const RoadPath& road) {
+  const std::vector<Eigen::Vector3d>& points = road.points();
   std::vector<RoadSegment> segments;
   for (size_t i = 0; i + 1 < points.size(); ++i) {
     RoadSegment s;
@@ -246,6 +143,44 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
     s.s0 = road.arc()[i];
     segments.push_back(s);
   }
+  return segments;
+}
+
+SyntheticWorld SyntheticWorld::FromPrimitives(std::vector<ScenePrimitive> primitives,
+                                              const GroundSpec& ground, uint64_t seed,
+                                              const SceneGridOptions& grid) {
+  SyntheticWorld world;
+  world.seed_ = seed;
+  world.scene_ = SyntheticScene(std::move(primitives), {}, ground, {{0.0, 0.0}}, grid);
+  return world;
+}
+
+SyntheticWorld SyntheticWorld::FromParts(SyntheticScene scene, RoadPath road,
+                                         std::vector<RoadMover> movers, double frame_interval,
+                                         uint64_t seed) {
+  SyntheticWorld world;
+  world.scene_ = std::move(scene);
+  world.road_ = std::move(road);
+  world.movers_ = std::move(movers);
+  world.frame_interval_ = frame_interval;
+  world.seed_ = seed;
+  return world;
+}
+
+SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
+                                         const SyntheticWorldOptions& options) {
+  options.Validate();
+  if (T_w_c.empty()) ThrowInputError("synthetic world", 0, "the camera path is empty");
+  SyntheticWorld world;
+  world.seed_ = options.seed;
+  world.frame_interval_ = options.frame_interval;
+  const std::vector<Eigen::Vector3d> points =
+      RoadPointsAlongPath(T_w_c, options.camera_height, options.road_extension);
+  world.road_ = RoadPath(points);
+  const RoadPath& road = world.road_;
+  const double length = road.length();
+
+  std::vector<RoadSegment> segments = CentreLineSegments(road);
 
   // Roadside objects, lot by lot on each side.
   SeededRandom rng(HashU64(options.seed, 0x776f726c64ULL));
@@ -387,7 +322,7 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
   }
 
   for (int i = 0; i < options.moving_objects; ++i) {
-    Mover m;
+    RoadMover m;
     m.s0 = rng.Uniform(0.0, length);
     m.speed = rng.Uniform(6.0, 12.0);
     m.lateral = -rng.Uniform(2.6, 3.2);
@@ -398,7 +333,7 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
 
   GroundSpec spec;
   spec.enabled = true;
-  spec.default_y = ground.front().y();
+  spec.default_y = (T_w_c.front() * Eigen::Vector3d(0.0, options.camera_height, 0.0)).y();
   spec.anchors = points;
   std::vector<Eigen::Vector2d> extra;
   for (const Pose& T : T_w_c) extra.emplace_back(T.translation().x(), T.translation().z());
@@ -410,14 +345,34 @@ std::vector<ScenePrimitive> SyntheticWorld::DynamicPrimitives(int frame_index) c
   std::vector<ScenePrimitive> out;
   const double length = road_.length();
   if (length <= 0.0) return out;
-  for (const Mover& m : movers_) {
-    double s = std::fmod(m.s0 - m.speed * frame_interval_ * frame_index, length);
-    if (s < 0) s += length;
+  for (const RoadMover& m : movers_) {
+    double s = 0.0;
+    if (m.s_end > m.s_begin) {
+      const double span = m.s_end - m.s_begin;
+      s = std::fmod(m.s0 - m.s_begin - m.speed * frame_interval_ * frame_index, span);
+      if (s < 0) s += span;
+      s += m.s_begin;
+    } else {
+      s = std::fmod(m.s0 - m.speed * frame_interval_ * frame_index, length);
+      if (s < 0) s += length;
+    }
     const Eigen::Vector3d p = road_.PointAt(s);
     const Eigen::Vector2d t = road_.TangentAt(s);
     const Eigen::Vector2d n(t.y(), -t.x());
     const double yaw = std::atan2(t.y(), t.x());
     const Eigen::Vector3d c(p.x() + m.lateral * n.x(), p.y(), p.z() + m.lateral * n.y());
+    if (m.body == RoadMover::Body::kTruck) {
+      // A cab at the front (in the direction of travel) and a box trailer behind it.
+      const double heading = m.speed > 0.0 ? -1.0 : 1.0;
+      const Eigen::Vector3d front = heading * Eigen::Vector3d(t.x(), 0.0, t.y());
+      out.push_back(ScenePrimitive::Box(c + 6.9 * front - Eigen::Vector3d(0, 1.5, 0),
+                                        {1.1, 1.5, 1.2}, yaw, Material::kCarBody, m.albedo,
+                                        m.seed));
+      out.push_back(ScenePrimitive::Box(c - 1.2 * front - Eigen::Vector3d(0, 2.35, 0),
+                                        {6.6, 1.35, 1.25}, yaw, Material::kWall,
+                                        0.35f + 0.5f * m.albedo, m.seed + 1));
+      continue;
+    }
     out.push_back(ScenePrimitive::Box(c - Eigen::Vector3d(0, 0.5, 0), {2.2, 0.5, 0.9}, yaw,
                                       Material::kCarBody, m.albedo, m.seed));
     out.push_back(ScenePrimitive::Box(

@@ -53,6 +53,30 @@ class RoadPath {
   std::vector<double> arc_;
 };
 
+// The road under a camera path (T_world_camera of every frame): the ground points
+// `camera_height` below the cameras, at least 2 m apart, and the road continued straight for
+// `extension` metres beyond both ends (stopping short of other parts of the path). Throws
+// InputError for an empty path.
+std::vector<Eigen::Vector3d> RoadPointsAlongPath(const std::vector<Pose>& T_w_c,
+                                                 double camera_height, double extension);
+
+// The road's centre line as scene segments (for the markings), one per pair of points.
+std::vector<RoadSegment> CentreLineSegments(const RoadPath& road);
+
+// A vehicle driving along the road at a fixed offset from its centre line; its boxes are built
+// for the time of each frame.
+struct RoadMover {
+  enum class Body : uint8_t { kCar, kTruck };
+  double s0 = 0.0;       // arc length at frame 0
+  double speed = 0.0;    // m/s along -s (oncoming); negative: along +s
+  double lateral = 0.0;  // m, positive to the right of the road's direction
+  float albedo = 0.5f;
+  uint32_t seed = 0;
+  Body body = Body::kCar;
+  // Drives within [s_begin, s_end) of the road, wrapping there; s_end <= s_begin: the whole road.
+  double s_begin = 0.0, s_end = 0.0;
+};
+
 class SyntheticWorld {
  public:
   SyntheticWorld() = default;
@@ -67,24 +91,23 @@ class SyntheticWorld {
                                        const GroundSpec& ground, uint64_t seed,
                                        const SceneGridOptions& grid = {});
 
+  // A world assembled elsewhere (the highway): its scene, the road the movers drive on, and
+  // the movers with the time between frames.
+  static SyntheticWorld FromParts(SyntheticScene scene, RoadPath road,
+                                  std::vector<RoadMover> movers, double frame_interval,
+                                  uint64_t seed);
+
   const SyntheticScene& scene() const { return scene_; }
   const RoadPath& road() const { return road_; }
   uint64_t seed() const { return seed_; }
 
-  // The moving cars (boxes) at the time of frame `frame_index` (options.frame_interval apart).
+  // The moving vehicles (boxes) at the time of frame `frame_index` (options.frame_interval apart).
   std::vector<ScenePrimitive> DynamicPrimitives(int frame_index) const;
 
  private:
-  struct Mover {
-    double s0 = 0.0;
-    double speed = 0.0;  // m/s, along -s (oncoming)
-    double lateral = 0.0;
-    float albedo = 0.5f;
-    uint32_t seed = 0;
-  };
   SyntheticScene scene_;
   RoadPath road_;
-  std::vector<Mover> movers_;
+  std::vector<RoadMover> movers_;
   double frame_interval_ = 0.1;
   uint64_t seed_ = 1;
 };
