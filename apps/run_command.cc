@@ -90,6 +90,7 @@ int RunCommand(const RunArgs& args) {
   report["layout"] = seq.layout();
   report["frame"] = body_frame ? "body" : "camera";
   report["rectification"] = RectificationToJson(seq, run);
+  report["stereo"] = StereoToJson(run.stereo);
   report["output"] = output;
   report["mode"] = ToName(options.mode);
   report["refine"] = options.refine;

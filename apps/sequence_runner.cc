@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <string>
 
 #include "core/util/error.h"
 #include "core/util/ordered_prefetcher.h"
@@ -30,6 +31,7 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
   const int total = last - settings.first + 1;
   Odometry odometry(sequence.camera(), options);
   RunResult result;
+  result.stereo = StereoStatistics(options.frontend.stereo.max_disparity_px);
   const bool tty = ::isatty(STDERR_FILENO);
   const std::string prefix = settings.label.empty() ? "" : settings.label + " ";
   Stopwatch wall;
@@ -77,6 +79,7 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
     }
     result.times.Add("decode", decode.ElapsedMs());
     result.times.Merge(prepared.times);
+    result.stereo.AddFrame(prepared.features);
     Stopwatch step;
     odometry.ProcessFeatures(prepared.features, &result.times);
     result.times.Add("frame", step.ElapsedMs() + result.times.samples().at("decode").back());
@@ -201,6 +204,19 @@ nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const
                        {"slope_u_per_100px", rows.slope_u_per_100px},
                        {"slope_v_per_100px", rows.slope_v_per_100px}};
   return out;
+}
+
+nlohmann::ordered_json StereoToJson(const StereoStatistics& stereo) {
+  nlohmann::ordered_json disparity = nlohmann::ordered_json::object();
+  for (const int p : {10, 25, 50, 75, 90}) {
+    disparity["p" + std::to_string(p)] = stereo.DisparityPercentile(p);
+  }
+  return {{"frames", stereo.frames()},
+          {"features_median", stereo.MedianFeatures()},
+          {"matches_median", stereo.MedianMatches()},
+          {"matches", stereo.matches()},
+          {"disparity_bin_px", StereoStatistics::kBinPx},
+          {"disparity_px", disparity}};
 }
 
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {

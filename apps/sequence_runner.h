@@ -12,6 +12,7 @@
 #include "core/io/trajectory_io.h"
 #include "core/util/stage_timer.h"
 #include "frontend/row_offset.h"
+#include "frontend/stereo_statistics.h"
 
 namespace stereovo {
 
@@ -37,6 +38,8 @@ struct RunResult {
   // Vertical offsets of stereo matches (the rectification check), from row_offset_frames frames.
   std::vector<RowOffset> row_offsets;
   int row_offset_frames = 0;
+  // Features, stereo matches and their disparities, of every frame processed.
+  StereoStatistics stereo;
   double fps() const { return frames / std::max(1e-9, seconds); }
 };
 
@@ -65,6 +68,10 @@ nlohmann::ordered_json StageTimesToJson(const StageTimes& times);
 // for a raw rig rectified on load the rotation between the raw and rectified left camera.
 // Also the row offsets of the stereo matches (frontend/row_offset.h) the run measured.
 nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const RunResult& run);
+
+// The per-frame medians of the left features and of the stereo matches, and the percentiles of
+// the matches' disparities over the run, as JSON.
+nlohmann::ordered_json StereoToJson(const StereoStatistics& stereo);
 
 // Window solve counts and the offline refinement's cost before/after and time, as JSON.
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats);

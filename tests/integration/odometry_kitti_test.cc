@@ -71,15 +71,23 @@ TEST_F(KittiClipTest, RefinementKeepsAccuracyAndReportsCost) {
   EXPECT_LE(refined.evaluation.ate.rmse_m, 0.06);
   nlohmann::ordered_json report = test::ReadJsonFile(dir / "r.json");
   EXPECT_EQ(test::JsonKeys(report),
-            (std::vector<std::string>{"sequence", "layout", "frame", "rectification", "output",
-                                      "mode", "refine", "config", "seed", "frames", "seconds",
-                                      "fps", "keyframes", "lost_frames", "interrupted", "stages",
-                                      "frame_ms", "peak_rss_mb", "backend"}));
+            (std::vector<std::string>{"sequence", "layout",    "frame",       "rectification",
+                                      "stereo",   "output",    "mode",        "refine",
+                                      "config",   "seed",      "frames",      "seconds",
+                                      "fps",      "keyframes", "lost_frames", "interrupted",
+                                      "stages",   "frame_ms",  "peak_rss_mb", "backend"}));
   EXPECT_EQ(report["mode"], "ba");
   EXPECT_EQ(report["refine"], true);
   EXPECT_TRUE(report["config"].is_null());
   EXPECT_EQ(report["frames"], 51);
   EXPECT_EQ(report["frame_ms"].size(), 51u);
+  // Every frame's matches are in the disparity percentiles, in increasing order.
+  const nlohmann::ordered_json& stereo = report["stereo"];
+  EXPECT_EQ(stereo["frames"], 51);
+  EXPECT_GT(stereo["matches_median"].get<double>(), 100.0);
+  EXPECT_LE(stereo["matches_median"].get<double>(), stereo["features_median"].get<double>());
+  EXPECT_LT(stereo["disparity_px"]["p10"].get<double>(),
+            stereo["disparity_px"]["p90"].get<double>());
   EXPECT_EQ(report["stages"]["frame"]["samples"], 51);
   nlohmann::ordered_json refine = report["backend"]["refine"];
   ASSERT_TRUE(refine.is_object()) << report.dump(2);
