@@ -13,7 +13,101 @@ namespace {
 float Clamp01(float v) { return std::min(1.0f, std::max(0.0f, v)); }
 float Mix(float a, float b, float t) { return a + (b - a) * t; }
 
+// Open country beyond a road: fields on a rotated lattice of 70 x 40 m, each ploughed or sown
+// in rows, a meadow or a wood, from the hash of its cell.
+float FieldAlbedo(double x, double z, int64_t i, int64_t j, double p, double q, double fp,
+                  uint32_t seed) {
+  const float kind = LatticeValue01(i, j, seed + 40);
+  const float shade = LatticeValue01(i, j, seed + 41);
+  if (kind < 0.22f) {  // a wood: dark crowns, high contrast down to a few metres
+    const float crowns = FilteredFbm(x, z, fp, 5.0, 7, 0.75f, seed + 42);
+    return Clamp01((0.14f + 0.06f * shade) * (1.0f + 0.7f * crowns));
+  }
+  const float patches = FilteredFbm(x, z, fp, 12.0, 6, 0.6f, seed + 43);
+  if (kind < 0.45f) return Clamp01(0.3f + 0.14f * shade + 0.07f * patches);  // a meadow
+  // Crop rows along one of the lattice's axes, 1.5 to 3.5 m apart.
+  const double period = 1.5 + 2.0 * LatticeValue01(i, j, seed + 44);
+  const float rows = FilteredPulse(kind < 0.72f ? p : q, period, 0.5, fp);
+  return Clamp01((0.24f + 0.3f * shade) * (1.0f + 0.15f * (rows - 0.5f)) + 0.06f * patches);
+}
+
+// The fields around (x, z), box-filtered across the field borders by the pixel footprint.
+float FilteredFieldsAlbedo(double x, double z, double fp, uint32_t seed) {
+  constexpr double kAngle = 0.47;  // lattice orientation, radians
+  constexpr double kLength = 70.0, kWidth = 40.0;
+  const double c = std::cos(kAngle), sn = std::sin(kAngle);
+  const double p = c * x + sn * z, q = -sn * x + c * z;
+  const double gp = p / kLength, gq = q / kWidth;
+  const int64_t i = static_cast<int64_t>(FastFloor(gp)), j = static_cast<int64_t>(FastFloor(gq));
+  // Shares of the footprint in the neighbouring fields (it is far smaller than a field).
+  auto shares = [](double f, double w, double* lo, double* hi) {
+    w = std::max(w, 1e-9);
+    *lo = std::clamp((0.5 * w - f) / w, 0.0, 1.0);
+    *hi = std::clamp((f + 0.5 * w - 1.0) / w, 0.0, 1.0);
+  };
+  double p_lo, p_hi, q_lo, q_hi;
+  shares(gp - i, fp / kLength, &p_lo, &p_hi);
+  shares(gq - j, fp / kWidth, &q_lo, &q_hi);
+  const double wp[3] = {p_lo, 1.0 - p_lo - p_hi, p_hi}, wq[3] = {q_lo, 1.0 - q_lo - q_hi, q_hi};
+  float v = 0.0f;
+  for (int b = 0; b < 3; ++b) {
+    for (int a = 0; a < 3; ++a) {
+      const double w = wp[a] * wq[b];
+      if (w <= 0.0) continue;
+      v += static_cast<float>(w) * FieldAlbedo(x, z, i + a - 1, j + b - 1, p, q, fp, seed);
+    }
+  }
+  return v;
+}
+
+float CoverAlbedo(GroundCover cover, double x, double z, double fp, uint32_t seed) {
+  switch (cover) {
+    case GroundCover::kAsphalt:
+      // Smooth and fine-grained: nearby asphalt offers few corners, as on a real highway.
+      return Clamp01(0.23f + 0.03f * FilteredFbm(x, z, fp, 0.6, 5, 0.6f, seed + 31) +
+                     0.025f * ValueNoise2(x / 11.0, z / 11.0, seed + 32));
+    case GroundCover::kGrass:
+      return Clamp01(0.3f + 0.14f * FilteredFbm(x, z, fp, 0.8, 6, 0.7f, seed + 33) +
+                     0.05f * ValueNoise2(x / 6.0, z / 6.0, seed + 34));
+    case GroundCover::kFields:
+      return FilteredFieldsAlbedo(x, z, fp, seed);
+  }
+  return 0.3f;
+}
+
+// The ground of a scene with cross-sections (the highway): the bands of the nearest road's
+// cross-section, box-filtered across their edges, its painted lines, and fields beyond.
+float CrossSectionGroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp,
+                               uint32_t seed) {
+  const double x = hit.point.x(), z = hit.point.z();
+  double lateral = 0.0, s = 0.0;
+  int profile = 0;
+  if (!scene.NearestRoad(x, z, &lateral, &s, &profile)) {
+    return CoverAlbedo(GroundCover::kFields, x, z, fp, seed);
+  }
+  const RoadCrossSection& section = scene.cross_sections()[profile];
+  float v = 0.0f, covered = 0.0f;
+  for (const RoadBand& b : section.bands) {
+    const float w = FilteredBox(lateral, b.lateral_lo, b.lateral_hi, fp);
+    if (w <= 0.0f) continue;
+    v += w * CoverAlbedo(b.cover, x, z, fp, seed);
+    covered += w;
+  }
+  if (covered < 1.0f) v += (1.0f - covered) * CoverAlbedo(GroundCover::kFields, x, z, fp, seed);
+  float paint = 0.0f;
+  for (const RoadLine& l : section.lines) {
+    const float across =
+        FilteredBox(lateral, l.lateral - 0.5 * l.width, l.lateral + 0.5 * l.width, fp);
+    if (across <= 0.0f) continue;
+    paint += across * (l.duty < 1.0 ? FilteredPulse(s, l.period, l.duty, fp) : 1.0f);
+  }
+  if (paint <= 0.0f) return Clamp01(v);
+  const float white = 0.72f + 0.04f * ValueNoise2(x / 0.7, z / 0.7, seed + 35);
+  return Clamp01(Mix(v, white, std::min(1.0f, paint)));
+}
+
 float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp, uint32_t seed) {
+  if (!scene.cross_sections().empty()) return CrossSectionGroundAlbedo(scene, hit, fp, seed);
   const double x = hit.point.x(), z = hit.point.z();
   double lateral = 1e9, s = 0.0;
   scene.NearestRoad(x, z, &lateral, &s);
@@ -106,6 +200,40 @@ float FacadeAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
   return Clamp01(v);
 }
 
+// A sign board: a white border and rows of white lettering on the board's colour (albedo) on
+// its face 1; grey metal elsewhere.
+float SignAlbedo(const ScenePrimitive& p, const SurfaceHit& hit, double fp) {
+  if (hit.face != 1) {
+    return Clamp01(0.4f + 0.03f * FilteredFbm(hit.uv.x(), hit.uv.y(), fp, 1.0, 3, 0.5f, p.seed));
+  }
+  const double width = 2.0 * p.half.z(), height = 2.0 * p.half.y();
+  const double u = hit.uv.x() - 311.0 + p.half.z();  // 0 .. width across the face
+  const double h = height - hit.uv.y();              // 0 .. height from the top
+  const float inside =
+      FilteredBox(u, 0.12, width - 0.12, fp) * FilteredBox(h, 0.12, height - 0.12, fp);
+  // Lines of 0.4 m letters 0.25 m apart, letters 0.24 m wide on a 0.3 m pitch, each a 3 x 5
+  // block pattern that fades to its mean coverage where the blocks are not resolved.
+  const double line = 0.65, letter = 0.3;
+  const float text_band =
+      FilteredBox(u, 0.35, width - 0.35, fp) * FilteredBox(h, 0.3, height - 0.3, fp);
+  float ink = 0.0f;
+  if (text_band > 0.0f) {
+    const double hl = h - 0.3;
+    const float in_line = FilteredPulse(hl, line, 0.4 / line, fp);
+    const float in_letter = FilteredPulse(u, letter, 0.8, fp);
+    const int64_t row = static_cast<int64_t>(FastFloor(hl / line));
+    const int64_t col = static_cast<int64_t>(FastFloor(u / letter));
+    const bool word = LatticeValue01(col / 4, row, p.seed + 7) > 0.2f;  // gaps between words
+    const int64_t bx = static_cast<int64_t>(FastFloor(u / (letter * 0.8 / 3.0)));
+    const int64_t by = static_cast<int64_t>(FastFloor(hl / (0.4 / 5.0)));
+    const float block = LatticeValue01(bx, by, p.seed + 8) > 0.45f ? 1.0f : 0.0f;
+    const float detail = DetailWeight(0.08, fp);
+    ink = word ? text_band * in_line * in_letter * Mix(0.55f, block, detail) : 0.0f;
+  }
+  const float white = std::max(1.0f - inside, ink);
+  return Clamp01(Mix(p.albedo, 0.85f, white));
+}
+
 }  // namespace
 
 float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim, const SurfaceHit& hit,
@@ -153,6 +281,8 @@ float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim, con
       return Clamp01(p.albedo * (1.0f + 0.08f * FilteredFbm(u, h, fp, 1.0, 4, 0.5f, p.seed)));
     case Material::kTestPattern:
       return Clamp01(0.5f + 0.4f * FilteredFbm(u, h, fp, 1.0, 9, 0.72f, p.seed));
+    case Material::kSign:
+      return SignAlbedo(p, hit, fp);
   }
   return p.albedo;
 }

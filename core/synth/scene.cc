@@ -219,6 +219,12 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   }
   ground_enabled_ = ground.enabled;
   default_ground_y_ = ground.default_y;
+  cross_sections_ = ground.cross_sections;
+  for (const RoadSegment& s : road_) {
+    if (!cross_sections_.empty() && s.profile >= cross_sections_.size()) {
+      ThrowInputError("synthetic world", 0, "a road segment's profile has no cross-section");
+    }
+  }
   double min_x = kInf, min_z = kInf, max_x = -kInf, max_z = -kInf;
   auto include = [&](double x, double z) {
     min_x = std::min(min_x, x);
@@ -456,6 +462,13 @@ void SyntheticScene::BuildGround(const GroundSpec& ground) {
       }
     }
   }
+  if (ground.relief) {
+    for (int iz = 0; iz < vz; ++iz) {
+      for (int ix = 0; ix < vx; ++ix) {
+        vertex_y_[static_cast<size_t>(iz) * vx + ix] -= ground.relief(x0_ + ix * c, z0_ + iz * c);
+      }
+    }
+  }
   ground_.resize(static_cast<size_t>(nx_) * nz_);
   for (int iz = 0; iz < nz_; ++iz) {
     for (int ix = 0; ix < nx_; ++ix) {
@@ -488,7 +501,8 @@ double SyntheticScene::GroundY(double x, double z) const {
   return p[0] + p[1] * x + p[2] * z;
 }
 
-bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* arc_length) const {
+bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* arc_length,
+                                 int* profile) const {
   const double gx = (x - x0_) * inv_cell_, gz = (z - z0_) * inv_cell_;
   const int ix = static_cast<int>(FastFloor(gx));
   const int iz = static_cast<int>(FastFloor(gz));
@@ -521,6 +535,7 @@ bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* ar
   const double dist = std::sqrt(best);
   *lateral = side >= 0 ? dist : -dist;
   *arc_length = s.s0 + nearest_u * s.length;
+  if (profile != nullptr) *profile = s.profile;
   return true;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,6 +25,7 @@ enum class Material : uint8_t {
   kFoliage,
   kMetal,
   kTestPattern,
+  kSign,  // a road sign board: lettering on the face towards -u (face 1), plain elsewhere
 };
 
 struct ScenePrimitive {
@@ -60,6 +62,8 @@ struct RoadSegment {
   Eigen::Vector2d a = Eigen::Vector2d::Zero();  // (x, z)
   Eigen::Vector2d b = Eigen::Vector2d::Zero();
   double s0 = 0.0;  // arc length at a
+  // The road's cross-section here: an index into GroundSpec::cross_sections (unused without).
+  uint8_t profile = 0;
   // Filled by SyntheticScene.
   double length = 0.0;
   double inv_length2 = 0.0;
@@ -85,12 +89,47 @@ struct SceneGridOptions {
   void Validate() const;
 };
 
+// What covers the ground in a band of a road's cross-section.
+enum class GroundCover : uint8_t {
+  kAsphalt,  // carriageway and shoulders
+  kGrass,    // verges and the median strip
+  kFields,   // the open country beyond the road (also wherever no band applies)
+};
+
+// A band of the cross-section, lateral offsets from the road's centre line (positive to the
+// right of its direction).
+struct RoadBand {
+  double lateral_lo = 0.0, lateral_hi = 0.0;
+  GroundCover cover = GroundCover::kAsphalt;
+};
+
+// A painted line along the road, centred at `lateral`; dashed when duty < 1 (dashes of
+// duty * period metres every period metres of arc length).
+struct RoadLine {
+  double lateral = 0.0;
+  double width = 0.15;
+  double period = 1.0;
+  double duty = 1.0;
+};
+
+// The ground across a road: bands of cover and painted lines over them.
+struct RoadCrossSection {
+  std::vector<RoadBand> bands;
+  std::vector<RoadLine> lines;
+};
+
 struct GroundSpec {
   bool enabled = true;
   double default_y = 1.65;  // used when there are no anchors
   // A polyline of points (x, y_ground, z) the ground passes through (the road under the path);
   // elsewhere the ground takes the height of the nearest point of the polyline.
   std::vector<Eigen::Vector3d> anchors;
+  // Metres the ground rises at (x, z) above that height (hills; 0 on the road), evaluated at the
+  // ground's vertices when the scene is built. Empty: no relief.
+  std::function<double(double x, double z)> relief;
+  // The look of the ground near the road, by RoadSegment::profile. Empty: the street's lanes,
+  // parking strips and sidewalks (materials.cc).
+  std::vector<RoadCrossSection> cross_sections;
 };
 
 class SyntheticScene {
@@ -108,14 +147,17 @@ class SyntheticScene {
              const ScenePrimitive* dynamic, int dynamic_count, SurfaceHit* hit) const;
 
   // Signed lateral offset (positive to the right of the direction of travel) and arc length of
-  // the nearest road segment listed in the cell of (x, z). False when no road is near.
-  bool NearestRoad(double x, double z, double* lateral, double* arc_length) const;
+  // the nearest road segment listed in the cell of (x, z), and that segment's profile when
+  // `profile` is given. False when no road is near.
+  bool NearestRoad(double x, double z, double* lateral, double* arc_length,
+                   int* profile = nullptr) const;
 
   // Height (y) of the ground at (x, z); default_y outside the grid or without ground.
   double GroundY(double x, double z) const;
 
   const std::vector<ScenePrimitive>& primitives() const { return primitives_; }
   const std::vector<RoadSegment>& road() const { return road_; }
+  const std::vector<RoadCrossSection>& cross_sections() const { return cross_sections_; }
   bool has_ground() const { return ground_enabled_; }
   int cells_x() const { return nx_; }
   int cells_z() const { return nz_; }
@@ -157,6 +199,7 @@ class SyntheticScene {
 
   std::vector<ScenePrimitive> primitives_;
   std::vector<RoadSegment> road_;
+  std::vector<RoadCrossSection> cross_sections_;
   SceneGridOptions options_;
   bool ground_enabled_ = false;
   double default_ground_y_ = 1.65;
