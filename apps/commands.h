@@ -14,8 +14,8 @@ namespace stereovo {
 
 struct RunArgs {
   std::string sequence_dir;
-  std::string layout = "auto";  // auto, kitti, euroc or rig (core/io/sequence_layout.h)
-  std::string rig_path;         // Kalibr camchain.yaml of a rig; empty: DIR/camchain.yaml
+  std::string layout = "auto";   // auto, kitti, euroc or rig (core/io/sequence_layout.h)
+  std::string rig_path;          // Kalibr camchain.yaml of a rig; empty: DIR/camchain.yaml
   std::string frame = "camera";  // camera: the left camera's poses | body: the body frame's
   std::string output;
   std::string config_path;          // empty: the defaults
@@ -51,6 +51,7 @@ int EvalCommand(const EvalArgs& args);  // stereovo eval
 struct SynthArgs {
   std::string root;
   std::string format = "kitti";           // kitti or euroc
+  std::optional<std::string> scene;       // street or highway (kitti only; default street)
   std::optional<std::string> distortion;  // radtan or none (euroc only; default radtan)
   std::optional<int> frames;              // default from the options, or the whole trajectory
   std::optional<int> seed;

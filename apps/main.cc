@@ -202,9 +202,16 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
       "at ~0.8 m/s through a walled courtyard, in the EuRoC/ASL layout: ROOT/NAME/mav0/body.yaml,\n"
       "cam0/ and cam1/ (sensor.yaml, data.csv, data/<ns>.png) and the body's ground truth\n"
       "state_groundtruth_estimate0/data.csv (z-up world). --distortion none renders the same\n"
-      "world, path and noise through pinhole cameras and writes zero coefficients.");
+      "world, path and noise through pinhole cameras and writes zero coefficients.\n"
+      "\n"
+      "--scene highway (kitti only): a highway through open country instead of the street, two\n"
+      "carriageways of synth.lanes lanes (3), guard rails, signs, traffic both ways, tree lines\n"
+      "and hills 30-300 m out, so that most features are far away (like KITTI 01); replay\n"
+      "e.g. --trajectory kitti-gt/01.txt along it. Sharp curves become single-lane ramps.");
   AddText(c, "--output", &a->root, "root folder of the sequence", "ROOT")->required();
   AddChoice(c, "--format", &a->format, {"kitti", "euroc"}, "output layout and rig (default kitti)");
+  AddText(c, "--scene", &a->scene, "world of a kitti sequence: street or highway (default street)",
+          "street|highway");
   AddChoice(c, "--distortion", &a->distortion, {"radtan", "none"},
             "lens distortion of the euroc rig (default radtan; euroc only)");
   AddInteger(c, "--frames", &a->frames, "frames to render (default 300, or the whole --trajectory)",

@@ -23,6 +23,9 @@ int SynthCommand(const SynthArgs& args) {
       throw InputError("--distortion must be radtan or none, got '" + *args.distortion + "'");
     }
   }
+  if (args.scene && !FromName(*args.scene, &defaults.scene)) {
+    ThrowConfigError("synth.scene", "--scene must be street or highway, got '" + *args.scene + "'");
+  }
   if (args.trajectory_path) defaults.trajectory_path = *args.trajectory_path;
   SyntheticSequenceOptions options =
       args.config_path ? LoadSyntheticOptions(*args.config_path, defaults) : defaults;
@@ -36,6 +39,7 @@ int SynthCommand(const SynthArgs& args) {
   }
   if (args.trajectory_path) options.trajectory_path = *args.trajectory_path;
   if (args.name) options.name = *args.name;
+  if (args.scene) options.scene = defaults.scene;  // over the configuration's synth.scene
   options.Validate();
 
   const SyntheticSequenceInfo info =

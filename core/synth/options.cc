@@ -21,6 +21,35 @@ void RejectChanged(std::initializer_list<UsedField> fields, const std::string& w
   }
 }
 
+// The scene keys: those of the other scene must keep their defaults.
+void ValidateScene(const SyntheticSequenceOptions& o) {
+  if (o.scene == SyntheticSceneKind::kStreet) {
+    const HighwayOptions h;
+    RejectChanged(
+        {{"synth.lanes", static_cast<double>(o.highway.lanes), static_cast<double>(h.lanes)},
+         {"synth.traffic_per_km", o.highway.traffic_per_km, h.traffic_per_km},
+         {"synth.lane_width", o.highway.lane_width, h.lane_width},
+         {"synth.ramp_radius", o.highway.ramp_radius, h.ramp_radius}},
+        "applies to --scene highway only");
+    return;
+  }
+  if (o.format != SyntheticFormat::kKitti) {
+    ThrowConfigError("synth.scene", std::string(ToName(o.scene)) +
+                                        " applies to --format kitti only (the euroc format "
+                                        "flies through a courtyard or replays along a street)");
+  }
+  const SyntheticWorldOptions w;
+  RejectChanged(
+      {{"synth.moving_objects", static_cast<double>(o.world.moving_objects),
+        static_cast<double>(w.moving_objects)},
+       {"synth.road_extension", o.world.road_extension, w.road_extension},
+       {"synth.object_clearance", o.world.object_clearance, w.object_clearance},
+       {"synth.building_probability", o.world.building_probability, w.building_probability},
+       {"synth.parked_car_probability", o.world.parked_car_probability, w.parked_car_probability},
+       {"synth.margin", o.world.grid.margin, w.grid.margin}},
+      "applies to --scene street only (the highway has synth.lanes and synth.traffic_per_km)");
+}
+
 }  // namespace
 
 StereoCamera SyntheticSequenceOptions::DefaultCamera() {
@@ -78,6 +107,8 @@ void SyntheticSequenceOptions::Validate() const {
   image.Validate();
   trajectory.Validate();
   euroc.Validate();
+  highway.Validate();
+  ValidateScene(*this);
 
   if (format == SyntheticFormat::kKitti) {
     const SyntheticEurocOptions d;

@@ -7,6 +7,7 @@
 #include "core/geometry/camera.h"
 #include "core/synth/courtyard.h"
 #include "core/synth/flight_trajectory.h"
+#include "core/synth/highway.h"
 #include "core/synth/renderer.h"
 #include "core/synth/synthetic_rig.h"
 #include "core/synth/trajectory.h"
@@ -20,6 +21,13 @@ namespace stereovo {
 enum class SyntheticFormat { kKitti, kEuroc };
 constexpr std::array<EnumName<SyntheticFormat>, 2> EnumNames(SyntheticFormat) {
   return {{{SyntheticFormat::kKitti, "kitti"}, {SyntheticFormat::kEuroc, "euroc"}}};
+}
+
+// The world of a KITTI-layout sequence (synth.scene, --scene): a street with buildings, trees
+// and parked cars, or a highway through open country (HighwayWorld).
+enum class SyntheticSceneKind { kStreet, kHighway };
+constexpr std::array<EnumName<SyntheticSceneKind>, 2> EnumNames(SyntheticSceneKind) {
+  return {{{SyntheticSceneKind::kStreet, "street"}, {SyntheticSceneKind::kHighway, "highway"}}};
 }
 
 // What only the EuRoC-layout sequences use.
@@ -40,6 +48,7 @@ struct SyntheticEurocOptions {
 struct SyntheticSequenceOptions {
   static constexpr int kDefaultFrames = 300;
   SyntheticFormat format = SyntheticFormat::kKitti;
+  SyntheticSceneKind scene = SyntheticSceneKind::kStreet;  // kitti only
   // Frames to render; -1: kDefaultFrames, or the whole trajectory file when one is given.
   int frames = -1;
   // Sequence folder name (and poses/NAME.txt for kitti); empty: the format's default, "00" for
@@ -51,8 +60,10 @@ struct SyntheticSequenceOptions {
   // 4 to 9 give 226-228 KB on these noisy frames at 2 to 5 times the time of 1.
   int png_compression = 1;
   StereoCamera camera = DefaultCamera();  // kitti
-  // The street (kitti, and euroc with a trajectory file); world.seed is the seed of everything.
+  // The street (kitti, and euroc with a trajectory file); world.seed is the seed of everything,
+  // and the highway takes its seed, camera height and grid cell size from here too.
   SyntheticWorldOptions world;
+  HighwayOptions highway;  // --scene highway
   SyntheticImageOptions image;
   SyntheticTrajectoryOptions trajectory;  // the built-in kitti drive
   SyntheticEurocOptions euroc;
@@ -61,7 +72,8 @@ struct SyntheticSequenceOptions {
   static StereoCamera DefaultCamera();
   std::string SequenceName() const;
   // Throws InputError naming the key of the bad field, also of a field set away from its
-  // default that the format does not use (e.g. synth.fx or synth.max_speed for euroc).
+  // default that the format or scene does not use (e.g. synth.fx or synth.max_speed for euroc,
+  // synth.building_probability for the highway, synth.lanes for the street).
   void Validate() const;
 };
 

@@ -86,6 +86,27 @@ bool PathClearance::Clear(const ScenePrimitive& p, double clearance) const {
   return true;
 }
 
+double PathClearance::DistanceTo(const Eigen::Vector2d& p, double max_distance) const {
+  // Rings of cells around p's cell, outwards: a segment listed in ring r + 1 lies at least
+  // r cells away, so the search stops when the nearest so far is closer than that.
+  const int ix = Ix(p.x()), iz = Iz(p.y());
+  const int rings = static_cast<int>(std::ceil(max_distance / kCell)) + 1;
+  double best = max_distance;
+  for (int r = 0; r <= rings && best > (r - 1) * kCell; ++r) {
+    for (int jz = iz - r; jz <= iz + r; ++jz) {
+      if (jz < 0 || jz >= nz_) continue;
+      const bool edge_row = jz == iz - r || jz == iz + r;
+      for (int jx = ix - r; jx <= ix + r; jx += (edge_row || r == 0) ? 1 : 2 * r) {
+        if (jx < 0 || jx >= nx_) continue;
+        for (size_t k : cells_[jz * nx_ + jx]) {
+          best = std::min(best, PointSegmentDistance(p, segments_[k].first, segments_[k].second));
+        }
+      }
+    }
+  }
+  return best;
+}
+
 int PathClearance::Ix(double x) const {
   return std::clamp(static_cast<int>(std::floor((x - x0_) / kCell)), 0, nx_ - 1);
 }

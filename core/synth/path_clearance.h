@@ -19,6 +19,10 @@ class PathClearance {
   // True when the footprint of `p` keeps `clearance` metres from every path segment.
   bool Clear(const ScenePrimitive& p, double clearance) const;
 
+  // Distance in x-z from `p` to the nearest path segment, or `max_distance` when none is
+  // nearer.
+  double DistanceTo(const Eigen::Vector2d& p, double max_distance) const;
+
  private:
   static constexpr double kCell = 16.0;
   int Ix(double x) const;

@@ -10,6 +10,7 @@
 #include "core/synth/courtyard.h"
 #include "core/synth/euroc_sequence_writer.h"
 #include "core/synth/flight_trajectory.h"
+#include "core/synth/highway.h"
 #include "core/synth/renderer.h"
 #include "core/synth/trajectory.h"
 #include "core/util/error.h"
@@ -124,6 +125,9 @@ SyntheticWorld SyntheticSequenceWorld(const SyntheticSequenceOptions& options,
     const SyntheticEurocOptions& e = options.euroc;
     return CourtyardWorld(e.courtyard, FlightLoop(options.world.seed, e.courtyard), e.clearance,
                           options.world.seed);
+  }
+  if (options.scene == SyntheticSceneKind::kHighway) {
+    return HighwayWorld(poses, options.world, options.highway);
   }
   SyntheticWorldOptions world = options.world;
   if (options.format == SyntheticFormat::kEuroc) {

@@ -25,7 +25,8 @@ struct SyntheticSequenceInfo {
 std::vector<Pose> SyntheticSequencePoses(const SyntheticSequenceOptions& options);
 
 // The world the sequence is rendered in, for the path `poses` (SyntheticSequencePoses): the
-// courtyard for the built-in euroc flight, else the street along the path.
+// courtyard for the built-in euroc flight, else the street (or with --scene highway, the
+// highway) along the path.
 SyntheticWorld SyntheticSequenceWorld(const SyntheticSequenceOptions& options,
                                       const std::vector<Pose>& poses);
 

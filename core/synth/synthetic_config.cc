@@ -10,6 +10,7 @@ namespace stereovo {
 namespace {
 
 void ReadSyntheticKeys(ConfigReader* config, SyntheticSequenceOptions* o) {
+  config->Get("synth.scene", &o->scene);
   config->Get("synth.frames", &o->frames);
   config->Get("synth.name", &o->name);
   config->Get("synth.trajectory", &o->trajectory_path);
@@ -50,6 +51,12 @@ void ReadSyntheticKeys(ConfigReader* config, SyntheticSequenceOptions* o) {
   config->Get("synth.parked_car_probability", &w.parked_car_probability);
   config->Get("synth.cell_size", &w.grid.cell_size);
   config->Get("synth.margin", &w.grid.margin);
+
+  HighwayOptions& h = o->highway;
+  config->Get("synth.lanes", &h.lanes);
+  config->Get("synth.traffic_per_km", &h.traffic_per_km);
+  config->Get("synth.lane_width", &h.lane_width);
+  config->Get("synth.ramp_radius", &h.ramp_radius);
 
   SyntheticTrajectoryOptions& t = o->trajectory;
   config->Get("synth.min_speed", &t.min_speed);

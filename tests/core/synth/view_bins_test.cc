@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "core/synth/highway.h"
 #include "core/synth/options.h"
 #include "core/synth/trajectory.h"
 #include "core/synth/world.h"
@@ -81,6 +82,20 @@ TEST(SceneViewBins, SameHitsAsTheGridWalkAlongAStreet) {
   std::string first;
   EXPECT_EQ(CountDifferences(world, kitti, path[60], world.DynamicPrimitives(60), 3, &first), 0)
       << first;
+}
+
+TEST(SceneViewBins, SameHitsAsTheGridWalkOnTheHighway) {
+  // Hills in the ground, far trees, rails and gantries, traffic both ways.
+  const std::vector<Pose> path = GenerateSyntheticTrajectory(200, 9);
+  SyntheticWorldOptions wo;
+  wo.seed = 9;
+  const SyntheticWorld world = HighwayWorld(path, wo, HighwayOptions());
+  const StereoCamera kitti = SyntheticSequenceOptions::DefaultCamera();
+  for (int i = 20; i < 200; i += 60) {
+    std::string first;
+    EXPECT_EQ(CountDifferences(world, kitti, path[i], world.DynamicPrimitives(i), 3, &first), 0)
+        << "frame " << i << ": " << first;
+  }
 }
 
 TEST(SceneViewBins, SameHitsForUnusualViews) {
