@@ -51,6 +51,7 @@ int EvalCommand(const EvalArgs& args);  // stereovo eval
 struct SynthArgs {
   std::string root;
   std::string format = "kitti";           // kitti or euroc
+  std::optional<std::string> scene;       // street or highway (kitti only; default street)
   std::optional<std::string> distortion;  // radtan or none (euroc only; default radtan)
   std::optional<int> frames;              // default from the options, or the whole trajectory
   std::optional<int> seed;

@@ -231,9 +231,17 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
       "disparities come out PX too small; --right-cy-offset and --right-rotation-deg offset the\n"
       "rows (and a rotation about y shifts disparities by about f*tan(angle)). --baseline-error-m\n"
       "scales every stereo depth and so the whole trajectory: a pure scale that no image can\n"
-      "reveal, only ground truth (or another sensor) can.");
+      "reveal, only ground truth (or another sensor) can.\n"
+      "\n"
+
+      "--scene highway (kitti only): a highway through open country instead of the street, two\n"
+      "carriageways of synth.lanes lanes (3), guard rails, signs, traffic both ways, tree lines\n"
+      "and hills 30-300 m out, so that most features are far away (like KITTI 01); replay\n"
+      "e.g. --trajectory kitti-gt/01.txt along it. Sharp curves become single-lane ramps.");
   AddText(c, "--output", &a->root, "root folder of the sequence", "ROOT")->required();
   AddChoice(c, "--format", &a->format, {"kitti", "euroc"}, "output layout and rig (default kitti)");
+  AddText(c, "--scene", &a->scene, "world of a kitti sequence: street or highway (default street)",
+          "street|highway");
   AddChoice(c, "--distortion", &a->distortion, {"radtan", "none"},
             "lens distortion of the euroc rig (default radtan; euroc only)");
   AddInteger(c, "--frames", &a->frames, "frames to render (default 300, or the whole --trajectory)",
