@@ -8,6 +8,11 @@ namespace {
 
 constexpr double kMinDisparityRatio = 2.0;  // p90 / p10 of the window's stereo disparities
 constexpr int kMinStereoObservations = 50;
+// The estimate is the median of the newest kRecentWindows window estimates: a window solve
+// warm-starts from the current estimate and takes a few iterations, so the first windows of a
+// run are still on their way from 0 (the 600-frame highway replay with a 1.3 px offset: -1.17 px
+// as the median of all 149 windows, -1.19 px of the newest 60).
+constexpr int kRecentWindows = 60;
 constexpr int kBatches = 10;
 constexpr int kMinWindowsPerBatch = 3;
 constexpr int kMinBatches = 3;
@@ -54,7 +59,7 @@ DisparityOffsetTerm DisparityOffsetTracker::TermFor(const WindowProblem& problem
   if (!enabled()) return term;
   term.value = value_;
   term.estimate = Observable(problem);
-  term.prior = 0.0;
+  term.prior = value_;
   term.prior_sigma_px = options_.prior_sigma_px;
   return term;
 }
@@ -64,7 +69,7 @@ DisparityOffsetTerm DisparityOffsetTracker::RefinementTerm() const {
   if (!enabled()) return term;
   term.value = value_;
   term.estimate = true;
-  term.prior = 0.0;
+  term.prior = value_;
   term.prior_sigma_px = options_.prior_sigma_px;
   return term;
 }
@@ -72,11 +77,16 @@ DisparityOffsetTerm DisparityOffsetTracker::RefinementTerm() const {
 void DisparityOffsetTracker::Add(const WindowProblem& solved) {
   if (!solved.disparity_offset.estimate || !std::isfinite(solved.disparity_offset.value)) return;
   estimates_.push_back(solved.disparity_offset.value);
-  value_ = Median(estimates_);
+  value_ = Median(Recent());
   for (const WindowKeyframe& k : solved.keyframes) {
     const auto it = std::lower_bound(keyframes_seen_.begin(), keyframes_seen_.end(), k.id);
     if (it == keyframes_seen_.end() || *it != k.id) keyframes_seen_.insert(it, k.id);
   }
+}
+
+std::vector<double> DisparityOffsetTracker::Recent() const {
+  const size_t n = std::min(estimates_.size(), static_cast<size_t>(kRecentWindows));
+  return std::vector<double>(estimates_.end() - static_cast<long>(n), estimates_.end());
 }
 
 DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
@@ -90,7 +100,8 @@ DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
   // those carry, so their spread understates the uncertainty of their median. The medians of up
   // to kBatches consecutive runs of windows are close to independent; sigma is the standard
   // error of their mean.
-  const int n = e.windows_used;
+  const std::vector<double> recent = Recent();
+  const int n = static_cast<int>(recent.size());
   const int batches = std::min(kBatches, n / kMinWindowsPerBatch);
   if (batches < kMinBatches) {
     e.sigma_px = options_.prior_sigma_px;
@@ -99,8 +110,8 @@ DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
   std::vector<double> medians;
   double mean = 0.0;
   for (int b = 0; b < batches; ++b) {
-    const auto begin = estimates_.begin() + static_cast<long>(b) * n / batches;
-    const auto end = estimates_.begin() + static_cast<long>(b + 1) * n / batches;
+    const auto begin = recent.begin() + static_cast<long>(b) * n / batches;
+    const auto end = recent.begin() + static_cast<long>(b + 1) * n / batches;
     medians.push_back(Median(std::vector<double>(begin, end)));
     mean += medians.back() / batches;
   }

@@ -17,10 +17,16 @@ struct DisparityOffsetEstimate {
   int frames_used = 0;    // distinct keyframes in those windows
 };
 
+// A prior at 0 would pull every window towards 0 by sigma_data^2 / (sigma_data^2 + sigma_prior^2):
+// 8 % where far points leave a window little information (the highway replay: -1.19 px for a
+// 1.3 px offset); centred on the estimate, the pull vanishes at the fixed point.
+//
 // Online self-calibration of the right camera's disparity offset (its principal point cx against
 // the calibration): every window solve that can observe it estimates it jointly with the poses and
-// points, under the prior N(0, prior_sigma_px^2); the run's estimate is the median of those
-// window estimates, and the frontend triangulates with disparities corrected by it.
+// points, under a prior N(current estimate, prior_sigma_px^2) (0 before the first); the run's
+// estimate is the median of the newest
+// 60 window estimates (the first windows of a run are still converging), and the frontend
+// triangulates with disparities corrected by it.
 //
 // Observable means motion parallax can tell the offset from a scale: the window's keyframes
 // travelled at least min_travel_baselines stereo baselines (standing still, stereo depth alone
@@ -28,7 +34,7 @@ struct DisparityOffsetEstimate {
 // percentile at least twice the 10th: at one depth an offset is a scale of the trajectory).
 // Otherwise the window uses the current estimate as a constant.
 //
-// sigma_px is the standard error by batch means: the window estimates in up to 10 consecutive
+// sigma_px is the standard error by batch means: those window estimates in up to 10 consecutive
 // batches (of at least 3 windows), the spread of the batch medians over the square root of their
 // number; prior_sigma_px with fewer than 3 batches.
 class DisparityOffsetTracker {
@@ -48,6 +54,7 @@ class DisparityOffsetTracker {
 
  private:
   bool Observable(const WindowProblem& problem) const;
+  std::vector<double> Recent() const;  // the newest window estimates the estimate is made of
 
   DisparityOffsetOptions options_;
   double baseline_m_;

@@ -50,8 +50,10 @@ struct WindowOptions {
 // implies (negative: measured disparities are too small, e.g. a right principal point stated
 // too small by that many pixels).
 struct DisparityOffsetOptions {
-  bool estimate = true;         // backend.estimate_disparity_offset
-  double prior_sigma_px = 2.0;  // backend.disparity_offset_prior_sigma_px, around 0
+  bool estimate = true;  // backend.estimate_disparity_offset
+  // backend.disparity_offset_prior_sigma_px: of each window's prior, centred on the estimate so
+  // far (0 at first)
+  double prior_sigma_px = 2.0;
   // A window solve adds to the estimate only when its keyframes span at least this many stereo
   // baselines of travel (backend.disparity_offset_min_travel_baselines).
   double min_travel_baselines = 4.0;

@@ -33,8 +33,12 @@ struct WindowOptimizerOptions {
   int outlier_rounds = 1;
   int refine_iterations_after_culling = 2;
   int num_threads = 1;
-  double min_landmark_depth = 0.1;    // metres; shallower observations are outliers
-  double max_landmark_depth = 200.0;  // metres; deeper observations are outliers
+  double min_landmark_depth = 0.1;  // metres; shallower observations are outliers
+  // Metres; deeper observations are outliers. 1000: beyond any matched point (stereo matching
+  // stops at stereo.min_disparity_px, 388 m on KITTI); a far point's bearing still holds the
+  // rotation. At 200 m the highway replay lost its far field: ba t_err 1.20 % against 0.86 %
+  // (docs/measurements.md, "Disparity offset self-calibration").
+  double max_landmark_depth = 1000.0;
 
   // Throws InputError naming the config key of the first bad value.
   void Validate() const;

@@ -124,8 +124,8 @@ backend:
   # <= 0: no time limit (a limit makes results load-dependent)
   max_solver_time_s: 0.0
   # Estimate the right camera's disparity offset (measured minus implied disparity, px) in the
-  # window solves, from motion parallax against stereo disparity; prior N(0, sigma^2); a window
-  # adds to the estimate only when its keyframes travelled this many baselines
+  # window solves, from motion parallax against stereo disparity; prior N(estimate so far,
+  # sigma^2); a window adds to the estimate only when its keyframes travelled this many baselines
   estimate_disparity_offset: true
   disparity_offset_prior_sigma_px: 2.0
   disparity_offset_min_travel_baselines: 4.0
@@ -144,7 +144,7 @@ backend:
   refine_iterations_after_culling: 2
   num_threads: 1
   min_landmark_depth: 0.1
-  max_landmark_depth: 200.0
+  max_landmark_depth: 1000.0
   # the offline refinement (odometry.refine / --refine)
   batch:
     max_iterations: 100
