@@ -58,8 +58,8 @@ TEST_F(KittiClipTest, BundleAdjustmentBeatsPnp) {
   EXPECT_EQ(ba.poses, 51u);
   // 0.053 m (seeds 1-4: 0.052-0.053), above the 0.05 m the clip had when the window's 3D
   // alignment residual shrank the trajectory (0.046 m): that shrink offset the clip's disparity
-  // offset (about -0.15 px), which the self-calibration now absorbs instead. On the synthetic
-  // replays and the highway the new default is the more accurate (README, "Measured").
+  // offset (about -0.15 px), which the self-calibration now absorbs instead (README, "Measured",
+  // has the synthetic replays and the highway with both configurations).
   EXPECT_LE(ba.evaluation.ate.rmse_m, 0.055);
   EXPECT_LE(ba.evaluation.ate.rmse_m, 0.75 * pnp.evaluation.ate.rmse_m);  // 0.74 (0.64 before)
   EXPECT_LT(ba.evaluation.kitti.t_err_pct(), pnp.evaluation.kitti.t_err_pct());
