@@ -65,6 +65,10 @@ int RunShell(const std::string& command, std::string* output) {
   return -1;
 }
 
+void WriteTextFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
 nlohmann::ordered_json ReadJsonFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

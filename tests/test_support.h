@@ -37,6 +37,9 @@ class TempDir {
   std::string path_;
 };
 
+// Writes `text` to the file at `path` (replacing it).
+void WriteTextFile(const std::string& path, const std::string& text);
+
 // Runs a shell command line; returns the exit status and fills the combined stdout+stderr.
 int RunShell(const std::string& command, std::string* output);
 

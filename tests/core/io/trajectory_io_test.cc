@@ -15,8 +15,6 @@
 namespace stereovo {
 namespace {
 
-void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
 Pose Moved(double x) {
   Pose T = Pose::Identity();
   T.translation().x() = x;
@@ -87,17 +85,17 @@ TEST(TrajectoryIo, FormatNsAsSecondsKeepsNineDecimalsAndTheSign) {
 
 TEST(TrajectoryIo, TumTimesThatAreNotPlainDecimalsHaveNoExactCopy) {
   test::TempDir dir;
-  WriteText(dir / "sci.tum", "1.5e+00 0 0 0 0 0 0 1\n2.5e+00 1 0 0 0 0 0 1\n");
+  test::WriteTextFile(dir / "sci.tum", "1.5e+00 0 0 0 0 0 0 1\n2.5e+00 1 0 0 0 0 0 1\n");
   Trajectory t = ReadTumTrajectory(dir / "sci.tum");
   EXPECT_EQ(t.timestamps, (std::vector<double>{1.5, 2.5}));
   EXPECT_TRUE(t.timestamps_ns.empty());
   EXPECT_EQ(TimestampsInNs(t), (std::vector<int64_t>{1500000000, 2500000000}));
   // One such line is enough: the exact times are all or nothing.
-  WriteText(dir / "mixed.tum", "1.5 0 0 0 0 0 0 1\n2.5e+00 1 0 0 0 0 0 1\n");
+  test::WriteTextFile(dir / "mixed.tum", "1.5 0 0 0 0 0 0 1\n2.5e+00 1 0 0 0 0 0 1\n");
   t = ReadTumTrajectory(dir / "mixed.tum");
   EXPECT_EQ(t.timestamps.size(), 2u);
   EXPECT_TRUE(t.timestamps_ns.empty());
-  WriteText(dir / "plain.tum", "# comment\n1.5 0 0 0 0 0 0 1\n\n2.25 1 0 0 0 0 0 1\n");
+  test::WriteTextFile(dir / "plain.tum", "# comment\n1.5 0 0 0 0 0 0 1\n\n2.25 1 0 0 0 0 0 1\n");
   t = ReadTrajectory(dir / "plain.tum");
   EXPECT_EQ(t.timestamps_ns, (std::vector<int64_t>{1500000000, 2250000000}));
   // KITTI files have no times.
@@ -105,17 +103,17 @@ TEST(TrajectoryIo, TumTimesThatAreNotPlainDecimalsHaveNoExactCopy) {
   t = ReadTrajectory(dir / "k.txt");
   EXPECT_FALSE(t.has_timestamps());
   EXPECT_TRUE(t.timestamps_ns.empty());
-  WriteText(dir / "zero.tum", "1.5 0 0 0 0 0 0 1\n2.5 1 0 0 0 0 0 0\n");
+  test::WriteTextFile(dir / "zero.tum", "1.5 0 0 0 0 0 0 1\n2.5 1 0 0 0 0 0 0\n");
   EXPECT_NE(InputErrorOf([&] { ReadTumTrajectory(dir / "zero.tum"); }).find("zero.tum:2"),
             std::string::npos);
 }
 
 TEST(TrajectoryIo, ReadTrajectoryDetectsTheEurocCsv) {
   test::TempDir dir;
-  WriteText(dir / "gt.txt",
-            "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
-            "q_RS_y [], q_RS_z []\n"
-            "1403715273262142976,1,2,3,1,0,0,0\n1403715273267142912,1.5,2,3,1,0,0,0\n");
+  test::WriteTextFile(dir / "gt.txt",
+                      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
+                      "q_RS_y [], q_RS_z []\n"
+                      "1403715273262142976,1,2,3,1,0,0,0\n1403715273267142912,1.5,2,3,1,0,0,0\n");
   const Trajectory t = ReadTrajectory(dir / "gt.txt");
   EXPECT_EQ(t.timestamps_ns, (std::vector<int64_t>{1403715273262142976, 1403715273267142912}));
   EXPECT_EQ(t.poses[1].translation(), Eigen::Vector3d(1.5, 2, 3));
@@ -125,22 +123,22 @@ TEST(TrajectoryIo, ReadTimesIntoFillsTheTimesOfAKittiTrajectory) {
   test::TempDir dir;
   Trajectory t;
   t.poses = {Pose::Identity(), Moved(1.0), Moved(2.0)};
-  WriteText(dir / "kitti_times.txt", "0.000000e+00\n1.036224e-01\n2.072448e-01\n");
+  test::WriteTextFile(dir / "kitti_times.txt", "0.000000e+00\n1.036224e-01\n2.072448e-01\n");
   ReadTimesInto(dir / "kitti_times.txt", &t);
   EXPECT_EQ(t.timestamps, (std::vector<double>{0.0, 1.036224e-01, 2.072448e-01}));
   EXPECT_TRUE(t.timestamps_ns.empty());
   EXPECT_EQ(TimestampsInNs(t), (std::vector<int64_t>{0, 103622400, 207244800}));
-  WriteText(dir / "plain.txt", "0.0\n0.1\n\n0.2\n");
+  test::WriteTextFile(dir / "plain.txt", "0.0\n0.1\n\n0.2\n");
   ReadTimesInto(dir / "plain.txt", &t);
   EXPECT_EQ(t.timestamps_ns, (std::vector<int64_t>{0, 100000000, 200000000}));
 
-  WriteText(dir / "two.txt", "0.0\n0.1\n");
+  test::WriteTextFile(dir / "two.txt", "0.0\n0.1\n");
   EXPECT_NE(InputErrorOf([&] { ReadTimesInto(dir / "two.txt", &t); }).find("2 timestamps for 3"),
             std::string::npos);
-  WriteText(dir / "back.txt", "0.0\n0.2\n0.1\n");
+  test::WriteTextFile(dir / "back.txt", "0.0\n0.2\n0.1\n");
   EXPECT_NE(InputErrorOf([&] { ReadTimesInto(dir / "back.txt", &t); }).find("back.txt:3"),
             std::string::npos);
-  WriteText(dir / "bad.txt", "0.0\nsoon\n0.2\n");
+  test::WriteTextFile(dir / "bad.txt", "0.0\nsoon\n0.2\n");
   EXPECT_NE(InputErrorOf([&] { ReadTimesInto(dir / "bad.txt", &t); }).find("bad.txt:2"),
             std::string::npos);
   EXPECT_EQ(t.timestamps_ns, (std::vector<int64_t>{0, 100000000, 200000000}));  // untouched

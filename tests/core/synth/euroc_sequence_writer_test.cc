@@ -15,6 +15,7 @@
 #include "core/io/trajectory_io.h"
 #include "core/synth/synthetic_config.h"
 #include "core/util/error.h"
+#include "synthetic_config_error.h"
 #include "test_support.h"
 
 namespace stereovo {
@@ -276,21 +277,8 @@ TEST(SyntheticEurocWriter, ReplaysAPoseFileThroughTheStreet) {
   EXPECT_NEAR(last[2] - T_R_B0.translation().z(), 0.0, 1e-12);
 }
 
-void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
 TEST(SyntheticEurocOptions, KeysOfTheOtherFormatAreErrors) {
-  test::TempDir dir;
-  auto error = [&](const std::string& yaml, SyntheticFormat format) {
-    WriteText(dir / "c.yaml", "%YAML:1.0\nsynth:\n" + yaml);
-    SyntheticSequenceOptions defaults;
-    defaults.format = format;
-    try {
-      LoadSyntheticOptions(dir / "c.yaml", defaults);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto error = &test::SyntheticConfigError;
   EXPECT_NE(error("  fx: 400\n", SyntheticFormat::kEuroc).find("synth.fx"), std::string::npos);
   EXPECT_NE(error("  max_speed: 20\n", SyntheticFormat::kEuroc).find("synth.max_speed"),
             std::string::npos);
@@ -328,7 +316,7 @@ TEST(SyntheticEurocCommand, WritesAndRejectsBadFlags) {
         << flags;
     EXPECT_NE(out.find(flag), std::string::npos) << flags << ": " << out;
   }
-  WriteText(dir / "kitti.yaml", "%YAML:1.0\nsynth:\n  width: 640\n");
+  test::WriteTextFile(dir / "kitti.yaml", "%YAML:1.0\nsynth:\n  width: 640\n");
   EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "x") +
                                " --format euroc --frames 1 --config " + (dir / "kitti.yaml"),
                            &out),

@@ -12,6 +12,7 @@
 #include "core/synth/renderer.h"
 #include "core/synth/synthetic_config.h"
 #include "core/util/error.h"
+#include "synthetic_config_error.h"
 #include "test_support.h"
 
 namespace stereovo {
@@ -246,21 +247,8 @@ TEST(HighwayOptions, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(error(o).find("synth.ramp_radius"), std::string::npos);
 }
 
-void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
 TEST(SyntheticHighwayOptions, SceneKeysAreCheckedNamingTheKey) {
-  test::TempDir dir;
-  auto error = [&](const std::string& yaml, SyntheticFormat format) {
-    WriteText(dir / "c.yaml", "%YAML:1.0\nsynth:\n" + yaml);
-    SyntheticSequenceOptions defaults;
-    defaults.format = format;
-    try {
-      LoadSyntheticOptions(dir / "c.yaml", defaults);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto error = &test::SyntheticConfigError;
   const SyntheticFormat kitti = SyntheticFormat::kKitti, euroc = SyntheticFormat::kEuroc;
   EXPECT_NE(error("  scene: motorway\n", kitti).find("synth.scene"), std::string::npos);
   EXPECT_NE(error("  scene: highway\n", euroc).find("synth.scene"), std::string::npos);
@@ -279,8 +267,8 @@ TEST(SyntheticHighwayOptions, SceneKeysAreCheckedNamingTheKey) {
 TEST(SyntheticHighwayCommand, RendersAndRejectsEurocAndUnknownScenes) {
   test::TempDir dir;
   const std::string bin = test::StereovoBinary();
-  WriteText(dir / "small.yaml",
-            "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n  lanes: 2\n");
+  test::WriteTextFile(dir / "small.yaml",
+                      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n  lanes: 2\n");
   std::string out;
   ASSERT_EQ(test::RunShell(bin + " synth --scene highway --output " + (dir / "root") +
                                " --frames 2 --seed 4 --config " + (dir / "small.yaml"),
@@ -288,7 +276,7 @@ TEST(SyntheticHighwayCommand, RendersAndRejectsEurocAndUnknownScenes) {
             0)
       << out;
   EXPECT_TRUE(fs::exists(dir / "root/sequences/00/image_1/000001.png"));
-  WriteText(dir / "highway.yaml", "%YAML:1.0\nsynth:\n  scene: highway\n");
+  test::WriteTextFile(dir / "highway.yaml", "%YAML:1.0\nsynth:\n  scene: highway\n");
   for (const std::string& flags :
        {std::string("--scene highway --format euroc"), std::string("--scene motorway"),
         std::string("--format euroc --config ") + (dir / "highway.yaml")}) {
@@ -297,7 +285,7 @@ TEST(SyntheticHighwayCommand, RendersAndRejectsEurocAndUnknownScenes) {
         << flags;
     EXPECT_NE(out.find("synth.scene"), std::string::npos) << flags << ": " << out;
   }
-  WriteText(dir / "bad.yaml", "%YAML:1.0\nsynth:\n  scene: motorway\n");
+  test::WriteTextFile(dir / "bad.yaml", "%YAML:1.0\nsynth:\n  scene: motorway\n");
   EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "x") + " --frames 1 --config " +
                                (dir / "bad.yaml"),
                            &out),

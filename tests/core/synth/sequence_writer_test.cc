@@ -17,6 +17,7 @@
 #include "core/synth/renderer.h"
 #include "core/synth/synthetic_config.h"
 #include "core/util/error.h"
+#include "synthetic_config_error.h"
 #include "test_support.h"
 
 namespace stereovo {
@@ -151,18 +152,7 @@ TEST(SyntheticSequenceWriter, ReplaysKitti00) {
   }
 }
 
-void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string ConfigError(const std::string& yaml) {
-  test::TempDir dir;
-  WriteText(dir / "c.yaml", "%YAML:1.0\nsynth:\n" + yaml);
-  try {
-    LoadSyntheticOptions(dir / "c.yaml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string ConfigError(const std::string& yaml) { return test::SyntheticConfigError(yaml); }
 
 TEST(SyntheticOptions, RejectsBadKnobsNamingTheKey) {
   EXPECT_NE(ConfigError("  noise_sigma: -1\n").find("synth.noise_sigma"), std::string::npos);
@@ -180,8 +170,9 @@ TEST(SyntheticOptions, RejectsBadKnobsNamingTheKey) {
 
 TEST(SyntheticCommand, WritesASequenceAndRejectsBadInput) {
   test::TempDir dir;
-  WriteText(dir / "small.yaml",
-            "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n  moving_objects: 1\n");
+  test::WriteTextFile(
+      dir / "small.yaml",
+      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n  moving_objects: 1\n");
   std::string out;
   const std::string bin = test::StereovoBinary();
   EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "root") + " --frames 3 --seed 4 " +
@@ -193,7 +184,7 @@ TEST(SyntheticCommand, WritesASequenceAndRejectsBadInput) {
   EXPECT_TRUE(fs::exists(dir / "root/sequences/07/image_1/000002.png"));
   EXPECT_EQ(test::RunShell(bin + " synth --output " + (dir / "x") + " --frames 0", &out), 2);
   EXPECT_NE(out.find("--frames"), std::string::npos) << out;
-  WriteText(dir / "bad.yaml", "%YAML:1.0\nsynth:\n  noise_sigma: -2\n");
+  test::WriteTextFile(dir / "bad.yaml", "%YAML:1.0\nsynth:\n  noise_sigma: -2\n");
   EXPECT_EQ(test::RunShell(
                 bin + " synth --output " + (dir / "x") + " --config " + (dir / "bad.yaml"), &out),
             2);
