@@ -215,6 +215,7 @@ nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const
                                 {"focal_px", c.fx},
                                 {"fy_px", c.fy},
                                 {"cx_px", c.cx},
+                                {"right_cx_offset_px", c.right_cx_offset},
                                 {"cy_px", c.cy},
                                 {"baseline_m", c.baseline},
                                 {"width", c.width},

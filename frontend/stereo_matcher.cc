@@ -99,7 +99,7 @@ void StereoMatcher::MatchSparse(const cv::Mat& left_image, const cv::Mat& right_
     for (int j : by_row[row]) {
       const cv::KeyPoint& kr = right.keypoints[j];
       if (std::abs(kr.octave - kl.octave) > 1) continue;
-      const double d = kl.pt.x - kr.pt.x;
+      const double d = kl.pt.x - kr.pt.x + camera_.right_cx_offset;
       if (d < options_.min_disparity_px || d > options_.max_disparity_px) continue;
       const double dist = DescriptorDistance(left.descriptors, i, right.descriptors, j);
       if (dist < best) {
@@ -114,9 +114,11 @@ void StereoMatcher::MatchSparse(const cv::Mat& left_image, const cv::Mat& right_
     if (second < std::numeric_limits<double>::max() && best > options_.ratio * second) continue;
     float u_r = right.keypoints[best_j].pt.x;
     if (options_.subpixel && !RefineSubpixel(left_image, right_image, kl, &u_r)) continue;
-    const double d = kl.pt.x - u_r;
+    const double d = kl.pt.x - u_r + camera_.right_cx_offset;
     if (d < options_.min_disparity_px || d > options_.max_disparity_px) continue;
-    out->u_right[i] = u_r;
+    // As if the right principal point were the left one's (camera.h).
+    const float u_right = u_r - static_cast<float>(camera_.right_cx_offset);
+    if (u_right >= 0.0f) out->u_right[i] = u_right;
   }
 }
 
@@ -170,23 +172,32 @@ bool StereoMatcher::RefineSubpixel(const cv::Mat& left_image, const cv::Mat& rig
 }
 
 cv::Mat StereoMatcher::DenseDisparity(const cv::Mat& left_image, const cv::Mat& right_image) const {
-  const int num_disp = ((static_cast<int>(options_.max_disparity_px) + 15) / 16) * 16;
+  // The search range in image columns: the disparity range moved by the principal point offset.
+  const double offset = camera_.right_cx_offset;
+  const int min_disp =
+      std::min(0, static_cast<int>(std::floor(options_.min_disparity_px - offset)));
+  const int span = static_cast<int>(options_.max_disparity_px - offset) - min_disp;
+  const int num_disp = ((std::max(span, 1) + 15) / 16) * 16;
   const int block = options_.dense_block_size;
   cv::Mat disp16;
   if (options_.method == StereoMethod::kBm) {
     auto bm = cv::StereoBM::create(num_disp, block);
+    bm->setMinDisparity(min_disp);
     bm->setUniquenessRatio(10);
     bm->setTextureThreshold(10);
     bm->setSpeckleWindowSize(100);
     bm->setSpeckleRange(2);
     bm->compute(left_image, right_image, disp16);
   } else {
-    auto sgbm = cv::StereoSGBM::create(0, num_disp, block, 8 * block * block, 32 * block * block, 1,
-                                       63, 10, 100, 2, cv::StereoSGBM::MODE_SGBM);
+    auto sgbm =
+        cv::StereoSGBM::create(min_disp, num_disp, block, 8 * block * block, 32 * block * block, 1,
+                               63, 10, 100, 2, cv::StereoSGBM::MODE_SGBM);
     sgbm->compute(left_image, right_image, disp16);
   }
   cv::Mat disp;
-  disp16.convertTo(disp, CV_32F, 1.0 / 16.0);  // fixed point, 4 fractional bits
+  // Fixed point with 4 fractional bits; invalid pixels hold (min_disp - 1) * 16, which stays
+  // below stereo.min_disparity_px after the offset.
+  disp16.convertTo(disp, CV_32F, 1.0 / 16.0, offset);
   return disp;
 }
 
@@ -199,7 +210,7 @@ void StereoMatcher::MatchDense(const cv::Mat& left_image, const cv::Mat& right_i
     const int v = static_cast<int>(std::lround(p.y));
     if (u < 0 || v < 0 || u >= disp.cols || v >= disp.rows) continue;
     const float d = disp.at<float>(v, u);
-    // Zero and negative values mark invalid pixels; very small disparities are useless.
+    // Invalid pixels lie below min_disparity_px; very small disparities are useless.
     if (!(d >= options_.min_disparity_px) || d > options_.max_disparity_px) continue;
     out->u_right[i] = p.x - d;
   }

@@ -58,7 +58,8 @@ class StereoMatcher {
   StereoFeatures Match(const cv::Mat& left_image, const cv::Mat& right_image, FeatureSet left,
                        const FeatureSet& right) const;
 
-  // Dense disparity in pixels (CV_32F, <= 0 where invalid).
+  // Dense disparity in pixels (CV_32F; below stereo.min_disparity_px where invalid), corrected
+  // for the camera's right_cx_offset.
   cv::Mat DenseDisparity(const cv::Mat& left_image, const cv::Mat& right_image) const;
 
  private:

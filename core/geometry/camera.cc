@@ -18,6 +18,10 @@ void StereoCamera::Validate(const std::string& source) const {
          std::to_string(baseline) + " m");
   }
   if (!std::isfinite(cx) || !std::isfinite(cy)) fail("principal point is not finite");
+  if (!std::isfinite(right_cx_offset) || std::abs(right_cx_offset) > 0.5 * fx) {
+    fail("the right camera's principal point (P1[0][2]) differs from the left one's by " +
+         std::to_string(right_cx_offset) + " px: not a rectified pair");
+  }
   if (width > 0 && height > 0 && (cx < 0.0 || cy < 0.0 || cx >= width || cy >= height)) {
     std::ostringstream msg;
     msg << "principal point (" << cx << ", " << cy << ") lies outside the " << width << "x"

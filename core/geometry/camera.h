@@ -14,7 +14,12 @@ struct StereoCamera {
   double cx = 0.0;
   double cy = 0.0;
   double baseline = 0.0;  // metres, positive
-  int width = 0;          // pixels; 0 until the image size is known
+  // The right camera's principal point column minus the left one's (KITTI P1[0][2] - P0[0][2]),
+  // px; 0 for a pair rectified to zero disparity at infinity. The stereo matcher subtracts it
+  // from the right image's columns, so that everything after it sees equal principal points
+  // (u_right = u_left - fx * baseline / z).
+  double right_cx_offset = 0.0;
+  int width = 0;  // pixels; 0 until the image size is known
   int height = 0;
 
   // Throws InputError naming `source` when a value is unusable: non-positive focal length or

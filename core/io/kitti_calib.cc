@@ -60,6 +60,7 @@ StereoCamera LoadKittiCalib(const std::string& path) {
                         ", so there is no stereo baseline");
   }
   cam.baseline = -p1[3] / p1[0];
+  cam.right_cx_offset = p1[2] - p0[2];
   cam.Validate(path);
   return cam;
 }

@@ -159,6 +159,31 @@ TEST(StereoMatcher, DisparityRangeIsRespected) {
   EXPECT_LE(sf.CountWithDepth(), static_cast<int>(sf.size()) / 50);
 }
 
+// The right camera's principal point `offset` px right of the left one's: the right image is
+// the ideal one moved right by `offset`, so the image disparity is the true one minus `offset`.
+// With camera.right_cx_offset set, the matches carry the true disparity, and a far point whose
+// image disparity is negative is still matched.
+TEST(StereoMatcher, RightPrincipalPointOffsetIsRemoved) {
+  for (const auto& [d, offset] : {std::pair{12.0, 2.5}, std::pair{2.0, 3.5}}) {
+    StereoCamera cam = test::MakeCamera(kWidth, kHeight);
+    cam.right_cx_offset = offset;
+    const Pair pair = MakePair(d - offset, 27, cv::INTER_CUBIC);
+    StereoOptions so;
+    so.subpixel = true;
+    const DisparityStats s = Evaluate(MatchPair(pair, cam, so), d);
+    ASSERT_GT(s.matched, s.possible / 2) << "d " << d << ": " << s.matched << " of " << s.possible;
+    EXPECT_LT(test::Median(s.abs_error), 0.15) << "d " << d;
+    for (const StereoMethod method : {StereoMethod::kBm, StereoMethod::kSgbm}) {
+      StereoOptions dense = so;
+      dense.method = method;
+      dense.max_disparity_px = 48.0;
+      const DisparityStats sd = Evaluate(MatchPair(pair, cam, dense), d);
+      ASSERT_GT(sd.matched, 100) << "d " << d << ", " << ToName(method);
+      EXPECT_LT(test::Median(sd.abs_error), 0.5) << "d " << d << ", " << ToName(method);
+    }
+  }
+}
+
 class DenseStereo : public ::testing::TestWithParam<StereoMethod> {};
 
 TEST_P(DenseStereo, DisparityMatchesShift) {

@@ -1,7 +1,10 @@
 // `stereovo calib-check` end to end: on a short synthetic drive whose right camera is rendered
-// 1.3 px off its stated cx, and on the shared resting EuRoC clip, where the JSON must say
-// honestly that the offset could not be observed.
+// 1.3 px off its stated cx (then again with calib.txt corrected), and on the shared resting
+// EuRoC clip, where the JSON must say honestly that the offset could not be observed.
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -96,6 +99,35 @@ TEST(CalibCheck, SyntheticDriveFindsTheRightCxOffsetAndAlignedRows) {
   // The human report ends with the same verdict.
   EXPECT_TRUE(Contains(out, "verdict: " + j["verdict"].get<std::string>() + "\n")) << out;
   std::printf("synthetic verdict: %s\n", j["verdict"].get<std::string>().c_str());
+
+  // The correction the verdict asks for, made in calib.txt (P1[0][2] + 1.3), takes effect: the
+  // odometry reads the right principal point and finds the rest consistent.
+  std::ifstream in(sequence + "/calib.txt");
+  std::string line, text;
+  while (std::getline(in, line)) {
+    if (line.rfind("P1:", 0) == 0) {
+      std::istringstream numbers(line.substr(3));
+      std::vector<double> p1((std::istream_iterator<double>(numbers)),
+                             std::istream_iterator<double>());
+      ASSERT_EQ(p1.size(), 12u) << line;
+      p1[2] += 1.3;
+      std::ostringstream fixed;
+      fixed.precision(12);
+      fixed << "P1:";
+      for (const double x : p1) fixed << ' ' << x;
+      line = fixed.str();
+    }
+    text += line + "\n";
+  }
+  in.close();
+  test::WriteTextFile(sequence + "/calib.txt", text);
+  const nlohmann::ordered_json fixed = CalibCheck(
+      "--sequence " + sequence + " --output " + dir / "traj2.txt", dir / "check2.json", &out);
+  EXPECT_NEAR(fixed["calibration"]["right_cx_offset_px"].get<double>(), 1.3, 1e-9);
+  ASSERT_TRUE(fixed["disparity_offset_px"].is_number()) << fixed.dump(2);
+  EXPECT_NEAR(fixed["disparity_offset_px"].get<double>(), 0.0, 0.35);
+  EXPECT_FALSE(Contains(fixed["verdict"], "P1[0][2]")) << fixed["verdict"];
+  std::printf("after the correction: %s\n", fixed["verdict"].get<std::string>().c_str());
 }
 
 TEST(CalibCheck, RestingEurocClipCannotObserveTheOffset) {

@@ -31,6 +31,28 @@ TEST(KittiCalib, ReadsLabeledKittiCalib) {
   EXPECT_DOUBLE_EQ(cam.cx, 601.8873);
   EXPECT_DOUBLE_EQ(cam.cy, 183.1104);
   EXPECT_NEAR(cam.baseline, 379.8145 / 707.0912, 1e-12);
+  EXPECT_EQ(cam.right_cx_offset, 0.0);
+}
+
+TEST(KittiCalib, ReadsTheRightPrincipalPointAsAnOffset) {
+  // A right principal point corrected by 1.3 px (as calib-check suggests) takes effect.
+  test::TempDir dir;
+  WriteText(dir / "calib.txt",
+            "P0: 700 0 600 0 0 700 180 0 0 0 1 0\nP1: 700 0 601.3 -350 0 700 180 0 0 0 1 0\n");
+  const StereoCamera cam = LoadKittiCalib(dir / "calib.txt");
+  EXPECT_DOUBLE_EQ(cam.cx, 600.0);
+  EXPECT_NEAR(cam.right_cx_offset, 1.3, 1e-12);
+  EXPECT_DOUBLE_EQ(cam.baseline, 0.5);
+  // Half the focal length apart is no rectified pair.
+  WriteText(dir / "far.txt",
+            "P0: 700 0 600 0 0 700 180 0 0 0 1 0\nP1: 700 0 951 -350 0 700 180 0 0 0 1 0\n");
+  try {
+    LoadKittiCalib(dir / "far.txt");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("far.txt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("P1[0][2]"), std::string::npos) << e.what();
+  }
 }
 
 TEST(KittiCalib, ReadsUnlabeledCalib) {
