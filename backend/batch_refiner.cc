@@ -13,6 +13,9 @@ void BatchRefinerOptions::Validate() const {
     ThrowConfigError("backend.batch.block_overlap",
                      "must be at least 1 and less than backend.batch.block_keyframes");
   }
+  if (dense_schur_max_keyframes < 0) {
+    ThrowConfigError("backend.batch.dense_schur_max_keyframes", "must be >= 0");
+  }
 }
 
 BatchRefiner::BatchRefiner(const BatchRefinerOptions& options) : options_(options) {
@@ -23,6 +26,7 @@ BatchRefineSummary BatchRefiner::Refine(const StereoCamera& camera, WindowProble
   BundleSettings s = ToBundleSettings(options_);
   s.max_solver_time_s = 0.0;
   s.fix_first_keyframe = true;
+  s.dense_schur_max_poses = options_.dense_schur_max_keyframes;
   return SolveBundle(camera, s, problem);
 }
 

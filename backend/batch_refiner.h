@@ -34,6 +34,11 @@ struct BatchRefinerOptions {
   // the next block. 0: one problem over the whole run at its end.
   int block_keyframes = 150;
   int block_overlap = 10;
+  // A block with up to this many free keyframes is solved with DENSE_SCHUR, a larger one with
+  // SPARSE_SCHUR. On 150- and 300-keyframe blocks dense took 30 % and 24 % less time with the
+  // same iterations and result (docs/measurements.md, "Dense or sparse Schur"); its reduced
+  // camera matrix grows with the square of the keyframes (26 MB at 300).
+  int dense_schur_max_keyframes = 300;
 
   void Validate() const;  // throws InputError naming "backend.batch.<key>"
 };

@@ -108,6 +108,7 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   BindBundleKeys("backend.batch.", &o->batch, key);
   key("backend.batch.block_keyframes", &o->batch.block_keyframes);
   key("backend.batch.block_overlap", &o->batch.block_overlap);
+  key("backend.batch.dense_schur_max_keyframes", &o->batch.dense_schur_max_keyframes);
   section_read(o->batch);
 }
 

@@ -165,6 +165,9 @@ backend:
     block_keyframes: 150
     # keyframes shared by consecutive blocks (fixed before a block, re-refined after it)
     block_overlap: 10
+    # blocks with up to this many free keyframes use a dense reduced camera system (faster
+    # there), larger ones a sparse one (SuiteSparse)
+    dense_schur_max_keyframes: 300
 
 # `stereovo synth --config FILE` reads synth.* keys instead; `run` rejects them, so they are not
 # listed above. The one about the image files, with its default:

@@ -141,6 +141,27 @@ TEST(BlockRefinement, BlocksRefineAsWellAsOneProblemInBoundedMemory) {
   }
 }
 
+// The dense and the sparse reduced camera system solve the same problem: the same poses up to
+// rounding.
+TEST(BlockRefinement, DenseAndSparseSchurAgree) {
+  const Drive drive = MakeDrive(20);
+  BatchRefinerOptions sparse;
+  sparse.block_keyframes = 8;
+  sparse.block_overlap = 2;
+  sparse.dense_schur_max_keyframes = 0;
+  BatchRefinerOptions dense = sparse;
+  dense.dense_schur_max_keyframes = 300;
+  const Result a = Replay(drive, sparse);
+  const Result b = Replay(drive, dense);
+  ASSERT_EQ(a.T_w_c.size(), b.T_w_c.size());
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  for (size_t k = 0; k < a.T_w_c.size(); ++k) {
+    EXPECT_LT((a.T_w_c[k].translation() - b.T_w_c[k].translation()).norm(), 1e-6) << k;
+  }
+  EXPECT_LT(MeanPositionError(b.T_w_c, drive.truth),
+            0.3 * MeanPositionError(drive.start, drive.truth));
+}
+
 TEST(BlockRefinement, ARunShorterThanABlockIsOneProblem) {
   const Drive drive = MakeDrive(8);
   const Result r = Replay(drive, BatchRefinerOptions());
@@ -169,6 +190,14 @@ TEST(BatchRefinerOptions, BlockKeysAreValidated) {
   o.block_keyframes = 0;
   o.block_overlap = 0;  // unused with one problem
   EXPECT_NO_THROW(o.Validate());
+  o.dense_schur_max_keyframes = -1;
+  try {
+    o.Validate();
+    ADD_FAILURE() << "dense_schur_max_keyframes -1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("backend.batch.dense_schur_max_keyframes"),
+              std::string::npos);
+  }
 }
 
 }  // namespace
