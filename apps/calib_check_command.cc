@@ -167,6 +167,9 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   m.displacement_baselines = LargestDisplacementM(run.trajectory.poses) / camera.baseline;
   m.min_travel_baselines = options.disparity_offset.min_travel_baselines;
   m.source = SourceOfLayout(seq.layout());
+  if (m.source == CalibrationSource::kKittiCalib) {
+    m.stated_right_cx_px = camera.cx + camera.right_cx_offset;
+  }
   const CalibCheckVerdict verdict = JudgeCalibration(m, thresholds);
 
   if (args.json_path) {

@@ -108,6 +108,11 @@ CheckOutcome JudgeDisparityOffset(const CalibCheckMeasurements& m, const CalibCh
         "right camera principal point cx (%s) looks %.2f +- %.2f px %s: measured disparities "
         "are %.2f px %s",
         names.cx.c_str(), size, d.sigma_px, direction, size, direction);
+    if (std::isfinite(m.stated_right_cx_px)) {
+      // Stated too small by |offset| when the offset is negative: the value that would match.
+      *clause += Format(" (%.2f would match, stated %.2f)", m.stated_right_cx_px - d.px,
+                        m.stated_right_cx_px);
+    }
   }
   return CheckOutcome::kOff;
 }

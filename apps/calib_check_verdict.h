@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ struct CalibCheckMeasurements {
   DisparityOffsetEstimate disparity_offset;
   RowOffsetStats row_offset;
   double focal_px = 0.0;  // the rectified camera's, to turn pixels into angles
+  // The right camera's principal point column as the calibration states it (KITTI P1[0][2]);
+  // NaN when the calibration has no such number (raw rigs): the verdict then names no value.
+  double stated_right_cx_px = std::numeric_limits<double>::quiet_NaN();
   // How far the camera got from its first position, in stereo baselines (the largest distance,
   // which a resting camera's jitter does not add up in as in a path length), and the travel a
   // window solve needs to observe the offset (DisparityOffsetOptions::min_travel_baselines):

@@ -67,6 +67,12 @@ TEST(CalibCheckVerdict, NegativeDisparityOffsetNamesP1CxTooSmall) {
             "small: measured disparities are 1.30 px too small");
   EXPECT_EQ(v.line.rfind(v.findings.front(), 0), 0u) << v.line;
   EXPECT_TRUE(Contains(v.line, "rows consistent")) << v.line;
+  // With the stated value known, the verdict names the value that would match.
+  m.stated_right_cx_px = 607.19;
+  EXPECT_EQ(JudgeCalibration(m).findings.front(),
+            "right camera principal point cx (calib.txt P1[0][2]) looks 1.30 +- 0.05 px too "
+            "small: measured disparities are 1.30 px too small (608.49 would match, stated "
+            "607.19)");
 }
 
 TEST(CalibCheckVerdict, PositiveDisparityOffsetOfARawRigNamesCam1) {
