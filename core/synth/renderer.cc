@@ -251,6 +251,10 @@ void SyntheticImageOptions::Validate() const {
   if (threads < 1 || threads > 256) {
     ThrowConfigError("synth.threads", "must be within [1, 256], got " + std::to_string(threads));
   }
+  if (antialias_samples < 1 || antialias_samples > 8) {
+    ThrowConfigError("synth.antialias_samples",
+                     "must be within [1, 8], got " + std::to_string(antialias_samples));
+  }
 }
 
 cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_cam,
@@ -272,6 +276,34 @@ cv::Mat RenderRadiance(const SyntheticWorld& world, const PixelRays& rays, const
   return out;
 }
 
+namespace {
+
+// The radiance through `camera` with n rays per pixel across the row: rendered n times as wide
+// (pixel u's samples at u + (k - (n - 1) / 2) / n), then each n columns averaged.
+cv::Mat RenderRadianceAcross(const SyntheticWorld& world, const StereoCamera& camera,
+                             const Pose& T_w_cam, int frame_index, int threads, int n) {
+  if (n == 1) return RenderRadiance(world, camera, T_w_cam, frame_index, threads);
+  StereoCamera wide = camera;
+  wide.fx = n * camera.fx;
+  wide.cx = n * camera.cx + 0.5 * (n - 1);
+  wide.width = n * camera.width;
+  const cv::Mat hi = RenderRadiance(world, wide, T_w_cam, frame_index, threads);
+  cv::Mat out(camera.height, camera.width, CV_32FC1);
+  const float scale = 1.0f / static_cast<float>(n);
+  for (int v = 0; v < camera.height; ++v) {
+    const float* src = hi.ptr<float>(v);
+    float* dst = out.ptr<float>(v);
+    for (int u = 0; u < camera.width; ++u) {
+      float sum = 0.0f;
+      for (int k = 0; k < n; ++k) sum += src[n * u + k];
+      dst[u] = sum * scale;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
                               const SyntheticImageOptions& options, const Pose* T_w_c_previous,
@@ -280,11 +312,12 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
   right_error.Validate(camera);
   const StereoCamera right_camera = right_error.RenderedIntrinsics(camera);
   const Pose right_offset = right_error.RenderedLeftToRight(camera);
+  const int n = options.antialias_samples;
   return RenderPair(
       world.seed(), T_w_c, T_w_c_previous, frame_index, options, [&](int cam, const Pose& T) {
-        return cam == 0 ? RenderRadiance(world, camera, T, frame_index, options.threads)
-                        : RenderRadiance(world, right_camera, T * right_offset, frame_index,
-                                         options.threads);
+        return cam == 0 ? RenderRadianceAcross(world, camera, T, frame_index, options.threads, n)
+                        : RenderRadianceAcross(world, right_camera, T * right_offset, frame_index,
+                                               options.threads, n);
       });
 }
 

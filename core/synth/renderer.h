@@ -22,6 +22,12 @@ struct SyntheticImageOptions {
   int motion_blur_samples = 3;    // (synth.motion_blur_samples)
   double brightness = 215.0;      // grey level of a white surface in full sun (synth.brightness)
   int threads = 2;                // render threads over image rows (synth.threads)
+  // Rays per pixel across the row (synth.antialias_samples), averaged: 1 casts one ray through
+  // each pixel centre, so primitive edges land on whole pixels and an edge moves in whole pixels
+  // when the camera moves by a fraction of one (disparities of edge features lock to integers);
+  // n > 1 samples n evenly spaced columns within the pixel (n times the render time). Pinhole
+  // pairs only (RenderStereoPair).
+  int antialias_samples = 1;
   // Throws InputError naming the synth.* key of the bad field.
   void Validate() const;
 };

@@ -48,6 +48,7 @@ void ReadSyntheticKeys(ConfigReader* config, SyntheticSequenceOptions* o) {
   config->Get("synth.motion_blur_samples", &im.motion_blur_samples);
   config->Get("synth.brightness", &im.brightness);
   config->Get("synth.threads", &im.threads);
+  config->Get("synth.antialias_samples", &im.antialias_samples);
 
   SyntheticWorldOptions& w = o->world;
   config->Get("synth.camera_height", &w.camera_height);

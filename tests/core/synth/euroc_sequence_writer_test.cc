@@ -290,6 +290,9 @@ TEST(SyntheticEurocOptions, KeysOfTheOtherFormatAreErrors) {
             std::string::npos);
   EXPECT_NE(error("  courtyard_width: 5\n", SyntheticFormat::kEuroc).find("synth.courtyard_width"),
             std::string::npos);
+  EXPECT_NE(
+      error("  antialias_samples: 3\n", SyntheticFormat::kEuroc).find("synth.antialias_samples"),
+      std::string::npos);
   EXPECT_EQ(error("  flight_speed: 1.2\n  flight_height: 1.0\n  courtyard_depth: 12\n  "
                   "noise_sigma: 2\n",
                   SyntheticFormat::kEuroc),

@@ -253,7 +253,18 @@ TEST(SyntheticRenderer, NoiseAndGainKnobs) {
   mismatch.gain_mismatch = 0.1;
   const StereoImages c = RenderStereoPair(world, cam, Pose::Identity(), 0, mismatch);
   EXPECT_GT(cv::mean(c.right)[0], 1.05 * cv::mean(c.left)[0]);
+  // Three rays across each pixel: the same picture, its edges averaged over the pixel.
+  SyntheticImageOptions smooth = clean;
+  smooth.antialias_samples = 3;
+  const StereoImages aa = RenderStereoPair(world, cam, Pose::Identity(), 0, smooth);
+  const StereoImages one = RenderStereoPair(world, cam, Pose::Identity(), 0, clean);
+  ASSERT_EQ(aa.left.size(), one.left.size());
+  EXPECT_NEAR(cv::mean(aa.left)[0], cv::mean(one.left)[0], 0.02 * cv::mean(one.left)[0] + 0.5);
+  EXPECT_GT(cv::norm(aa.left, one.left, cv::NORM_L1), 0.0);
   SyntheticImageOptions bad;
+  bad.antialias_samples = 0;
+  EXPECT_THROW(RenderStereoPair(world, cam, Pose::Identity(), 0, bad), InputError);
+  bad.antialias_samples = 1;
   bad.noise_sigma = -1.0;
   try {
     RenderStereoPair(world, cam, Pose::Identity(), 0, bad);

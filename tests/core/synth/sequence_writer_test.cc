@@ -162,6 +162,10 @@ TEST(SyntheticOptions, RejectsBadKnobsNamingTheKey) {
   EXPECT_NE(ConfigError("  baseline: 0\n").find("synth.baseline"), std::string::npos);
   EXPECT_NE(ConfigError("  max_speed: 1\n").find("synth.max_speed"), std::string::npos);
   EXPECT_NE(ConfigError("  motion_blur: maybe\n").find("synth.motion_blur"), std::string::npos);
+  EXPECT_NE(ConfigError("  antialias_samples: 0\n").find("synth.antialias_samples"),
+            std::string::npos);
+  EXPECT_NE(ConfigError("  antialias_samples: 9\n").find("synth.antialias_samples"),
+            std::string::npos);
   EXPECT_EQ(ConfigError("  noise_sigma: 0.5\n  motion_blur: 1\n  width: 640\n"), "");
   SyntheticSequenceOptions o;
   o.frames = 0;
