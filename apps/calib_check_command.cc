@@ -49,7 +49,6 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   const DisparityOffsetEstimate& d = m.disparity_offset;
   const RowOffsetStats& rows = m.row_offset;
   const bool has_rows = rows.samples > 0;
-  const StereoCamera& c = seq.camera();
   nlohmann::ordered_json j;
   j["sequence"] = args.sequence_dir;
   j["layout"] = seq.layout();
@@ -75,15 +74,7 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   j["findings"] = v.findings;
   j["verdict"] = v.line;
   // The calibration the odometry ran with: for a raw rig the rectified camera made on load.
-  j["calibration"] = {{"rectified_on_load", seq.rectified_on_load()},
-                      {"fx_px", c.fx},
-                      {"fy_px", c.fy},
-                      {"cx_px", c.cx},
-                      {"right_cx_offset_px", c.right_cx_offset},
-                      {"cy_px", c.cy},
-                      {"baseline_m", c.baseline},
-                      {"width", c.width},
-                      {"height", c.height}};
+  j["calibration"] = CameraToJson(seq, "fx_px");
   j["thresholds"] = {{"min_disparity_offset_px", thresholds.min_disparity_offset_px},
                      {"significance_sigmas", thresholds.significance_sigmas},
                      {"max_disparity_sigma_px", thresholds.max_disparity_sigma_px},

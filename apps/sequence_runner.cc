@@ -209,17 +209,22 @@ nlohmann::ordered_json StageTimesToJson(const StageTimes& times) {
   return stages;
 }
 
+nlohmann::ordered_json CameraToJson(const StereoSequence& sequence, const char* focal_key) {
+  const StereoCamera& c = sequence.camera();
+  return {{"rectified_on_load", sequence.rectified_on_load()},
+          {focal_key, c.fx},
+          {"fy_px", c.fy},
+          {"cx_px", c.cx},
+          {"right_cx_offset_px", c.right_cx_offset},
+          {"cy_px", c.cy},
+          {"baseline_m", c.baseline},
+          {"width", c.width},
+          {"height", c.height}};
+}
+
 nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const RunResult& run) {
   const StereoCamera& c = sequence.camera();
-  nlohmann::ordered_json out = {{"rectified_on_load", sequence.rectified_on_load()},
-                                {"focal_px", c.fx},
-                                {"fy_px", c.fy},
-                                {"cx_px", c.cx},
-                                {"right_cx_offset_px", c.right_cx_offset},
-                                {"cy_px", c.cy},
-                                {"baseline_m", c.baseline},
-                                {"width", c.width},
-                                {"height", c.height}};
+  nlohmann::ordered_json out = CameraToJson(sequence, "focal_px");
   if (sequence.rectified_on_load()) {
     out["raw_to_rectified_deg"] =
         RotationAngle(sequence.T_cam0_rect().linear()) * 180.0 / 3.14159265358979323846;

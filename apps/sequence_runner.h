@@ -84,6 +84,10 @@ nlohmann::ordered_json StageTimesToJson(const StageTimes& times);
 // for a raw rig rectified on load the rotation between the raw and rectified left camera.
 // Also the row offsets of the stereo matches (frontend/row_offset.h) the run measured.
 nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const RunResult& run);
+// The camera the odometry ran with (for a raw rig the rectified one made on load), as JSON:
+// rectified_on_load, then `focal_key` (fx), fy_px, cx_px, right_cx_offset_px, cy_px,
+// baseline_m, width, height.
+nlohmann::ordered_json CameraToJson(const StereoSequence& sequence, const char* focal_key);
 
 // The per-frame medians of the left features and of the stereo matches, and the percentiles of
 // the matches' disparities over the run, as JSON.
