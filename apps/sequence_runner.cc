@@ -88,7 +88,8 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
         p.timestamp = frame.timestamp;
         p.features = frontend.Extract(frame, &p.times);
         if ((index - settings.first) % row_offset_every == 0) {
-          p.row_offsets = MeasureRowOffsets(frame.left, frame.right, p.features);
+          p.row_offsets = MeasureRowOffsets(frame.left, frame.right, p.features,
+                                            sequence.camera().right_cx_offset);
         }
         return p;
       },

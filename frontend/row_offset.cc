@@ -34,7 +34,7 @@ void RowOffsetOptions::Validate() const {
 }
 
 std::vector<RowOffset> MeasureRowOffsets(const cv::Mat& left, const cv::Mat& right,
-                                         const StereoFeatures& features,
+                                         const StereoFeatures& features, double right_cx_offset,
                                          const RowOffsetOptions& options) {
   std::vector<size_t> matched;
   for (size_t i = 0; i < features.size(); ++i) {
@@ -50,7 +50,7 @@ std::vector<RowOffset> MeasureRowOffsets(const cv::Mat& left, const cv::Mat& rig
     const size_t i = matched[k * matched.size() / want];  // evenly over the matches
     const cv::Point2f& p = features.left.keypoints[i].pt;
     from.push_back(p);
-    to.emplace_back(features.u_right[i], p.y);
+    to.emplace_back(features.u_right[i] + static_cast<float>(right_cx_offset), p.y);
   }
   const std::vector<cv::Point2f> start = to;
   std::vector<unsigned char> status;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/util/error.h"
+#include "frontend/row_offset.h"
 #include "synthetic_scene.h"
 
 namespace stereovo {
@@ -170,9 +171,20 @@ TEST(StereoMatcher, RightPrincipalPointOffsetIsRemoved) {
     const Pair pair = MakePair(d - offset, 27, cv::INTER_CUBIC);
     StereoOptions so;
     so.subpixel = true;
-    const DisparityStats s = Evaluate(MatchPair(pair, cam, so), d);
+    const StereoFeatures sf = MatchPair(pair, cam, so);
+    const DisparityStats s = Evaluate(sf, d);
     ASSERT_GT(s.matched, s.possible / 2) << "d " << d << ": " << s.matched << " of " << s.possible;
     EXPECT_LT(test::Median(s.abs_error), 0.15) << "d " << d;
+    // The row offsets start Lucas-Kanade at the right image's column, u_right + offset: the rows
+    // agree, and (3.5 px off) a start at u_right would be dropped as a failed track.
+    const std::vector<RowOffset> rows = MeasureRowOffsets(pair.left, pair.right, sf, offset);
+    ASSERT_GT(rows.size(), 100u) << "d " << d;
+    std::vector<double> dy;
+    for (const RowOffset& r : rows) dy.push_back(std::abs(r.dy));
+    EXPECT_LT(test::Median(dy), 0.05) << "d " << d;
+    if (offset > 1.5) {
+      EXPECT_LT(MeasureRowOffsets(pair.left, pair.right, sf, 0.0).size(), rows.size() / 4);
+    }
     for (const StereoMethod method : {StereoMethod::kBm, StereoMethod::kSgbm}) {
       StereoOptions dense = so;
       dense.method = method;
