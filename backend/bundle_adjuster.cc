@@ -14,6 +14,7 @@
 #include <ceres/types.h>
 
 #include "backend/cost_functions.h"
+#include "backend/host_disparity_landmark.h"
 #include "backend/robust_loss.h"
 #include "core/geometry/stereo_triangulation.h"
 
@@ -48,6 +49,12 @@ class BundleRun {
 
   void LoadParameters();
   void SelectObservations();
+  // With settings.host_disparity_landmarks: anchors every free landmark with a stereo
+  // observation in its first such keyframe and converts its parameters to (u, v, ρ).
+  void AnchorLandmarks();
+  // A landmark's world point from its parameters (anchored or not); false when an anchored one
+  // has no finite positive depth.
+  bool WorldPoint(int lm, Eigen::Vector3d* p_w) const;
   // Builds and solves the Ceres problem over active_; false on a numerical failure.
   bool Solve(int max_iterations, BundleSummary* summary);
   // o.uvu with the current disparity offset applied to a stereo u_right.
@@ -70,6 +77,7 @@ class BundleRun {
 
   std::vector<double> pose_params_;
   std::vector<double> point_params_;
+  std::vector<int> host_;  // per landmark: its host keyframe, -1 for a world point
   // problem_->disparity_offset.value, refined when estimated, and two pads (see
   // StereoReprojectionOffsetError)
   double offset_param_[3] = {0.0, 0.0, 0.0};
@@ -122,6 +130,7 @@ void BundleRun::LoadParameters() {
   const auto& lms = problem_->landmarks;
   point_params_.assign(3 * lms.size(), 0.0);
   point_ok_.assign(lms.size(), 0);
+  host_.assign(lms.size(), -1);
   for (size_t i = 0; i < lms.size(); ++i) {
     if (!lms[i].p_w.allFinite()) continue;
     Eigen::Map<Eigen::Vector3d>{Point(i)} = lms[i].p_w;
@@ -158,6 +167,43 @@ void BundleRun::SelectObservations() {
   }
 }
 
+void BundleRun::AnchorLandmarks() {
+  if (!s_.host_disparity_landmarks || s_.use_alignment_residual) return;
+  const auto& lms = problem_->landmarks;
+  std::vector<int> host(lms.size(), -1);
+  for (const ActiveObservation& a : active_) {
+    if (!problem_->observations[a.obs].IsStereo() || lms[a.lm].fixed) continue;
+    if (host[a.lm] < 0 || a.kf < host[a.lm]) host[a.lm] = a.kf;
+  }
+  for (size_t i = 0; i < lms.size(); ++i) {
+    if (host[i] < 0) continue;
+    Eigen::Vector3d p_h;
+    TransformPoint(Quaternion(host[i]), Translation(host[i]), Point(i), &p_h, nullptr, nullptr);
+    if (!(p_h.z() > kMinProjectionDepth)) continue;
+    double* uvr = Point(i);
+    uvr[0] = intrinsics_.fx * p_h.x() / p_h.z() + intrinsics_.cx;
+    uvr[1] = intrinsics_.fy * p_h.y() / p_h.z() + intrinsics_.cy;
+    uvr[2] = intrinsics_.fx_b / p_h.z() + offset_param_[0];
+    host_[i] = host[i];
+  }
+}
+
+bool BundleRun::WorldPoint(int lm, Eigen::Vector3d* p_w) const {
+  const double* p = &point_params_[3 * lm];
+  const int h = host_[lm];
+  if (h < 0) {
+    *p_w = Eigen::Map<const Eigen::Vector3d>(p);
+    return true;
+  }
+  Eigen::Vector3d p_h;
+  if (!HostPointFromDisparity(intrinsics_, p, offset_param_[0], &p_h)) return false;
+  const double* q = &pose_params_[kPoseSize * h];
+  const double* t = &pose_params_[kPoseSize * h + 4];
+  const Eigen::Quaterniond R(q[3], q[0], q[1], q[2]);
+  *p_w = R.conjugate() * (p_h - Eigen::Map<const Eigen::Vector3d>(t));
+  return true;
+}
+
 bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   const auto& kfs = problem_->keyframes;
   const auto& lms = problem_->landmarks;
@@ -168,6 +214,7 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   std::vector<char> multi_view(lms.size(), 0);
   for (const ActiveObservation& a : active_) {
     pose_used_[a.kf] = 1;
+    if (host_[a.lm] >= 0) pose_used_[host_[a.lm]] = 1;  // its pose places the landmark
     if (problem_->observations[a.obs].IsStereo()) ++stereo_count[a.lm];
     if (first_kf[a.lm] < 0) first_kf[a.lm] = a.kf;
     if (first_kf[a.lm] != a.kf) multi_view[a.lm] = 1;
@@ -219,6 +266,17 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     double* q = Quaternion(a.kf);
     double* t = Translation(a.kf);
     double* p = Point(a.lm);
+    const int h = host_[a.lm];
+    if (h == a.kf) {
+      cp.AddResidualBlock(new HostStereoObservationError(o.uvu, o.sigma_px), loss_.get(), p);
+      continue;
+    }
+    if (h >= 0) {
+      cp.AddResidualBlock(NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo()),
+                          loss_.get(), Quaternion(h), Translation(h), q, t, p, offset_param_);
+      offset_in_problem = true;
+      continue;
+    }
     if (o.IsStereo()) {
       if (offset.used()) {
         cp.AddResidualBlock(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px),
@@ -339,9 +397,12 @@ int BundleRun::Cull() {
   kept.reserve(active_.size());
   for (const ActiveObservation& a : active_) {
     const StereoObservation& o = problem_->observations[a.obs];
-    Eigen::Vector3d p_c;
-    TransformPoint(Quaternion(a.kf), Translation(a.kf), Point(a.lm), &p_c, nullptr, nullptr);
-    bool inlier = p_c.z() > min_depth && p_c.z() <= s_.max_landmark_depth;
+    Eigen::Vector3d p_w, p_c;
+    bool inlier = WorldPoint(a.lm, &p_w);
+    if (inlier) {
+      TransformPoint(Quaternion(a.kf), Translation(a.kf), p_w.data(), &p_c, nullptr, nullptr);
+      inlier = p_c.z() > min_depth && p_c.z() <= s_.max_landmark_depth;
+    }
     Eigen::Vector3d predicted;
     if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
       const Eigen::Vector3d r = (CorrectedMeasurement(o) - predicted) / o.sigma_px;
@@ -388,7 +449,8 @@ void BundleRun::WriteBack() {
     T.translation() = Eigen::Map<const Eigen::Vector3d>(Translation(i));
   }
   for (size_t i = 0; i < problem_->landmarks.size(); ++i) {
-    if (point_free_[i]) problem_->landmarks[i].p_w = Eigen::Map<const Eigen::Vector3d>(Point(i));
+    Eigen::Vector3d p_w;
+    if (point_free_[i] && WorldPoint(static_cast<int>(i), &p_w)) problem_->landmarks[i].p_w = p_w;
   }
   for (size_t i = 0; i < new_outlier_.size(); ++i) {
     if (new_outlier_[i]) problem_->observations[i].outlier = true;
@@ -400,6 +462,7 @@ BundleSummary BundleRun::Run() {
   BundleSummary summary;
   LoadParameters();
   SelectObservations();
+  AnchorLandmarks();
   summary.num_rejected_input =
       static_cast<int>(std::count(new_outlier_.begin(), new_outlier_.end(), static_cast<char>(1)));
 

@@ -40,6 +40,10 @@ struct BundleSettings {
   // When no keyframe with observations is marked fixed, hold the first such keyframe constant:
   // a bundle adjustment without a fixed pose has a free 6-dof gauge.
   bool fix_first_keyframe = false;  // hold the first keyframe (vector order) fixed regardless
+  // Landmarks with a stereo observation are parametrised by their first such keyframe's pixel
+  // and measured disparity (backend/host_disparity_landmark.h) instead of a world point. Not
+  // with the alignment residual, whose measurement is a camera-frame point.
+  bool host_disparity_landmarks = false;
   // kAuto: DENSE_SCHUR for up to dense_schur_max_poses free keyframes (a small reduced camera
   // system, where the sparse factorisation's set-up dominates), else SPARSE_SCHUR (SuiteSparse,
   // else Eigen sparse). 20 lies between a window, where dense is faster, and a 30-keyframe batch,

@@ -19,6 +19,7 @@ WindowSolveSummary Optimize(const StereoCamera& camera, const WindowOptimizerOpt
   BundleSettings s = ToBundleSettings(options);
   s.max_solver_time_s = options.max_solver_time_s;
   s.fix_first_keyframe = false;
+  s.host_disparity_landmarks = options.host_disparity_landmarks;
   return SolveBundle(camera, s, problem);
 }
 

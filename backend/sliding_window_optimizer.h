@@ -39,6 +39,9 @@ struct WindowOptimizerOptions {
   // rotation. At 200 m the highway replay lost its far field: ba t_err 1.20 % against 0.86 %
   // (docs/measurements.md, "Disparity offset self-calibration").
   double max_landmark_depth = 1000.0;
+  // Landmarks as (pixel, disparity) in their host keyframe instead of world points
+  // (backend/host_disparity_landmark.h), so that the disparity offset moves their depths with it.
+  bool host_disparity_landmarks = false;
 
   // Throws InputError naming the config key of the first bad value.
   void Validate() const;

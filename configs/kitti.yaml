@@ -123,6 +123,9 @@ backend:
   max_iterations: 4
   # <= 0: no time limit (a limit makes results load-dependent)
   max_solver_time_s: 0.0
+  # landmarks as pixel + measured disparity in their first stereo keyframe (the disparity
+  # offset then moves their depths with it) instead of world points
+  host_disparity_landmarks: false
   # Estimate the right camera's disparity offset (measured minus implied disparity, px) in the
   # window solves, from motion parallax against stereo disparity; prior N(estimate so far,
   # sigma^2); a window adds to the estimate only when its keyframes travelled this many baselines
