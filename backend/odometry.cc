@@ -97,6 +97,7 @@ FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes
   FrameStatus status = TrackingStatus(tracking);
   const bool reinit =
       !tracking.ok && features.CountWithDepth() >= options_.frontend.motion.min_inliers;
+  keyframe_policy_.SetDisparityOffset(offset);
   status.keyframe =
       reinit || (tracking.ok && keyframe_policy_.NeedKeyframe(index, T_w_c, status.inliers,
                                                               map_.newest_keyframe().T_w_c));

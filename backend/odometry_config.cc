@@ -93,6 +93,7 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("keyframes.min_tracked", &o->keyframes.min_tracked);
   key("keyframes.max_frames_between", &o->keyframes.max_frames_between);
   key("keyframes.max_distance_m", &o->keyframes.max_distance_m);
+  key("keyframes.every_frame_above_offset_px", &o->keyframes.every_frame_above_offset_px);
 
   key("window.size", &o->window.size);
   key("window.fixed_keyframes", &o->window.fixed_keyframes);

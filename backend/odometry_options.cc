@@ -16,6 +16,9 @@ void KeyframeOptions::Validate() const {
   if (!(max_distance_m > 0.0 && max_distance_m <= 1000.0)) {
     ThrowConfigError("keyframes.max_distance_m", "must be in (0, 1000]");
   }
+  if (!(every_frame_above_offset_px >= 0.0 && every_frame_above_offset_px <= 100.0)) {
+    ThrowConfigError("keyframes.every_frame_above_offset_px", "must be in [0, 100] (0: off)");
+  }
 }
 
 void WindowOptions::Validate() const {

@@ -20,8 +20,16 @@ constexpr std::array<EnumName<OdometryMode>, 2> EnumNames(OdometryMode) {
 struct KeyframeOptions {
   double min_tracked_ratio = 0.5;  // of the inliers the current reference had when created
   int min_tracked = 100;           // absolute floor of tracked inliers
-  int max_frames_between = 1;   // 1: every tracked frame (most accurate on KITTI 06 and synthetic)
+  // 1: every tracked frame (most accurate on short street drives; every second frame is better
+  // on the highway, the 06 clip and long replays: configs/far_field.yaml, docs/measurements.md,
+  // "Keyframes by the calibration")
+  int max_frames_between = 1;
   double max_distance_m = 5.0;  // distance travelled since the reference keyframe
+  // While the estimated disparity offset exceeds this many px in magnitude, every tracked frame
+  // is a keyframe whatever max_frames_between says: the window solves then re-estimate it over
+  // twice the keyframes, which converges where every second frame stalls (docs/measurements.md,
+  // "Keyframes by the calibration"). 0: off.
+  double every_frame_above_offset_px = 0.3;
 
   void Validate() const;
 };

@@ -106,6 +106,9 @@ keyframes:
   max_frames_between: 1
   # ... or this far from the reference
   max_distance_m: 5.0
+  # every frame while the estimated disparity offset exceeds this (px; 0: off); matters only
+  # with max_frames_between > 1
+  every_frame_above_offset_px: 0.3
 
 window:
   # keyframes in the sliding window

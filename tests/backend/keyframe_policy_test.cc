@@ -1,5 +1,8 @@
 #include "backend/keyframe_policy.h"
 
+#include <stdexcept>
+#include <string>
+
 #include <gtest/gtest.h>
 
 namespace stereovo {
@@ -68,6 +71,38 @@ TEST(KeyframePolicy, EveryTrackedFrameWithMaxFramesBetweenOne) {
   KeyframePolicy policy(o);
   policy.NewReference(7);
   EXPECT_TRUE(policy.NeedKeyframe(8, At(0.0), 1000, At(0.0)));
+}
+
+TEST(KeyframePolicy, EveryFrameWhileTheDisparityOffsetIsLarge) {
+  KeyframeOptions o = Options();
+  o.every_frame_above_offset_px = 0.3;
+  KeyframePolicy policy(o);
+  policy.NewReference(0);
+  policy.SetDisparityOffset(-0.29);
+  EXPECT_FALSE(policy.NeedKeyframe(1, At(0.0), 300, At(0.0)));
+  policy.SetDisparityOffset(-0.31);
+  EXPECT_TRUE(policy.NeedKeyframe(1, At(0.0), 300, At(0.0)));
+  policy.SetDisparityOffset(0.31);
+  EXPECT_TRUE(policy.NeedKeyframe(1, At(0.0), 300, At(0.0)));
+  // 0: off.
+  o.every_frame_above_offset_px = 0.0;
+  KeyframePolicy off(o);
+  off.NewReference(0);
+  off.SetDisparityOffset(-1.3);
+  EXPECT_FALSE(off.NeedKeyframe(1, At(0.0), 300, At(0.0)));
+}
+
+TEST(KeyframeOptions, ValidateNamesTheOffsetKey) {
+  KeyframeOptions o;
+  o.every_frame_above_offset_px = -0.1;
+  try {
+    o.Validate();
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("keyframes.every_frame_above_offset_px"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

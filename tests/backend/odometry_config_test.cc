@@ -160,7 +160,7 @@ TEST(OdometryConfig, ErrorsNameTheFileAndKey) {
 }
 
 TEST(OdometryConfig, PresetsLoad) {
-  for (const char* name : {"fast", "accurate", "pnp"}) {
+  for (const char* name : {"fast", "accurate", "pnp", "far_field"}) {
     EXPECT_NO_THROW(LoadOdometryOptions(test::SourceDir() + "/configs/" + name + ".yaml")) << name;
   }
   const OdometryOptions pnp = LoadOdometryOptions(test::SourceDir() + "/configs/pnp.yaml");
