@@ -59,6 +59,7 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("stereo.max_descriptor_distance_l2", &s.max_descriptor_distance_l2);
   key("stereo.ratio", &s.ratio);
   key("stereo.subpixel", &s.subpixel);
+  key("stereo.subpixel_method", &s.subpixel_method);
   key("stereo.patch_radius", &s.patch_radius);
   key("stereo.max_depth_baselines", &s.max_depth_baselines);
   key("stereo.dense_block_size", &s.dense_block_size);

@@ -49,6 +49,10 @@ stereo:
   ratio: 0.9
   # sparse: SAD patch search with parabola fit along the row
   subpixel: true
+  # parabola | align: from the parabola, continuous alignment along the row (Lanczos-3
+  # interpolation), which does not lock disparities towards whole pixels (docs/measurements.md,
+  # "Sub-pixel stereo by row alignment")
+  subpixel_method: parabola
   # SAD patch half size (px)
   patch_radius: 3
   # depth limit (in baselines) of points trusted for translation

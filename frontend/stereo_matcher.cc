@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+#include "frontend/row_alignment.h"
 
 namespace stereovo {
 
@@ -166,8 +167,14 @@ bool StereoMatcher::RefineSubpixel(const cv::Mat& left_image, const cv::Mat& rig
   if (denom <= 0.0f) return false;
   const float delta = (c0 - c2) / denom;
   if (delta < -1.0f || delta > 1.0f) return false;
+  float column = static_cast<float>(ur0 + (best - window) + delta);  // of the left pixel ul
+  if (options_.subpixel_method == SubpixelMethod::kAlign) {
+    RowAlignmentOptions align;
+    align.patch_radius = w;
+    if (!AlignAlongRow(left_image, right_image, ul, v, align, &column)) return false;
+  }
   // The refined column of the right match for the left keypoint's exact position.
-  *u_right = static_cast<float>(ur0 + (best - window) + delta) + (kp.pt.x - static_cast<float>(ul));
+  *u_right = column + (kp.pt.x - static_cast<float>(ul));
   return true;
 }
 

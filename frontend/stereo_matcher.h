@@ -20,6 +20,14 @@ constexpr std::array<EnumName<StereoMethod>, 3> EnumNames(StereoMethod) {
            {StereoMethod::kSgbm, "sgbm"}}};
 }
 
+// sparse: how a match's right column is refined below a pixel. parabola: through three SAD costs
+// of the integer search; align: from there, continuous alignment along the row
+// (frontend/row_alignment.h), which does not lock disparities towards whole pixels.
+enum class SubpixelMethod { kParabola, kAlign };
+constexpr std::array<EnumName<SubpixelMethod>, 2> EnumNames(SubpixelMethod) {
+  return {{{SubpixelMethod::kParabola, "parabola"}, {SubpixelMethod::kAlign, "align"}}};
+}
+
 struct StereoOptions {
   StereoMethod method = StereoMethod::kSparse;
   double row_tolerance_px = 2.0;  // sparse: |v_left - v_right| allowed, scaled by the octave
@@ -29,6 +37,7 @@ struct StereoOptions {
   double max_descriptor_distance_l2 = 250.0;
   double ratio = 0.9;    // best / second-best along the row (rejects repeated texture)
   bool subpixel = true;  // sparse: SAD patch search + parabola fit along the row
+  SubpixelMethod subpixel_method = SubpixelMethod::kParabola;
   int patch_radius = 3;
   // Depth limit for points trusted for translation, in baselines (ORB-SLAM2 uses 35-40).
   double max_depth_baselines = 40.0;

@@ -92,11 +92,14 @@ TEST(OdometryConfig, EveryKeyIsDocumentedInKittiYaml) {
 TEST(OdometryConfig, EveryKeyIsRead) {
   // Each key set to a value other than its default changes exactly that key's value.
   const std::map<std::string, std::string> defaults = ValuesOf(OdometryOptions());
-  const std::map<std::string, std::string> other = {
-      {"odometry.mode", "pnp"},          {"features.type", "orb"},
-      {"stereo.method", "bm"},           {"association.consistency", "clique"},
-      {"motion.estimator", "alignment"}, {"backend.loss", "cauchy"},
-      {"backend.batch.loss", "none"}};
+  const std::map<std::string, std::string> other = {{"odometry.mode", "pnp"},
+                                                    {"features.type", "orb"},
+                                                    {"stereo.method", "bm"},
+                                                    {"association.consistency", "clique"},
+                                                    {"stereo.subpixel_method", "align"},
+                                                    {"motion.estimator", "alignment"},
+                                                    {"backend.loss", "cauchy"},
+                                                    {"backend.batch.loss", "none"}};
   test::TempDir dir;
   for (const auto& [key, value] : defaults) {
     std::string changed = other.count(key) ? other.at(key) : "";
@@ -128,6 +131,7 @@ TEST(OdometryConfig, ChoicesAcceptTheirWordsAndListThemOtherwise) {
       {"odometry.mode", {"pnp", "ba"}},
       {"features.type", {"orb", "sift", "fast_orb"}},
       {"stereo.method", {"sparse", "bm", "sgbm"}},
+      {"stereo.subpixel_method", {"parabola", "align"}},
       {"association.consistency", {"ransac", "clique", "both"}},
       {"motion.estimator", {"pnp", "alignment"}},
       {"backend.loss", {"huber", "cauchy", "none"}},

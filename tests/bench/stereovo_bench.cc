@@ -287,8 +287,10 @@ BENCHMARK(BM_ExtractPair)
     ->Unit(benchmark::kMillisecond);
 
 // Stereo matching of frame 0 given its extracted (default fast_orb) features: sparse row search
-// with subpixel refinement, or a dense StereoBM / StereoSGBM disparity sampled at the keypoints.
-void BM_Stereo(benchmark::State& state, StereoMethod method) {
+// with subpixel refinement (parabola, or `align`: stereo.subpixel_method align), or a dense
+// StereoBM / StereoSGBM disparity sampled at the keypoints.
+void BM_Stereo(benchmark::State& state, StereoMethod method,
+               SubpixelMethod subpixel = SubpixelMethod::kParabola) {
   const Clip* clip = ClipOrSkip(state);
   if (!clip) return;
   const FeatureExtractor extractor(clip->options.features);
@@ -296,6 +298,7 @@ void BM_Stereo(benchmark::State& state, StereoMethod method) {
   const FeatureSet right = extractor.Extract(clip->frame0.right, CameraSide::kRight);
   StereoOptions options = clip->options.stereo;
   options.method = method;
+  options.subpixel_method = subpixel;
   const StereoMatcher matcher(clip->seq->camera(), options, clip->options.features.binary());
   int with_depth = 0;
   for (auto _ : state) {
@@ -306,6 +309,8 @@ void BM_Stereo(benchmark::State& state, StereoMethod method) {
   state.counters["with_depth"] = with_depth;
 }
 BENCHMARK_CAPTURE(BM_Stereo, sparse, StereoMethod::kSparse)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Stereo, sparse_align, StereoMethod::kSparse, SubpixelMethod::kAlign)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Stereo, bm, StereoMethod::kBm)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Stereo, sgbm, StereoMethod::kSgbm)->Unit(benchmark::kMillisecond);
 

@@ -1,0 +1,120 @@
+#include "frontend/row_alignment.h"
+
+#include <cmath>
+#include <vector>
+
+namespace stereovo {
+namespace {
+
+constexpr double kMinGradientEnergy = 1.0;  // per pixel, (grey levels / px)^2
+constexpr double kStepTolerancePx = 1e-3;
+
+// Row `p` at column x0 + a (0 <= a < 1) and its derivative, by Lanczos-3 interpolation (taps
+// x0 - 2 .. x0 + 3, which the caller keeps inside the row). Any interpolator low-passes a patch
+// by an amount that depends on the fractional shift, which pulls the alignment towards the
+// shifts it smooths most; linear and cubic interpolation left +-0.05 px of that on waves of 3 to
+// 12 px, Lanczos-3's flatter response far less (tests/frontend/row_alignment_test.cc).
+constexpr int kTaps = 3;  // Lanczos-3: 2 * kTaps samples
+
+// sinc(x) sinc(x / 3) and its derivative.
+void Lanczos(double x, double* k, double* dk) {
+  if (std::abs(x) < 1e-9) {
+    *k = 1.0;
+    *dk = 0.0;
+    return;
+  }
+  const double px = M_PI * x, px3 = px / kTaps;
+  const double s1 = std::sin(px), c1 = std::cos(px), s3 = std::sin(px3), c3 = std::cos(px3);
+  const double f = s1 / px, g = s3 / px3;
+  const double df = M_PI * (c1 * px - s1) / (px * px);
+  const double dg = M_PI / kTaps * (c3 * px3 - s3) / (px3 * px3);
+  *k = f * g;
+  *dk = df * g + f * dg;
+}
+
+// Samples the (2r+1)^2 patch centred on (u, v) with u real, mean removed, and its derivative
+// along u; false when it leaves the image.
+bool SamplePatch(const cv::Mat& image, double u, int v, int r, std::vector<double>* values,
+                 std::vector<double>* gradients) {
+  const double floor_u = std::floor(u);
+  const int x0 = static_cast<int>(floor_u);
+  const double a = u - floor_u;
+  if (v - r < 0 || v + r >= image.rows || x0 - r + 1 - kTaps < 0 || x0 + r + kTaps >= image.cols) {
+    return false;
+  }
+  // The same fractional position for every pixel of the patch: one set of weights. They are
+  // normalised (a Lanczos kernel's samples do not sum to exactly 1), and the derivative weights
+  // are those of the normalised ratio.
+  double k[2 * kTaps], dk[2 * kTaps], sum_k = 0.0, sum_dk = 0.0;
+  for (int i = 0; i < 2 * kTaps; ++i) {
+    Lanczos(a - (i + 1 - kTaps), &k[i], &dk[i]);
+    sum_k += k[i];
+    sum_dk += dk[i];
+  }
+  for (int i = 0; i < 2 * kTaps; ++i) {
+    dk[i] = (dk[i] * sum_k - k[i] * sum_dk) / (sum_k * sum_k);
+    k[i] /= sum_k;
+  }
+  values->clear();
+  gradients->clear();
+  double mean_v = 0.0, mean_g = 0.0;
+  for (int dy = -r; dy <= r; ++dy) {
+    const uchar* p = image.ptr<uchar>(v + dy);
+    for (int dx = -r; dx <= r; ++dx) {
+      const uchar* q = p + x0 + dx + 1 - kTaps;
+      double value = 0.0, gradient = 0.0;
+      for (int i = 0; i < 2 * kTaps; ++i) {
+        value += k[i] * q[i];
+        gradient += dk[i] * q[i];
+      }
+      values->push_back(value);
+      gradients->push_back(gradient);
+      mean_v += value;
+      mean_g += gradient;
+    }
+  }
+  const double n = static_cast<double>(values->size());
+  mean_v /= n;
+  mean_g /= n;
+  for (double& x : *values) x -= mean_v;  // robust to a gain offset between the cameras
+  for (double& g : *gradients) g -= mean_g;
+  return true;
+}
+
+}  // namespace
+
+bool AlignAlongRow(const cv::Mat& left, const cv::Mat& right, int u_left, int v,
+                   const RowAlignmentOptions& options, float* u_right) {
+  CV_Assert(left.type() == CV_8UC1 && right.type() == CV_8UC1);
+  const double start = *u_right;
+  if (!std::isfinite(start)) return false;
+  const double base = std::round(start);
+  // The right patch centre is base + s; the left pixel u_left is matched with right column
+  // base + s, compared at u_left - s/2 against base + s/2.
+  double s = start - base;
+  const int r = options.patch_radius;
+  std::vector<double> lv, lg, rv, rg;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    if (!SamplePatch(left, u_left - 0.5 * s, v, r, &lv, &lg) ||
+        !SamplePatch(right, base + 0.5 * s, v, r, &rv, &rg)) {
+      return false;
+    }
+    // e_i = L_i(-s/2) - R_i(s/2); de_i/ds = -(gL_i + gR_i) / 2.
+    double jte = 0.0, jtj = 0.0;
+    for (size_t i = 0; i < lv.size(); ++i) {
+      const double e = lv[i] - rv[i];
+      const double j = -0.5 * (lg[i] + rg[i]);
+      jte += j * e;
+      jtj += j * j;
+    }
+    if (!(jtj > kMinGradientEnergy * static_cast<double>(lv.size()))) return false;
+    const double step = -jte / jtj;
+    s += step;
+    if (!(std::abs(base + s - start) <= options.max_shift_px)) return false;
+    if (std::abs(step) < kStepTolerancePx) break;
+  }
+  *u_right = static_cast<float>(base + s);
+  return true;
+}
+
+}  // namespace stereovo
