@@ -79,8 +79,11 @@ class BundleRun {
   std::vector<double> point_params_;
   std::vector<int> host_;  // per landmark: its host keyframe, -1 for a world point
   // problem_->disparity_offset.value, refined when estimated, and two pads (see
-  // StereoReprojectionOffsetError)
-  double offset_param_[3] = {0.0, 0.0, 0.0};
+  // StereoReprojectionOffsetError): the last 3 entries of pose_params_. Ceres orders the blocks
+  // of an elimination group by address; inside one vector that order is the same in every run,
+  // whereas a member of this (stack) object against the heap varied with the thread a solve ran
+  // on, and with it the summation order (1e-11 m differences between runs).
+  double* offset_param_ = nullptr;
   std::vector<char> pose_ok_, point_ok_;
   std::vector<char> new_outlier_;  // per observation
   std::vector<ActiveObservation> active_;
@@ -111,11 +114,11 @@ class OffsetPrior final : public ceres::SizedCostFunction<3, 3> {
 };
 
 void BundleRun::LoadParameters() {
+  const auto& kfs = problem_->keyframes;
+  pose_params_.assign(kPoseSize * kfs.size() + 3, 0.0);
+  offset_param_ = &pose_params_[kPoseSize * kfs.size()];
   offset_param_[0] =
       std::isfinite(problem_->disparity_offset.value) ? problem_->disparity_offset.value : 0.0;
-  offset_param_[1] = offset_param_[2] = 0.0;
-  const auto& kfs = problem_->keyframes;
-  pose_params_.assign(kPoseSize * kfs.size(), 0.0);
   pose_ok_.assign(kfs.size(), 0);
   for (size_t i = 0; i < kfs.size(); ++i) {
     const Pose& T = kfs[i].T_c_w;
