@@ -47,12 +47,13 @@ stereo:
   max_descriptor_distance_l2: 250.0   # sparse, SIFT (L2)
   # best / second best along the row
   ratio: 0.9
-  # sparse: SAD patch search with parabola fit along the row
+  # sparse: SAD patch search with a parabola fit along the row, then subpixel_method
   subpixel: true
-  # parabola | align: from the parabola, continuous alignment along the row (Lanczos-3
-  # interpolation), which does not lock disparities towards whole pixels (docs/measurements.md,
-  # "Sub-pixel stereo by row alignment")
-  subpixel_method: parabola
+  # align: from the parabola's column, Gauss-Newton alignment of the patches along the row
+  # (Lanczos-3 interpolation), which does not lock disparities towards whole pixels as the
+  # parabola does | parabola: stop at the parabola (docs/measurements.md, "Sub-pixel stereo by
+  # row alignment")
+  subpixel_method: align
   # SAD patch half size (px)
   patch_radius: 3
   # depth limit (in baselines) of points trusted for translation

@@ -9,11 +9,11 @@ namespace {
 constexpr double kMinGradientEnergy = 1.0;  // per pixel, (grey levels / px)^2
 constexpr double kStepTolerancePx = 1e-3;
 
-// Row `p` at column x0 + a (0 <= a < 1) and its derivative, by Lanczos-3 interpolation (taps
-// x0 - 2 .. x0 + 3, which the caller keeps inside the row). Any interpolator low-passes a patch
-// by an amount that depends on the fractional shift, which pulls the alignment towards the
-// shifts it smooths most; linear and cubic interpolation left +-0.05 px of that on waves of 3 to
-// 12 px, Lanczos-3's flatter response far less (tests/frontend/row_alignment_test.cc).
+// Any interpolator low-passes a patch by an amount that depends on the fractional shift, which
+// biases an alignment towards the shifts it smooths most (with both patches interpolated at
+// +-s/2, linear and cubic interpolation left +-0.05 px towards half pixels on waves of 3 to 12 px;
+// Lanczos-3 0.01 px, and 0.003 px with the left patch at its pixel as here;
+// tests/frontend/row_alignment_test.cc).
 constexpr int kTaps = 3;  // Lanczos-3: 2 * kTaps samples
 
 // sinc(x) sinc(x / 3) and its derivative.
@@ -32,8 +32,8 @@ void Lanczos(double x, double* k, double* dk) {
   *dk = df * g + f * dg;
 }
 
-// Samples the (2r+1)^2 patch centred on (u, v) with u real, mean removed, and its derivative
-// along u; false when it leaves the image.
+// Samples the (2r+1)^2 patch centred on (u, v) with u real, mean removed, and (unless
+// `gradients` is null) its derivative along u, mean removed; false when it leaves the image.
 bool SamplePatch(const cv::Mat& image, double u, int v, int r, std::vector<double>* values,
                  std::vector<double>* gradients) {
   const double floor_u = std::floor(u);
@@ -56,28 +56,28 @@ bool SamplePatch(const cv::Mat& image, double u, int v, int r, std::vector<doubl
     k[i] /= sum_k;
   }
   values->clear();
-  gradients->clear();
+  if (gradients) gradients->clear();
   double mean_v = 0.0, mean_g = 0.0;
   for (int dy = -r; dy <= r; ++dy) {
     const uchar* p = image.ptr<uchar>(v + dy);
     for (int dx = -r; dx <= r; ++dx) {
       const uchar* q = p + x0 + dx + 1 - kTaps;
-      double value = 0.0, gradient = 0.0;
-      for (int i = 0; i < 2 * kTaps; ++i) {
-        value += k[i] * q[i];
-        gradient += dk[i] * q[i];
-      }
+      double value = 0.0;
+      for (int i = 0; i < 2 * kTaps; ++i) value += k[i] * q[i];
       values->push_back(value);
-      gradients->push_back(gradient);
       mean_v += value;
+      if (!gradients) continue;
+      double gradient = 0.0;
+      for (int i = 0; i < 2 * kTaps; ++i) gradient += dk[i] * q[i];
+      gradients->push_back(gradient);
       mean_g += gradient;
     }
   }
   const double n = static_cast<double>(values->size());
-  mean_v /= n;
-  mean_g /= n;
-  for (double& x : *values) x -= mean_v;  // robust to a gain offset between the cameras
-  for (double& g : *gradients) g -= mean_g;
+  for (double& x : *values) x -= mean_v / n;  // robust to a gain offset between the cameras
+  if (gradients) {
+    for (double& g : *gradients) g -= mean_g / n;
+  }
   return true;
 }
 
@@ -89,26 +89,22 @@ bool AlignAlongRow(const cv::Mat& left, const cv::Mat& right, int u_left, int v,
   const double start = *u_right;
   if (!std::isfinite(start)) return false;
   const double base = std::round(start);
-  // The right patch centre is base + s; the left pixel u_left is matched with right column
-  // base + s, compared at u_left - s/2 against base + s/2.
+  // The left pixel u_left is matched with right column base + s.
   double s = start - base;
   const int r = options.patch_radius;
-  std::vector<double> lv, lg, rv, rg;
+  std::vector<double> lv, lg, rv;
+  // Inverse compositional: the left patch and its gradient stay at the integer pixel, so the
+  // Gauss-Newton normal equation is the same every iteration; only the right patch is
+  // resampled. e_i = R_i(s) - L_i, step = -sum(gL_i e_i) / sum(gL_i^2).
+  if (!SamplePatch(left, u_left, v, r, &lv, &lg)) return false;
+  double jtj = 0.0;
+  for (double g : lg) jtj += g * g;
+  if (!(jtj > kMinGradientEnergy * static_cast<double>(lv.size()))) return false;
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (!SamplePatch(left, u_left - 0.5 * s, v, r, &lv, &lg) ||
-        !SamplePatch(right, base + 0.5 * s, v, r, &rv, &rg)) {
-      return false;
-    }
-    // e_i = L_i(-s/2) - R_i(s/2); de_i/ds = -(gL_i + gR_i) / 2.
-    double jte = 0.0, jtj = 0.0;
-    for (size_t i = 0; i < lv.size(); ++i) {
-      const double e = lv[i] - rv[i];
-      const double j = -0.5 * (lg[i] + rg[i]);
-      jte += j * e;
-      jtj += j * j;
-    }
-    if (!(jtj > kMinGradientEnergy * static_cast<double>(lv.size()))) return false;
-    const double step = -jte / jtj;
+    if (!SamplePatch(right, base + s, v, r, &rv, nullptr)) return false;
+    double gte = 0.0;
+    for (size_t i = 0; i < lv.size(); ++i) gte += lg[i] * (rv[i] - lv[i]);
+    const double step = -gte / jtj;
     s += step;
     if (!(std::abs(base + s - start) <= options.max_shift_px)) return false;
     if (std::abs(step) < kStepTolerancePx) break;

@@ -4,13 +4,15 @@
 
 namespace stereovo {
 
-// Sub-pixel stereo refinement by continuous alignment along the rectified row: Gauss-Newton on
-// the sum of squared differences of the mean-removed (2r+1)^2 patches, both images interpolated
-// linearly at +-s/2 so that the interpolation smooths both patches alike at every shift.
+// Sub-pixel stereo refinement by continuous alignment along the rectified row: Gauss-Newton
+// (inverse compositional) on the sum of squared differences of the mean-removed (2r+1)^2
+// patches, the left one at its pixel and the right one interpolated at the current shift with
+// Lanczos-3, whose flat response leaves almost no pull towards any fractional shift.
 //
 // A parabola through three SAD costs locks sub-pixel disparities towards whole pixels
-// ("pixel locking"): on the anti-aliased synthetic highway, 1.3 px of cx offset measured as
-// -1.2 px at most matches (docs/measurements.md, "Sub-pixel stereo by row alignment").
+// ("pixel locking"): up to 0.10 px on an exactly shifted band-limited texture, where this
+// leaves 0.003 px; on the anti-aliased synthetic highway the median match reads a 1.3 px cx
+// offset as 1.25 px, this as 1.31 (docs/measurements.md, "Sub-pixel stereo by row alignment").
 struct RowAlignmentOptions {
   int patch_radius = 3;
   int max_iterations = 10;

@@ -21,8 +21,10 @@ constexpr std::array<EnumName<StereoMethod>, 3> EnumNames(StereoMethod) {
 }
 
 // sparse: how a match's right column is refined below a pixel. parabola: through three SAD costs
-// of the integer search; align: from there, continuous alignment along the row
-// (frontend/row_alignment.h), which does not lock disparities towards whole pixels.
+// of the integer search; align (default): from there, continuous alignment along the row
+// (frontend/row_alignment.h), which does not lock disparities towards whole pixels: better on
+// every band-limited input measured (anti-aliased renders, the 06 clip), worse on one-ray renders
+// whose edges move in whole pixels (docs/measurements.md, "Sub-pixel stereo by row alignment").
 enum class SubpixelMethod { kParabola, kAlign };
 constexpr std::array<EnumName<SubpixelMethod>, 2> EnumNames(SubpixelMethod) {
   return {{{SubpixelMethod::kParabola, "parabola"}, {SubpixelMethod::kAlign, "align"}}};
@@ -36,8 +38,8 @@ struct StereoOptions {
   int max_descriptor_distance = 60;  // binary (Hamming); SIFT uses max_descriptor_distance_l2
   double max_descriptor_distance_l2 = 250.0;
   double ratio = 0.9;    // best / second-best along the row (rejects repeated texture)
-  bool subpixel = true;  // sparse: SAD patch search + parabola fit along the row
-  SubpixelMethod subpixel_method = SubpixelMethod::kParabola;
+  bool subpixel = true;  // sparse: SAD patch search + parabola fit, then subpixel_method
+  SubpixelMethod subpixel_method = SubpixelMethod::kAlign;
   int patch_radius = 3;
   // Depth limit for points trusted for translation, in baselines (ORB-SLAM2 uses 35-40).
   double max_depth_baselines = 40.0;

@@ -96,7 +96,7 @@ TEST(OdometryConfig, EveryKeyIsRead) {
                                                     {"features.type", "orb"},
                                                     {"stereo.method", "bm"},
                                                     {"association.consistency", "clique"},
-                                                    {"stereo.subpixel_method", "align"},
+                                                    {"stereo.subpixel_method", "parabola"},
                                                     {"motion.estimator", "alignment"},
                                                     {"backend.loss", "cauchy"},
                                                     {"backend.batch.loss", "none"}};

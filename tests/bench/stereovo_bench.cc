@@ -287,10 +287,10 @@ BENCHMARK(BM_ExtractPair)
     ->Unit(benchmark::kMillisecond);
 
 // Stereo matching of frame 0 given its extracted (default fast_orb) features: sparse row search
-// with subpixel refinement (parabola, or `align`: stereo.subpixel_method align), or a dense
+// with sub-pixel refinement (stereo.subpixel_method: align, the default, or parabola), or a dense
 // StereoBM / StereoSGBM disparity sampled at the keypoints.
 void BM_Stereo(benchmark::State& state, StereoMethod method,
-               SubpixelMethod subpixel = SubpixelMethod::kParabola) {
+               SubpixelMethod subpixel = SubpixelMethod::kAlign) {
   const Clip* clip = ClipOrSkip(state);
   if (!clip) return;
   const FeatureExtractor extractor(clip->options.features);
@@ -309,7 +309,7 @@ void BM_Stereo(benchmark::State& state, StereoMethod method,
   state.counters["with_depth"] = with_depth;
 }
 BENCHMARK_CAPTURE(BM_Stereo, sparse, StereoMethod::kSparse)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Stereo, sparse_align, StereoMethod::kSparse, SubpixelMethod::kAlign)
+BENCHMARK_CAPTURE(BM_Stereo, sparse_parabola, StereoMethod::kSparse, SubpixelMethod::kParabola)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Stereo, bm, StereoMethod::kBm)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Stereo, sgbm, StereoMethod::kSgbm)->Unit(benchmark::kMillisecond);

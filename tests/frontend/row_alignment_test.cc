@@ -142,7 +142,7 @@ TEST(AlignAlongRow, DoesNotLockDisparitiesToWholePixels) {
     worst_parabola = std::max(worst_parabola, std::abs(parabola));
     worst_align = std::max(worst_align, std::abs(align));
   }
-  EXPECT_LT(worst_align, 0.02);
+  EXPECT_LT(worst_align, 0.01);
   EXPECT_LT(worst_align, 0.5 * worst_parabola);
 }
 
