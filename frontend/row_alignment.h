@@ -12,7 +12,8 @@ namespace stereovo {
 // A parabola through three SAD costs locks sub-pixel disparities towards whole pixels
 // ("pixel locking"): up to 0.10 px on an exactly shifted band-limited texture, where this
 // leaves 0.003 px; on the anti-aliased synthetic highway the median match reads a 1.3 px cx
-// offset as 1.25 px, this as 1.31 (docs/measurements.md, "Sub-pixel stereo by row alignment").
+// offset as 1.24-1.31 px per frame, this as 1.30 (docs/measurements.md, "Sub-pixel stereo by
+// row alignment").
 struct RowAlignmentOptions {
   int patch_radius = 3;
   int max_iterations = 10;
