@@ -28,6 +28,9 @@ struct BatchRefinerOptions {
   int num_threads = 1;
   double min_landmark_depth = 0.1;
   double max_landmark_depth = 200.0;
+  // As in the window (backend/disparity_residual.h).
+  StereoResidual stereo_residual = StereoResidual::kDisparity;
+  double disparity_sigma_ratio = 1.0;
   // The run is refined in blocks of block_keyframes free keyframes as they leave the window, so
   // that memory does not grow with the drive (backend/block_refinement.h): each block also holds
   // the block_overlap keyframes before it, fixed, and leaves its last block_overlap keyframes to

@@ -58,6 +58,11 @@ class BundleRun {
   // Builds and solves the Ceres problem over active_; false on a numerical failure.
   bool Solve(int max_iterations, BundleSummary* summary);
   // o.uvu with the current disparity offset applied to a stereo u_right.
+  // A stereo observation's cost function `f` (3 residuals: u_l, v, u_r) in the configured form.
+  ceres::CostFunction* Stereo(ceres::CostFunction* f) const {
+    if (s_.stereo_residual == StereoResidual::kRightColumn) return f;
+    return new DisparityResidualError(f, 1.0 / s_.disparity_sigma_ratio);
+  }
   Eigen::Vector3d CorrectedMeasurement(const StereoObservation& o) const {
     Eigen::Vector3d uvu = o.uvu;
     if (o.IsStereo()) uvu.z() += offset_param_[0];
@@ -271,23 +276,26 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     double* p = Point(a.lm);
     const int h = host_[a.lm];
     if (h == a.kf) {
-      cp.AddResidualBlock(new HostStereoObservationError(o.uvu, o.sigma_px), loss_.get(), p);
+      cp.AddResidualBlock(Stereo(new HostStereoObservationError(o.uvu, o.sigma_px)), loss_.get(),
+                          p);
       continue;
     }
     if (h >= 0) {
-      cp.AddResidualBlock(NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo()),
-                          loss_.get(), Quaternion(h), Translation(h), q, t, p, offset_param_);
+      ceres::CostFunction* hosted =
+          NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo());
+      cp.AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
+                          Translation(h), q, t, p, offset_param_);
       offset_in_problem = true;
       continue;
     }
     if (o.IsStereo()) {
       if (offset.used()) {
-        cp.AddResidualBlock(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px),
+        cp.AddResidualBlock(Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px)),
                             loss_.get(), q, t, p, offset_param_);
         offset_in_problem = true;
       } else {
-        cp.AddResidualBlock(new StereoReprojectionError(camera_, o.uvu, o.sigma_px), loss_.get(), q,
-                            t, p);
+        cp.AddResidualBlock(Stereo(new StereoReprojectionError(camera_, o.uvu, o.sigma_px)),
+                            loss_.get(), q, t, p);
       }
       TriangulatedPoint tp;
       if (s_.use_alignment_residual &&
@@ -408,7 +416,10 @@ int BundleRun::Cull() {
     }
     Eigen::Vector3d predicted;
     if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
-      const Eigen::Vector3d r = (CorrectedMeasurement(o) - predicted) / o.sigma_px;
+      Eigen::Vector3d r = (CorrectedMeasurement(o) - predicted) / o.sigma_px;
+      if (s_.stereo_residual == StereoResidual::kDisparity) {
+        ToDisparityResidual(1.0 / s_.disparity_sigma_ratio, r.data());
+      }
       inlier = o.IsStereo() ? r.squaredNorm() <= s_.chi2_stereo
                             : r.head<2>().squaredNorm() <= s_.chi2_mono;
     } else {

@@ -3,6 +3,7 @@
 #include <array>
 #include <string>
 
+#include "backend/disparity_residual.h"
 #include "backend/robust_loss.h"
 #include "backend/window_problem.h"
 #include "core/geometry/camera.h"
@@ -44,6 +45,10 @@ struct BundleSettings {
   // and measured disparity (backend/host_disparity_landmark.h) instead of a world point. Not
   // with the alignment residual, whose measurement is a camera-frame point.
   bool host_disparity_landmarks = false;
+  // The third residual of a stereo observation (backend/disparity_residual.h), and with
+  // kDisparity the disparity's sigma over the keypoint's.
+  StereoResidual stereo_residual = StereoResidual::kDisparity;
+  double disparity_sigma_ratio = 1.0;
   // kAuto: DENSE_SCHUR for up to dense_schur_max_poses free keyframes (a small reduced camera
   // system, where the sparse factorisation's set-up dominates), else SPARSE_SCHUR (SuiteSparse,
   // else Eigen sparse). 20 lies between a window, where dense is faster, and a 30-keyframe batch,

@@ -34,6 +34,7 @@ void ValidateBundleOptions(const Options& o, const std::string& prefix) {
     ThrowConfigError(prefix + "refine_iterations_after_culling", "must be >= 0");
   }
   if (o.num_threads < 1) ThrowConfigError(prefix + "num_threads", "must be at least 1");
+  RequirePositiveOption(prefix + "disparity_sigma_ratio", o.disparity_sigma_ratio);
   RequirePositiveOption(prefix + "min_landmark_depth", o.min_landmark_depth);
   RequirePositiveOption(prefix + "max_landmark_depth", o.max_landmark_depth);
   if (o.max_landmark_depth <= o.min_landmark_depth) {
@@ -57,6 +58,8 @@ BundleSettings ToBundleSettings(const Options& o) {
   s.num_threads = o.num_threads;
   s.min_landmark_depth = o.min_landmark_depth;
   s.max_landmark_depth = o.max_landmark_depth;
+  s.stereo_residual = o.stereo_residual;
+  s.disparity_sigma_ratio = o.disparity_sigma_ratio;
   return s;
 }
 

@@ -27,6 +27,8 @@ void BindBundleKeys(const std::string& prefix, Options* o, Key& key) {
   key(prefix + "num_threads", &o->num_threads);
   key(prefix + "min_landmark_depth", &o->min_landmark_depth);
   key(prefix + "max_landmark_depth", &o->max_landmark_depth);
+  key(prefix + "stereo_residual", &o->stereo_residual);
+  key(prefix + "disparity_sigma_ratio", &o->disparity_sigma_ratio);
 }
 
 // The key table: key(name, &field) for every configuration key, in reading order. Each backend

@@ -42,6 +42,10 @@ struct WindowOptimizerOptions {
   // Landmarks as (pixel, disparity) in their host keyframe instead of world points
   // (backend/host_disparity_landmark.h), so that the disparity offset moves their depths with it.
   bool host_disparity_landmarks = false;
+  // The third residual of a stereo observation: the disparity with sigma_d = disparity_sigma_ratio
+  // x the keypoint's sigma, or the right image's column (backend/disparity_residual.h).
+  StereoResidual stereo_residual = StereoResidual::kDisparity;
+  double disparity_sigma_ratio = 1.0;
 
   // Throws InputError naming the config key of the first bad value.
   void Validate() const;

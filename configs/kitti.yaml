@@ -140,6 +140,10 @@ backend:
   estimate_disparity_offset: true
   disparity_offset_prior_sigma_px: 2.0
   disparity_offset_min_travel_baselines: 4.0
+  # the third residual of a stereo observation: disparity (its own sigma, this ratio x the left
+  # keypoint's) | right_column (the right image's column, as if measured independently)
+  stereo_residual: disparity
+  disparity_sigma_ratio: 1.0
   # huber | cauchy | none
   loss: huber
   # in sigma units (sqrt of the 95% chi-square, 3 dof)
@@ -171,6 +175,8 @@ backend:
     num_threads: 1
     min_landmark_depth: 0.1
     max_landmark_depth: 200.0
+    stereo_residual: disparity
+    disparity_sigma_ratio: 1.0
     # refined in blocks of this many keyframes as they leave the window, so memory does not
     # grow with the drive; 0: one problem over the whole run at its end
     block_keyframes: 150

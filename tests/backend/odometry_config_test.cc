@@ -92,14 +92,17 @@ TEST(OdometryConfig, EveryKeyIsDocumentedInKittiYaml) {
 TEST(OdometryConfig, EveryKeyIsRead) {
   // Each key set to a value other than its default changes exactly that key's value.
   const std::map<std::string, std::string> defaults = ValuesOf(OdometryOptions());
-  const std::map<std::string, std::string> other = {{"odometry.mode", "pnp"},
-                                                    {"features.type", "orb"},
-                                                    {"stereo.method", "bm"},
-                                                    {"association.consistency", "clique"},
-                                                    {"stereo.subpixel_method", "parabola"},
-                                                    {"motion.estimator", "alignment"},
-                                                    {"backend.loss", "cauchy"},
-                                                    {"backend.batch.loss", "none"}};
+  const std::map<std::string, std::string> other = {
+      {"odometry.mode", "pnp"},
+      {"features.type", "orb"},
+      {"stereo.method", "bm"},
+      {"association.consistency", "clique"},
+      {"stereo.subpixel_method", "parabola"},
+      {"motion.estimator", "alignment"},
+      {"backend.loss", "cauchy"},
+      {"backend.batch.loss", "none"},
+      {"backend.stereo_residual", "right_column"},
+      {"backend.batch.stereo_residual", "right_column"}};
   test::TempDir dir;
   for (const auto& [key, value] : defaults) {
     std::string changed = other.count(key) ? other.at(key) : "";
@@ -135,7 +138,9 @@ TEST(OdometryConfig, ChoicesAcceptTheirWordsAndListThemOtherwise) {
       {"association.consistency", {"ransac", "clique", "both"}},
       {"motion.estimator", {"pnp", "alignment"}},
       {"backend.loss", {"huber", "cauchy", "none"}},
-      {"backend.batch.loss", {"huber", "cauchy", "none"}}};
+      {"backend.batch.loss", {"huber", "cauchy", "none"}},
+      {"backend.stereo_residual", {"disparity", "right_column"}},
+      {"backend.batch.stereo_residual", {"disparity", "right_column"}}};
   test::TempDir dir;
   for (const auto& [key, words] : choices) {
     std::string list;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -262,6 +264,56 @@ TEST(SlidingWindowOptimizer, EstimatesADisparityOffset) {
   ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &known).usable);
   EXPECT_EQ(known.disparity_offset.value, -1.3);
   EXPECT_LT(worst_error(known), 0.5 * worst_error(ignored));
+}
+
+// A far-field window (10-150 m) whose observations carry the errors the sparse matcher makes: a
+// keypoint error shared by both columns (uniform over the octave's pixel, as FAST corners on a
+// pyramid level's grid) and a smaller disparity error (0.05 px), with disparities 1.3 px too
+// small. On six noise draws the disparity residual places the landmarks closer to the truth
+// every time (median error 0.33-0.39 m against 0.39-0.46 m) and the poses closer in sum; both
+// forms estimate the offset here (within 0.013 px), so the replays' shrink of the right-column
+// estimate (docs/measurements.md) is not this window's.
+TEST(SlidingWindowOptimizer, DisparityResidualFitsKeypointNoiseSharedByBothColumns) {
+  test::SceneSpec spec;
+  spec.outlier_fraction = 0.0;
+  spec.noise_px = 0.0;
+  spec.min_depth_m = 10.0;
+  spec.max_depth_m = 150.0;
+  spec.step_m = 2.0;
+  const test::Scene scene = test::MakeScene(spec);
+  double column_position_sum = 0.0, disparity_position_sum = 0.0;
+  for (uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> pixel(-0.5, 0.5);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    WindowProblem measured = scene.initial;
+    for (StereoObservation& o : measured.observations) {
+      const double keypoint = o.sigma_px * pixel(rng);
+      o.uvu.x() += keypoint;
+      o.uvu.y() += o.sigma_px * pixel(rng);
+      if (o.IsStereo()) o.uvu.z() += keypoint + 0.05 * gauss(rng) + 1.3;
+    }
+    const auto solve = [&](StereoResidual form) {
+      WindowProblem problem = measured;
+      problem.disparity_offset.estimate = true;
+      WindowOptimizerOptions options = DeterministicOptions();
+      options.max_iterations = 50;
+      options.stereo_residual = form;
+      EXPECT_TRUE(Optimize(scene.camera, options, &problem).usable);
+      const WindowErrors e = Measure(scene, problem);
+      std::printf("seed %u, %s: offset %.4f px, position %.4f m, landmarks %.3f m\n", seed,
+                  ToName(form), problem.disparity_offset.value, e.max_position_m,
+                  e.median_landmark_error_m);
+      EXPECT_NEAR(problem.disparity_offset.value, -1.3, 0.03);
+      return e;
+    };
+    const WindowErrors column = solve(StereoResidual::kRightColumn);
+    const WindowErrors disparity = solve(StereoResidual::kDisparity);
+    EXPECT_LT(disparity.median_landmark_error_m, column.median_landmark_error_m) << seed;
+    column_position_sum += column.max_position_m;
+    disparity_position_sum += disparity.max_position_m;
+  }
+  EXPECT_LT(disparity_position_sum, column_position_sum);
 }
 
 TEST(SlidingWindowOptimizer, RecoversPosesWithHostDisparityLandmarks) {
