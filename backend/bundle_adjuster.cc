@@ -57,12 +57,12 @@ class BundleRun {
   bool WorldPoint(int lm, Eigen::Vector3d* p_w) const;
   // Builds and solves the Ceres problem over active_; false on a numerical failure.
   bool Solve(int max_iterations, BundleSummary* summary);
-  // o.uvu with the current disparity offset applied to a stereo u_right.
   // A stereo observation's cost function `f` (3 residuals: u_l, v, u_r) in the configured form.
   ceres::CostFunction* Stereo(ceres::CostFunction* f) const {
     if (s_.stereo_residual == StereoResidual::kRightColumn) return f;
     return new DisparityResidualError(f, 1.0 / s_.disparity_sigma_ratio);
   }
+  // o.uvu with the current disparity offset applied to a stereo u_right.
   Eigen::Vector3d CorrectedMeasurement(const StereoObservation& o) const {
     Eigen::Vector3d uvu = o.uvu;
     if (o.IsStereo()) uvu.z() += offset_param_[0];
