@@ -38,7 +38,10 @@ class BundleRun {
         intrinsics_(StereoIntrinsics::From(camera)),
         s_(settings),
         problem_(problem),
-        loss_(MakeLossFunction(settings.loss, settings.loss_scale)) {}
+        loss_(MakeLossFunction(settings.loss, settings.loss_scale)),
+        disparity_scale_(settings.stereo_residual == StereoResidual::kDisparity
+                             ? 1.0 / settings.disparity_sigma_ratio
+                             : 0.0) {}
 
   BundleSummary Run();
 
@@ -59,8 +62,7 @@ class BundleRun {
   bool Solve(int max_iterations, BundleSummary* summary);
   // A stereo observation's cost function `f` (3 residuals: u_l, v, u_r) in the configured form.
   ceres::CostFunction* Stereo(ceres::CostFunction* f) const {
-    if (s_.stereo_residual == StereoResidual::kRightColumn) return f;
-    return new DisparityResidualError(f, 1.0 / s_.disparity_sigma_ratio);
+    return disparity_scale_ > 0.0 ? new DisparityResidualError(f, disparity_scale_) : f;
   }
   // o.uvu with the current disparity offset applied to a stereo u_right.
   Eigen::Vector3d CorrectedMeasurement(const StereoObservation& o) const {
@@ -78,6 +80,8 @@ class BundleRun {
   const BundleSettings& s_;
   WindowProblem* problem_;
   std::unique_ptr<ceres::LossFunction> loss_;
+  // sigma / sigma_d of the disparity form's third residual; 0 for the right column's.
+  const double disparity_scale_;
   ceres::EigenQuaternionManifold quaternion_manifold_;
 
   std::vector<double> pose_params_;
@@ -417,11 +421,12 @@ int BundleRun::Cull() {
     Eigen::Vector3d predicted;
     if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
       Eigen::Vector3d r = (CorrectedMeasurement(o) - predicted) / o.sigma_px;
-      if (s_.stereo_residual == StereoResidual::kDisparity) {
-        ToDisparityResidual(1.0 / s_.disparity_sigma_ratio, r.data());
+      if (o.IsStereo()) {
+        if (disparity_scale_ > 0.0) ToDisparityResidual(disparity_scale_, r.data());
+        inlier = r.squaredNorm() <= s_.chi2_stereo;
+      } else {
+        inlier = r.head<2>().squaredNorm() <= s_.chi2_mono;
       }
-      inlier = o.IsStereo() ? r.squaredNorm() <= s_.chi2_stereo
-                            : r.head<2>().squaredNorm() <= s_.chi2_mono;
     } else {
       inlier = false;
     }
