@@ -45,6 +45,7 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("features.max_features", &f.max_features);
   key("features.scale_factor", &f.scale_factor);
   key("features.levels", &f.levels);
+  key("features.pyramid", &f.pyramid);
   key("features.fast_threshold", &f.fast_threshold);
   key("features.min_fast_threshold", &f.min_fast_threshold);
   key("features.grid_cols", &f.grid_cols);

@@ -10,6 +10,8 @@
 # street 0.159 % (default 0.191), the 06 clip ATE 0.027 m (default 0.040). Not the default: on
 # 51-frame highway clips 1.3 px off it converges on the offset later than the default
 # (anti-aliased highway ATE 1.16 m against 0.16), and on one 100-frame street it is worse.
+# These figures are with features.pyramid: direct (before the cascaded pyramid); with the
+# cascade: the 600-frame highway 0.384 % exact (default 0.441), 1.3 px off 0.894 (default 0.700).
 keyframes:
   max_frames_between: 2
   every_frame_above_offset_px: 0.3

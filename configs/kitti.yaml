@@ -23,6 +23,8 @@ features:
   scale_factor: 1.2
   # pyramid levels
   levels: 8
+  # fast_orb: cascade: each level shrunk from the one before (anti-aliased) | direct: from the image
+  pyramid: cascade
   # FAST corner threshold
   fast_threshold: 20
   # fast_orb: retried in grid cells where the first pass finds nothing

@@ -116,9 +116,14 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
   for (int level = 0; level < levels; ++level) {
     if (level > 0) {
       scale *= options_.scale_factor;
-      cv::resize(image, level_img,
-                 cv::Size(cvRound(image.cols / scale), cvRound(image.rows / scale)), 0, 0,
+      // The size from the image's, so that both methods make the same sizes. Bilinear resizing
+      // maps pixel centres, (x + 0.5) * ratio - 0.5, and such maps compose: a cascaded level's
+      // pixel maps to the image by its size ratio to the image, as a direct one's.
+      const cv::Size size(cvRound(image.cols / scale), cvRound(image.rows / scale));
+      cv::Mat next;  // not in place: level_img may share the image's pixels
+      cv::resize(options_.pyramid == PyramidMethod::kCascade ? level_img : image, next, size, 0, 0,
                  cv::INTER_LINEAR);
+      level_img = next;
     }
     // The level's own ratios, not `scale`: its size is rounded (up to 0.25 % apart, 1.2 px at
     // the far edge of a KITTI image on level 6).

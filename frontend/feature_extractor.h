@@ -18,11 +18,24 @@ constexpr std::array<EnumName<FeatureType>, 3> EnumNames(FeatureType) {
            {FeatureType::kFastOrb, "fast_orb"}}};
 }
 
+// fast_orb: how the pyramid levels FAST runs on are made. cascade: each level shrunk from the one
+// before by scale_factor (bilinear), as OpenCV's ORB does, so the coarse levels are smoothed on
+// the way | direct: each level shrunk straight from the image (bilinear: 2 x 2 image pixels per
+// level pixel whatever the level's scale, so the coarse levels are aliased; before 2026-12-24).
+// On aliased levels keypoints follow the image's motion only in part: the exact synthetic
+// highway's first 51 frames shrink by 1.3-2.1 % direct, 0.1-1.0 % cascade, and on 18 replays
+// the error is 0.72 x (docs/measurements.md, "An anti-aliased pyramid").
+enum class PyramidMethod { kCascade, kDirect };
+constexpr std::array<EnumName<PyramidMethod>, 2> EnumNames(PyramidMethod) {
+  return {{{PyramidMethod::kCascade, "cascade"}, {PyramidMethod::kDirect, "direct"}}};
+}
+
 struct FeatureOptions {
   FeatureType type = FeatureType::kFastOrb;
   int max_features = 2000;   // per image, after bucketing
   double scale_factor = 1.2;  // image pyramid (orb, fast_orb)
   int levels = 8;
+  PyramidMethod pyramid = PyramidMethod::kCascade;  // fast_orb
   int fast_threshold = 20;  // orb, fast_orb
   int min_fast_threshold = 7;  // fast_orb: retried in cells where the first pass finds nothing
   int grid_cols = 16;  // bucketing grid: features are spread over the image

@@ -95,6 +95,7 @@ TEST(OdometryConfig, EveryKeyIsRead) {
   const std::map<std::string, std::string> other = {
       {"odometry.mode", "pnp"},
       {"features.type", "orb"},
+      {"features.pyramid", "direct"},
       {"stereo.method", "bm"},
       {"association.consistency", "clique"},
       {"stereo.subpixel_method", "parabola"},
@@ -133,6 +134,7 @@ TEST(OdometryConfig, ChoicesAcceptTheirWordsAndListThemOtherwise) {
   const std::map<std::string, std::vector<std::string>> choices = {
       {"odometry.mode", {"pnp", "ba"}},
       {"features.type", {"orb", "sift", "fast_orb"}},
+      {"features.pyramid", {"cascade", "direct"}},
       {"stereo.method", {"sparse", "bm", "sgbm"}},
       {"stereo.subpixel_method", {"parabola", "align"}},
       {"association.consistency", {"ransac", "clique", "both"}},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <string>
@@ -326,6 +327,39 @@ TEST(FeatureOptions, ValidateNamesTheKey) {
   o = FeatureOptions();
   o.max_features = 0;
   EXPECT_THROW(FeatureExtractor{o}, InputError);
+}
+
+// A fine texture that the image resolves but the coarse pyramid levels cannot: a grating of
+// period 2.4 px in both directions. The cascaded levels smooth it away (each 1.2 x step averages
+// neighbours); the direct levels sample it with a bilinear 2 x 2 footprint whatever their scale,
+// which aliases it into coarse moire patterns, on which FAST then finds corners that do not move
+// with the image (docs/measurements.md, "An anti-aliased pyramid").
+TEST(FeatureExtractor, CascadedPyramidDoesNotAliasFineTexture) {
+  cv::Mat image(376, 1241, CV_8U);
+  const double k = 2.0 * M_PI / 2.4;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      image.at<uint8_t>(y, x) =
+          cv::saturate_cast<uint8_t>(128.0 + 100.0 * std::cos(k * x) * std::cos(k * y));
+    }
+  }
+  auto coarse_keypoints = [&](PyramidMethod method) {
+    FeatureOptions options;
+    options.pyramid = method;
+    options.max_features = 100000;  // no bucketing: count what FAST finds
+    int coarse = 0;
+    for (const cv::KeyPoint& kp :
+         FeatureExtractor(options).Extract(image, CameraSide::kLeft).keypoints) {
+      coarse += kp.octave >= 4 ? 1 : 0;
+    }
+    return coarse;
+  };
+  const int cascade = coarse_keypoints(PyramidMethod::kCascade);
+  const int direct = coarse_keypoints(PyramidMethod::kDirect);
+  std::printf("keypoints on octaves 4-7 of a 2.4 px grating: cascade %d, direct %d\n", cascade,
+              direct);
+  EXPECT_GT(direct, 200);
+  EXPECT_LT(cascade * 10, direct);
 }
 
 }  // namespace
