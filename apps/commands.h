@@ -63,6 +63,7 @@ struct SynthArgs {
   std::optional<double> right_cy_offset;
   std::vector<double> right_rotation_deg;  // empty or x, y, z
   std::optional<double> baseline_error_m;
+  std::optional<double> right_time_offset_ms;
 };
 int SynthCommand(const SynthArgs& args);  // stereovo synth
 

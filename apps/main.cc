@@ -231,7 +231,10 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
       "disparities come out PX too small; --right-cy-offset and --right-rotation-deg offset the\n"
       "rows (and a rotation about y shifts disparities by about f*tan(angle)). --baseline-error-m\n"
       "scales every stereo depth and so the whole trajectory: a pure scale that no image can\n"
-      "reveal, only ground truth (or another sensor) can.\n"
+      "reveal, only ground truth (or another sensor) can. --right-time-offset-ms T (kitti and\n"
+      "euroc) takes each right image T ms after the left (before, for T < 0), from where the\n"
+      "rig is then along the path (interpolated between the frames), as two independently\n"
+      "exposed cameras do: turning at w rad/s it shifts the right image by about f*w*T px.\n"
       "\n"
 
       "--scene highway (kitti only): a highway through open country instead of the street, two\n"
@@ -262,6 +265,10 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
       ->allow_extra_args(false);
   AddNumber(c, "--baseline-error-m", &a->baseline_error_m,
             "render with baseline = stated + M (a pure scale of the trajectory)", "M");
+  AddNumber(c, "--right-time-offset-ms", &a->right_time_offset_ms,
+            "take the right (euroc: cam1) images T ms after the left, |T| <= 50 (times.txt, "
+            "ground truth and calib.txt stay the left's)",
+            "T");
   AddText(c, "--config", &a->config_path,
           "YAML with synth.* keys (image size, noise, exposure, blur, flight speed, ...)");
   return {c, [a] { return SynthCommand(*a); }};

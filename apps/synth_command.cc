@@ -1,4 +1,5 @@
 // stereovo synth: renders a synthetic stereo sequence with exact ground truth.
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -48,6 +49,7 @@ int SynthCommand(const SynthArgs& args) {
     r.rotation_z_deg = args.right_rotation_deg[2];
   }
   if (args.baseline_error_m) r.baseline_error_m = *args.baseline_error_m;
+  if (args.right_time_offset_ms) r.time_offset_ms = *args.right_time_offset_ms;
   if (args.scene) options.scene = defaults.scene;  // over the configuration's synth.scene
   options.Validate();
 
@@ -56,12 +58,20 @@ int SynthCommand(const SynthArgs& args) {
         if (done % 50 == 0 || done == total) std::fprintf(stderr, "\rrendered %d/%d", done, total);
         if (done == total) std::fputc('\n', stderr);
       });
-  if (!r.IsExact()) {
+  RightCameraError calibration = r;
+  calibration.time_offset_ms = 0.0;
+  if (!calibration.IsExact()) {
     std::printf(
         "right camera rendered off calib.txt: cx %+g px, cy %+g px, rotation (%g, %g, %g) deg, "
         "baseline %+g m\n",
         r.cx_offset_px, r.cy_offset_px, r.rotation_x_deg, r.rotation_y_deg, r.rotation_z_deg,
         r.baseline_error_m);
+  }
+  if (r.time_offset_ms != 0.0) {
+    std::printf(
+        "right images taken %g ms %s the left ones (the timestamps, ground truth and "
+        "calibration are the left camera's)\n",
+        std::abs(r.time_offset_ms), r.time_offset_ms > 0.0 ? "after" : "before");
   }
   std::printf("wrote %d frames to %s (ground truth %s) in %.1f s, %.2f frames/s\n", info.frames,
               info.sequence_dir.c_str(), info.poses_path.c_str(), info.render_seconds,

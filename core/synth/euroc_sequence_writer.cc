@@ -163,11 +163,17 @@ SyntheticSequenceInfo WriteSyntheticEurocSequence(const std::string& root,
   const auto start = std::chrono::steady_clock::now();
   const PixelRays rays0(rig.cam0), rays1(rig.cam1);
   const Pose T_cam0_cam1 = rig.T_cam0_cam1();
+  // cam1's images may be taken after cam0's (synth.right_time_offset_ms); both keep cam0's
+  // timestamps, so that nothing in the data states the offset.
+  const RightCameraError& cam1_timing = options.right_error;
   // Frame i's PNGs are encoded while frame i + 1 renders.
   BackgroundPngWriter writer(options.png_compression);
   for (int i = 0; i < info.frames; ++i) {
+    const Pose T_w_cam0_at_cam1_image =
+        cam1_timing.LeftPoseAtRightImage(poses, i, 1.0 / rig.rate_hz);
     StereoImages images = RenderRigPair(world, rays0, rays1, T_cam0_cam1, poses[i], i,
-                                        options.image, i > 0 ? &poses[i - 1] : nullptr);
+                                        options.image, i > 0 ? &poses[i - 1] : nullptr,
+                                        cam1_timing.time_offset_ms, &T_w_cam0_at_cam1_image);
     const std::string file = "/data/" + std::to_string(stamps[i]) + ".png";
     writer.Write({{cam_dirs[0] + file, std::move(images.left)},
                   {cam_dirs[1] + file, std::move(images.right)}});

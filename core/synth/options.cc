@@ -112,7 +112,8 @@ void SyntheticSequenceOptions::Validate() const {
                    {"synth.right_rotation_y_deg", r.rotation_y_deg, 0.0},
                    {"synth.right_rotation_z_deg", r.rotation_z_deg, 0.0},
                    {"synth.baseline_error_m", r.baseline_error_m, 0.0}},
-                  "calibration errors are rendered for --format kitti only");
+                  "calibration errors are rendered for --format kitti only (the euroc format "
+                  "takes synth.right_time_offset_ms)");
     if (image.antialias_samples != 1) {
       ThrowConfigError("synth.antialias_samples", "applies to --format kitti only");
     }

@@ -61,7 +61,8 @@ struct SyntheticSequenceOptions {
   // 4 to 9 give 226-228 KB on these noisy frames at 2 to 5 times the time of 1.
   int png_compression = 1;
   StereoCamera camera = DefaultCamera();  // kitti: the calibration written to calib.txt
-  RightCameraError right_error;           // kitti: how the rendered right camera differs from it
+  // How the rendered right camera differs from it (kitti); euroc: only its time offset (cam1's).
+  RightCameraError right_error;
   // The street (kitti, and euroc with a trajectory file); world.seed is the seed of everything,
   // and the highway takes its seed, camera height and grid cell size from here too.
   SyntheticWorldOptions world;

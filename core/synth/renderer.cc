@@ -116,11 +116,12 @@ void RenderRows(const SyntheticWorld& world, RowRays rays,
   }
 }
 
-// Renders the radiance image `out` through `rays` with `threads` threads.
+// Renders the radiance image `out` through `rays` with `threads` threads, the moving objects at
+// the time of frame `frame`.
 template <typename RowRays>
 void RenderImage(const SyntheticWorld& world, const RowRays& rays, const StereoCamera& bin_camera,
-                 const Pose& T_w_cam, int frame_index, int threads, cv::Mat* out) {
-  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame_index);
+                 const Pose& T_w_cam, double frame, int threads, cv::Mat* out) {
+  const std::vector<ScenePrimitive> dynamic = world.DynamicPrimitives(frame);
   const SceneViewBins bins(world.scene(), bin_camera, T_w_cam, dynamic.data(),
                            static_cast<int>(dynamic.size()), kTMin, kTMax);
   threads = std::max(1, threads);
@@ -166,19 +167,23 @@ cv::Mat FinishImage(const cv::Mat& radiance, double gain, double sigma, uint64_t
 }
 
 // The pair of frame `frame_index` of a rig at pose T (T_previous: the frame before, for motion
-// blur) from radiance(cam, T_rig), the noise-free radiance of camera `cam` (0: left, 1: right)
-// with the rig at T_rig: the blur's sub-frame renders, then exposure drift, gain mismatch and
-// noise.
+// blur; T_right: the rig's pose when the right image is taken, when not T) from radiance(cam,
+// T_rig), the noise-free radiance of camera `cam` (0: left, 1: right) with the rig at T_rig: the
+// blur's sub-frame renders, then exposure drift, gain mismatch and noise. The right camera's
+// sub-frame poses are the left's moved with it from T to T_right (the same motion, later).
 template <typename Radiance>
-StereoImages RenderPair(uint64_t world_seed, const Pose& T, const Pose* T_previous, int frame_index,
-                        const SyntheticImageOptions& options, const Radiance& radiance) {
+StereoImages RenderPair(uint64_t world_seed, const Pose& T, const Pose* T_previous,
+                        const Pose* T_right, int frame_index, const SyntheticImageOptions& options,
+                        const Radiance& radiance) {
   cv::Mat sum[2];
   const int samples = (options.motion_blur && T_previous) ? options.motion_blur_samples : 1;
   for (int k = 0; k < samples; ++k) {
     const Pose T_k =
         samples == 1 ? T : InterpolatePose(*T_previous, T, 1.0 - 0.5 * (k + 0.5) / samples);
     for (int cam = 0; cam < 2; ++cam) {
-      const cv::Mat r = radiance(cam, T_k);
+      Pose T_rig = T_k;
+      if (cam == 1 && T_right) T_rig = samples == 1 ? *T_right : *T_right * (T.inverse() * T_k);
+      const cv::Mat r = radiance(cam, T_rig);
       if (k == 0) {
         sum[cam] = r;
       } else {
@@ -258,21 +263,20 @@ void SyntheticImageOptions::Validate() const {
 }
 
 cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_cam,
-                       int frame_index, int threads) {
+                       double frame, int threads) {
   camera.Validate("synthetic camera");
   if (camera.width <= 0 || camera.height <= 0) {
     ThrowInputError("synthetic camera", 0, "the image size must be positive");
   }
   cv::Mat out(camera.height, camera.width, CV_32FC1);
-  RenderImage(world, PinholeRowRays(camera, T_w_cam), camera, T_w_cam, frame_index, threads, &out);
+  RenderImage(world, PinholeRowRays(camera, T_w_cam), camera, T_w_cam, frame, threads, &out);
   return out;
 }
 
 cv::Mat RenderRadiance(const SyntheticWorld& world, const PixelRays& rays, const Pose& T_w_cam,
-                       int frame_index, int threads) {
+                       double frame, int threads) {
   cv::Mat out(rays.camera().height, rays.camera().width, CV_32FC1);
-  RenderImage(world, TableRowRays(rays, T_w_cam), rays.bin_camera(), T_w_cam, frame_index, threads,
-              &out);
+  RenderImage(world, TableRowRays(rays, T_w_cam), rays.bin_camera(), T_w_cam, frame, threads, &out);
   return out;
 }
 
@@ -281,13 +285,13 @@ namespace {
 // The radiance through `camera` with n rays per pixel across the row: rendered n times as wide
 // (pixel u's samples at u + (k - (n - 1) / 2) / n), then each n columns averaged.
 cv::Mat RenderRadianceAcross(const SyntheticWorld& world, const StereoCamera& camera,
-                             const Pose& T_w_cam, int frame_index, int threads, int n) {
-  if (n == 1) return RenderRadiance(world, camera, T_w_cam, frame_index, threads);
+                             const Pose& T_w_cam, double frame, int threads, int n) {
+  if (n == 1) return RenderRadiance(world, camera, T_w_cam, frame, threads);
   StereoCamera wide = camera;
   wide.fx = n * camera.fx;
   wide.cx = n * camera.cx + 0.5 * (n - 1);
   wide.width = n * camera.width;
-  const cv::Mat hi = RenderRadiance(world, wide, T_w_cam, frame_index, threads);
+  const cv::Mat hi = RenderRadiance(world, wide, T_w_cam, frame, threads);
   cv::Mat out(camera.height, camera.width, CV_32FC1);
   const float scale = 1.0f / static_cast<float>(n);
   for (int v = 0; v < camera.height; ++v) {
@@ -302,36 +306,64 @@ cv::Mat RenderRadianceAcross(const SyntheticWorld& world, const StereoCamera& ca
   return out;
 }
 
+// The pose of the rig when the right image is taken `offset_ms` after the left (nullptr: when
+// the left one is, offset 0), and that time in frames for the moving objects.
+const Pose* RigAtRightImage(const SyntheticWorld& world, double offset_ms, int frame_index,
+                            const Pose* T_w_left_at_right_image, double* right_frame) {
+  *right_frame = frame_index;
+  if (offset_ms == 0.0) return nullptr;
+  if (!std::isfinite(offset_ms)) {
+    throw InputError("synth.right_time_offset_ms: must be finite, got " +
+                     std::to_string(offset_ms));
+  }
+  if (!T_w_left_at_right_image) {
+    throw InputError(
+        "synth.right_time_offset_ms: the renderer needs the left camera's pose at the right "
+        "image's time");
+  }
+  *right_frame = frame_index + 1e-3 * offset_ms / world.frame_interval();
+  return T_w_left_at_right_image;
+}
+
 }  // namespace
 
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
                               const SyntheticImageOptions& options, const Pose* T_w_c_previous,
-                              const RightCameraError& right_error) {
+                              const RightCameraError& right_error,
+                              const Pose* T_w_c_at_right_image) {
   options.Validate();
   right_error.Validate(camera);
   const StereoCamera right_camera = right_error.RenderedIntrinsics(camera);
   const Pose right_offset = right_error.RenderedLeftToRight(camera);
+  double right_frame = 0.0;
+  const Pose* T_right = RigAtRightImage(world, right_error.time_offset_ms, frame_index,
+                                        T_w_c_at_right_image, &right_frame);
   const int n = options.antialias_samples;
-  return RenderPair(
-      world.seed(), T_w_c, T_w_c_previous, frame_index, options, [&](int cam, const Pose& T) {
-        return cam == 0 ? RenderRadianceAcross(world, camera, T, frame_index, options.threads, n)
-                        : RenderRadianceAcross(world, right_camera, T * right_offset, frame_index,
-                                               options.threads, n);
-      });
+  return RenderPair(world.seed(), T_w_c, T_w_c_previous, T_right, frame_index, options,
+                    [&](int cam, const Pose& T) {
+                      return cam == 0 ? RenderRadianceAcross(world, camera, T, frame_index,
+                                                             options.threads, n)
+                                      : RenderRadianceAcross(world, right_camera, T * right_offset,
+                                                             right_frame, options.threads, n);
+                    });
 }
 
 StereoImages RenderRigPair(const SyntheticWorld& world, const PixelRays& cam0,
                            const PixelRays& cam1, const Pose& T_cam0_cam1, const Pose& T_w_cam0,
                            int frame_index, const SyntheticImageOptions& options,
-                           const Pose* T_w_cam0_previous) {
+                           const Pose* T_w_cam0_previous, double cam1_time_offset_ms,
+                           const Pose* T_w_cam0_at_cam1_image) {
   options.Validate();
-  return RenderPair(
-      world.seed(), T_w_cam0, T_w_cam0_previous, frame_index, options, [&](int cam, const Pose& T) {
-        return cam == 0
-                   ? RenderRadiance(world, cam0, T, frame_index, options.threads)
-                   : RenderRadiance(world, cam1, T * T_cam0_cam1, frame_index, options.threads);
-      });
+  double cam1_frame = 0.0;
+  const Pose* T_cam1_rig =
+      RigAtRightImage(world, cam1_time_offset_ms, frame_index, T_w_cam0_at_cam1_image, &cam1_frame);
+  return RenderPair(world.seed(), T_w_cam0, T_w_cam0_previous, T_cam1_rig, frame_index, options,
+                    [&](int cam, const Pose& T) {
+                      return cam == 0 ? RenderRadiance(world, cam0, T, frame_index, options.threads)
+                                      : RenderRadiance(world, cam1, T * T_cam0_cam1, cam1_frame,
+                                                       options.threads);
+                    });
 }
 
 double RenderDepth(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_c,

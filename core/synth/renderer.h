@@ -40,27 +40,37 @@ struct StereoImages {
 // Renders the pair seen by `camera` with the left camera at T_w_c at the time of
 // `frame_index`. With motion blur on and `T_w_c_previous` given, the exposure spans the second
 // half of the interval from the previous pose. The right camera is rendered with `right_error`
-// applied to it (exact by default).
+// applied to it (exact by default). With right_error.time_offset_ms set, the right image is
+// taken that much later: from T_w_c_at_right_image (the left camera's pose then,
+// RightCameraError::LeftPoseAtRightImage; required) composed with RenderedLeftToRight, with the
+// moving objects as they are then (the world's frame_interval() apart), and blurred by the same
+// motion as the left image. The noise and exposure stay those of frame `frame_index`.
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
                               const SyntheticImageOptions& options = {},
                               const Pose* T_w_c_previous = nullptr,
-                              const RightCameraError& right_error = {});
+                              const RightCameraError& right_error = {},
+                              const Pose* T_w_c_at_right_image = nullptr);
 
 // Renders the raw pair of a rig of two distorted cameras: cam0 at T_w_cam0, cam1 at
 // T_w_cam0 * T_cam0_cam1, each pixel seeing along its ray (PixelRays). The sensor effects are
-// those of RenderStereoPair (left = cam0), motion blur interpolating cam0's pose.
+// those of RenderStereoPair (left = cam0), motion blur interpolating cam0's pose. A non-zero
+// `cam1_time_offset_ms` takes cam1's image that much later, with cam0 then at
+// T_w_cam0_at_cam1_image (required), as RenderStereoPair does with its time offset.
 StereoImages RenderRigPair(const SyntheticWorld& world, const PixelRays& cam0,
                            const PixelRays& cam1, const Pose& T_cam0_cam1, const Pose& T_w_cam0,
                            int frame_index, const SyntheticImageOptions& options = {},
-                           const Pose* T_w_cam0_previous = nullptr);
+                           const Pose* T_w_cam0_previous = nullptr,
+                           double cam1_time_offset_ms = 0.0,
+                           const Pose* T_w_cam0_at_cam1_image = nullptr);
 
-// Noise-free radiance (CV_32FC1, 1 = white surface in full sun) of one pinhole camera at T_w_cam.
+// Noise-free radiance (CV_32FC1, 1 = white surface in full sun) of one pinhole camera at T_w_cam,
+// the moving objects at the time of frame `frame` (fractional: between two frames' times).
 cv::Mat RenderRadiance(const SyntheticWorld& world, const StereoCamera& camera, const Pose& T_w_cam,
-                       int frame_index, int threads);
+                       double frame, int threads);
 // The same for a camera whose pixels see along `rays`.
 cv::Mat RenderRadiance(const SyntheticWorld& world, const PixelRays& rays, const Pose& T_w_cam,
-                       int frame_index, int threads);
+                       double frame, int threads);
 
 // Exact depth (z in the left camera frame) of the surface seen through left pixel (u, v);
 // +infinity for the background.

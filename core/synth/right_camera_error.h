@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
 
@@ -15,6 +17,12 @@ namespace stereovo {
 //  - baseline_error_m: rendered baseline = stated + this. It scales every stereo depth, and so
 //    the whole trajectory, by the same factor: a pure scale that no image can reveal (only
 //    ground truth, or another sensor, can).
+//  - time_offset_ms: the right image of each frame is taken this long after the left one
+//    (before it, when negative), as by two cameras exposed independently whose exposure
+//    centres drift apart: it is rendered from where the rig is then along the path (and with
+//    the moving objects where they are then), while times.txt, the ground truth and calib.txt
+//    stay those of the left camera. Turning at w rad/s, it shifts the right image by about
+//    fx * w * offset px: a disparity error, mostly in the turns.
 struct RightCameraError {
   double cx_offset_px = 0.0;      // synth.right_cx_offset
   double cy_offset_px = 0.0;      // synth.right_cy_offset
@@ -22,16 +30,24 @@ struct RightCameraError {
   double rotation_y_deg = 0.0;    // synth.right_rotation_y_deg (yaw: disparities shift)
   double rotation_z_deg = 0.0;    // synth.right_rotation_z_deg (roll: rows shift across u)
   double baseline_error_m = 0.0;  // synth.baseline_error_m
+  double time_offset_ms = 0.0;    // synth.right_time_offset_ms
 
   bool IsExact() const;
   // Throws InputError naming the synth.* key of a bad field (|offsets| <= 50 px, |angles| <= 5
-  // deg, the rendered baseline positive).
+  // deg, the rendered baseline positive, |time offset| <= 50 ms).
   void Validate(const StereoCamera& stated) const;
   // The camera the right image is rendered with: the stated one with the principal point moved.
   StereoCamera RenderedIntrinsics(const StereoCamera& stated) const;
   // T_left_right of the rendered right camera: the stated (baseline, 0, 0), plus the baseline
   // error, turned by the rotation (about the right camera's own axes, x then y then z).
   Pose RenderedLeftToRight(const StereoCamera& stated) const;
+  // The left camera's pose at the time of frame `frame`'s right image, on the path T_w_c of
+  // frames `frame_interval` s apart (frame i at i * frame_interval): between the two frames
+  // around that time, rotation by slerp and translation linear in time, and beyond the ends
+  // extrapolated from the first or last two frames (a path of one pose: that pose).
+  // T_w_c[frame] itself when the right image falls on a frame's time (time_offset_ms 0). Throws
+  // InputError for a frame off the path.
+  Pose LeftPoseAtRightImage(const std::vector<Pose>& T_w_c, int frame, double frame_interval) const;
 };
 
 }  // namespace stereovo

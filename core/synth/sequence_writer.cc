@@ -44,8 +44,10 @@ SyntheticSequenceInfo WriteKittiSequence(const std::string& root,
   // Frame i's PNGs are encoded while frame i + 1 renders.
   BackgroundPngWriter writer(options.png_compression);
   for (int i = 0; i < info.frames; ++i) {
+    const Pose T_w_c_at_right_image = options.right_error.LeftPoseAtRightImage(poses, i, interval);
     StereoImages images = RenderStereoPair(world, options.camera, poses[i], i, options.image,
-                                           i > 0 ? &poses[i - 1] : nullptr, options.right_error);
+                                           i > 0 ? &poses[i - 1] : nullptr, options.right_error,
+                                           &T_w_c_at_right_image);
     char file[32];
     std::snprintf(file, sizeof(file), "/%06d.png", i);
     writer.Write(

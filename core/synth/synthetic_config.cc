@@ -39,6 +39,7 @@ void ReadSyntheticKeys(ConfigReader* config, SyntheticSequenceOptions* o) {
   config->Get("synth.right_rotation_y_deg", &r.rotation_y_deg);
   config->Get("synth.right_rotation_z_deg", &r.rotation_z_deg);
   config->Get("synth.baseline_error_m", &r.baseline_error_m);
+  config->Get("synth.right_time_offset_ms", &r.time_offset_ms);
 
   SyntheticImageOptions& im = o->image;
   config->Get("synth.noise_sigma", &im.noise_sigma);

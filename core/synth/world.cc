@@ -341,7 +341,7 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
   return world;
 }
 
-std::vector<ScenePrimitive> SyntheticWorld::DynamicPrimitives(int frame_index) const {
+std::vector<ScenePrimitive> SyntheticWorld::DynamicPrimitives(double frame) const {
   std::vector<ScenePrimitive> out;
   const double length = road_.length();
   if (length <= 0.0) return out;
@@ -349,11 +349,11 @@ std::vector<ScenePrimitive> SyntheticWorld::DynamicPrimitives(int frame_index) c
     double s = 0.0;
     if (m.s_end > m.s_begin) {
       const double span = m.s_end - m.s_begin;
-      s = std::fmod(m.s0 - m.s_begin - m.speed * frame_interval_ * frame_index, span);
+      s = std::fmod(m.s0 - m.s_begin - m.speed * frame_interval_ * frame, span);
       if (s < 0) s += span;
       s += m.s_begin;
     } else {
-      s = std::fmod(m.s0 - m.speed * frame_interval_ * frame_index, length);
+      s = std::fmod(m.s0 - m.speed * frame_interval_ * frame, length);
       if (s < 0) s += length;
     }
     const Eigen::Vector3d p = road_.PointAt(s);

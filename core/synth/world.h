@@ -100,9 +100,11 @@ class SyntheticWorld {
   const SyntheticScene& scene() const { return scene_; }
   const RoadPath& road() const { return road_; }
   uint64_t seed() const { return seed_; }
+  double frame_interval() const { return frame_interval_; }
 
-  // The moving vehicles (boxes) at the time of frame `frame_index` (options.frame_interval apart).
-  std::vector<ScenePrimitive> DynamicPrimitives(int frame_index) const;
+  // The moving vehicles (boxes) at the time of frame `frame` (frame_interval() apart; between
+  // two frames' times for a fractional `frame`).
+  std::vector<ScenePrimitive> DynamicPrimitives(double frame) const;
 
  private:
   SyntheticScene scene_;

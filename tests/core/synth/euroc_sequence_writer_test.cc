@@ -13,6 +13,8 @@
 
 #include "core/io/text_parsing.h"
 #include "core/io/trajectory_io.h"
+#include "core/synth/pixel_rays.h"
+#include "core/synth/renderer.h"
 #include "core/synth/synthetic_config.h"
 #include "core/util/error.h"
 #include "synthetic_config_error.h"
@@ -275,6 +277,37 @@ TEST(SyntheticEurocWriter, ReplaysAPoseFileThroughTheStreet) {
   EXPECT_NEAR(last[0] - T_R_B0.translation().x(), 0.0, 1e-12);
   EXPECT_NEAR(last[1] - T_R_B0.translation().y(), 0.15, 1e-12);
   EXPECT_NEAR(last[2] - T_R_B0.translation().z(), 0.0, 1e-12);
+}
+
+// cam1's images taken 5 ms after cam0's: cam0's images, the timestamps of both and the ground
+// truth stay; cam1's are rendered from the rig 5 ms (a tenth of the 20 Hz interval) later.
+TEST(SyntheticEurocWriter, TimeOffsetRendersCam1LaterAlongTheFlight) {
+  test::TempDir dir;
+  SyntheticSequenceOptions o = EurocOptions(2);
+  o.png_compression = 0;  // stored: quicker under the sanitizers
+  o.name = "exact";
+  WriteSyntheticSequence(dir.path(), o);
+  o.name = "late";
+  o.right_error.time_offset_ms = 5.0;
+  WriteSyntheticSequence(dir.path(), o);
+  for (const std::string rel : {"mav0/state_groundtruth_estimate0/data.csv", "mav0/cam0/data.csv",
+                                "mav0/cam1/data.csv", "mav0/cam1/sensor.yaml"}) {
+    EXPECT_EQ(FileBytes(dir / ("exact/" + rel)), FileBytes(dir / ("late/" + rel))) << rel;
+  }
+  const std::string image = "/data/" + std::to_string(EurocTimestamps(2, 20.0)[1]) + ".png";
+  auto read = [&](const std::string& name, const std::string& cam) {
+    return cv::imread(dir / (name + "/mav0/" + cam + image), cv::IMREAD_UNCHANGED);
+  };
+  EXPECT_EQ(cv::countNonZero(read("exact", "cam0") != read("late", "cam0")), 0);
+  const cv::Mat late = read("late", "cam1");
+  EXPECT_GT(cv::countNonZero(read("exact", "cam1") != late), 1000);
+  const std::vector<Pose> poses = SyntheticSequencePoses(o);
+  const SyntheticRig rig = o.euroc.rig.WithDistortion(o.euroc.distortion);
+  const Pose then = o.right_error.LeftPoseAtRightImage(poses, 1, 1.0 / rig.rate_hz);
+  const StereoImages expected =
+      RenderRigPair(SyntheticSequenceWorld(o, poses), PixelRays(rig.cam0), PixelRays(rig.cam1),
+                    rig.T_cam0_cam1(), poses[1], 1, o.image, &poses[0], 5.0, &then);
+  EXPECT_EQ(cv::countNonZero(late != expected.right), 0);
 }
 
 TEST(SyntheticEurocOptions, KeysOfTheOtherFormatAreErrors) {

@@ -1,6 +1,7 @@
 #include "core/synth/renderer.h"
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -229,6 +230,114 @@ TEST(SyntheticRenderer, RightCameraErrorPoseAndValidation) {
     RightCameraError e;
     bad(&e);
     EXPECT_THROW(e.Validate(cam), InputError);
+  }
+}
+
+// A rig turning right on the spot at `yaw_rate` rad/s (about the down axis), frames 0.1 s apart.
+std::vector<Pose> YawingPath(int frames, double yaw_rate) {
+  std::vector<Pose> path;
+  for (int i = 0; i < frames; ++i) {
+    Pose T = Pose::Identity();
+    T.linear() = Eigen::AngleAxisd(yaw_rate * 0.1 * i, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    path.push_back(T);
+  }
+  return path;
+}
+
+// KITTI's focal length in a small image.
+StereoCamera NarrowKittiCamera() {
+  StereoCamera cam = KittiLikeCamera();
+  cam.width = 320;
+  cam.height = 120;
+  cam.cx = 160.0;
+  cam.cy = 60.0;
+  return cam;
+}
+
+RightCameraError TimeOffset(double ms) {
+  RightCameraError e;
+  e.time_offset_ms = ms;
+  return e;
+}
+
+// With a time offset the right image is the one taken from the rig at that time (the left
+// camera's pose interpolated along the path, composed with the left-to-right transform); the
+// left image, and everything at offset 0, is as without one.
+TEST(SyntheticRenderer, TimeOffsetRendersTheRightImageFromTheRigAtThatTime) {
+  const StereoCamera cam = NarrowKittiCamera();
+  const SyntheticWorld world = WallWorld({Wall({0.0, 0.0, 10.0}, 0.0, 3)});
+  const std::vector<Pose> path = YawingPath(3, 0.46);
+  const RightCameraError late = TimeOffset(3.0);
+  const Pose then = late.LeftPoseAtRightImage(path, 1, 0.1);
+  const StereoImages exact = RenderStereoPair(world, cam, path[1], 1);
+  const StereoImages offset = RenderStereoPair(world, cam, path[1], 1, {}, nullptr, late, &then);
+  const StereoImages from_then = RenderStereoPair(world, cam, then, 1);
+  EXPECT_TRUE(Same(offset.left, exact.left));
+  EXPECT_TRUE(Same(offset.right, from_then.right));
+  EXPECT_FALSE(Same(offset.right, exact.right));
+  // Other errors compose with it: the right camera is the rendered one, placed at that time.
+  RightCameraError late_and_off = late;
+  late_and_off.cx_offset_px = 1.5;
+  late_and_off.baseline_error_m = 0.02;
+  RightCameraError only_off = late_and_off;
+  only_off.time_offset_ms = 0.0;
+  EXPECT_TRUE(Same(RenderStereoPair(world, cam, path[1], 1, {}, nullptr, late_and_off, &then).right,
+                   RenderStereoPair(world, cam, then, 1, {}, nullptr, only_off).right));
+  // At offset 0 the pose given is not used.
+  EXPECT_TRUE(
+      Same(RenderStereoPair(world, cam, path[1], 1, {}, nullptr, {}, &then).right, exact.right));
+  // The renderer needs the pose at the right image's time.
+  EXPECT_THROW(RenderStereoPair(world, cam, path[1], 1, {}, nullptr, late), InputError);
+}
+
+// The mean column shift d of `moved` against `reference` (moved(u + d, v) ~ reference(u, v)) over
+// patches around the principal point, by NCC with a parabola through the best score.
+double MeanColumnShift(const cv::Mat& reference, const cv::Mat& moved, const StereoCamera& cam) {
+  constexpr int kRadius = 7, kSearch = 4;
+  double sum = 0.0;
+  int patches = 0;
+  for (int v = static_cast<int>(cam.cy) - 30; v <= cam.cy + 30; v += 15) {
+    for (int u = static_cast<int>(cam.cx) - 60; u <= cam.cx + 60; u += 15) {
+      double score[2 * kSearch + 1];
+      int best = 0;
+      for (int k = 0; k <= 2 * kSearch; ++k) {
+        score[k] = Ncc(reference, u, moved, u + k - kSearch, v, kRadius);
+        if (score[k] > score[best]) best = k;
+      }
+      EXPECT_GT(best, 0);
+      EXPECT_LT(best, 2 * kSearch);
+      if (best == 0 || best == 2 * kSearch) continue;
+      const double a = score[best - 1], b = score[best], c = score[best + 1];
+      const double den = a - 2 * b + c;
+      sum += best - kSearch + (den < 0 ? 0.5 * (a - c) / den : 0.0);
+      ++patches;
+    }
+  }
+  return patches > 0 ? sum / patches : std::nan("");
+}
+
+// Turning right at 0.46 rad/s (KITTI 01's sharpest turn), a right image taken T later is shifted
+// left by about fx * yaw rate * T (0.33 px per ms at KITTI's focal length).
+TEST(SyntheticRenderer, TimeOffsetShiftsTheRightImageByFocalTimesYawRateTimesOffset) {
+  const StereoCamera cam = NarrowKittiCamera();
+  const SyntheticWorld world = WallWorld({Wall({0.0, 0.0, 10.0}, 0.0, 3)});
+  const double yaw_rate = 0.46;
+  const std::vector<Pose> path = YawingPath(3, yaw_rate);
+  SyntheticImageOptions clean;
+  clean.noise_sigma = 0.0;
+  clean.exposure_jitter = 0.0;
+  const cv::Mat at_left_time = RenderStereoPair(world, cam, path[1], 1, clean).right;
+  EXPECT_NEAR(MeanColumnShift(at_left_time, at_left_time, cam), 0.0, 0.01);
+  for (const double ms : {1.0, 3.0, 5.0, -3.0}) {
+    const RightCameraError late = TimeOffset(ms);
+    const Pose then = late.LeftPoseAtRightImage(path, 1, 0.1);
+    const cv::Mat right =
+        RenderStereoPair(world, cam, path[1], 1, clean, nullptr, late, &then).right;
+    const double predicted = -cam.fx * yaw_rate * 1e-3 * ms;
+    const double measured = MeanColumnShift(at_left_time, right, cam);
+    std::printf("time offset %+g ms: predicted %+.3f px, measured %+.3f px\n", ms, predicted,
+                measured);
+    EXPECT_NEAR(measured, predicted, 0.05 + 0.05 * std::abs(predicted)) << ms << " ms";
   }
 }
 

@@ -152,6 +152,45 @@ TEST(SyntheticSequenceWriter, ReplaysKitti00) {
   }
 }
 
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// synth.right_time_offset_ms moves only the right images: to those taken from the rig that
+// much later along the path; the left images, times.txt, calib.txt and the ground truth stay.
+TEST(SyntheticSequenceWriter, TimeOffsetRendersTheRightImagesLaterAlongThePath) {
+  test::TempDir dir;
+  SyntheticSequenceOptions o = SmallOptions(3);
+  o.name = "exact";
+  WriteSyntheticSequence(dir.path(), o);
+  o.name = "late";
+  o.right_error.time_offset_ms = 4.0;
+  WriteSyntheticSequence(dir.path(), o);
+  for (const std::string file : {"times.txt", "calib.txt"}) {
+    EXPECT_EQ(FileBytes(dir / ("sequences/exact/" + file)),
+              FileBytes(dir / ("sequences/late/" + file)))
+        << file;
+  }
+  EXPECT_EQ(FileBytes(dir / "poses/exact.txt"), FileBytes(dir / "poses/late.txt"));
+  auto read = [&](const std::string& name, const std::string& camera, int frame) {
+    return cv::imread(
+        dir / ("sequences/" + name + "/" + camera + "/00000" + std::to_string(frame) + ".png"),
+        cv::IMREAD_UNCHANGED);
+  };
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(cv::countNonZero(read("exact", "image_0", i) != read("late", "image_0", i)), 0) << i;
+    EXPECT_GT(cv::countNonZero(read("exact", "image_1", i) != read("late", "image_1", i)), 1000)
+        << i;
+  }
+  const std::vector<Pose> poses = SyntheticSequencePoses(o);
+  const SyntheticWorld world = SyntheticSequenceWorld(o, poses);
+  const Pose then = o.right_error.LeftPoseAtRightImage(poses, 2, o.trajectory.frame_interval);
+  const StereoImages expected =
+      RenderStereoPair(world, o.camera, poses[2], 2, o.image, &poses[1], o.right_error, &then);
+  EXPECT_EQ(cv::countNonZero(read("late", "image_1", 2) != expected.right), 0);
+}
+
 std::string ConfigError(const std::string& yaml) { return test::SyntheticConfigError(yaml); }
 
 TEST(SyntheticOptions, RejectsBadKnobsNamingTheKey) {
@@ -195,6 +234,32 @@ TEST(SyntheticCommand, WritesASequenceAndRejectsBadInput) {
   EXPECT_NE(out.find("synth.noise_sigma"), std::string::npos) << out;
   EXPECT_EQ(test::RunShell(bin + " synth --frames 2", &out), 2);
   EXPECT_NE(out.find("--output"), std::string::npos) << out;
+}
+
+TEST(SyntheticCommand, RightTimeOffsetFlagIsBoundAndChecked) {
+  test::TempDir dir;
+  test::WriteTextFile(dir / "small.yaml",
+                      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n  "
+                      "right_time_offset_ms: 70\n");
+  const std::string bin = test::StereovoBinary();
+  const std::string synth = bin + " synth --output " + (dir / "root") + " --frames 2 ";
+  std::string out;
+  // A bad value in the configuration is reported by its key (as the file is loaded).
+  EXPECT_EQ(
+      test::RunShell(synth + "--right-time-offset-ms 2.5 --config " + (dir / "small.yaml"), &out),
+      2)
+      << out;
+  EXPECT_NE(out.find("synth.right_time_offset_ms"), std::string::npos) << out;
+  test::WriteTextFile(dir / "small.yaml",
+                      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n");
+  ASSERT_EQ(
+      test::RunShell(synth + "--right-time-offset-ms -2.5 --config " + (dir / "small.yaml"), &out),
+      0)
+      << out;
+  EXPECT_NE(out.find("right images taken 2.5 ms before the left ones"), std::string::npos) << out;
+  EXPECT_EQ(test::RunShell(synth + "--right-time-offset-ms 50.5", &out), 2);
+  EXPECT_NE(out.find("synth.right_time_offset_ms"), std::string::npos) << out;
+  EXPECT_NE(out.find("50"), std::string::npos) << out;
 }
 
 }  // namespace

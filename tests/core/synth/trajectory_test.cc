@@ -84,6 +84,12 @@ TEST(SyntheticWorld, NothingStaticWithinTheRoadCorridor) {
   const SyntheticWorld busy = SyntheticWorld::AlongPath(poses, options);
   EXPECT_EQ(busy.DynamicPrimitives(10).size(), 8u);
   EXPECT_FALSE(busy.DynamicPrimitives(10)[0].center.isApprox(busy.DynamicPrimitives(20)[0].center));
+  // Between two frames' times (a right image taken later), between their places on the road.
+  const Eigen::Vector3d a = busy.DynamicPrimitives(10)[0].center;
+  const Eigen::Vector3d b = busy.DynamicPrimitives(11)[0].center;
+  const Eigen::Vector3d mid = busy.DynamicPrimitives(10.5)[0].center;
+  EXPECT_GT((b - a).norm(), 0.5);
+  EXPECT_LT((mid - 0.5 * (a + b)).norm(), 0.05 * (b - a).norm());
   EXPECT_EQ(busy.scene().primitives().size(), prims.size());
 }
 
