@@ -41,8 +41,8 @@ std::vector<WindowMap::Track> Tracks(const std::vector<Match>& matches,
 
 Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
     : camera_(camera),
-      options_(options),
-      frontend_(camera, options.frontend),
+      options_(options.Resolved()),
+      frontend_(camera, options_.frontend),
       map_(options_.window, options_.refine,
            [this](int octave) { return frontend_.Sigma(octave); }),
       keyframe_policy_(options_.keyframes),

@@ -43,6 +43,20 @@ void DisparityOffsetOptions::Validate() const {
   }
 }
 
+OdometryOptions OdometryOptions::Resolved() const {
+  OdometryOptions resolved = *this;
+  const bool pnp = mode == OdometryMode::kPnp;
+  FeatureOptions& features = resolved.frontend.features;
+  if (features.pyramid == PyramidMethod::kAuto) {
+    features.pyramid = pnp ? PyramidMethod::kDirect : PyramidMethod::kCascade;
+  }
+  StereoOptions& stereo = resolved.frontend.stereo;
+  if (stereo.subpixel_method == SubpixelMethod::kAuto) {
+    stereo.subpixel_method = pnp ? SubpixelMethod::kParabola : SubpixelMethod::kAlign;
+  }
+  return resolved;
+}
+
 void OdometryOptions::Validate() const {
   frontend.Validate();
   keyframes.Validate();

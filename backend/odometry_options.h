@@ -100,6 +100,11 @@ struct OdometryOptions {
   DisparityOffsetOptions disparity_offset;
 
   void Validate() const;
+  // These options with every `auto` choice made for `mode`: features.pyramid direct in pnp,
+  // cascade in ba; stereo.subpixel_method parabola in pnp, align in ba. On the real clips ba is
+  // best with cascade and align, pnp with direct and parabola (docs/measurements.md, "Real clips
+  // decide the pnp defaults").
+  OdometryOptions Resolved() const;
 };
 
 }  // namespace stereovo

@@ -24,7 +24,8 @@ features:
   # pyramid levels
   levels: 8
   # fast_orb: cascade: each level shrunk from the one before (anti-aliased) | direct: from the image
-  pyramid: cascade
+  # | auto: direct in pnp, cascade in ba (what the real clips chose)
+  pyramid: auto
   # FAST corner threshold
   fast_threshold: 20
   # fast_orb: retried in grid cells where the first pass finds nothing
@@ -54,8 +55,8 @@ stereo:
   # align: from the parabola's column, Gauss-Newton alignment of the patches along the row
   # (Lanczos-3 interpolation), which does not lock disparities towards whole pixels as the
   # parabola does | parabola: stop at the parabola (docs/measurements.md, "Sub-pixel stereo by
-  # row alignment")
-  subpixel_method: align
+  # row alignment") | auto: parabola in pnp, align in ba (what the real clips chose)
+  subpixel_method: auto
   # SAD patch half size (px)
   patch_radius: 3
   # depth limit (in baselines) of points trusted for translation

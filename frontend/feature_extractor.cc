@@ -121,7 +121,7 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
       // pixel maps to the image by its size ratio to the image, as a direct one's.
       const cv::Size size(cvRound(image.cols / scale), cvRound(image.rows / scale));
       cv::Mat next;  // not in place: level_img may share the image's pixels
-      cv::resize(options_.pyramid == PyramidMethod::kCascade ? level_img : image, next, size, 0, 0,
+      cv::resize(options_.pyramid != PyramidMethod::kDirect ? level_img : image, next, size, 0, 0,
                  cv::INTER_LINEAR);
       level_img = next;
     }

@@ -24,10 +24,14 @@ constexpr std::array<EnumName<FeatureType>, 3> EnumNames(FeatureType) {
 // level pixel whatever the level's scale, so the coarse levels are aliased; before 2026-12-24).
 // On aliased levels keypoints follow the image's motion only in part: the exact synthetic
 // highway's first 51 frames shrink by 1.3-2.1 % direct, 0.1-1.0 % cascade, and on 18 replays
-// the error is 0.72 x (docs/measurements.md, "An anti-aliased pyramid").
-enum class PyramidMethod { kCascade, kDirect };
-constexpr std::array<EnumName<PyramidMethod>, 2> EnumNames(PyramidMethod) {
-  return {{{PyramidMethod::kCascade, "cascade"}, {PyramidMethod::kDirect, "direct"}}};
+// the error is 0.72 x (docs/measurements.md, "An anti-aliased pyramid"). auto: the odometry
+// picks per mode (OdometryOptions::Resolved: direct in pnp, cascade in ba, as the real clips
+// decided; docs/measurements.md, "Real clips decide the pnp defaults"); elsewhere cascade.
+enum class PyramidMethod { kAuto, kCascade, kDirect };
+constexpr std::array<EnumName<PyramidMethod>, 3> EnumNames(PyramidMethod) {
+  return {{{PyramidMethod::kAuto, "auto"},
+           {PyramidMethod::kCascade, "cascade"},
+           {PyramidMethod::kDirect, "direct"}}};
 }
 
 struct FeatureOptions {
@@ -35,7 +39,7 @@ struct FeatureOptions {
   int max_features = 2000;   // per image, after bucketing
   double scale_factor = 1.2;  // image pyramid (orb, fast_orb)
   int levels = 8;
-  PyramidMethod pyramid = PyramidMethod::kCascade;  // fast_orb
+  PyramidMethod pyramid = PyramidMethod::kAuto;  // fast_orb
   int fast_threshold = 20;  // orb, fast_orb
   int min_fast_threshold = 7;  // fast_orb: retried in cells where the first pass finds nothing
   int grid_cols = 16;  // bucketing grid: features are spread over the image

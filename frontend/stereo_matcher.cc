@@ -168,7 +168,7 @@ bool StereoMatcher::RefineSubpixel(const cv::Mat& left_image, const cv::Mat& rig
   const float delta = (c0 - c2) / denom;
   if (delta < -1.0f || delta > 1.0f) return false;
   float column = static_cast<float>(ur0 + (best - window) + delta);  // of the left pixel ul
-  if (options_.subpixel_method == SubpixelMethod::kAlign) {
+  if (options_.subpixel_method != SubpixelMethod::kParabola) {
     RowAlignmentOptions align;
     align.patch_radius = w;
     if (!AlignAlongRow(left_image, right_image, ul, v, align, &column)) return false;

@@ -25,9 +25,13 @@ constexpr std::array<EnumName<StereoMethod>, 3> EnumNames(StereoMethod) {
 // (frontend/row_alignment.h), which does not lock disparities towards whole pixels: better on
 // every band-limited input measured (anti-aliased renders, the 06 clip), worse on one-ray renders
 // whose edges move in whole pixels (docs/measurements.md, "Sub-pixel stereo by row alignment").
-enum class SubpixelMethod { kParabola, kAlign };
-constexpr std::array<EnumName<SubpixelMethod>, 2> EnumNames(SubpixelMethod) {
-  return {{{SubpixelMethod::kParabola, "parabola"}, {SubpixelMethod::kAlign, "align"}}};
+// auto: the odometry picks per mode (OdometryOptions::Resolved: parabola in pnp, align in ba, as
+// the real clips decided); elsewhere align.
+enum class SubpixelMethod { kParabola, kAlign, kAuto };
+constexpr std::array<EnumName<SubpixelMethod>, 3> EnumNames(SubpixelMethod) {
+  return {{{SubpixelMethod::kParabola, "parabola"},
+           {SubpixelMethod::kAlign, "align"},
+           {SubpixelMethod::kAuto, "auto"}}};
 }
 
 struct StereoOptions {
@@ -39,7 +43,7 @@ struct StereoOptions {
   double max_descriptor_distance_l2 = 250.0;
   double ratio = 0.9;    // best / second-best along the row (rejects repeated texture)
   bool subpixel = true;  // sparse: SAD patch search + parabola fit, then subpixel_method
-  SubpixelMethod subpixel_method = SubpixelMethod::kAlign;
+  SubpixelMethod subpixel_method = SubpixelMethod::kAuto;
   int patch_radius = 3;
   // Depth limit for points trusted for translation, in baselines (ORB-SLAM2 uses 35-40).
   double max_depth_baselines = 40.0;

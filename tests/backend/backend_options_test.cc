@@ -44,6 +44,30 @@ TEST(BackendOptions, BinaryAcceptsTheDocumentedKeysOnly) {
   }
 }
 
+// features.pyramid and stereo.subpixel_method default to auto: the odometry makes them per
+// mode; a value the configuration names is kept in either mode.
+TEST(BackendOptions, AutoChoicesAreMadePerMode) {
+  OdometryOptions options;
+  EXPECT_EQ(options.frontend.features.pyramid, PyramidMethod::kAuto);
+  EXPECT_EQ(options.frontend.stereo.subpixel_method, SubpixelMethod::kAuto);
+  options.mode = OdometryMode::kPnp;
+  OdometryOptions pnp = options.Resolved();
+  EXPECT_EQ(pnp.frontend.features.pyramid, PyramidMethod::kDirect);
+  EXPECT_EQ(pnp.frontend.stereo.subpixel_method, SubpixelMethod::kParabola);
+  options.mode = OdometryMode::kBa;
+  const OdometryOptions ba = options.Resolved();
+  EXPECT_EQ(ba.frontend.features.pyramid, PyramidMethod::kCascade);
+  EXPECT_EQ(ba.frontend.stereo.subpixel_method, SubpixelMethod::kAlign);
+
+  test::TempDir dir;
+  std::ofstream(dir / "c.yaml") << "%YAML:1.0\nodometry:\n  mode: pnp\nfeatures:\n"
+                                   "  pyramid: cascade\nstereo:\n  subpixel_method: align\n";
+  pnp = LoadOdometryOptions(dir / "c.yaml").Resolved();
+  EXPECT_EQ(pnp.mode, OdometryMode::kPnp);
+  EXPECT_EQ(pnp.frontend.features.pyramid, PyramidMethod::kCascade);
+  EXPECT_EQ(pnp.frontend.stereo.subpixel_method, SubpixelMethod::kAlign);
+}
+
 TEST(BackendOptions, ReadRejectsInvalidValuesByKey) {
   test::TempDir dir;
   std::ofstream(dir / "c.yaml") << "%YAML:1.0\nbackend:\n  outlier_rounds: -2\n";

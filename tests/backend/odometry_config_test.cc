@@ -134,9 +134,9 @@ TEST(OdometryConfig, ChoicesAcceptTheirWordsAndListThemOtherwise) {
   const std::map<std::string, std::vector<std::string>> choices = {
       {"odometry.mode", {"pnp", "ba"}},
       {"features.type", {"orb", "sift", "fast_orb"}},
-      {"features.pyramid", {"cascade", "direct"}},
+      {"features.pyramid", {"auto", "cascade", "direct"}},
       {"stereo.method", {"sparse", "bm", "sgbm"}},
-      {"stereo.subpixel_method", {"parabola", "align"}},
+      {"stereo.subpixel_method", {"parabola", "align", "auto"}},
       {"association.consistency", {"ransac", "clique", "both"}},
       {"motion.estimator", {"pnp", "alignment"}},
       {"backend.loss", {"huber", "cauchy", "none"}},
