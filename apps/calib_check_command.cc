@@ -58,6 +58,8 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   j["disparity_offset_observable"] = v.disparity_offset_observable;
   j["disparity_offset_windows"] = d.windows_used;
   j["disparity_offset_keyframes"] = d.frames_used;
+  j["time_offset_ms"] = NumberOrNull(d.time_estimated, d.time_offset_ms);
+  j["time_offset_sigma_ms"] = NumberOrNull(d.time_estimated, d.time_sigma_ms);
   j["row_offset_median_px"] = NumberOrNull(has_rows, rows.median_px);
   j["row_offset_mad_px"] = NumberOrNull(has_rows, rows.mad_px);
   j["row_offset_median_abs_px"] = NumberOrNull(has_rows, rows.median_abs_px);
@@ -71,6 +73,7 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   j["displacement_baselines"] = m.displacement_baselines;
   j["disparity_offset_check"] = ToName(v.disparity_offset);
   j["row_offset_check"] = ToName(v.row_offset);
+  j["time_offset_check"] = ToName(v.time_offset);
   j["findings"] = v.findings;
   j["verdict"] = v.line;
   // The calibration the odometry ran with: for a raw rig the rectified camera made on load.
@@ -105,6 +108,12 @@ void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const Ru
                 d.sigma_px, d.windows_used, d.frames_used);
   } else {
     std::printf("disparity offset: not estimated\n");
+  }
+  if (d.time_estimated) {
+    std::printf(
+        "right exposure time offset: %+.3f +- %.3f ms (positive: the right image is taken after "
+        "the left; backend.estimate_time_offset)\n",
+        d.time_offset_ms, d.time_sigma_ms);
   }
   const RowOffsetStats& r = m.row_offset;
   std::printf(

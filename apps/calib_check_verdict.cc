@@ -117,6 +117,26 @@ CheckOutcome JudgeDisparityOffset(const CalibCheckMeasurements& m, const CalibCh
   return CheckOutcome::kOff;
 }
 
+// The exposure time offset check, when it was estimated; else kUndetermined and no clause.
+CheckOutcome JudgeTimeOffset(const CalibCheckMeasurements& m, const CalibCheckOptions& o,
+                             std::string* clause) {
+  const DisparityOffsetEstimate& d = m.disparity_offset;
+  if (!d.time_estimated || !std::isfinite(d.time_offset_ms) || !std::isfinite(d.time_sigma_ms)) {
+    return CheckOutcome::kUndetermined;
+  }
+  const double size = std::abs(d.time_offset_ms);
+  if (size <= o.min_time_offset_ms || size <= o.significance_sigmas * d.time_sigma_ms) {
+    *clause = Format("exposure time offset consistent (%+.2f +- %.2f ms)", d.time_offset_ms,
+                     d.time_sigma_ms);
+    return CheckOutcome::kConsistent;
+  }
+  *clause = Format(
+      "the right camera's exposure looks %.2f +- %.2f ms %s the left's (independent triggers "
+      "or auto-exposure; keep backend.estimate_time_offset on, or synchronise the cameras)",
+      size, d.time_sigma_ms, d.time_offset_ms > 0.0 ? "later than" : "earlier than");
+  return CheckOutcome::kOff;
+}
+
 // The row offset check; fills `off` with one clause per finding, or `clause`.
 CheckOutcome JudgeRowOffset(const CalibCheckMeasurements& m, const CalibCheckOptions& o,
                             const RightCameraNames& names, std::vector<std::string>* off,
@@ -180,6 +200,7 @@ void CalibCheckOptions::Validate() const {
   positive(max_disparity_sigma_px, "calib-check max_disparity_sigma_px");
   positive(min_row_offset_px, "calib-check min_row_offset_px");
   positive(min_row_slope_per_100px, "calib-check min_row_slope_per_100px");
+  positive(min_time_offset_ms, "calib-check min_time_offset_ms");
   if (min_row_samples < 1) throw InputError("calib-check min_row_samples must be at least 1");
 }
 
@@ -188,20 +209,23 @@ CalibCheckVerdict JudgeCalibration(const CalibCheckMeasurements& measured,
   options.Validate();
   const RightCameraNames names = NamesOf(measured.source);
   CalibCheckVerdict v;
-  std::string disparity_clause, rows_clause;
+  std::string disparity_clause, rows_clause, time_clause;
   std::vector<std::string> rows_off;
   v.disparity_offset = JudgeDisparityOffset(measured, options, names,
                                             &v.disparity_offset_observable, &disparity_clause);
   v.row_offset = JudgeRowOffset(measured, options, names, &rows_off, &rows_clause);
+  v.time_offset = JudgeTimeOffset(measured, options, &time_clause);
 
   if (v.disparity_offset == CheckOutcome::kOff) v.findings.push_back(disparity_clause);
+  if (v.time_offset == CheckOutcome::kOff) v.findings.push_back(time_clause);
   v.findings.insert(v.findings.end(), rows_off.begin(), rows_off.end());
   for (const CheckOutcome outcome : {CheckOutcome::kUndetermined, CheckOutcome::kConsistent}) {
     if (v.disparity_offset == outcome) v.findings.push_back(disparity_clause);
     if (v.row_offset == outcome) v.findings.push_back(rows_clause);
   }
+  if (v.time_offset == CheckOutcome::kConsistent) v.findings.push_back(time_clause);
   if (v.disparity_offset == CheckOutcome::kConsistent &&
-      v.row_offset == CheckOutcome::kConsistent) {
+      v.row_offset == CheckOutcome::kConsistent && v.time_offset != CheckOutcome::kOff) {
     v.line = "consistent";
     return v;
   }
@@ -217,10 +241,11 @@ std::string DescribeCalibCheckThresholds(const CalibCheckOptions& o) {
       "are off when |median| > %.2g px (and > %.3g standard errors), or when the offset changes "
       "by\n"
       "more than %.2g px per 100 px across the image (roll) or down it (vertical focal length);\n"
-      "they are not checked with fewer than %d stereo matches.",
+      "they are not checked with fewer than %d stereo matches. An estimated exposure time\n"
+      "offset is off when |offset| > %.2g ms and > %.3g sigma.",
       o.min_disparity_offset_px, o.significance_sigmas, o.min_disparity_offset_px,
       o.significance_sigmas, o.max_disparity_sigma_px, o.min_row_offset_px, o.significance_sigmas,
-      o.min_row_slope_per_100px, o.min_row_samples);
+      o.min_row_slope_per_100px, o.min_row_samples, o.min_time_offset_ms, o.significance_sigmas);
 }
 
 }  // namespace stereovo

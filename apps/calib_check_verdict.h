@@ -43,6 +43,10 @@ struct CalibCheckOptions {
   double min_row_slope_per_100px = 0.1;
   // Fewer stereo matches than this measured: the rows are not checked.
   int min_row_samples = 100;
+  // The right camera's exposure time offset (when estimated, backend.estimate_time_offset): off
+  // when |offset| > min_time_offset_ms and > significance_sigmas * sigma. 0.3 ms moves the right
+  // image by 0.1 px in a 0.46 rad/s turn at KITTI's focal length.
+  double min_time_offset_ms = 0.3;
 
   // Throws InputError naming the field.
   void Validate() const;
@@ -78,6 +82,8 @@ struct CalibCheckVerdict {
   bool disparity_offset_observable = false;
   CheckOutcome disparity_offset = CheckOutcome::kUndetermined;
   CheckOutcome row_offset = CheckOutcome::kUndetermined;
+  // kUndetermined (and no clause) when the time offset was not estimated.
+  CheckOutcome time_offset = CheckOutcome::kUndetermined;
   // One clause per finding: what looks off first, then what could not be checked, then what is
   // consistent (only when something else is not).
   std::vector<std::string> findings;

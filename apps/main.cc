@@ -370,11 +370,15 @@ Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
       "median\n"
       "and MAD, and its change across the image (a roll of the right camera) and down it (its\n"
       "vertical focal length); a constant offset is the right camera's cy or a pitch.\n"
+      "Exposure time offset (with backend.estimate_time_offset: true in --config): how many ms\n"
+      "after the left image the right one was taken; in motion it moves the right image by the\n"
+      "image motion over that time, which a constant disparity offset cannot absorb.\n"
       "\n" +
       DescribeCalibCheckThresholds() +
       "\n\n"
       "--json FILE: disparity_offset_px, disparity_offset_sigma_px (null when not estimated),\n"
       "disparity_offset_observable, row_offset_median_px, row_offset_mad_px, the trend slopes,\n"
+      "time_offset_ms, time_offset_sigma_ms (null when not estimated), the checks' outcomes,\n"
       "frames_used (frames processed), verdict, findings, the calibration and the thresholds.\n"
       "The exit status is 0 whatever the verdict, 2 on bad input.");
   AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);

@@ -265,6 +265,10 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
     b["disparity_offset_sigma_px"] = d.sigma_px;
     b["disparity_offset_windows"] = d.windows_used;
     b["disparity_offset_frames"] = d.frames_used;
+    if (d.time_estimated) {
+      b["time_offset_ms"] = d.time_offset_ms;
+      b["time_offset_sigma_ms"] = d.time_sigma_ms;
+    }
   }
   if (stats.refined) {
     const BlockRefinementStats& r = stats.refine;

@@ -37,12 +37,14 @@ struct StereoReprojectionOffsetFunctor {
   StereoIntrinsics k;
   Eigen::Vector3d uvu;
   double sigma_px = 1.0;
+  double flow_px_per_ms = 0.0;
 
   template <typename T>
   bool operator()(const T* q, const T* t, const T* p, const T* offset, T* residuals) const {
     const StereoReprojectionFunctor plain{k, uvu, sigma_px};
     if (!plain(q, t, p, residuals)) return false;
-    residuals[2] += offset[0] / T(sigma_px);  // the measured u_r + offset; offset[1, 2]: padding
+    // the measured u_r + offset - flow * time offset; offset[2]: padding
+    residuals[2] += (offset[0] - T(flow_px_per_ms) * offset[1]) / T(sigma_px);
     return true;
   }
 };

@@ -28,6 +28,7 @@ struct ActiveObservation {
   int obs = 0;
   int kf = 0;
   int lm = 0;
+  double flow = 0.0;  // du_right/dt of a stereo observation, px/ms (RightColumnFlow)
 };
 
 // One SolveBundle() call: the parameter values it optimises and the observations still in use.
@@ -64,10 +65,12 @@ class BundleRun {
   ceres::CostFunction* Stereo(ceres::CostFunction* f) const {
     return disparity_scale_ > 0.0 ? new DisparityResidualError(f, disparity_scale_) : f;
   }
-  // o.uvu with the current disparity offset applied to a stereo u_right.
-  Eigen::Vector3d CorrectedMeasurement(const StereoObservation& o) const {
+  // The observation's uvu with the current disparity and time offsets applied to a stereo
+  // u_right.
+  Eigen::Vector3d CorrectedMeasurement(const ActiveObservation& a) const {
+    const StereoObservation& o = problem_->observations[a.obs];
     Eigen::Vector3d uvu = o.uvu;
-    if (o.IsStereo()) uvu.z() += offset_param_[0];
+    if (o.IsStereo()) uvu.z() += offset_param_[0] - a.flow * offset_param_[1];
     return uvu;
   }
   // Flags active observations that fail the chi-square or depth test; returns how many.
@@ -87,7 +90,7 @@ class BundleRun {
   std::vector<double> pose_params_;
   std::vector<double> point_params_;
   std::vector<int> host_;  // per landmark: its host keyframe, -1 for a world point
-  // problem_->disparity_offset.value, refined when estimated, and two pads (see
+  // problem_->disparity_offset's value and time_offset_ms, refined when estimated, and a pad (see
   // StereoReprojectionOffsetError): the last 3 entries of pose_params_. Ceres orders the blocks
   // of an elimination group by address; inside one vector that order is the same in every run,
   // whereas a member of this (stack) object against the heap varied with the thread a solve ran
@@ -100,34 +103,36 @@ class BundleRun {
   std::vector<char> pose_used_, pose_free_, point_free_;
 };
 
-// The prior of an estimated disparity offset block: (δ - prior) / sigma, and the two pads at 0.
+// The prior of an estimated offset block: (δ - prior) / sigma, (τ - time prior) / time sigma
+// (a unit weight at the value held when τ is not estimated: its column is then constant), and the
+// pad at 0.
 class OffsetPrior final : public ceres::SizedCostFunction<3, 3> {
  public:
-  OffsetPrior(double prior, double sigma) : prior_(prior), inv_sigma_(1.0 / sigma) {}
+  explicit OffsetPrior(const DisparityOffsetTerm& term)
+      : prior_{term.prior, term.estimate_time ? term.time_prior_ms : term.time_offset_ms, 0.0},
+        inv_sigma_{1.0 / term.prior_sigma_px,
+                   term.estimate_time ? 1.0 / term.time_prior_sigma_ms : 1.0, 1.0} {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    residuals[0] = (parameters[0][0] - prior_) * inv_sigma_;
-    residuals[1] = parameters[0][1];
-    residuals[2] = parameters[0][2];
+    for (int i = 0; i < 3; ++i) residuals[i] = (parameters[0][i] - prior_[i]) * inv_sigma_[i];
     if (jacobians && jacobians[0]) {
       for (int i = 0; i < 9; ++i) jacobians[0][i] = 0.0;
-      jacobians[0][0] = inv_sigma_;
-      jacobians[0][4] = 1.0;
-      jacobians[0][8] = 1.0;
+      for (int i = 0; i < 3; ++i) jacobians[0][4 * i] = inv_sigma_[i];
     }
     return true;
   }
 
  private:
-  double prior_, inv_sigma_;
+  double prior_[3], inv_sigma_[3];
 };
 
 void BundleRun::LoadParameters() {
   const auto& kfs = problem_->keyframes;
   pose_params_.assign(kPoseSize * kfs.size() + 3, 0.0);
   offset_param_ = &pose_params_[kPoseSize * kfs.size()];
-  offset_param_[0] =
-      std::isfinite(problem_->disparity_offset.value) ? problem_->disparity_offset.value : 0.0;
+  const DisparityOffsetTerm& offset = problem_->disparity_offset;
+  offset_param_[0] = std::isfinite(offset.value) ? offset.value : 0.0;
+  offset_param_[1] = std::isfinite(offset.time_offset_ms) ? offset.time_offset_ms : 0.0;
   pose_ok_.assign(kfs.size(), 0);
   for (size_t i = 0; i < kfs.size(); ++i) {
     const Pose& T = kfs[i].T_c_w;
@@ -154,6 +159,7 @@ void BundleRun::SelectObservations() {
   const auto kf_index = problem_->KeyframeIndex();
   const auto lm_index = problem_->LandmarkIndex();
   const double min_depth = std::max(s_.min_landmark_depth, kMinProjectionDepth);
+  const bool time_offset_used = problem_->disparity_offset.time_used();
   new_outlier_.assign(problem_->observations.size(), 0);
   active_.clear();
   for (size_t i = 0; i < problem_->observations.size(); ++i) {
@@ -164,15 +170,20 @@ void BundleRun::SelectObservations() {
     bool ok = kf != kf_index.end() && lm != lm_index.end() && o.uvu.allFinite() &&
               o.sigma_px > 0.0 && std::isfinite(o.sigma_px);
     if (ok) ok = pose_ok_[kf->second] && point_ok_[lm->second];
+    Eigen::Vector3d p_c;
     if (ok) {
       // Only observations that can be evaluated at the initial state may enter the problem.
-      Eigen::Vector3d p_c;
       TransformPoint(Quaternion(kf->second), Translation(kf->second), Point(lm->second), &p_c,
                      nullptr, nullptr);
       ok = p_c.z() > min_depth;
     }
     if (ok) {
-      active_.push_back({static_cast<int>(i), kf->second, lm->second});
+      // The flow is taken at the initial point: its change within a solve is of second order.
+      const double flow =
+          time_offset_used && o.IsStereo()
+              ? RightColumnFlow(intrinsics_, p_c, problem_->keyframes[kf->second].point_velocity)
+              : 0.0;
+      active_.push_back({static_cast<int>(i), kf->second, lm->second, flow});
     } else {
       new_outlier_[i] = 1;
     }
@@ -294,8 +305,9 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     }
     if (o.IsStereo()) {
       if (offset.used()) {
-        cp.AddResidualBlock(Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px)),
-                            loss_.get(), q, t, p, offset_param_);
+        cp.AddResidualBlock(
+            Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)),
+            loss_.get(), q, t, p, offset_param_);
         offset_in_problem = true;
       } else {
         cp.AddResidualBlock(Stereo(new StereoReprojectionError(camera_, o.uvu, o.sigma_px)),
@@ -303,7 +315,7 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
       }
       TriangulatedPoint tp;
       if (s_.use_alignment_residual &&
-          TriangulateStereoObservation(camera_, CorrectedMeasurement(o), o.sigma_px,
+          TriangulateStereoObservation(camera_, CorrectedMeasurement(a), o.sigma_px,
                                        s_.alignment_min_disparity_px, &tp)) {
         cp.AddResidualBlock(
             new StereoAlignmentError(tp.p_c, tp.sqrt_information, s_.alignment_weight), loss_.get(),
@@ -334,8 +346,7 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   if (offset_in_problem) {
     ordering->AddElementToGroup(offset_param_, 1);
     if (offset.estimate) {
-      cp.AddResidualBlock(new OffsetPrior(offset.prior, offset.prior_sigma_px), nullptr,
-                          offset_param_);
+      cp.AddResidualBlock(new OffsetPrior(offset), nullptr, offset_param_);
     } else {
       cp.SetParameterBlockConstant(offset_param_);
     }
@@ -420,7 +431,7 @@ int BundleRun::Cull() {
     }
     Eigen::Vector3d predicted;
     if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
-      Eigen::Vector3d r = (CorrectedMeasurement(o) - predicted) / o.sigma_px;
+      Eigen::Vector3d r = (CorrectedMeasurement(a) - predicted) / o.sigma_px;
       if (o.IsStereo()) {
         if (disparity_scale_ > 0.0) ToDisparityResidual(disparity_scale_, r.data());
         inlier = r.squaredNorm() <= s_.chi2_stereo;
@@ -442,7 +453,7 @@ int BundleRun::Cull() {
 }
 
 bool BundleRun::Finite() const {
-  if (!std::isfinite(offset_param_[0])) return false;
+  if (!std::isfinite(offset_param_[0]) || !std::isfinite(offset_param_[1])) return false;
   for (size_t i = 0; i < pose_used_.size(); ++i) {
     if (!pose_used_[i]) continue;
     for (int j = 0; j < kPoseSize; ++j) {
@@ -474,7 +485,9 @@ void BundleRun::WriteBack() {
   for (size_t i = 0; i < new_outlier_.size(); ++i) {
     if (new_outlier_[i]) problem_->observations[i].outlier = true;
   }
-  if (problem_->disparity_offset.estimate) problem_->disparity_offset.value = offset_param_[0];
+  DisparityOffsetTerm& offset = problem_->disparity_offset;
+  if (offset.estimate) offset.value = offset_param_[0];
+  if (offset.estimate_time) offset.time_offset_ms = offset_param_[1];
 }
 
 BundleSummary BundleRun::Run() {

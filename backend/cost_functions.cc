@@ -107,7 +107,7 @@ bool StereoReprojectionOffsetError::Evaluate(double const* const* parameters, do
   StereoPrediction f;
   if (!PredictStereo(k_, parameters, want_jacobians, &f)) return false;
   Eigen::Vector3d measured = uvu_;
-  measured.z() += parameters[3][0];
+  measured.z() += parameters[3][0] - flow_ * parameters[3][1];
   Eigen::Map<Eigen::Vector3d>{residuals} = (measured - f.uvu) * inv_sigma_;
   if (want_jacobians) {
     const Eigen::Matrix3d dr_dpc = -inv_sigma_ * f.dproj;
@@ -117,9 +117,19 @@ bool StereoReprojectionOffsetError::Evaluate(double const* const* parameters, do
       Eigen::Map<RowMajor3> j{jacobians[3]};
       j.setZero();
       j(2, 0) = inv_sigma_;
+      j(2, 1) = -flow_ * inv_sigma_;
     }
   }
   return true;
+}
+
+double RightColumnFlow(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
+                       const Eigen::Matrix<double, 6, 1>& velocity) {
+  if (!(p_c.z() > kMinProjectionDepth)) return 0.0;
+  const Eigen::Vector3d dp = velocity.head<3>().cross(p_c) + velocity.tail<3>();
+  const double x_right = p_c.x() - k.fx_b / k.fx;  // the right camera sits baseline along x
+  const double du_dt = k.fx * (dp.x() * p_c.z() - x_right * dp.z()) / (p_c.z() * p_c.z());
+  return 1e-3 * du_dt;
 }
 
 bool MonoReprojectionError::Evaluate(double const* const* parameters, double* residuals,

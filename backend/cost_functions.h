@@ -47,17 +47,22 @@ class StereoReprojectionError final : public ceres::SizedCostFunction<3, 4, 3, 3
   double inv_sigma_;
 };
 
-// The same with the right camera's disparity offset δ (measured minus true disparity, px) as a
-// fourth parameter: the measured u_r is corrected to u_r + δ, so residual = (u_l - û_l, v - v̂,
-// u_r + δ - û_r) / sigma. Parameters: q (4), t (3), p_w (3), (δ, pad, pad) (3).
-// The offset block is 3 wide, its last two entries unused (zero Jacobian columns; the solver pins
-// them with a prior): with every parameter block 3 wide in the tangent space Ceres keeps its
+// The same with the right camera's disparity offset δ (measured minus true disparity, px) and
+// its exposure time offset τ (ms after the left) as a fourth parameter: the measured u_r is
+// corrected to u_r + δ - flow τ, where flow is the right image's motion of the point (du_r/dt,
+// px/ms, a constant of the observation: RightColumnFlow), so residual = (u_l - û_l, v - v̂,
+// u_r + δ - flow τ - û_r) / sigma. Parameters: q (4), t (3), p_w (3), (δ, τ, pad) (3).
+// The offset block is 3 wide, its last entry unused (zero Jacobian column; the solver pins it
+// with a prior): with every parameter block 3 wide in the tangent space Ceres keeps its
 // fixed-size <3,3,3> Schur eliminator; a 1-wide block made window solves 55 % slower.
 class StereoReprojectionOffsetError final : public ceres::SizedCostFunction<3, 4, 3, 3, 3> {
  public:
   StereoReprojectionOffsetError(const StereoCamera& camera, const Eigen::Vector3d& uvu,
-                                double sigma_px)
-      : k_(StereoIntrinsics::From(camera)), uvu_(uvu), inv_sigma_(1.0 / sigma_px) {}
+                                double sigma_px, double flow_px_per_ms = 0.0)
+      : k_(StereoIntrinsics::From(camera)),
+        uvu_(uvu),
+        inv_sigma_(1.0 / sigma_px),
+        flow_(flow_px_per_ms) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -65,7 +70,13 @@ class StereoReprojectionOffsetError final : public ceres::SizedCostFunction<3, 4
   StereoIntrinsics k_;
   Eigen::Vector3d uvu_;
   double inv_sigma_;
+  double flow_;
 };
+
+// du_r/dt of the right image column of a camera-frame point p_c (px per ms) when static points
+// move as dp/dt = velocity.head(3) x p + velocity.tail(3) (rad/s, m/s); 0 when z <= kMinDepth.
+double RightColumnFlow(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
+                       const Eigen::Matrix<double, 6, 1>& velocity);
 
 // Left image only: residual = (u_l - û_l, v - v̂, 0) / sigma. Parameters: q (4), t (3), p_w (3).
 // The third residual is identically zero (zero Jacobian row): padding monocular observations to

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace stereovo {
 namespace {
@@ -55,12 +57,9 @@ bool DisparityOffsetTracker::Observable(const WindowProblem& problem) const {
 }
 
 DisparityOffsetTerm DisparityOffsetTracker::TermFor(const WindowProblem& problem) const {
-  DisparityOffsetTerm term;
-  if (!enabled()) return term;
-  term.value = value_;
-  term.estimate = Observable(problem);
-  term.prior = value_;
-  term.prior_sigma_px = options_.prior_sigma_px;
+  DisparityOffsetTerm term = RefinementTerm();
+  term.estimate = term.estimate && Observable(problem);
+  term.estimate_time = term.estimate_time && term.estimate;
   return term;
 }
 
@@ -71,22 +70,32 @@ DisparityOffsetTerm DisparityOffsetTracker::RefinementTerm() const {
   term.estimate = true;
   term.prior = value_;
   term.prior_sigma_px = options_.prior_sigma_px;
+  term.time_offset_ms = time_value_;
+  term.estimate_time = time_enabled();
+  term.time_prior_ms = time_value_;
+  term.time_prior_sigma_ms = options_.time_offset_prior_sigma_ms;
   return term;
 }
 
 void DisparityOffsetTracker::Add(const WindowProblem& solved) {
-  if (!solved.disparity_offset.estimate || !std::isfinite(solved.disparity_offset.value)) return;
-  estimates_.push_back(solved.disparity_offset.value);
-  value_ = Median(Recent());
+  const DisparityOffsetTerm& term = solved.disparity_offset;
+  if (!term.estimate || !std::isfinite(term.value)) return;
+  if (term.estimate_time && !std::isfinite(term.time_offset_ms)) return;
+  estimates_.push_back(term.value);
+  value_ = Median(Recent(estimates_));
+  if (term.estimate_time) {
+    time_estimates_.push_back(term.time_offset_ms);
+    time_value_ = Median(Recent(time_estimates_));
+  }
   for (const WindowKeyframe& k : solved.keyframes) {
     const auto it = std::lower_bound(keyframes_seen_.begin(), keyframes_seen_.end(), k.id);
     if (it == keyframes_seen_.end() || *it != k.id) keyframes_seen_.insert(it, k.id);
   }
 }
 
-std::vector<double> DisparityOffsetTracker::Recent() const {
-  const size_t n = std::min(estimates_.size(), static_cast<size_t>(kRecentWindows));
-  return std::vector<double>(estimates_.end() - static_cast<long>(n), estimates_.end());
+std::vector<double> DisparityOffsetTracker::Recent(const std::vector<double>& estimates) {
+  const size_t n = std::min(estimates.size(), static_cast<size_t>(kRecentWindows));
+  return std::vector<double>(estimates.end() - static_cast<long>(n), estimates.end());
 }
 
 DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
@@ -96,17 +105,23 @@ DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
   e.px = value_;
   e.windows_used = static_cast<int>(estimates_.size());
   e.frames_used = static_cast<int>(keyframes_seen_.size());
+  e.sigma_px = BatchMeansSigma(Recent(estimates_), options_.prior_sigma_px);
+  if (!time_estimates_.empty()) {
+    e.time_estimated = true;
+    e.time_offset_ms = time_value_;
+    e.time_sigma_ms = BatchMeansSigma(Recent(time_estimates_), options_.time_offset_prior_sigma_ms);
+  }
+  return e;
+}
+
+double DisparityOffsetTracker::BatchMeansSigma(const std::vector<double>& recent, double fallback) {
   // Batch means: consecutive window estimates share keyframes, landmarks and whatever error
   // those carry, so their spread understates the uncertainty of their median. The medians of up
   // to kBatches consecutive runs of windows are close to independent; sigma is the standard
   // error of their mean.
-  const std::vector<double> recent = Recent();
   const int n = static_cast<int>(recent.size());
   const int batches = std::min(kBatches, n / kMinWindowsPerBatch);
-  if (batches < kMinBatches) {
-    e.sigma_px = options_.prior_sigma_px;
-    return e;
-  }
+  if (batches < kMinBatches) return fallback;
   std::vector<double> medians;
   double mean = 0.0;
   for (int b = 0; b < batches; ++b) {
@@ -117,8 +132,7 @@ DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
   }
   double sum2 = 0.0;
   for (double m : medians) sum2 += (m - mean) * (m - mean);
-  e.sigma_px = std::sqrt(sum2 / (batches - 1) / batches);
-  return e;
+  return std::sqrt(sum2 / (batches - 1) / batches);
 }
 
 }  // namespace stereovo

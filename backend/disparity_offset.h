@@ -15,6 +15,10 @@ struct DisparityOffsetEstimate {
   double sigma_px = 0.0;  // 1-sigma uncertainty of px (0 when not estimated)
   int windows_used = 0;   // window solves that observed it
   int frames_used = 0;    // distinct keyframes in those windows
+  // The left-right exposure time offset, when estimated (ms; positive: right after left).
+  bool time_estimated = false;
+  double time_offset_ms = 0.0;
+  double time_sigma_ms = 0.0;
 };
 
 // A prior at 0 would pull every window towards 0 by sigma_data^2 / (sigma_data^2 + sigma_prior^2):
@@ -37,13 +41,20 @@ struct DisparityOffsetEstimate {
 // sigma_px is the standard error by batch means: those window estimates in up to 10 consecutive
 // batches (of at least 3 windows), the spread of the batch medians over the square root of their
 // number; prior_sigma_px with fewer than 3 batches.
+//
+// With estimate_time_offset, the same windows also estimate the right camera's exposure time
+// offset (DisparityOffsetTerm::time_offset_ms) under a prior centred on its estimate so far, and
+// its estimate and sigma are made the same way. It is observable where the image moves
+// differently across the window's points: forward motion (outward flow of both signs) and turns.
 class DisparityOffsetTracker {
  public:
   DisparityOffsetTracker(const DisparityOffsetOptions& options, double baseline_m);
 
   bool enabled() const { return options_.estimate; }
-  // The current estimate (0 before any window observed it, or when disabled).
+  bool time_enabled() const { return options_.estimate && options_.estimate_time_offset; }
+  // The current estimates (0 before any window observed them, or when disabled).
   double value() const { return value_; }
+  double time_offset_ms() const { return time_value_; }
   // The term a window solve over `problem` starts from.
   DisparityOffsetTerm TermFor(const WindowProblem& problem) const;
   // The term of a batch refinement block: the current estimate, refined when enabled.
@@ -54,11 +65,16 @@ class DisparityOffsetTracker {
 
  private:
   bool Observable(const WindowProblem& problem) const;
-  std::vector<double> Recent() const;  // the newest window estimates the estimate is made of
+  // The newest window estimates an estimate is made of.
+  static std::vector<double> Recent(const std::vector<double>& estimates);
+  // Batch-means standard error of the median of `recent`; `fallback` with too few windows.
+  static double BatchMeansSigma(const std::vector<double>& recent, double fallback);
 
   DisparityOffsetOptions options_;
   double baseline_m_;
   std::vector<double> estimates_;
+  std::vector<double> time_estimates_;
+  double time_value_ = 0.0;
   std::vector<int> keyframes_seen_;  // sorted ids of the keyframes in observing windows
   double value_ = 0.0;
 };

@@ -1,8 +1,10 @@
 #include "backend/odometry.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
+#include "backend/cost_functions.h"
 #include "backend/sliding_window_optimizer.h"
 
 namespace stereovo {
@@ -26,6 +28,18 @@ FrameStatus TrackingStatus(const TrackingResult& tracking) {
     status.note = tracking.failure;
   }
   return status;
+}
+
+// How static points move in the camera's frame (WindowKeyframe::point_velocity) when the camera
+// made `step` (T_c(k)_c(k-1)) in dt seconds: p_k = R p_k-1 + t, so dp/dt = (log R / dt) x p + t /
+// dt to first order. Zero without a positive dt.
+Eigen::Matrix<double, 6, 1> PointVelocity(const Pose& step, double dt) {
+  Eigen::Matrix<double, 6, 1> velocity = Eigen::Matrix<double, 6, 1>::Zero();
+  if (!(dt > 0.0) || !std::isfinite(dt)) return velocity;
+  const Eigen::AngleAxisd rotation(step.linear());
+  velocity.head<3>() = rotation.angle() / dt * rotation.axis();
+  velocity.tail<3>() = step.translation() / dt;
+  return velocity;
 }
 
 // The tracked features as (landmark id, feature index); `matches` index `points`.
@@ -74,13 +88,16 @@ FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes
   if (window_scheduler_.DueBefore(index)) LandWindowSolve(times);
   // With an estimated disparity offset, the frame is tracked and mapped with corrected
   // disparities (the map keeps the measured ones, see WindowMap::AddKeyframe).
+  const double dt = index > 0 ? measured.timestamp - previous_timestamp_ : 0.0;
+  previous_timestamp_ = measured.timestamp;
   StereoFeatures corrected;
   const double offset = disparity_offset_.value();
-  if (offset != 0.0) {
-    corrected = CorrectDisparityOffset(measured, offset, camera_,
+  applied_offsets_ = AppliedOffsets(measured, PointVelocity(motion_.step(), dt));
+  if (!applied_offsets_.empty()) {
+    corrected = CorrectDisparityOffset(measured, applied_offsets_, camera_,
                                        options_.frontend.stereo.max_depth_baselines);
   }
-  const StereoFeatures& features = offset != 0.0 ? corrected : measured;
+  const StereoFeatures& features = applied_offsets_.empty() ? measured : corrected;
   if (map_.num_keyframes() == 0) return StartMap(index, features);
 
   const Pose T_w_prev = trajectory_.T_w_c(index - 1, map_);
@@ -91,6 +108,7 @@ FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes
   // Lost: keep the constant-velocity prediction, and re-initialise from this pair if it can.
   const Pose T_w_c = tracking.ok ? tracking.T_c_w.inverse() : predicted_T_c_w.inverse();
   if (tracking.ok) motion_.Update(tracking.T_c_w, T_w_prev);
+  frame_velocity_ = PointVelocity(motion_.step(), dt);
   lost_frames_ += tracking.ok ? 0 : 1;
   trajectory_.Append(T_w_c, map_);
 
@@ -107,6 +125,21 @@ FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes
     StartWindowSolve(index, times);
   }
   return status;
+}
+
+std::vector<double> Odometry::AppliedOffsets(const StereoFeatures& measured,
+                                             const Eigen::Matrix<double, 6, 1>& velocity) const {
+  const double offset = disparity_offset_.value();
+  const double time_offset_ms = disparity_offset_.time_offset_ms();
+  if (offset == 0.0 && time_offset_ms == 0.0) return {};
+  std::vector<double> offsets(measured.size(), offset);
+  if (time_offset_ms == 0.0) return offsets;
+  const StereoIntrinsics intrinsics = StereoIntrinsics::From(camera_);
+  for (size_t i = 0; i < measured.size(); ++i) {
+    if (!measured.HasDepth(i)) continue;
+    offsets[i] -= time_offset_ms * RightColumnFlow(intrinsics, measured.points[i], velocity);
+  }
+  return offsets;
 }
 
 FrameStatus Odometry::StartMap(int index, const StereoFeatures& features) {
@@ -128,7 +161,8 @@ void Odometry::AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& f
   int k = 0;
   if (ba()) {
     map_.SlideWindow();
-    k = map_.AddKeyframe(T_w_c, anchor, features, tracks, disparity_offset_.value());
+    k = map_.AddKeyframe(T_w_c, anchor, features, tracks,
+                         applied_offsets_.empty() ? nullptr : &applied_offsets_, frame_velocity_);
     if (refinement_) {
       refinement_->SetDisparityOffset(disparity_offset_.RefinementTerm());
       refinement_->Advance(camera_, &map_);

@@ -73,6 +73,10 @@ class Odometry {
   void AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& features,
                    const std::vector<WindowMap::Track>& tracks, bool anchor);
   void StartWindowSolve(int index, StageTimes* times);
+  // Per feature, the offset its u_right is corrected by: the disparity offset, less the right
+  // image's motion over the time offset (points moving at `velocity`); empty when both are 0.
+  std::vector<double> AppliedOffsets(const StereoFeatures& measured,
+                                     const Eigen::Matrix<double, 6, 1>& velocity) const;
   void LandWindowSolve(StageTimes* times);
 
   StereoCamera camera_;
@@ -84,6 +88,10 @@ class Odometry {
   KeyframePolicy keyframe_policy_;
   int lost_frames_ = 0;
   int keyframes_since_solve_ = 0;
+  double previous_timestamp_ = 0.0;
+  std::vector<double> applied_offsets_;  // of the frame being processed (AppliedOffsets)
+  // WindowKeyframe::point_velocity of the frame being processed, from its tracked step
+  Eigen::Matrix<double, 6, 1> frame_velocity_ = Eigen::Matrix<double, 6, 1>::Zero();
   BackendStats stats_;
   DisparityOffsetTracker disparity_offset_;
   std::unique_ptr<BlockRefinement> refinement_;  // ba with options.refine

@@ -110,6 +110,8 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("backend.estimate_disparity_offset", &o->disparity_offset.estimate);
   key("backend.disparity_offset_prior_sigma_px", &o->disparity_offset.prior_sigma_px);
   key("backend.disparity_offset_min_travel_baselines", &o->disparity_offset.min_travel_baselines);
+  key("backend.estimate_time_offset", &o->disparity_offset.estimate_time_offset);
+  key("backend.time_offset_prior_sigma_ms", &o->disparity_offset.time_offset_prior_sigma_ms);
   section_read(o->optimizer);
   BindBundleKeys("backend.batch.", &o->batch, key);
   key("backend.batch.block_keyframes", &o->batch.block_keyframes);

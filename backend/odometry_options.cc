@@ -41,6 +41,9 @@ void DisparityOffsetOptions::Validate() const {
   if (!(min_travel_baselines >= 0.0 && min_travel_baselines <= 1000.0)) {
     ThrowConfigError("backend.disparity_offset_min_travel_baselines", "must be in [0, 1000]");
   }
+  if (!(time_offset_prior_sigma_ms > 0.0 && time_offset_prior_sigma_ms <= 100.0)) {
+    ThrowConfigError("backend.time_offset_prior_sigma_ms", "must be in (0, 100]");
+  }
 }
 
 OdometryOptions OdometryOptions::Resolved() const {

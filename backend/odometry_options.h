@@ -65,6 +65,11 @@ struct DisparityOffsetOptions {
   // A window solve adds to the estimate only when its keyframes span at least this many stereo
   // baselines of travel (backend.disparity_offset_min_travel_baselines).
   double min_travel_baselines = 4.0;
+  // backend.estimate_time_offset: also estimate the right camera's exposure time offset against
+  // the left (DisparityOffsetTerm::time_offset_ms), under a prior of
+  // backend.time_offset_prior_sigma_ms centred on the estimate so far.
+  bool estimate_time_offset = false;
+  double time_offset_prior_sigma_ms = 2.0;
 
   void Validate() const;
 };

@@ -8,10 +8,13 @@ namespace stereovo {
 namespace {
 
 // The measurement as the camera took it: u_right without the disparity offset correction the
-// features carry (offset_px, see CorrectDisparityOffset).
-Eigen::Vector3d Measurement(const StereoFeatures& features, size_t i, double offset_px) {
+// features carry (`applied_offsets_px`, see CorrectDisparityOffset).
+Eigen::Vector3d Measurement(const StereoFeatures& features, size_t i,
+                            const std::vector<double>* applied_offsets_px) {
   const cv::KeyPoint& kp = features.left.keypoints[i];
-  return {kp.pt.x, kp.pt.y, features.HasDepth(i) ? features.u_right[i] - offset_px : -1.0};
+  if (!features.HasDepth(i)) return {kp.pt.x, kp.pt.y, -1.0};
+  const double applied = applied_offsets_px ? (*applied_offsets_px)[i] : 0.0;
+  return {kp.pt.x, kp.pt.y, features.u_right[i] - applied};
 }
 
 StereoObservation ProblemObservation(int landmark_id, const WindowMap::Observation& o) {
@@ -59,11 +62,14 @@ std::vector<MapPoint> WindowMap::TrackingPoints() const {
 }
 
 int WindowMap::AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures& features,
-                           const std::vector<Track>& tracks, double applied_offset_px) {
+                           const std::vector<Track>& tracks,
+                           const std::vector<double>* applied_offsets_px,
+                           const Eigen::Matrix<double, 6, 1>& point_velocity) {
   const int k = static_cast<int>(keyframes_.size());
   Keyframe kf;
   kf.T_w_c = T_w_c;
   kf.anchor = anchor;
+  kf.point_velocity = point_velocity;
   keyframes_.push_back(kf);
 
   std::vector<bool> used(features.size(), false);
@@ -72,7 +78,7 @@ int WindowMap::AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures&
     if (it == landmarks_.end()) continue;
     const size_t f = static_cast<size_t>(feature);
     ++it->second.track_length;
-    it->second.observations.push_back({k, Measurement(features, f, applied_offset_px),
+    it->second.observations.push_back({k, Measurement(features, f, applied_offsets_px),
                                        pixel_sigma_(features.left.keypoints[f].octave)});
     it->second.descriptor = features.left.descriptors.row(feature);  // latest appearance
     it->second.octave = features.left.keypoints[f].octave;
@@ -85,7 +91,7 @@ int WindowMap::AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures&
     lm.descriptor = features.left.descriptors.row(static_cast<int>(i));
     lm.octave = features.left.keypoints[i].octave;
     lm.observations.push_back(
-        {k, Measurement(features, i, applied_offset_px), pixel_sigma_(lm.octave)});
+        {k, Measurement(features, i, applied_offsets_px), pixel_sigma_(lm.octave)});
     landmarks_.emplace(next_landmark_id_++, std::move(lm));
   }
   return k;
@@ -126,6 +132,7 @@ std::unique_ptr<WindowSolve> WindowMap::BuildWindowSolve() const {
     wk.id = k;
     wk.T_c_w = keyframes_[k].T_w_c.inverse();
     wk.fixed = k < start + options_.fixed_keyframes || keyframes_[k].anchor;
+    wk.point_velocity = keyframes_[k].point_velocity;
     problem.keyframes.push_back(wk);
     solve->T_w_c_before.push_back(keyframes_[k].T_w_c);
   }
@@ -211,7 +218,8 @@ WindowProblem WindowMap::RefinementProblem(int first, int first_free, int end) c
   WindowProblem problem;
   for (int k = first; k < end; ++k) {
     const Keyframe& kf = keyframes_[static_cast<size_t>(k)];
-    problem.keyframes.push_back({k, kf.T_w_c.inverse(), k < first_free || kf.anchor});
+    problem.keyframes.push_back(
+        {k, kf.T_w_c.inverse(), k < first_free || kf.anchor, kf.point_velocity});
   }
   std::vector<StereoObservation> observations;
   archive_.AppendObservations(first, end, &observations);

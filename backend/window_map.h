@@ -52,6 +52,8 @@ class WindowMap {
   struct Keyframe {
     Pose T_w_c = Pose::Identity();
     bool anchor = false;  // started after tracking loss: held fixed, it has no link to the past
+    // WindowKeyframe::point_velocity: how static points move in this camera's frame
+    Eigen::Matrix<double, 6, 1> point_velocity = Eigen::Matrix<double, 6, 1>::Zero();
   };
   // A feature of a new keyframe matched to a landmark: (landmark id, feature index).
   using Track = std::pair<int, int>;
@@ -73,11 +75,13 @@ class WindowMap {
 
   // Adds a keyframe at T_w_c and returns its index. Its features in `tracks` extend the tracks
   // of those landmarks (where they still exist); its other features with depth become new
-  // landmarks. `applied_offset_px`: the disparity offset the features were corrected for
-  // (CorrectDisparityOffset); the observations keep the measured u_right, the new landmarks
-  // the corrected points.
-  int AddKeyframe(const Pose& T_w_c, bool anchor, const StereoFeatures& features,
-                  const std::vector<Track>& tracks, double applied_offset_px = 0.0);
+  // landmarks. `applied_offsets_px`: per feature, the disparity offset the features were
+  // corrected for (CorrectDisparityOffset; none: 0); the observations keep the measured
+  // u_right, the new landmarks the corrected points. `point_velocity`: Keyframe::point_velocity.
+  int AddKeyframe(
+      const Pose& T_w_c, bool anchor, const StereoFeatures& features,
+      const std::vector<Track>& tracks, const std::vector<double>* applied_offsets_px = nullptr,
+      const Eigen::Matrix<double, 6, 1>& point_velocity = Eigen::Matrix<double, 6, 1>::Zero());
   void ClearLandmarks() { landmarks_.clear(); }
   // Makes room in the window for the next keyframe: the observations of the keyframe leaving
   // it go, and so do landmarks left without any.

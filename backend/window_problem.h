@@ -16,6 +16,10 @@ struct WindowKeyframe {
   int id = 0;
   Pose T_c_w = Pose::Identity();  // world -> camera
   bool fixed = false;             // held constant (gauge, or marginalised-away keyframes)
+  // How a static point moves in this camera's frame around the keyframe's time: dp/dt =
+  // point_velocity.head(3) x p + point_velocity.tail(3) (rad/s, m/s; from the tracked motion).
+  // What a left-right exposure time offset does to the right image follows from it.
+  Eigen::Matrix<double, 6, 1> point_velocity = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 struct WindowLandmark {
@@ -39,13 +43,24 @@ struct StereoObservation {
 // The right camera's disparity offset in the stereo residuals (measured minus true disparity,
 // px): every measured u_right is taken as u_right + value. With `estimate` the solve refines it
 // under the prior N(prior, prior_sigma_px^2) and writes it back; else it is a constant.
+//
+// time_offset_ms: the right image is exposed this many ms after the left (negative: before).
+// A stereo observation's u_right then moves with the image motion of its point over that time,
+// flow * time_offset_ms (flow: du_right/dt in px/ms from the keyframe's point_velocity), so it
+// is taken as u_right + value - flow * time_offset_ms. With `estimate_time` the solve refines
+// it under N(time_prior_ms, time_prior_sigma_ms^2) (only together with `estimate`).
 struct DisparityOffsetTerm {
   double value = 0.0;
   bool estimate = false;
   double prior = 0.0;
   double prior_sigma_px = 2.0;
+  double time_offset_ms = 0.0;
+  bool estimate_time = false;
+  double time_prior_ms = 0.0;
+  double time_prior_sigma_ms = 2.0;
 
-  bool used() const { return estimate || value != 0.0; }
+  bool used() const { return estimate || value != 0.0 || time_used(); }
+  bool time_used() const { return estimate_time || time_offset_ms != 0.0; }
 };
 
 struct WindowProblem {

@@ -143,6 +143,11 @@ backend:
   estimate_disparity_offset: true
   disparity_offset_prior_sigma_px: 2.0
   disparity_offset_min_travel_baselines: 4.0
+  # Also estimate the right camera's exposure time offset against the left (ms, positive: right
+  # after left), which moves the right image by the point's image motion over that time; prior
+  # N(estimate so far, sigma^2)
+  estimate_time_offset: false
+  time_offset_prior_sigma_ms: 2.0
   # the third residual of a stereo observation: disparity (its own sigma, this ratio x the left
   # keypoint's) | right_column (the right image's column, as if measured independently)
   stereo_residual: disparity

@@ -100,6 +100,7 @@ StereoFeatures Frontend::Extract(const StereoFrame& frame, StageTimes* times) co
   if (times) times->Add("detect", watch.ElapsedMs());
   watch.Restart();
   StereoFeatures out = stereo_.Match(frame.left, frame.right, std::move(left), right);
+  out.timestamp = frame.timestamp;
   if (times) times->Add("stereo", watch.ElapsedMs());
   return out;
 }

@@ -247,9 +247,17 @@ void TriangulateStereoFeatures(const StereoCamera& camera, double max_depth_base
 
 StereoFeatures CorrectDisparityOffset(const StereoFeatures& features, double offset_px,
                                       const StereoCamera& camera, double max_depth_baselines) {
+  return CorrectDisparityOffset(features, std::vector<double>(features.size(), offset_px), camera,
+                                max_depth_baselines);
+}
+
+StereoFeatures CorrectDisparityOffset(const StereoFeatures& features,
+                                      const std::vector<double>& offsets_px,
+                                      const StereoCamera& camera, double max_depth_baselines) {
   StereoFeatures corrected = features;
-  for (float& u_right : corrected.u_right) {
-    if (u_right >= 0.0f) u_right = std::max(-1.0f, u_right + static_cast<float>(offset_px));
+  for (size_t i = 0; i < corrected.u_right.size(); ++i) {
+    float& u_right = corrected.u_right[i];
+    if (u_right >= 0.0f) u_right = std::max(-1.0f, u_right + static_cast<float>(offsets_px[i]));
   }
   TriangulateStereoFeatures(camera, max_depth_baselines, &corrected);
   return corrected;

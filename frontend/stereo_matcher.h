@@ -55,6 +55,7 @@ struct StereoOptions {
 // Stereo features of one frame: left keypoints and descriptors, with, for each left keypoint,
 // the right-image column (or -1 when unmatched) and the triangulated point in the left frame.
 struct StereoFeatures {
+  double timestamp = 0.0;  // of the frame, seconds
   FeatureSet left;
   std::vector<float> u_right;           // -1: no stereo match
   std::vector<Eigen::Vector3d> points;  // valid where u_right >= 0
@@ -100,6 +101,10 @@ void TriangulateStereoFeatures(const StereoCamera& camera, double max_depth_base
 // The features with every measured disparity corrected for a disparity offset (measured minus
 // true disparity, px): d - offset_px, i.e. u_right + offset_px, and triangulated again.
 StereoFeatures CorrectDisparityOffset(const StereoFeatures& features, double offset_px,
+                                      const StereoCamera& camera, double max_depth_baselines);
+// The same with an offset per feature (offsets_px[i] for feature i).
+StereoFeatures CorrectDisparityOffset(const StereoFeatures& features,
+                                      const std::vector<double>& offsets_px,
                                       const StereoCamera& camera, double max_depth_baselines);
 
 // Distance between two descriptors (Hamming for CV_8U rows, L2 for CV_32F rows).

@@ -46,6 +46,31 @@ TEST(CalibCheckVerdict, ConsistentCalibration) {
   ASSERT_EQ(v.findings.size(), 2u);  // both consistent clauses, for the human report
 }
 
+// Estimated only with backend.estimate_time_offset: no clause without it; consistent within
+// max(0.3 ms, 3 sigma); otherwise late or early named with its size.
+TEST(CalibCheckVerdict, ExposureTimeOffsetWhenEstimated) {
+  CalibCheckMeasurements m = Consistent();
+  EXPECT_EQ(JudgeCalibration(m).time_offset, CheckOutcome::kUndetermined);
+  m.disparity_offset.time_estimated = true;
+  m.disparity_offset.time_offset_ms = 0.25;
+  m.disparity_offset.time_sigma_ms = 0.05;
+  CalibCheckVerdict v = JudgeCalibration(m);
+  EXPECT_EQ(v.time_offset, CheckOutcome::kConsistent);
+  EXPECT_EQ(v.line, "consistent");
+  ASSERT_EQ(v.findings.size(), 3u);
+  EXPECT_TRUE(Contains(v.findings[2], "exposure time offset consistent (+0.25 +- 0.05 ms)"))
+      << v.findings[2];
+  m.disparity_offset.time_offset_ms = 2.0;
+  m.disparity_offset.time_sigma_ms = 0.8;  // within 3 sigma
+  EXPECT_EQ(JudgeCalibration(m).line, "consistent");
+  m.disparity_offset.time_sigma_ms = 0.15;
+  v = JudgeCalibration(m);
+  EXPECT_EQ(v.time_offset, CheckOutcome::kOff);
+  EXPECT_TRUE(Contains(v.line, "exposure looks 2.00 +- 0.15 ms later than the left's")) << v.line;
+  m.disparity_offset.time_offset_ms = -2.0;
+  EXPECT_TRUE(Contains(JudgeCalibration(m).line, "earlier than the left's"));
+}
+
 TEST(CalibCheckVerdict, OffsetWithinThreeSigmaOrTheFloorIsConsistent) {
   CalibCheckMeasurements m = Consistent();
   m.disparity_offset.px = -0.19;  // below 0.2 px, though 4.75 sigma

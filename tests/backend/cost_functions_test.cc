@@ -141,10 +141,11 @@ TEST(StereoReprojectionOffsetError, JacobiansMatchNumericAndAutodiff) {
   for (int trial = 0; trial < 20; ++trial) {
     RandomState s = MakeState(&rng);
     const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c) + test::Draw3(&noise, &rng);
-    double offset[3] = {noise(rng), 0.0, 0.0};
-    StereoReprojectionOffsetError analytic(cam, uvu, 1.2);
+    double offset[3] = {noise(rng), noise(rng), 0.0};
+    const double flow = noise(rng);
+    StereoReprojectionOffsetError analytic(cam, uvu, 1.2, flow);
     ceres::AutoDiffCostFunction<StereoReprojectionOffsetFunctor, 3, 4, 3, 3, 3> autodiff(
-        new StereoReprojectionOffsetFunctor{StereoIntrinsics::From(cam), uvu, 1.2});
+        new StereoReprojectionOffsetFunctor{StereoIntrinsics::From(cam), uvu, 1.2, flow});
     ExpectJacobiansMatch(analytic, autodiff, {s.q.data(), s.t.data(), s.p_w.data(), offset});
     // With the offset at 0 it is the plain stereo residual.
     double zero[3] = {0.0, 0.0, 0.0}, with[3], plain[3];
@@ -153,6 +154,53 @@ TEST(StereoReprojectionOffsetError, JacobiansMatchNumericAndAutodiff) {
     ASSERT_TRUE(StereoReprojectionError(cam, uvu, 1.2).Evaluate(params, plain, nullptr));
     for (int i = 0; i < 3; ++i) EXPECT_EQ(with[i], plain[i]);
   }
+}
+
+// The time offset shifts the corrected u_r by -flow * tau: the same residual as a disparity
+// offset of -flow * tau.
+TEST(StereoReprojectionOffsetError, TimeOffsetActsAsFlowTimesTime) {
+  const StereoCamera cam = test::TestCamera();
+  std::mt19937 rng(10);
+  RandomState s = MakeState(&rng);
+  const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c);
+  const double flow = 0.8, tau = 1.5;
+  double timed[3] = {0.2, tau, 0.0}, shifted[3] = {0.2 - flow * tau, 0.0, 0.0};
+  double r_timed[3], r_shifted[3];
+  const double* p_timed[] = {s.q.data(), s.t.data(), s.p_w.data(), timed};
+  const double* p_shifted[] = {s.q.data(), s.t.data(), s.p_w.data(), shifted};
+  ASSERT_TRUE(
+      StereoReprojectionOffsetError(cam, uvu, 1.0, flow).Evaluate(p_timed, r_timed, nullptr));
+  ASSERT_TRUE(
+      StereoReprojectionOffsetError(cam, uvu, 1.0, flow).Evaluate(p_shifted, r_shifted, nullptr));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r_timed[i], r_shifted[i], 1e-12);
+}
+
+// RightColumnFlow against a finite difference of the right image column of a point moving as
+// dp/dt = w x p + v.
+TEST(RightColumnFlow, MatchesTheNumericDerivativeOfTheRightColumn) {
+  const StereoCamera cam = test::TestCamera();
+  const StereoIntrinsics k = StereoIntrinsics::From(cam);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const RandomState s = MakeState(&rng);
+    Eigen::Matrix<double, 6, 1> velocity;
+    velocity << 0.3 * unit(rng), 0.5 * unit(rng), 0.1 * unit(rng), unit(rng), 0.2 * unit(rng),
+        -25.0 * std::abs(unit(rng));
+    const auto right_column = [&](double t_s) {
+      const Eigen::Vector3d p =
+          s.p_c + t_s * (velocity.head<3>().cross(s.p_c) + velocity.tail<3>());
+      return cam.ProjectStereo(p).z();
+    };
+    const double h = 1e-6;                                                           // s
+    const double numeric = (right_column(h) - right_column(-h)) / (2.0 * h) * 1e-3;  // px/ms
+    EXPECT_NEAR(RightColumnFlow(k, s.p_c, velocity), numeric, 1e-6 + 1e-6 * std::abs(numeric));
+  }
+  // A pure yaw moves every far point by about fx * yaw rate: 0.33 px/ms at 0.46 rad/s.
+  Eigen::Matrix<double, 6, 1> yaw = Eigen::Matrix<double, 6, 1>::Zero();
+  yaw(1) = 0.46;
+  EXPECT_NEAR(RightColumnFlow(k, Eigen::Vector3d(0.0, 0.0, 1e4), yaw), 1e-3 * k.fx * 0.46, 1e-3);
+  EXPECT_EQ(RightColumnFlow(k, Eigen::Vector3d(0.0, 0.0, -1.0), yaw), 0.0);
 }
 
 TEST(MonoReprojectionError, JacobiansMatchNumericAndAutodiff) {

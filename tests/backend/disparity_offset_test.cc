@@ -83,6 +83,41 @@ TEST(DisparityOffsetTracker, TheEstimateIsTheMedianOfTheWindows) {
   EXPECT_TRUE(tracker.RefinementTerm().estimate);
 }
 
+TEST(DisparityOffsetTracker, TimeOffsetOnlyWhenAskedFor) {
+  DisparityOffsetTracker plain(Enabled(), 0.54);
+  const WindowProblem window = Window(8, 1.0, 2.0, 60.0);
+  EXPECT_FALSE(plain.TermFor(window).estimate_time);
+  EXPECT_FALSE(plain.RefinementTerm().estimate_time);
+
+  DisparityOffsetOptions timed = Enabled();
+  timed.estimate_time_offset = true;
+  timed.time_offset_prior_sigma_ms = 3.0;
+  DisparityOffsetTracker tracker(timed, 0.54);
+  // Not where the disparity offset is not observable either.
+  EXPECT_FALSE(tracker.TermFor(Window(8, 0.01, 2.0, 60.0)).estimate_time);
+  const double taus[] = {0.9, 1.1, 1.0, 5.0, 1.2, 0.95, 1.05, 0.8, 1.0, 1.0};
+  int i = 0;
+  for (double tau : taus) {
+    WindowProblem w = Window(8, 1.0, 2.0, 60.0);
+    for (WindowKeyframe& k : w.keyframes) k.id += 4 * i++;
+    w.disparity_offset = tracker.TermFor(w);
+    ASSERT_TRUE(w.disparity_offset.estimate_time);
+    EXPECT_EQ(w.disparity_offset.time_prior_ms, tracker.time_offset_ms());
+    EXPECT_EQ(w.disparity_offset.time_prior_sigma_ms, 3.0);
+    w.disparity_offset.value = -0.5;
+    w.disparity_offset.time_offset_ms = tau;
+    tracker.Add(w);
+  }
+  const DisparityOffsetEstimate e = tracker.Estimate();
+  EXPECT_TRUE(e.time_estimated);
+  EXPECT_DOUBLE_EQ(e.time_offset_ms, 1.0);  // the median: the outlier 5.0 does not move it
+  EXPECT_GT(e.time_sigma_ms, 0.0);
+  EXPECT_LT(e.time_sigma_ms, 0.2);
+  EXPECT_DOUBLE_EQ(e.px, -0.5);
+  EXPECT_DOUBLE_EQ(tracker.RefinementTerm().time_offset_ms, 1.0);
+  EXPECT_TRUE(tracker.RefinementTerm().estimate_time);
+}
+
 TEST(DisparityOffsetOptions, ValidateNamesTheKey) {
   DisparityOffsetOptions o;
   o.prior_sigma_px = 0.0;
@@ -92,6 +127,14 @@ TEST(DisparityOffsetOptions, ValidateNamesTheKey) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("backend.disparity_offset_prior_sigma_px"),
               std::string::npos);
+  }
+  DisparityOffsetOptions t;
+  t.time_offset_prior_sigma_ms = -1.0;
+  try {
+    t.Validate();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("backend.time_offset_prior_sigma_ms"), std::string::npos);
   }
 }
 

@@ -199,5 +199,28 @@ TEST(WindowMap, AppliedSolveMovesRidersAndWhatCameLater) {
   EXPECT_EQ(map.FindLandmark(1)->observations.size(), 1u);  // the outlier went
 }
 
+// The observations keep the u_right as measured, each feature less the offset it was corrected
+// by; the keyframe's point velocity reaches the window and refinement problems.
+TEST(WindowMap, ObservationsUndoEachFeaturesAppliedOffset) {
+  WindowMap map(Window(4), true, Sigma);
+  const std::vector<double> applied = {0.5, -0.25, 0.0};
+  Eigen::Matrix<double, 6, 1> velocity;
+  velocity << 0.0, 0.4, 0.0, 0.0, 0.0, 20.0;
+  map.AddKeyframe(Forward(0.0), false, MakeFeatures(3), {}, &applied, velocity);
+  map.AddKeyframe(Forward(1.0), false, MakeFeatures(3), {{0, 0}, {1, 1}, {2, 2}});
+  EXPECT_EQ(map.FindLandmark(0)->observations[0].uvu.z(), 0.0 - 0.5);
+  EXPECT_EQ(map.FindLandmark(1)->observations[0].uvu.z(), 10.0 + 0.25);
+  EXPECT_EQ(map.FindLandmark(2)->observations[0].uvu.z(), 20.0);
+  EXPECT_EQ(map.FindLandmark(1)->observations[1].uvu.z(), 10.0);  // none applied
+  const std::unique_ptr<WindowSolve> solve = map.BuildWindowSolve();
+  ASSERT_NE(solve, nullptr);
+  ASSERT_EQ(solve->problem.keyframes.size(), 2u);
+  EXPECT_EQ(solve->problem.keyframes[0].point_velocity, velocity);
+  EXPECT_TRUE(solve->problem.keyframes[1].point_velocity.isZero());
+  const WindowProblem refinement = map.RefinementProblem(0, 1, 2);
+  ASSERT_EQ(refinement.keyframes.size(), 2u);
+  EXPECT_EQ(refinement.keyframes[0].point_velocity, velocity);
+}
+
 }  // namespace
 }  // namespace stereovo

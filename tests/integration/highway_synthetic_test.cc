@@ -2,7 +2,10 @@
 // (25 m/s) past distant trees and hills, `stereovo run` tracks every frame, and the report's
 // stereo section says what makes it a highway: most matches are far, with a median disparity of
 // a few pixels (docs/measurements.md, "Synthetic highway").
+#include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +46,53 @@ TEST(HighwaySynthetic, FarFeaturesAndEveryFramePosed) {
   EXPECT_LT(median, 12.0);
   // A loose bound (measured 0.10 m over the 22.5 m): the drive is tracked, not lost.
   EXPECT_LT(r["evaluation"]["ate_rmse_m"].get<double>(), 0.5);
+}
+
+// A right camera exposed 2 ms after the left (`synth --right-time-offset-ms 2`) on the first 100
+// frames of KITTI 01's highway replay: ba with backend.estimate_time_offset measures it and
+// keeps its accuracy; without it the offset passes for a disparity offset and costs accuracy.
+// Measured: estimate 2.07 +- 0.15 ms, ATE 0.37 m with the estimate and 1.15 m without (the exact
+// render: 0.44 m); docs/measurements.md, "A left-right exposure time offset".
+TEST(HighwaySynthetic, RightExposureTimeOffsetIsEstimated) {
+  const std::string gt_path = test::SharedDataDir() + "/kitti-gt/01.txt";
+  STEREOVO_REQUIRE_SHARED_DATA(gt_path);
+  test::TempDir dir;
+  std::vector<Pose> drive = ReadKittiPoses(gt_path);
+  drive.resize(100);
+  WriteKittiPoses(dir / "drive.txt", drive);
+  const std::string bin = test::StereovoBinary();
+  std::string out;
+  ASSERT_EQ(test::RunShell(bin + " synth --scene highway --seed 21 --right-time-offset-ms 2 " +
+                               "--trajectory " + (dir / "drive.txt") + " --output " + (dir / "hw"),
+                           &out),
+            0)
+      << out;
+  test::WriteTextFile(dir / "timed.yaml", "%YAML:1.0\nbackend:\n  estimate_time_offset: true\n");
+  const auto run = [&](const std::string& name, const std::string& args) {
+    const std::string report = dir / (name + ".json");
+    EXPECT_EQ(
+        test::RunShell(bin + " run --quiet --mode ba --sequence " + (dir / "hw/sequences/00") +
+                           " --output " + (dir / (name + ".txt")) + " --gt " +
+                           (dir / "hw/poses/00.txt") + " --report " + report + args,
+                       &out),
+        0)
+        << out;
+    return test::ReadJsonFile(report);
+  };
+  const nlohmann::ordered_json plain = run("plain", "");
+  const nlohmann::ordered_json timed = run("timed", " --config " + (dir / "timed.yaml"));
+  EXPECT_FALSE(plain["backend"].contains("time_offset_ms"));
+  ASSERT_TRUE(timed["backend"].contains("time_offset_ms")) << timed["backend"].dump(2);
+  const double tau = timed["backend"]["time_offset_ms"].get<double>();
+  EXPECT_NEAR(tau, 2.0, 0.4);
+  EXPECT_GT(timed["backend"]["time_offset_sigma_ms"].get<double>(), 0.0);
+  // The offset is not mistaken for a disparity offset.
+  EXPECT_LT(std::abs(timed["backend"]["disparity_offset_px"].get<double>()), 0.15);
+  const double ate_plain = plain["evaluation"]["ate_rmse_m"].get<double>();
+  const double ate_timed = timed["evaluation"]["ate_rmse_m"].get<double>();
+  EXPECT_LT(ate_timed, 0.6 * ate_plain) << "with " << ate_timed << " without " << ate_plain;
+  std::printf("time offset %.3f +- %.3f ms; ATE %.3f m with, %.3f m without\n", tau,
+              timed["backend"]["time_offset_sigma_ms"].get<double>(), ate_timed, ate_plain);
 }
 
 }  // namespace
