@@ -1,7 +1,9 @@
 // stereovo calib-check: runs the odometry (ba) with the disparity offset estimated and the row
 // offsets measured on every frame, and says which number of the stated calibration looks off.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -58,6 +60,14 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   j["disparity_offset_observable"] = v.disparity_offset_observable;
   j["disparity_offset_windows"] = d.windows_used;
   j["disparity_offset_keyframes"] = d.frames_used;
+  const DisparityOffsetEstimate& up = m.upper_half;
+  const DisparityOffsetEstimate& low = m.lower_half;
+  j["disparity_offset_upper_half_px"] = NumberOrNull(up.estimated, up.px);
+  j["disparity_offset_upper_half_sigma_px"] = NumberOrNull(up.estimated, up.sigma_px);
+  j["disparity_offset_lower_half_px"] = NumberOrNull(low.estimated, low.px);
+  j["disparity_offset_lower_half_sigma_px"] = NumberOrNull(low.estimated, low.sigma_px);
+  j["disparity_offset_systematic_px"] = NumberOrNull(d.estimated, SystematicOffsetPx(m));
+  j["disparity_offset_total_sigma_px"] = NumberOrNull(d.estimated, TotalOffsetSigmaPx(m));
   j["time_offset_ms"] = NumberOrNull(d.time_estimated, d.time_offset_ms);
   j["time_offset_sigma_ms"] = NumberOrNull(d.time_estimated, d.time_sigma_ms);
   j["row_offset_median_px"] = NumberOrNull(has_rows, rows.median_px);
@@ -90,6 +100,21 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   return j;
 }
 
+// The disparity offset a run estimates from the features of the image rows [row_begin, row_end)
+// alone (row_end 0: to the last row); not estimated when the run fails.
+DisparityOffsetEstimate HalfImageOffset(const StereoSequence& seq, OdometryOptions options,
+                                        RunSettings settings, int row_begin, int row_end,
+                                        bool quiet) {
+  options.frontend.features.row_begin = row_begin;
+  options.frontend.features.row_end = row_end;
+  settings.row_offset_every = std::numeric_limits<int>::max();  // the first frame's only
+  settings.label = row_begin == 0 ? "upper half" : "lower half";
+  settings.progress = !quiet;
+  const RunResult run = RunOdometry(seq, options, settings);
+  if (!run.failure.empty() || run.interrupted_by != 0) return {};
+  return run.backend.disparity_offset;
+}
+
 void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const RunSettings& settings,
                  const RunResult& run, const CalibCheckMeasurements& m,
                  const CalibCheckVerdict& v) {
@@ -108,6 +133,13 @@ void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const Ru
                 d.sigma_px, d.windows_used, d.frames_used);
   } else {
     std::printf("disparity offset: not estimated\n");
+  }
+  if (m.upper_half.estimated && m.lower_half.estimated) {
+    std::printf(
+        "  by half image: upper %+.3f +- %.3f px, lower %+.3f +- %.3f px: +- %.3f px "
+        "systematic, +- %.3f px in all\n",
+        m.upper_half.px, m.upper_half.sigma_px, m.lower_half.px, m.lower_half.sigma_px,
+        SystematicOffsetPx(m), TotalOffsetSigmaPx(m));
   }
   if (d.time_estimated) {
     std::printf(
@@ -162,6 +194,11 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   const StereoCamera& camera = seq.camera();
   CalibCheckMeasurements m;
   m.disparity_offset = run.backend.disparity_offset;
+  if (m.disparity_offset.estimated) {
+    const int split_row = static_cast<int>(std::lround(camera.cy));
+    m.upper_half = HalfImageOffset(seq, options, settings, 0, split_row, args.quiet);
+    m.lower_half = HalfImageOffset(seq, options, settings, split_row, 0, args.quiet);
+  }
   m.row_offset = SummarizeRowOffsets(run.row_offsets, run.row_offset_frames, camera.cx, camera.cy);
   m.focal_px = camera.fx;
   m.displacement_baselines = LargestDisplacementM(run.trajectory.poses) / camera.baseline;

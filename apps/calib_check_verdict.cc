@@ -117,6 +117,23 @@ CheckOutcome JudgeDisparityOffset(const CalibCheckMeasurements& m, const CalibCh
   return CheckOutcome::kOff;
 }
 
+// A clause when the halves' offsets differ by more than their noise and by over 0.2 px (what the
+// sub-pixel matching resolves, as for the offset itself); else empty.
+std::string HalvesClause(const CalibCheckMeasurements& m, const CalibCheckOptions& o) {
+  const DisparityOffsetEstimate& up = m.upper_half;
+  const DisparityOffsetEstimate& low = m.lower_half;
+  const double half_difference = SystematicOffsetPx(m);
+  const double noise = std::hypot(up.sigma_px, low.sigma_px);
+  if (2.0 * half_difference <= o.min_disparity_offset_px ||
+      2.0 * half_difference <= o.significance_sigmas * noise) {
+    return "";
+  }
+  return Format(
+      "disparity offset not one number over the image: the upper half reads %+.2f +- %.2f px, "
+      "the lower half %+.2f +- %.2f px (+- %.2f px systematic in the offset)",
+      up.px, up.sigma_px, low.px, low.sigma_px, half_difference);
+}
+
 // The exposure time offset check, when it was estimated; else kUndetermined and no clause.
 CheckOutcome JudgeTimeOffset(const CalibCheckMeasurements& m, const CalibCheckOptions& o,
                              std::string* clause) {
@@ -218,6 +235,8 @@ CalibCheckVerdict JudgeCalibration(const CalibCheckMeasurements& measured,
 
   if (v.disparity_offset == CheckOutcome::kOff) v.findings.push_back(disparity_clause);
   if (v.time_offset == CheckOutcome::kOff) v.findings.push_back(time_clause);
+  const std::string halves_clause = HalvesClause(measured, options);
+  if (!halves_clause.empty()) v.findings.push_back(halves_clause);
   v.findings.insert(v.findings.end(), rows_off.begin(), rows_off.end());
   for (const CheckOutcome outcome : {CheckOutcome::kUndetermined, CheckOutcome::kConsistent}) {
     if (v.disparity_offset == outcome) v.findings.push_back(disparity_clause);
@@ -225,12 +244,26 @@ CalibCheckVerdict JudgeCalibration(const CalibCheckMeasurements& measured,
   }
   if (v.time_offset == CheckOutcome::kConsistent) v.findings.push_back(time_clause);
   if (v.disparity_offset == CheckOutcome::kConsistent &&
-      v.row_offset == CheckOutcome::kConsistent && v.time_offset != CheckOutcome::kOff) {
+      v.row_offset == CheckOutcome::kConsistent && v.time_offset != CheckOutcome::kOff &&
+      halves_clause.empty()) {
     v.line = "consistent";
     return v;
   }
   for (const std::string& f : v.findings) v.line += (v.line.empty() ? "" : "; ") + f;
   return v;
+}
+
+double SystematicOffsetPx(const CalibCheckMeasurements& m) {
+  const DisparityOffsetEstimate& up = m.upper_half;
+  const DisparityOffsetEstimate& low = m.lower_half;
+  if (!up.estimated || !low.estimated || !std::isfinite(up.px) || !std::isfinite(low.px)) {
+    return 0.0;
+  }
+  return 0.5 * std::abs(up.px - low.px);
+}
+
+double TotalOffsetSigmaPx(const CalibCheckMeasurements& m) {
+  return std::hypot(m.disparity_offset.sigma_px, SystematicOffsetPx(m));
 }
 
 std::string DescribeCalibCheckThresholds(const CalibCheckOptions& o) {

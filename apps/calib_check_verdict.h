@@ -55,6 +55,11 @@ struct CalibCheckOptions {
 // What a check measured, and about what.
 struct CalibCheckMeasurements {
   DisparityOffsetEstimate disparity_offset;
+  // The same estimated from the features of the image's upper and lower halves alone (above and
+  // below the principal point's row; not estimated when not measured). Where they disagree the
+  // offset is not one number over the image: half their difference is a systematic uncertainty
+  // of disparity_offset, which its sigma (the spread of the window estimates) does not hold.
+  DisparityOffsetEstimate upper_half, lower_half;
   RowOffsetStats row_offset;
   double focal_px = 0.0;  // the rectified camera's, to turn pixels into angles
   // The right camera's principal point column as the calibration states it (KITTI P1[0][2]);
@@ -93,6 +98,11 @@ struct CalibCheckVerdict {
 
 CalibCheckVerdict JudgeCalibration(const CalibCheckMeasurements& measured,
                                    const CalibCheckOptions& options = {});
+
+// Half the difference of the halves' offsets (0 unless both were estimated), and the offset's
+// whole uncertainty: its sigma and that, in quadrature.
+double SystematicOffsetPx(const CalibCheckMeasurements& measured);
+double TotalOffsetSigmaPx(const CalibCheckMeasurements& measured);
 
 // The thresholds in words, for the command's --help.
 std::string DescribeCalibCheckThresholds(const CalibCheckOptions& options = {});

@@ -52,6 +52,8 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("features.grid_rows", &f.grid_rows);
   key("features.border_px", &f.border_px);
   key("features.overlap_margin_px", &f.overlap_margin_px);
+  key("features.row_begin", &f.row_begin);
+  key("features.row_end", &f.row_end);
 
   StereoOptions& s = o->frontend.stereo;
   key("stereo.method", &s.method);

@@ -37,6 +37,10 @@ features:
   border_px: 16
   # strip the other camera does not see (left: left edge, right: right edge)
   overlap_margin_px: 32
+  # keypoints only in the image rows [row_begin, row_end) (row_end 0: to the last row), e.g. to
+  # leave out a vehicle's hood
+  row_begin: 0
+  row_end: 0
 
 stereo:
   # sparse: row-epipolar descriptor matching | bm: StereoBM | sgbm: StereoSGBM

@@ -30,6 +30,13 @@ void FeatureOptions::Validate() const {
   if (overlap_margin_px < 0 || overlap_margin_px > 1000) {
     ThrowConfigError("features.overlap_margin_px", "must be in [0, 1000]");
   }
+  if (row_begin < 0 || row_begin > 100000) {
+    ThrowConfigError("features.row_begin", "must be in [0, 100000]");
+  }
+  if (row_end != 0 && (row_end <= row_begin || row_end > 100000)) {
+    ThrowConfigError("features.row_end",
+                     "must be 0 (the last row) or in (features.row_begin, 100000]");
+  }
 }
 
 std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypoints,
@@ -171,8 +178,8 @@ FeatureSet FeatureExtractor::Extract(const cv::Mat& image, CameraSide side) cons
   const int margin = options_.overlap_margin_px;
   const int x0 = b + (side == CameraSide::kLeft ? margin : 0);
   const int x1 = image.cols - b - (side == CameraSide::kRight ? margin : 0);
-  const int y0 = b;
-  const int y1 = image.rows - b;
+  const int y0 = std::max(b, options_.row_begin);
+  const int y1 = std::min(image.rows - b, options_.row_end > 0 ? options_.row_end : image.rows);
   FeatureSet out;
   if (x1 - x0 < 32 || y1 - y0 < 32) return out;
   const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);

@@ -48,6 +48,10 @@ struct FeatureOptions {
   // Width of the strip that the other camera does not see (left image: left strip, right image:
   // right strip); features there cannot be stereo matched and are masked out.
   int overlap_margin_px = 32;
+  // Keypoints are detected in the image rows [row_begin, row_end) only (row_end 0: to the last
+  // row), e.g. to leave out a vehicle's hood; calib-check also checks the offset per half image.
+  int row_begin = 0;
+  int row_end = 0;
 
   void Validate() const;
   bool binary() const { return type != FeatureType::kSift; }

@@ -17,7 +17,8 @@
 # ground-truth path and the estimate's path-length error (from the trajectory), and in ba the
 # disparity-offset estimate and its sigma (the run report's backend.disparity_offset_*).
 # `stereovo calib-check` on 06, 01, 01c and the raw drive kitti-raw/2011_09_26/
-# 2011_09_26_drive_0001_sync: offset, sigma, the two checks and the verdict. The raw drive is tried
+# 2011_09_26_drive_0001_sync: offset, sigma, the offsets of the image's upper and lower halves and
+# the sigma with their systematic, the two checks and the verdict. The raw drive is tried
 # as it is first; while stereovo does not read that layout ("not a sequence folder") the script
 # converts it: a KITTI-odometry copy in the work dir (image_0/, image_1/ symlinks NNNNNN.png,
 # calib.txt with P0 = P_rect_00 and P1 = P_rect_01 of the day's calib_cam_to_cam.txt, times.txt in
@@ -231,7 +232,8 @@ def num(v, fmt):
 
 ODO_COLS = ["clip", "run", "frames", "lost", "gt path m", "path err %", "ATE m", "ATE sim3 m",
             "sim3 scale", "endpoint m", "drift %", "offset px", "sigma px"]
-CC_COLS = ["clip", "run", "input", "frames", "offset px", "sigma px", "disparity", "rows", "verdict"]
+CC_COLS = ["clip", "run", "input", "frames", "offset px", "sigma px", "upper px", "lower px",
+           "total sigma px", "disparity", "rows", "verdict"]
 
 def odo_row(runs, clip, mode):
     base = os.path.join(runs, "%s_%s" % (clip, mode))
@@ -275,6 +277,9 @@ def cc_row(runs, clip):
         "frames": num(cc.get("frames_used"), "%d"),
         "offset px": num(cc.get("disparity_offset_px"), "%+.3f"),
         "sigma px": num(cc.get("disparity_offset_sigma_px"), "%.3f"),
+        "upper px": num(cc.get("disparity_offset_upper_half_px"), "%+.3f"),
+        "lower px": num(cc.get("disparity_offset_lower_half_px"), "%+.3f"),
+        "total sigma px": num(cc.get("disparity_offset_total_sigma_px"), "%.3f"),
         "disparity": cc.get("disparity_offset_check") or "-",
         "rows": cc.get("row_offset_check") or "-",
         "verdict": " ".join(str(cc.get("verdict") or "-").split()),

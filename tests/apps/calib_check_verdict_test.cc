@@ -71,6 +71,33 @@ TEST(CalibCheckVerdict, ExposureTimeOffsetWhenEstimated) {
   EXPECT_TRUE(Contains(JudgeCalibration(m).line, "earlier than the left's"));
 }
 
+// The halves of the image: half their difference is a systematic uncertainty of the offset; a
+// clause when they differ beyond their noise and 0.2 px.
+TEST(CalibCheckVerdict, HalvesThatDisagreeAreNamed) {
+  CalibCheckMeasurements m = Consistent();
+  EXPECT_EQ(SystematicOffsetPx(m), 0.0);  // not measured
+  EXPECT_DOUBLE_EQ(TotalOffsetSigmaPx(m), 0.04);
+  m.upper_half.estimated = m.lower_half.estimated = true;
+  m.upper_half.px = -0.02;
+  m.upper_half.sigma_px = 0.02;
+  m.lower_half.px = -0.12;
+  m.lower_half.sigma_px = 0.05;
+  EXPECT_NEAR(SystematicOffsetPx(m), 0.05, 1e-12);
+  EXPECT_EQ(JudgeCalibration(m).line, "consistent");  // 0.1 px apart: below 0.2 px
+  m.upper_half.px = 0.54;
+  m.lower_half.px = -0.39;
+  EXPECT_NEAR(SystematicOffsetPx(m), 0.465, 1e-12);
+  EXPECT_NEAR(TotalOffsetSigmaPx(m), std::hypot(0.04, 0.465), 1e-12);
+  const CalibCheckVerdict v = JudgeCalibration(m);
+  EXPECT_NE(v.line, "consistent");
+  EXPECT_TRUE(Contains(v.line,
+                       "not one number over the image: the upper half reads +0.54 +- "
+                       "0.02 px, the lower half -0.39 +- 0.05 px (+- 0.47 px systematic"))
+      << v.line;
+  m.upper_half.sigma_px = m.lower_half.sigma_px = 0.5;  // within their noise
+  EXPECT_EQ(JudgeCalibration(m).line, "consistent");
+}
+
 TEST(CalibCheckVerdict, OffsetWithinThreeSigmaOrTheFloorIsConsistent) {
   CalibCheckMeasurements m = Consistent();
   m.disparity_offset.px = -0.19;  // below 0.2 px, though 4.75 sigma

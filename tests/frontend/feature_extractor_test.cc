@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -161,6 +162,27 @@ TEST_P(FeatureExtractorTypes, RespectsLimitsTypesAndMask) {
     // The strip next to the mask is used (on the left image it starts at left_limit).
     if (side == CameraSide::kLeft) {
       EXPECT_GT(at_the_border, 0);
+    }
+  }
+}
+
+// features.row_begin / row_end: keypoints only in those rows, in both images.
+TEST_P(FeatureExtractorTypes, KeepsToTheRowsAsked) {
+  const cv::Mat image = test::MakeTexture(cv::Size(640, 360), 13);
+  FeatureOptions o;
+  o.type = GetParam();
+  o.max_features = 500;
+  for (const auto& [begin, end] : {std::pair<int, int>{0, 180}, std::pair<int, int>{180, 0}}) {
+    o.row_begin = begin;
+    o.row_end = end;
+    const FeatureExtractor extractor(o);
+    for (const CameraSide side : {CameraSide::kLeft, CameraSide::kRight}) {
+      const FeatureSet f = extractor.Extract(image, side);
+      EXPECT_GT(f.size(), 200u);
+      for (const cv::KeyPoint& kp : f.keypoints) {
+        EXPECT_GE(kp.pt.y, begin - 1.0f);
+        EXPECT_LE(kp.pt.y, (end > 0 ? end : image.rows) + 1.0f);
+      }
     }
   }
 }
@@ -323,6 +345,13 @@ TEST(FeatureOptions, ValidateNamesTheKey) {
   o = FeatureOptions();
   o.overlap_margin_px = 1001;
   ExpectRejected(o, "features.overlap_margin_px");
+  o = FeatureOptions();
+  o.row_begin = -1;
+  ExpectRejected(o, "features.row_begin");
+  o = FeatureOptions();
+  o.row_begin = 100;
+  o.row_end = 100;
+  ExpectRejected(o, "features.row_end");
   // The constructor validates too.
   o = FeatureOptions();
   o.max_features = 0;

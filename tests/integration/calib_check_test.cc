@@ -96,6 +96,13 @@ TEST(CalibCheck, SyntheticDriveFindsTheRightCxOffsetAndAlignedRows) {
   EXPECT_NEAR(j["disparity_offset_px"].get<double>(), -1.3, 0.35);
   EXPECT_LT(j["disparity_offset_sigma_px"].get<double>(), 0.5);
   EXPECT_TRUE(Contains(j["verdict"], "P1[0][2]")) << j["verdict"];
+  // On the rendered world the constant offset holds over the whole image: its halves agree.
+  ASSERT_TRUE(j["disparity_offset_upper_half_px"].is_number()) << j.dump(2);
+  ASSERT_TRUE(j["disparity_offset_lower_half_px"].is_number()) << j.dump(2);
+  EXPECT_LT(j["disparity_offset_systematic_px"].get<double>(), 0.15);
+  EXPECT_GE(j["disparity_offset_total_sigma_px"].get<double>(),
+            j["disparity_offset_sigma_px"].get<double>());
+  EXPECT_FALSE(Contains(j["verdict"], "not one number")) << j["verdict"];
   // The human report ends with the same verdict.
   EXPECT_TRUE(Contains(out, "verdict: " + j["verdict"].get<std::string>() + "\n")) << out;
   std::printf("synthetic verdict: %s\n", j["verdict"].get<std::string>().c_str());
