@@ -33,9 +33,13 @@ double LargestDisplacementM(const std::vector<Pose>& poses) {
   return largest;
 }
 
-CalibrationSource SourceOfLayout(const std::string& layout) {
+CalibrationSource SourceOf(const StereoSequence& seq) {
+  if (seq.layout() == "kitti_raw") {
+    return seq.rectified_on_load() ? CalibrationSource::kKittiRawUnrectified
+                                   : CalibrationSource::kKittiRawRectified;
+  }
   CalibrationSource source = CalibrationSource::kKittiCalib;
-  FromName(layout, &source);  // the layouts and the sources share their names
+  FromName(seq.layout(), &source);  // the other layouts and their sources share their names
   return source;
 }
 
@@ -203,8 +207,9 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   m.focal_px = camera.fx;
   m.displacement_baselines = LargestDisplacementM(run.trajectory.poses) / camera.baseline;
   m.min_travel_baselines = options.disparity_offset.min_travel_baselines;
-  m.source = SourceOfLayout(seq.layout());
-  if (m.source == CalibrationSource::kKittiCalib) {
+  m.source = SourceOf(seq);
+  if (m.source == CalibrationSource::kKittiCalib ||
+      m.source == CalibrationSource::kKittiRawRectified) {
     m.stated_right_cx_px = camera.cx + camera.right_cx_offset;
   }
   const CalibCheckVerdict verdict = JudgeCalibration(m, thresholds);

@@ -40,6 +40,12 @@ RightCameraNames NamesOf(CalibrationSource source) {
     case CalibrationSource::kKalibrCamchain:
       return {"camchain cam1 intrinsics[2]", "camchain cam1 intrinsics[3]",
               "camchain cam1 intrinsics[1]", "camchain cam1 T_cn_cnm1", true};
+    case CalibrationSource::kKittiRawRectified:
+      return {"calib_cam_to_cam.txt P_rect_01[0][2]", "calib_cam_to_cam.txt P_rect_01[1][2]",
+              "calib_cam_to_cam.txt P_rect_01[1][1]", "the rectification of the images", false};
+    case CalibrationSource::kKittiRawUnrectified:
+      return {"calib_cam_to_cam.txt K_01[0][2]", "calib_cam_to_cam.txt K_01[1][2]",
+              "calib_cam_to_cam.txt K_01[1][1]", "calib_cam_to_cam.txt R_01 (with T_01)", true};
     case CalibrationSource::kKittiCalib:
       break;
   }

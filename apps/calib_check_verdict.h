@@ -16,12 +16,22 @@ namespace stereovo {
 // number of the stated calibration looks off and by how much, or that it is consistent.
 
 // Where the calibration came from, to name its numbers: a KITTI calib.txt (rectified images), a
-// EuRoC cam1/sensor.yaml or a Kalibr camchain (raw cameras rectified on load).
-enum class CalibrationSource { kKittiCalib, kEurocSensorYaml, kKalibrCamchain };
-constexpr std::array<EnumName<CalibrationSource>, 3> EnumNames(CalibrationSource) {
+// EuRoC cam1/sensor.yaml or a Kalibr camchain (raw cameras rectified on load), a KITTI raw
+// day's calib_cam_to_cam.txt of a rectified drive (P_rect_01) or of an unrectified one (K_01,
+// R_01, rectified on load).
+enum class CalibrationSource {
+  kKittiCalib,
+  kEurocSensorYaml,
+  kKalibrCamchain,
+  kKittiRawRectified,
+  kKittiRawUnrectified
+};
+constexpr std::array<EnumName<CalibrationSource>, 5> EnumNames(CalibrationSource) {
   return {{{CalibrationSource::kKittiCalib, "kitti"},
            {CalibrationSource::kEurocSensorYaml, "euroc"},
-           {CalibrationSource::kKalibrCamchain, "rig"}}};
+           {CalibrationSource::kKalibrCamchain, "rig"},
+           {CalibrationSource::kKittiRawRectified, "kitti_raw"},
+           {CalibrationSource::kKittiRawUnrectified, "kitti_raw_unrectified"}}};
 }
 
 // When a number is called off. A measurement must be beyond both a size that matters and what

@@ -133,12 +133,17 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
   CLI::App* c = stereovo->add_subcommand("run", "run the odometry on a stereo sequence");
   c->footer(
       "Reads the KITTI odometry layout (image_0/, image_1/, calib.txt, times.txt; rectified),\n"
-      "the EuRoC/ASL layout (mav0/cam0, mav0/cam1: data.csv, data/, sensor.yaml) or a rig's\n"
-      "left/ and right/ folders with a Kalibr camchain (--rig); raw cameras are undistorted and\n"
-      "rectified on load (cv::stereoRectify). The poses written are of the left camera in its own\n"
-      "raw (unrectified) frame, relative to the first frame; --frame body writes the body frame's\n"
-      "(EuRoC's T_BS, a camchain's T_cam_imu) to compare with EuRoC's ground truth. TUM output\n"
-      "carries the dataset's timestamps (EuRoC's nanoseconds as seconds with 9 decimals).");
+      "a KITTI raw drive (image_00/data, image_01/data, timestamps.txt, the day's\n"
+      "calib_cam_to_cam.txt in the parent folder; _sync drives as they are, unrectified ones\n"
+      "rectified on load into KITTI's P_rect geometry), the EuRoC/ASL layout (mav0/cam0,\n"
+      "mav0/cam1: data.csv, data/, sensor.yaml) or a rig's left/ and right/ folders with a\n"
+      "Kalibr camchain (--rig); raw cameras are undistorted and rectified on load\n"
+      "(cv::stereoRectify). The poses written are of the left camera in its own raw\n"
+      "(unrectified) frame (KITTI raw: of the rectified camera 00, as KITTI's ground truth),\n"
+      "relative to the first frame; --frame body writes the body frame's (EuRoC's T_BS, a\n"
+      "camchain's T_cam_imu) to compare with EuRoC's ground truth. TUM output carries the\n"
+      "dataset's timestamps (EuRoC's nanoseconds as seconds with 9 decimals; KITTI raw's\n"
+      "date-times as seconds since 1970-01-01 of their own clock).");
   AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
   AddChoice(c, "--frame", &a->frame, {"camera", "body"},
             "poses of the left camera (default) or of the body frame");

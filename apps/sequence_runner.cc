@@ -31,6 +31,10 @@ StereoSequence OpenSequenceArgument(const std::string& dir, const std::string& l
   SequenceLayout layout = SequenceLayout::kAuto;
   if (!FromName(layout_name, &layout)) throw InputError("--layout: unknown '" + layout_name + "'");
   StereoSequence sequence = OpenSequence(dir, layout, rig_path);
+  if (!quiet) {
+    for (const std::string& w : sequence.warnings())
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
   if (!sequence.has_times_file() && !quiet) {
     std::fprintf(stderr, "warning: %s/times.txt is missing; assuming 0.1 s between frames\n",
                  dir.c_str());

@@ -4,6 +4,7 @@
 
 #include "core/io/euroc_layout.h"
 #include "core/io/kitti_layout.h"
+#include "core/io/kitti_raw_layout.h"
 #include "core/io/rig_layout.h"
 #include "core/util/error.h"
 
@@ -20,13 +21,16 @@ StereoSequence OpenSequence(const std::string& dir, SequenceLayout layout,
       layout = SequenceLayout::kRig;
     } else if (IsKittiLayout(dir)) {
       layout = SequenceLayout::kKitti;
+    } else if (IsKittiRawLayout(dir)) {
+      layout = SequenceLayout::kKittiRaw;
     } else if (IsEurocLayout(dir)) {
       layout = SequenceLayout::kEuroc;
     } else {
       ThrowInputError(dir, 0,
                       "not a sequence folder: expected the KITTI layout (image_0/, image_1/, "
-                      "calib.txt), the EuRoC layout (mav0/cam0/, mav0/cam1/) or a rig (left/, "
-                      "right/ and a camchain.yaml)");
+                      "calib.txt), a KITTI raw drive (image_00/data/, image_01/data/), the EuRoC "
+                      "layout (mav0/cam0/, mav0/cam1/) or a rig (left/, right/ and a "
+                      "camchain.yaml)");
     }
   }
   if (!camchain.empty() && layout != SequenceLayout::kRig) {
@@ -35,6 +39,8 @@ StereoSequence OpenSequence(const std::string& dir, SequenceLayout layout,
   switch (layout) {
     case SequenceLayout::kKitti:
       return OpenKittiSequence(dir);
+    case SequenceLayout::kKittiRaw:
+      return OpenKittiRawSequence(dir);
     case SequenceLayout::kEuroc:
       return OpenEurocSequence(dir);
     case SequenceLayout::kRig:

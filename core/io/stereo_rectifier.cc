@@ -21,10 +21,50 @@ cv::Mat Coefficients(const CameraCalibration& c) {
   return d;
 }
 
+cv::Mat ToCv(const Eigen::MatrixXd& m) {
+  cv::Mat out(static_cast<int>(m.rows()), static_cast<int>(m.cols()), CV_64F);
+  for (int r = 0; r < out.rows; ++r) {
+    for (int c = 0; c < out.cols; ++c) out.at<double>(r, c) = m(r, c);
+  }
+  return out;
+}
+
 }  // namespace
+
+void StereoRectifier::UsePublished(const PublishedRectification& published,
+                                   const std::string& source) {
+  const StereoRig& rig = rig_;
+  const cv::Size size(published.width, published.height);
+  R1_ = ToCv(published.R_left);
+  P1_ = ToCv(published.P_left);
+  try {
+    cv::initUndistortRectifyMap(CameraMatrix(rig.cam0), Coefficients(rig.cam0), R1_, P1_, size,
+                                CV_16SC2, map_left_[0], map_left_[1]);
+    cv::initUndistortRectifyMap(CameraMatrix(rig.cam1), Coefficients(rig.cam1),
+                                ToCv(published.R_right), ToCv(published.P_right), size, CV_16SC2,
+                                map_right_[0], map_right_[1]);
+  } catch (const cv::Exception& e) {
+    ThrowInputError(source, 0, "rectification maps failed: " + e.err);
+  }
+  camera_.fx = published.P_left(0, 0);
+  camera_.fy = published.P_left(1, 1);
+  camera_.cx = published.P_left(0, 2);
+  camera_.cy = published.P_left(1, 2);
+  camera_.baseline = published.P_left(0, 3) / published.P_left(0, 0) -
+                     published.P_right(0, 3) / published.P_right(0, 0);
+  camera_.right_cx_offset = published.P_right(0, 2) - published.P_left(0, 2);
+  camera_.width = size.width;
+  camera_.height = size.height;
+  camera_.Validate(source + " (rectified)");
+  T_cam0_rect_ = Pose::Identity();  // poses of the rectified left camera, as the dataset's
+}
 
 StereoRectifier::StereoRectifier(const StereoRig& rig, const std::string& source) : rig_(rig) {
   rig.Validate(source);
+  if (rig.rectification) {
+    UsePublished(*rig.rectification, source);
+    return;
+  }
   const cv::Size size(rig.cam0.width, rig.cam0.height);
   // OpenCV wants the transform from cam0 into cam1: x1 = R x0 + T.
   const Pose T_cam1_cam0 = rig.T_cam0_cam1.inverse();

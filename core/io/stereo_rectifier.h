@@ -14,6 +14,9 @@ namespace stereovo {
 // equidistant lenses) once, with both rectified cameras sharing the focal length and principal
 // point (CALIB_ZERO_DISPARITY) and the image cropped to valid pixels (alpha 0), then the two
 // initUndistortRectifyMap tables, applied to every pair by Rectify() (cv::remap, bilinear).
+// A rig with a published rectification (StereoRig::rectification, KITTI raw) is rectified by
+// its R and P into its size instead, and the poses stay those of the rectified left camera
+// (T_cam0_rect the identity), as the dataset's ground truth is.
 class StereoRectifier {
  public:
   // Throws InputError naming `source` when the rig is unusable or OpenCV cannot rectify it.
@@ -30,6 +33,8 @@ class StereoRectifier {
   Eigen::Vector2d RectifyLeftPoint(double u, double v) const;
 
  private:
+  void UsePublished(const PublishedRectification& published, const std::string& source);
+
   StereoRig rig_;
   StereoCamera camera_;
   Pose T_cam0_rect_ = Pose::Identity();

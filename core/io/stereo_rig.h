@@ -32,12 +32,24 @@ struct CameraCalibration {
   void Validate(const std::string& source) const;
 };
 
+// A rectification a dataset publishes with its raw images (KITTI raw: R_rect_xx and P_rect_xx
+// of each camera, into images of S_rect_xx): x_rect = R x_raw, then P projects.
+struct PublishedRectification {
+  Eigen::Matrix3d R_left = Eigen::Matrix3d::Identity(), R_right = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 3, 4> P_left = Eigen::Matrix<double, 3, 4>::Zero();
+  Eigen::Matrix<double, 3, 4> P_right = Eigen::Matrix<double, 3, 4>::Zero();
+  int width = 0, height = 0;
+};
+
 // Two raw cameras and how they sit: what rectification starts from.
 struct StereoRig {
   CameraCalibration cam0;               // left
   CameraCalibration cam1;               // right
   Pose T_cam0_cam1 = Pose::Identity();  // maps cam1 coordinates into cam0's
   std::optional<Pose> T_body_cam0;      // EuRoC's T_BS of cam0, when known
+  // Used as it is instead of one computed by cv::stereoRectify, so that the rectified images
+  // are the dataset's own; the poses are then of the rectified left camera.
+  std::optional<PublishedRectification> rectification;
 
   // Throws InputError naming `source`: either camera unusable, different resolutions or rates,
   // a baseline that is zero or not mostly along x (the rig must be side by side).

@@ -45,6 +45,7 @@ StereoSequence StereoSequence::Open(SequenceContents contents) {
   seq.timestamps_ = std::move(contents.timestamps);
   seq.timestamps_ns_ = std::move(contents.timestamps_ns);
   seq.has_times_ = contents.has_times;
+  seq.warnings_ = std::move(contents.warnings);
 
   // The first pair fixes the image size; every later pair is checked against it.
   const cv::Mat left = ReadGrayImage(seq.left_paths_[0]);

@@ -29,8 +29,10 @@ struct SequenceContents {
   // Rectified layouts (KITTI): the calibration, its size taken from the first pair.
   StereoCamera camera;
   std::string calibration_source;  // file named in calibration errors
-  // Raw rigs (EuRoC, Kalibr): rectified on load.
+  // Raw rigs (EuRoC, Kalibr, KITTI raw): rectified on load.
   std::optional<StereoRig> rig;
+  // What the reader left out or assumed, for the user (e.g. images without a partner).
+  std::vector<std::string> warnings;
 };
 
 // Fills contents->timestamps (and has_times) from the times file `path` when it exists, checked
@@ -63,6 +65,7 @@ class StereoSequence {
   // Maps rectified left-camera coordinates into the raw left camera's (identity for KITTI).
   const Pose& T_cam0_rect() const { return T_cam0_rect_; }
   const std::optional<Pose>& T_body_cam0() const { return T_body_cam0_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   // Decodes (and rectifies) pair i, 8-bit gray. Throws InputError naming the file when it is
   // unreadable or its size differs from the calibration's. Times "rectify" into `times`.
@@ -92,6 +95,7 @@ class StereoSequence {
   std::shared_ptr<const StereoRectifier> rectifier_;
   Pose T_cam0_rect_ = Pose::Identity();
   std::optional<Pose> T_body_cam0_;
+  std::vector<std::string> warnings_;
   std::shared_ptr<DecodedPair> first_pair_;  // decoded by Open(), handed to the first Read(0)
 };
 
