@@ -17,6 +17,7 @@
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
 #include "core/io/euroc_ground_truth.h"
+#include "core/io/kitti_oxts.h"
 #include "core/io/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/enum_names.h"
@@ -281,8 +282,11 @@ int EvalCommand(const EvalArgs& args) {
   if (args.json_path) CheckWritable(*args.json_path);
   if (args.plot_path) CheckWritable(*args.plot_path);
 
-  const std::string gt_path = ResolveGroundTruthPath(args.gt_path);
-  Trajectory gt = ReadTrajectory(gt_path);
+  // A KITTI raw drive's oxts/ folder (or the drive) is converted to camera poses; anything
+  // else is a pose file or a EuRoC folder.
+  const bool oxts = IsKittiOxtsFolder(args.gt_path);
+  const std::string gt_path = oxts ? args.gt_path : ResolveGroundTruthPath(args.gt_path);
+  Trajectory gt = oxts ? ReadKittiOxtsGroundTruth(gt_path) : ReadTrajectory(gt_path);
   if (args.gt_times_path) {
     if (gt.has_timestamps()) {
       throw InputError("--gt-times " + *args.gt_times_path + ": the ground truth " + gt_path +

@@ -173,7 +173,10 @@ Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
   c->footer(
       "Pose files: KITTI (12 numbers a line, no times), TUM ('time tx ty tz qx qy qz qw') or the\n"
       "EuRoC/ASL ground truth CSV (timestamp_ns, p x y z, q w x y z[, v, bw, ba]; --gt may name\n"
-      "the sequence folder holding mav0/state_groundtruth_estimate0/data.csv).\n"
+      "the sequence folder holding mav0/state_groundtruth_estimate0/data.csv), or a KITTI raw\n"
+      "drive's oxts/ folder (or the drive): its packets become poses of the rectified camera 00\n"
+      "(the raw devkit's convertOxtsToPose, then T_cam_imu = R_rect_00 T_cam_velo T_velo_imu from\n"
+      "the day's calibration files), with the packets' times.\n"
       "\n"
       "Pairing (--associate auto): when both files have times (TUM, EuRoC, or KITTI with\n"
       "--gt-times), each estimate pose is paired with the nearest ground-truth time within\n"
@@ -188,7 +191,7 @@ Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
       "(Umeyama), sim3 also a scale (reported), none fits nothing and makes the first poses\n"
       "coincide (both trajectories relative to their first pose, the convention of the KITTI\n"
       "metric, RPE and drift, which --align does not change).");
-  AddText(c, "--gt", &a->gt_path, "ground truth: pose file, EuRoC data.csv or EuRoC folder", "PATH")
+  AddText(c, "--gt", &a->gt_path, "ground truth: pose file, EuRoC data.csv or folder, KITTI raw oxts/", "PATH")
       ->required();
   AddText(c, "--gt-times", &a->gt_times_path,
           "times of a KITTI-format ground truth, one a line (KITTI times.txt)");
