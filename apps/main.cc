@@ -157,7 +157,9 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
       "--refine", a->refine,
       "batch bundle adjustment over all keyframes, in blocks as they leave the window (ba)");
   AddChoice(c, "--format", &a->format, {"kitti", "tum"}, "output format (default kitti)");
-  AddText(c, "--gt", &a->gt_path, "ground truth: the summary includes the evaluation");
+  AddText(c, "--gt", &a->gt_path,
+          "ground truth as eval takes it, for the summary (a KITTI pose file by frame index; TUM, "
+          "EuRoC or KITTI raw oxts/ by time)");
   AddLengths(c, &a->lengths_m, "KITTI segment lengths for --gt (default 100,...,800 m)");
   AddText(c, "--report", &a->report_path,
           "frames, fps, stage times, keyframes, lost frames, evaluation", "FILE.json");

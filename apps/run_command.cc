@@ -7,8 +7,12 @@
 #include "apps/sequence_runner.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
+#include "core/eval/trajectory_association.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
+#include "core/io/euroc_ground_truth.h"
+#include "core/io/kitti_oxts.h"
+#include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -20,6 +24,34 @@ double PeakRssMegabytes() {
   rusage usage{};
   if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// --gt with times of its own (a KITTI raw drive's oxts/, TUM, EuRoC): read whole, to be paired
+// with the run's frames by time. Empty for a KITTI pose file, which is paired by index.
+Trajectory ReadTimedGroundTruth(const std::string& path) {
+  if (IsKittiOxtsFolder(path)) return ReadKittiOxtsGroundTruth(path);
+  Trajectory gt = ReadTrajectory(ResolveGroundTruthPath(path));
+  return gt.has_timestamps() ? gt : Trajectory{};
+}
+
+// The run's poses and the ground truth's paired by time (eval's default association), both
+// taken relative to the first pair; throws InputError with fewer than 2 pairs.
+void PairWithTimedGroundTruth(const std::string& gt_path, const Trajectory& gt,
+                              const Trajectory& run, std::vector<Pose>* gt_poses,
+                              std::vector<Pose>* est_poses) {
+  const std::vector<AssociatedPair> pairs =
+      AssociateByTime(TimestampsInNs(gt), TimestampsInNs(run), TimeAssociationOptions{});
+  if (pairs.size() < 2) {
+    throw InputError("--gt " + gt_path + ": " + std::to_string(pairs.size()) + " of " +
+                     std::to_string(run.size()) +
+                     " frames are within 0.01 s of a ground-truth time; at least 2 are needed");
+  }
+  const Pose gt0 = gt.poses[static_cast<size_t>(pairs.front().gt)].inverse();
+  const Pose est0 = run.poses[static_cast<size_t>(pairs.front().est)].inverse();
+  for (const AssociatedPair& p : pairs) {
+    gt_poses->push_back(gt0 * gt.poses[static_cast<size_t>(p.gt)]);
+    est_poses->push_back(est0 * run.poses[static_cast<size_t>(p.est)]);
+  }
 }
 
 }  // namespace
@@ -57,7 +89,12 @@ int RunCommand(const RunArgs& args) {
   settings.progress = !quiet;
   settings.body_frame = body_frame;
   std::vector<Pose> gt;
-  if (args.gt_path) gt = ReadGroundTruthRange(*args.gt_path, settings.first, settings.last);
+  Trajectory gt_timed;
+  if (args.gt_path) {
+    gt_timed = ReadTimedGroundTruth(*args.gt_path);
+    if (gt_timed.size() == 0)
+      gt = ReadGroundTruthRange(*args.gt_path, settings.first, settings.last);
+  }
   CheckWritable(output);
   if (args.report_path) CheckWritable(*args.report_path);
 
@@ -94,8 +131,17 @@ int RunCommand(const RunArgs& args) {
   report["backend"] = BackendStatsToJson(run.backend);
   const bool complete = run.interrupted_by == 0;
   TrajectoryEvaluation evaluation;
+  std::vector<Pose> est = run.trajectory.poses;
+  if (gt_timed.size() > 0 && complete) {
+    est.clear();
+    PairWithTimedGroundTruth(*args.gt_path, gt_timed, run.trajectory, &gt, &est);
+    if (!quiet) {
+      std::fprintf(stderr, "--gt %s: %zu of %d frames paired by time\n", args.gt_path->c_str(),
+                   gt.size(), run.frames);
+    }
+  }
   if (!gt.empty() && complete) {
-    evaluation = EvaluateTrajectory(gt, run.trajectory.poses, eval_options);
+    evaluation = EvaluateTrajectory(gt, est, eval_options);
     report["evaluation"] = EvaluationToJson(evaluation);
   }
   if (args.report_path) WriteFileAtomically(*args.report_path, JsonReportText(report));

@@ -121,6 +121,16 @@ TEST_F(EurocRunTest, BodyFramePosesAreTheCameraPosesThroughTBS) {
   }
 }
 
+// run --gt takes what eval takes: a timed ground truth (here the clip's TUM file of the body) is
+// paired with the frames by time, and the evaluation is in the report.
+TEST_F(EurocRunTest, GroundTruthWithTimesIsPairedByTime) {
+  nlohmann::ordered_json report;
+  Run("--frame body --gt " + ClipDir() + "/groundtruth_body.tum", dir_ / "body.txt", &report);
+  ASSERT_TRUE(report.contains("evaluation")) << report.dump(2);
+  // At rest: the ground truth moves about 2 mm, the estimate under 1 cm.
+  EXPECT_LT(report["evaluation"]["ate_rmse_m"].get<double>(), 0.01);
+}
+
 // A broken EuRoC folder (the clip's images linked, a sensor.yaml without its distortion model)
 // ends with exit status 2 and one line naming the file and the key, and writes nothing.
 TEST(EurocBadInput, MissingSensorKeyExitsWithTwo) {
