@@ -34,7 +34,7 @@ double LargestDisplacementM(const std::vector<Pose>& poses) {
 }
 
 CalibrationSource SourceOf(const StereoSequence& seq) {
-  if (seq.layout() == "kitti_raw") {
+  if (seq.layout() == "kitti_raw" || seq.layout() == "kitti_raw_color") {
     return seq.rectified_on_load() ? CalibrationSource::kKittiRawUnrectified
                                    : CalibrationSource::kKittiRawRectified;
   }
@@ -208,6 +208,7 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   m.displacement_baselines = LargestDisplacementM(run.trajectory.poses) / camera.baseline;
   m.min_travel_baselines = options.disparity_offset.min_travel_baselines;
   m.source = SourceOf(seq);
+  if (seq.layout() == "kitti_raw_color") m.right_camera = "03";
   if (m.source == CalibrationSource::kKittiCalib ||
       m.source == CalibrationSource::kKittiRawRectified) {
     m.stated_right_cx_px = camera.cx + camera.right_cx_offset;

@@ -32,7 +32,8 @@ struct RightCameraNames {
   bool raw = false;      // rectified on load: "about" the raw pixels
 };
 
-RightCameraNames NamesOf(CalibrationSource source) {
+RightCameraNames NamesOf(CalibrationSource source, const std::string& cam) {
+  const std::string file = "calib_cam_to_cam.txt ";
   switch (source) {
     case CalibrationSource::kEurocSensorYaml:
       return {"cam1/sensor.yaml intrinsics[2]", "cam1/sensor.yaml intrinsics[3]",
@@ -41,11 +42,11 @@ RightCameraNames NamesOf(CalibrationSource source) {
       return {"camchain cam1 intrinsics[2]", "camchain cam1 intrinsics[3]",
               "camchain cam1 intrinsics[1]", "camchain cam1 T_cn_cnm1", true};
     case CalibrationSource::kKittiRawRectified:
-      return {"calib_cam_to_cam.txt P_rect_01[0][2]", "calib_cam_to_cam.txt P_rect_01[1][2]",
-              "calib_cam_to_cam.txt P_rect_01[1][1]", "the rectification of the images", false};
+      return {file + "P_rect_" + cam + "[0][2]", file + "P_rect_" + cam + "[1][2]",
+              file + "P_rect_" + cam + "[1][1]", "the rectification of the images", false};
     case CalibrationSource::kKittiRawUnrectified:
-      return {"calib_cam_to_cam.txt K_01[0][2]", "calib_cam_to_cam.txt K_01[1][2]",
-              "calib_cam_to_cam.txt K_01[1][1]", "calib_cam_to_cam.txt R_01 (with T_01)", true};
+      return {file + "K_" + cam + "[0][2]", file + "K_" + cam + "[1][2]",
+              file + "K_" + cam + "[1][1]", file + "R_" + cam + " (with T_" + cam + ")", true};
     case CalibrationSource::kKittiCalib:
       break;
   }
@@ -230,7 +231,7 @@ void CalibCheckOptions::Validate() const {
 CalibCheckVerdict JudgeCalibration(const CalibCheckMeasurements& measured,
                                    const CalibCheckOptions& options) {
   options.Validate();
-  const RightCameraNames names = NamesOf(measured.source);
+  const RightCameraNames names = NamesOf(measured.source, measured.right_camera);
   CalibCheckVerdict v;
   std::string disparity_clause, rows_clause, time_clause;
   std::vector<std::string> rows_off;

@@ -82,6 +82,8 @@ struct CalibCheckMeasurements {
   double displacement_baselines = 0.0;
   double min_travel_baselines = 4.0;
   CalibrationSource source = CalibrationSource::kKittiCalib;
+  // KITTI raw: the right camera's number in calib_cam_to_cam.txt (01, or 03 for the colour pair).
+  std::string right_camera = "01";
 };
 
 // The outcome of one check.

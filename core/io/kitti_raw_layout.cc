@@ -26,7 +26,8 @@ CameraFolder ReadCameraFolder(const fs::path& camera) {
   std::error_code ec;
   if (!fs::is_directory(camera / "data", ec)) {
     ThrowInputError((camera / "data").string(), 0,
-                    "folder is missing: a KITTI raw drive has image_00/data/ and image_01/data/");
+                    "folder is missing: a KITTI raw drive has image_00/data/ and image_01/data/ "
+                    "(the colour pair image_02/, image_03/)");
   }
   CameraFolder folder;
   folder.paths = ListImageFolder((camera / "data").string(), /*numbered=*/false);
@@ -94,24 +95,34 @@ void PairImages(const CameraFolder& left, const CameraFolder& right, SequenceCon
   }
 }
 
+bool HasCamera(const std::string& dir, const char* camera) {
+  std::error_code ec;
+  return fs::is_directory(fs::path(dir) / camera / "data", ec);
+}
+
 }  // namespace
 
 bool IsKittiRawLayout(const std::string& dir) {
-  std::error_code ec;
-  const fs::path root(dir);
-  return fs::is_directory(root / "image_00" / "data", ec) ||
-         fs::is_directory(root / "image_01" / "data", ec);
+  for (const char* camera : {"image_00", "image_01", "image_02", "image_03"}) {
+    if (HasCamera(dir, camera)) return true;
+  }
+  return false;
 }
 
-StereoSequence OpenKittiRawSequence(const std::string& dir) {
+bool IsKittiRawColorOnly(const std::string& dir) {
+  return !HasCamera(dir, "image_00") && !HasCamera(dir, "image_01") &&
+         (HasCamera(dir, "image_02") || HasCamera(dir, "image_03"));
+}
+
+StereoSequence OpenKittiRawSequence(const std::string& dir, bool color) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) ThrowInputError(dir, 0, "sequence folder does not exist");
   const fs::path root = fs::absolute(fs::path(dir), ec).lexically_normal();
   SequenceContents contents;
   contents.dir = dir;
-  contents.layout = "kitti_raw";
-  const CameraFolder left = ReadCameraFolder(root / "image_00");
-  const CameraFolder right = ReadCameraFolder(root / "image_01");
+  contents.layout = color ? "kitti_raw_color" : "kitti_raw";
+  const CameraFolder left = ReadCameraFolder(root / (color ? "image_02" : "image_00"));
+  const CameraFolder right = ReadCameraFolder(root / (color ? "image_03" : "image_01"));
   PairImages(left, right, &contents);
   if (contents.left_paths.empty()) ThrowInputError(dir, 0, "no image pair taken at one time");
   contents.timestamps.reserve(contents.timestamps_ns.size());
@@ -128,11 +139,13 @@ StereoSequence OpenKittiRawSequence(const std::string& dir) {
                     "date folder)");
   }
   contents.calibration_source = calib.string();
-  StereoRig rig = LoadKittiRawCalib(calib.string());
+  StereoRig rig = color ? LoadKittiRawCalib(calib.string(), 2, 3)
+                        : LoadKittiRawCalib(calib.string(), 0, 1);
   const cv::Mat first = ReadGrayImage(contents.left_paths.front());
   const PublishedRectification& rect = *rig.rectification;
   if (first.cols == rect.width && first.rows == rect.height) {
     contents.camera = KittiRectifiedCamera(rig, contents.calibration_source);
+    contents.T_cam0_rect = PublishedLeftToFirst(rect);
   } else if (first.cols == rig.cam0.width && first.rows == rig.cam0.height) {
     contents.rig = std::move(rig);
   } else {

@@ -18,9 +18,17 @@ namespace stereovo {
 // partner within a quarter of the frame interval are skipped, and the sequence's warnings() say
 // which. Timestamps are kept as nanoseconds (TUM output carries them). Throws InputError naming
 // the file (and line) for a missing or malformed folder, image, timestamp or calibration.
-StereoSequence OpenKittiRawSequence(const std::string& dir);
+//
+// `color`: the colour pair image_02/ and image_03/ with cameras 02 and 03 (read as gray), its
+// poses those of the rectified camera 00 all the same (the pair's P_rect_02 offset undone).
+StereoSequence OpenKittiRawSequence(const std::string& dir, bool color = false);
 
-// True when `dir` looks like a KITTI raw drive (it has image_00/data/ or image_01/data/).
+// True when `dir` looks like a KITTI raw drive (it has image_00/data/, image_01/data/,
+// image_02/data/ or image_03/data/).
 bool IsKittiRawLayout(const std::string& dir);
+
+// True when the drive has the colour pair only (image_02/, image_03/, no image_00/ or
+// image_01/): auto detection then reads it.
+bool IsKittiRawColorOnly(const std::string& dir);
 
 }  // namespace stereovo

@@ -22,7 +22,7 @@ StereoSequence OpenSequence(const std::string& dir, SequenceLayout layout,
     } else if (IsKittiLayout(dir)) {
       layout = SequenceLayout::kKitti;
     } else if (IsKittiRawLayout(dir)) {
-      layout = SequenceLayout::kKittiRaw;
+      layout = IsKittiRawColorOnly(dir) ? SequenceLayout::kKittiRawColor : SequenceLayout::kKittiRaw;
     } else if (IsEurocLayout(dir)) {
       layout = SequenceLayout::kEuroc;
     } else {
@@ -41,6 +41,8 @@ StereoSequence OpenSequence(const std::string& dir, SequenceLayout layout,
       return OpenKittiSequence(dir);
     case SequenceLayout::kKittiRaw:
       return OpenKittiRawSequence(dir);
+    case SequenceLayout::kKittiRawColor:
+      return OpenKittiRawSequence(dir, /*color=*/true);
     case SequenceLayout::kEuroc:
       return OpenEurocSequence(dir);
     case SequenceLayout::kRig:

@@ -56,7 +56,7 @@ void StereoRectifier::UsePublished(const PublishedRectification& published,
   camera_.width = size.width;
   camera_.height = size.height;
   camera_.Validate(source + " (rectified)");
-  T_cam0_rect_ = Pose::Identity();  // poses of the rectified left camera, as the dataset's
+  T_cam0_rect_ = PublishedLeftToFirst(published);
 }
 
 StereoRectifier::StereoRectifier(const StereoRig& rig, const std::string& source) : rig_(rig) {

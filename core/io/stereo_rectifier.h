@@ -15,8 +15,8 @@ namespace stereovo {
 // point (CALIB_ZERO_DISPARITY) and the image cropped to valid pixels (alpha 0), then the two
 // initUndistortRectifyMap tables, applied to every pair by Rectify() (cv::remap, bilinear).
 // A rig with a published rectification (StereoRig::rectification, KITTI raw) is rectified by
-// its R and P into its size instead, and the poses stay those of the rectified left camera
-// (T_cam0_rect the identity), as the dataset's ground truth is.
+// its R and P into its size instead, and the poses are those of the rectification's reference
+// camera (KITTI: the rectified camera 00, as the dataset's ground truth; PublishedLeftToFirst).
 class StereoRectifier {
  public:
   // Throws InputError naming `source` when the rig is unusable or OpenCV cannot rectify it.

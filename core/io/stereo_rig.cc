@@ -127,4 +127,11 @@ void StereoRig::Validate(const std::string& source) const {
   }
 }
 
+Pose PublishedLeftToFirst(const PublishedRectification& rectification) {
+  const Eigen::Matrix3d K = rectification.P_left.leftCols<3>();
+  Pose T = Pose::Identity();
+  T.translation() = -K.inverse() * rectification.P_left.col(3);
+  return T;
+}
+
 }  // namespace stereovo

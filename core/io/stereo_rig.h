@@ -56,6 +56,11 @@ struct StereoRig {
   void Validate(const std::string& source) const;
 };
 
+// Maps the published rectified left camera's coordinates into those of the rectification's
+// reference camera (KITTI: the rectified camera 00), whose frame P_left = K [I | t] is offset
+// from by t: a translation by -t (the identity for camera 00 itself).
+Pose PublishedLeftToFirst(const PublishedRectification& rectification);
+
 // Parses the distortion model names of EuRoC ("radial-tangential", "equidistant") and Kalibr
 // ("radtan", "equidistant", "none"); false for anything else.
 bool ParseDistortionModel(const std::string& name, DistortionModel* model);

@@ -69,6 +69,7 @@ StereoSequence StereoSequence::Open(SequenceContents contents) {
     seq.T_body_cam0_ = rig.T_body_cam0;
   } else {
     seq.camera_ = contents.camera;
+    if (contents.T_cam0_rect) seq.T_cam0_rect_ = *contents.T_cam0_rect;
     seq.camera_.width = left.cols;
     seq.camera_.height = left.rows;
     seq.camera_.Validate(contents.calibration_source);

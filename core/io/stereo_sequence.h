@@ -31,6 +31,9 @@ struct SequenceContents {
   std::string calibration_source;  // file named in calibration errors
   // Raw rigs (EuRoC, Kalibr, KITTI raw): rectified on load.
   std::optional<StereoRig> rig;
+  // Rectified layouts whose poses are wanted in another camera's frame (KITTI raw's colour pair,
+  // written as the rectified camera 00): maps the left camera's coordinates into that frame.
+  std::optional<Pose> T_cam0_rect;
   // What the reader left out or assumed, for the user (e.g. images without a partner).
   std::vector<std::string> warnings;
 };

@@ -174,6 +174,30 @@ TEST_F(SmallDriveTest, PairsByTimeAndSaysWhatItSkipped) {
   EXPECT_NE(seq.warnings()[0].find("skipped"), std::string::npos);
 }
 
+// The colour pair alone (image_02/, image_03/): read as the colour cameras, its poses written
+// as the rectified camera 00's (the offset P_rect_02 states undone).
+TEST_F(SmallDriveTest, ColourPairOfCameras02And03) {
+  fs::rename(fs::path(drive_) / "image_00", fs::path(drive_) / "image_02");
+  fs::rename(fs::path(drive_) / "image_01", fs::path(drive_) / "image_03");
+  EXPECT_TRUE(IsKittiRawColorOnly(drive_));
+  const StereoSequence seq = OpenSequence(drive_, SequenceLayout::kAuto);
+  EXPECT_EQ(seq.layout(), "kitti_raw_color");
+  EXPECT_EQ(seq.size(), 2u);
+  EXPECT_NEAR(seq.camera().baseline, (4.485728e+01 + 3.395242e+02) / 7.215377e+02, 1e-9);
+  // P_rect_02 = K [I | t], t = K^-1 (44.85728, 0.2163791, 0.002745884).
+  const Eigen::Vector3d t = seq.T_cam0_rect().translation();
+  EXPECT_NEAR(t.x(), -0.0598492648, 1e-9);
+  EXPECT_NEAR(t.y(), 0.0003579272, 1e-9);
+  EXPECT_NEAR(t.z(), -0.002745884, 1e-12);
+  // A motion of the colour camera, re-expressed for camera 00: the same rotation, and the lever
+  // arm's share in the translation.
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Pose out = seq.OutputPose(T, false);
+  EXPECT_TRUE(out.linear().isApprox(T.linear(), 1e-12));
+  EXPECT_TRUE(out.translation().isApprox(t - T.linear() * t, 1e-12));
+}
+
 TEST_F(SmallDriveTest, BrokenDrivesNameTheFile) {
   const std::string right_times = drive_ + "/image_01/timestamps.txt";
   test::WriteTextFile(right_times, "2011-09-26 13:02:25.0\n");
