@@ -25,6 +25,7 @@
 #include "core/io/euroc_layout.h"
 #include "core/io/gray_image.h"
 #include "core/io/kitti_layout.h"
+#include "core/io/kitti_raw_calib.h"
 #include "core/io/png_image.h"
 #include "core/io/stereo_rectifier.h"
 #include "core/io/trajectory_io.h"
@@ -163,6 +164,34 @@ void BM_RectifyEurocPair(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RectifyEurocPair)->Unit(benchmark::kMillisecond);
+
+// The remap of an unrectified KITTI raw pair (1392x512, K, D, R_rect, P_rect of the shared day's
+// calib_cam_to_cam.txt) into KITTI's rectified 1242x375 pair, as the prefetch workers do it for
+// every frame of an _extract drive (the content does not change the cost: a textured image).
+void BM_RectifyKittiRawPair(benchmark::State& state) {
+  const std::string calib = (std::filesystem::path(STEREOVO_SOURCE_DIR) / ".." / "shared" / "data" /
+                             "kitti-raw" / "2011_09_26" / "calib_cam_to_cam.txt")
+                                .lexically_normal()
+                                .string();
+  std::error_code ec;
+  if (!std::filesystem::exists(calib, ec)) {
+    state.SkipWithError(
+        ("shared KITTI raw day not found (" + calib + "), benchmark skipped").c_str());
+    return;
+  }
+  const StereoRig rig = LoadKittiRawCalib(calib);
+  const StereoRectifier rectifier(rig, calib);
+  cv::Mat left(rig.cam0.height, rig.cam0.width, CV_8U), right(left.size(), CV_8U);
+  cv::randu(left, 0, 255);
+  cv::randu(right, 0, 255);
+  cv::Mat l, r;
+  for (auto _ : state) {
+    rectifier.Rectify(left, right, &l, &r);
+    benchmark::DoNotOptimize(l.data);
+    benchmark::DoNotOptimize(r.data);
+  }
+}
+BENCHMARK(BM_RectifyKittiRawPair)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------- image codecs
 
