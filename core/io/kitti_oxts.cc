@@ -50,23 +50,6 @@ Pose ReadRigidCalib(const std::string& path) {
   return T;
 }
 
-// Nanosecond times of an oxts/timestamps.txt, one date-time a line.
-std::vector<int64_t> ReadDateTimes(const std::string& path) {
-  const std::vector<std::string> lines = ReadLines(path);
-  std::vector<int64_t> times;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    if (SplitWhitespace(lines[i]).empty()) continue;
-    int64_t ns = 0;
-    if (!ParseKittiDateTime(lines[i], &ns)) {
-      ThrowInputError(
-          path, static_cast<int>(i) + 1,
-          "not a date-time of the form YYYY-MM-DD HH:MM:SS.fffffffff: '" + lines[i] + "'");
-    }
-    times.push_back(ns);
-  }
-  return times;
-}
-
 fs::path OxtsFolderOf(const std::string& path) {
   std::error_code ec;
   const fs::path p = fs::absolute(fs::path(path), ec).lexically_normal();
@@ -146,7 +129,7 @@ Trajectory ReadKittiOxtsGroundTruth(const std::string& oxts_dir) {
     ThrowInputError(times_path, 0, "timestamps file is missing");
   }
   Trajectory gt;
-  gt.timestamps_ns = ReadDateTimes(times_path);
+  gt.timestamps_ns = ReadKittiDateTimes(times_path);
   if (gt.timestamps_ns.size() != files.size()) {
     ThrowInputError(times_path, 0,
                     "has " + std::to_string(gt.timestamps_ns.size()) + " timestamps for " +

@@ -190,4 +190,23 @@ bool ParseKittiDateTime(const std::string& text, int64_t* ns) {
   return true;
 }
 
+std::vector<int64_t> ReadKittiDateTimes(const std::string& path) {
+  const std::vector<std::string> lines = ReadLines(path);
+  std::vector<int64_t> times;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (SplitWhitespace(lines[i]).empty()) continue;
+    int64_t ns = 0;
+    if (!ParseKittiDateTime(lines[i], &ns)) {
+      ThrowInputError(
+          path, static_cast<int>(i) + 1,
+          "not a date-time of the form YYYY-MM-DD HH:MM:SS.fffffffff: '" + lines[i] + "'");
+    }
+    if (!times.empty() && ns <= times.back()) {
+      ThrowInputError(path, static_cast<int>(i) + 1, "time does not increase");
+    }
+    times.push_back(ns);
+  }
+  return times;
+}
+
 }  // namespace stereovo

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/geometry/camera.h"
 #include "core/io/stereo_rig.h"
@@ -25,5 +26,9 @@ StereoCamera KittiRectifiedCamera(const StereoRig& rig, const std::string& sourc
 // timestamps.txt; 0 to 9 decimals), as nanoseconds since 1970-01-01 00:00 of the same clock (the
 // strings carry no time zone). False when `text` is not one.
 bool ParseKittiDateTime(const std::string& text, int64_t* ns);
+
+// The times of a KITTI raw timestamps.txt (one such date-time a line, blank lines skipped,
+// increasing) in nanoseconds. Throws InputError naming the file and line.
+std::vector<int64_t> ReadKittiDateTimes(const std::string& path);
 
 }  // namespace stereovo

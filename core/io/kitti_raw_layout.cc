@@ -7,7 +7,6 @@
 #include "core/io/gray_image.h"
 #include "core/io/image_folder.h"
 #include "core/io/kitti_raw_calib.h"
-#include "core/io/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -33,20 +32,7 @@ CameraFolder ReadCameraFolder(const fs::path& camera) {
   folder.paths = ListImageFolder((camera / "data").string(), /*numbered=*/false);
   const std::string times = (camera / "timestamps.txt").string();
   if (!fs::is_regular_file(times, ec)) ThrowInputError(times, 0, "timestamps file is missing");
-  const std::vector<std::string> lines = ReadLines(times);
-  for (size_t i = 0; i < lines.size(); ++i) {
-    if (SplitWhitespace(lines[i]).empty()) continue;
-    int64_t ns = 0;
-    if (!ParseKittiDateTime(lines[i], &ns)) {
-      ThrowInputError(
-          times, static_cast<int>(i) + 1,
-          "not a date-time of the form YYYY-MM-DD HH:MM:SS.fffffffff: '" + lines[i] + "'");
-    }
-    if (!folder.ns.empty() && ns <= folder.ns.back()) {
-      ThrowInputError(times, static_cast<int>(i) + 1, "time does not increase");
-    }
-    folder.ns.push_back(ns);
-  }
+  folder.ns = ReadKittiDateTimes(times);
   if (folder.ns.size() != folder.paths.size()) {
     ThrowInputError(times, 0,
                     "has " + std::to_string(folder.ns.size()) + " timestamps for " +
