@@ -193,7 +193,8 @@ Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
       "(Umeyama), sim3 also a scale (reported), none fits nothing and makes the first poses\n"
       "coincide (both trajectories relative to their first pose, the convention of the KITTI\n"
       "metric, RPE and drift, which --align does not change).");
-  AddText(c, "--gt", &a->gt_path, "ground truth: pose file, EuRoC data.csv or folder, KITTI raw oxts/", "PATH")
+  AddText(c, "--gt", &a->gt_path,
+          "ground truth: pose file, EuRoC data.csv or folder, KITTI raw oxts/", "PATH")
       ->required();
   AddText(c, "--gt-times", &a->gt_times_path,
           "times of a KITTI-format ground truth, one a line (KITTI times.txt)");

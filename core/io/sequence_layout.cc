@@ -22,7 +22,8 @@ StereoSequence OpenSequence(const std::string& dir, SequenceLayout layout,
     } else if (IsKittiLayout(dir)) {
       layout = SequenceLayout::kKitti;
     } else if (IsKittiRawLayout(dir)) {
-      layout = IsKittiRawColorOnly(dir) ? SequenceLayout::kKittiRawColor : SequenceLayout::kKittiRaw;
+      layout =
+          IsKittiRawColorOnly(dir) ? SequenceLayout::kKittiRawColor : SequenceLayout::kKittiRaw;
     } else if (IsEurocLayout(dir)) {
       layout = SequenceLayout::kEuroc;
     } else {
