@@ -176,9 +176,12 @@ TEST_F(KittiRawTest, UnrectifiedDriveMatchesTheRectifiedOne) {
   EXPECT_NE(v_raw.find("calib_cam_to_cam.txt K_01"), std::string::npos) << v_raw;
   EXPECT_EQ(v_raw.find("calib.txt"), std::string::npos) << v_raw;
   std::printf(
-      "ATE between them %.4f m; rows median %+.3f / %+.3f px; offset %+.3f / %+.3f px\n", ate,
-      c_rect["row_offset_median_px"].get<double>(), c_raw["row_offset_median_px"].get<double>(),
-      c_rect["disparity_offset_px"].get<double>(), c_raw["disparity_offset_px"].get<double>());
+      "ATE between them %.4f m; rows median %+.3f / %+.3f px, median |dy| %.3f / %.3f px; "
+      "offset %+.3f / %+.3f px\n",
+      ate, c_rect["row_offset_median_px"].get<double>(),
+      c_raw["row_offset_median_px"].get<double>(), c_rect["row_offset_median_abs_px"].get<double>(),
+      c_raw["row_offset_median_abs_px"].get<double>(), c_rect["disparity_offset_px"].get<double>(),
+      c_raw["disparity_offset_px"].get<double>());
   std::printf("verdicts:\n  %s\n  %s\n", v_rect.c_str(), v_raw.c_str());
 }
 
