@@ -129,31 +129,6 @@ StereoRig LoadKittiRawCalib(const std::string& path, int left_camera, int right_
   return rig;
 }
 
-StereoCamera KittiRectifiedCamera(const StereoRig& rig, const std::string& source) {
-  if (!rig.rectification) ThrowInputError(source, 0, "internal: no published rectification");
-  const PublishedRectification& r = *rig.rectification;
-  StereoCamera cam;
-  cam.fx = r.P_left(0, 0);
-  cam.fy = r.P_left(1, 1);
-  cam.cx = r.P_left(0, 2);
-  cam.cy = r.P_left(1, 2);
-  // P_rect_xx = K_rect [I | t_xx] with t_xx the camera's offset in the rectified frame of 00:
-  // the right camera sits b = (t_left - t_right).x metres to the right of the left one.
-  const double t_left = r.P_left(0, 3) / r.P_left(0, 0);
-  const double t_right = r.P_right(0, 3) / r.P_right(0, 0);
-  cam.baseline = t_left - t_right;
-  if (!(cam.baseline > 0.0)) {
-    ThrowInputError(source, 0,
-                    "P_rect of the right camera is not to the right of the left one (baseline " +
-                        std::to_string(cam.baseline) + " m)");
-  }
-  cam.right_cx_offset = r.P_right(0, 2) - r.P_left(0, 2);
-  cam.width = r.width;
-  cam.height = r.height;
-  cam.Validate(source);
-  return cam;
-}
-
 bool ParseKittiDateTime(const std::string& text, int64_t* ns) {
   // YYYY-MM-DD HH:MM:SS[.f...]
   int year, month, day, hour, minute, second, used = 0;

@@ -4,7 +4,6 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry/camera.h"
 #include "core/io/stereo_rig.h"
 
 namespace stereovo {
@@ -16,11 +15,6 @@ namespace stereovo {
 // which rectifies the raw images into exactly the geometry of the dataset's rectified images.
 // Throws InputError with file and line on a missing or malformed entry.
 StereoRig LoadKittiRawCalib(const std::string& path, int left_camera = 0, int right_camera = 1);
-
-// The rectified pair's camera of such a rig: fx, fy, cx, cy of the left P_rect, the baseline
-// from the two P_rect's fourth columns, right_cx_offset from their principal points, the size
-// S_rect (what a rectified _sync drive's images are).
-StereoCamera KittiRectifiedCamera(const StereoRig& rig, const std::string& source);
 
 // A KITTI raw timestamp, "YYYY-MM-DD HH:MM:SS.fffffffff" (the date-time strings of
 // timestamps.txt; 0 to 9 decimals), as nanoseconds since 1970-01-01 00:00 of the same clock (the

@@ -125,12 +125,12 @@ StereoSequence OpenKittiRawSequence(const std::string& dir, bool color) {
                     "date folder)");
   }
   contents.calibration_source = calib.string();
-  StereoRig rig = color ? LoadKittiRawCalib(calib.string(), 2, 3)
-                        : LoadKittiRawCalib(calib.string(), 0, 1);
+  StereoRig rig =
+      color ? LoadKittiRawCalib(calib.string(), 2, 3) : LoadKittiRawCalib(calib.string(), 0, 1);
   const cv::Mat first = ReadGrayImage(contents.left_paths.front());
   const PublishedRectification& rect = *rig.rectification;
   if (first.cols == rect.width && first.rows == rect.height) {
-    contents.camera = KittiRectifiedCamera(rig, contents.calibration_source);
+    contents.camera = PublishedCamera(rect, contents.calibration_source);
     contents.T_cam0_rect = PublishedLeftToFirst(rect);
   } else if (first.cols == rig.cam0.width && first.rows == rig.cam0.height) {
     contents.rig = std::move(rig);

@@ -46,16 +46,7 @@ void StereoRectifier::UsePublished(const PublishedRectification& published,
   } catch (const cv::Exception& e) {
     ThrowInputError(source, 0, "rectification maps failed: " + e.err);
   }
-  camera_.fx = published.P_left(0, 0);
-  camera_.fy = published.P_left(1, 1);
-  camera_.cx = published.P_left(0, 2);
-  camera_.cy = published.P_left(1, 2);
-  camera_.baseline = published.P_left(0, 3) / published.P_left(0, 0) -
-                     published.P_right(0, 3) / published.P_right(0, 0);
-  camera_.right_cx_offset = published.P_right(0, 2) - published.P_left(0, 2);
-  camera_.width = size.width;
-  camera_.height = size.height;
-  camera_.Validate(source + " (rectified)");
+  camera_ = PublishedCamera(published, source + " (rectified)");
   T_cam0_rect_ = PublishedLeftToFirst(published);
 }
 

@@ -127,6 +127,27 @@ void StereoRig::Validate(const std::string& source) const {
   }
 }
 
+StereoCamera PublishedCamera(const PublishedRectification& r, const std::string& source) {
+  StereoCamera cam;
+  cam.fx = r.P_left(0, 0);
+  cam.fy = r.P_left(1, 1);
+  cam.cx = r.P_left(0, 2);
+  cam.cy = r.P_left(1, 2);
+  // P_xx = K_rect [I | t_xx] with t_xx the camera's offset in the reference frame: the right
+  // camera sits b = (t_left - t_right).x metres to the right of the left one.
+  cam.baseline = r.P_left(0, 3) / r.P_left(0, 0) - r.P_right(0, 3) / r.P_right(0, 0);
+  if (!(cam.baseline > 0.0)) {
+    ThrowInputError(source, 0,
+                    "the rectified right camera is not to the right of the left one (baseline " +
+                        std::to_string(cam.baseline) + " m)");
+  }
+  cam.right_cx_offset = r.P_right(0, 2) - r.P_left(0, 2);
+  cam.width = r.width;
+  cam.height = r.height;
+  cam.Validate(source);
+  return cam;
+}
+
 Pose PublishedLeftToFirst(const PublishedRectification& rectification) {
   const Eigen::Matrix3d K = rectification.P_left.leftCols<3>();
   Pose T = Pose::Identity();

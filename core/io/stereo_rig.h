@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
 #include "core/util/enum_names.h"
 
@@ -55,6 +56,12 @@ struct StereoRig {
   // a baseline that is zero or not mostly along x (the rig must be side by side).
   void Validate(const std::string& source) const;
 };
+
+// The rectified pair's camera a published rectification states: fx, fy, cx, cy of P_left, the
+// baseline from the two P's fourth columns, right_cx_offset from their principal points, its
+// size. Throws InputError naming `source` unless the right camera sits to the left one's right.
+StereoCamera PublishedCamera(const PublishedRectification& rectification,
+                             const std::string& source);
 
 // Maps the published rectified left camera's coordinates into those of the rectification's
 // reference camera (KITTI: the rectified camera 00), whose frame P_left = K [I | t] is offset

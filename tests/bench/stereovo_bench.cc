@@ -133,6 +133,17 @@ void BM_DecodePair(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodePair)->Unit(benchmark::kMillisecond);
 
+// Times StereoRectifier::Rectify of one raw pair.
+void RectifyEachIteration(benchmark::State& state, const StereoRectifier& rectifier,
+                          const cv::Mat& left, const cv::Mat& right) {
+  cv::Mat l, r;
+  for (auto _ : state) {
+    rectifier.Rectify(left, right, &l, &r);
+    benchmark::DoNotOptimize(l.data);
+    benchmark::DoNotOptimize(r.data);
+  }
+}
+
 // The remap of a raw EuRoC pair (752x480, radtan lenses) into the rectified pair, as the
 // prefetch workers do it for every frame of a raw rig: one frame of the shared EuRoC clip.
 void BM_RectifyEurocPair(benchmark::State& state) {
@@ -156,12 +167,7 @@ void BM_RectifyEurocPair(benchmark::State& state) {
   const StereoRectifier rectifier(rig, dir);
   const cv::Mat left = ReadGrayImage(seq.left_path(1));
   const cv::Mat right = ReadGrayImage(seq.right_path(1));
-  cv::Mat l, r;
-  for (auto _ : state) {
-    rectifier.Rectify(left, right, &l, &r);
-    benchmark::DoNotOptimize(l.data);
-    benchmark::DoNotOptimize(r.data);
-  }
+  RectifyEachIteration(state, rectifier, left, right);
 }
 BENCHMARK(BM_RectifyEurocPair)->Unit(benchmark::kMillisecond);
 
@@ -184,12 +190,7 @@ void BM_RectifyKittiRawPair(benchmark::State& state) {
   cv::Mat left(rig.cam0.height, rig.cam0.width, CV_8U), right(left.size(), CV_8U);
   cv::randu(left, 0, 255);
   cv::randu(right, 0, 255);
-  cv::Mat l, r;
-  for (auto _ : state) {
-    rectifier.Rectify(left, right, &l, &r);
-    benchmark::DoNotOptimize(l.data);
-    benchmark::DoNotOptimize(r.data);
-  }
+  RectifyEachIteration(state, rectifier, left, right);
 }
 BENCHMARK(BM_RectifyKittiRawPair)->Unit(benchmark::kMillisecond);
 

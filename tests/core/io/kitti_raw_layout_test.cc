@@ -57,7 +57,7 @@ TEST(KittiRawCalib, ReadsTheDaysCalibration) {
   ASSERT_TRUE(rig.rectification.has_value());
   EXPECT_EQ(rig.rectification->width, 1242);
   EXPECT_EQ(rig.rectification->height, 375);
-  const StereoCamera cam = KittiRectifiedCamera(rig, calib);
+  const StereoCamera cam = PublishedCamera(*rig.rectification, calib);
   EXPECT_DOUBLE_EQ(cam.fx, 7.215377e+02);
   EXPECT_DOUBLE_EQ(cam.cx, 6.095593e+02);
   EXPECT_DOUBLE_EQ(cam.cy, 1.728540e+02);
@@ -66,7 +66,7 @@ TEST(KittiRawCalib, ReadsTheDaysCalibration) {
   EXPECT_EQ(cam.width, 1242);
 
   // Colour cameras 02 and 03: their P_rect have their own offsets from camera 00.
-  const StereoCamera color = KittiRectifiedCamera(LoadKittiRawCalib(calib, 2, 3), calib);
+  const StereoCamera color = PublishedCamera(*LoadKittiRawCalib(calib, 2, 3).rectification, calib);
   EXPECT_NEAR(color.baseline, (4.485728e+01 + 3.395242e+02) / 7.215377e+02, 1e-9);
 }
 
