@@ -67,17 +67,36 @@ function(stereovo_library name folder)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# core/ is one library per concern; stereovo_core gathers the four the odometry stands on.
-# The synthetic world (core/synth) is a library of its own that the odometry libraries never
-# link: only the command line and the tests do.
+# core/ is one library per concern; stereovo_core gathers them for users of the installed
+# package. The frontend and the backend link only what they use (no image codecs, no readers);
+# the synthetic world (synth/) is a library of its own that only the command line, the tests
+# and the benchmarks link.
 stereovo_library(stereovo_util core/util)
 target_link_libraries(stereovo_util PUBLIC Threads::Threads)
 
 stereovo_library(stereovo_geometry core/geometry)
 target_link_libraries(stereovo_geometry PUBLIC stereovo_util Eigen3::Eigen)
 
+# One stereo pair in memory (core/frame, header only): what the readers produce and the
+# frontend consumes, so that the frontend needs none of the readers.
+add_library(stereovo_frame INTERFACE)
+add_library(stereovo::stereovo_frame ALIAS stereovo_frame)
+target_include_directories(stereovo_frame INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/stereovo>)
+target_include_directories(stereovo_frame SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(stereovo_frame INTERFACE opencv_core)
+install(FILES core/frame/stereo_frame.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stereovo/core/frame)
+install(TARGETS stereovo_frame EXPORT stereovoTargets)
+
+# The configuration files' reader and the text parsing every reader uses (core/config).
+stereovo_library(stereovo_config core/config)
+target_link_libraries(stereovo_config PUBLIC stereovo_util opencv_core)
+target_include_directories(stereovo_config SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
 stereovo_library(stereovo_io core/io)
-target_link_libraries(stereovo_io PUBLIC stereovo_geometry ${STEREOVO_OPENCV_LIBS} yaml-cpp
+target_link_libraries(stereovo_io PUBLIC stereovo_geometry stereovo_frame stereovo_config
+                      ${STEREOVO_OPENCV_LIBS} yaml-cpp
                       PRIVATE PNG::PNG PkgConfig::STEREOVO_TURBOJPEG)
 target_include_directories(stereovo_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
@@ -86,27 +105,33 @@ target_link_libraries(stereovo_eval PUBLIC stereovo_io nlohmann_json::nlohmann_j
 
 add_library(stereovo_core INTERFACE)
 add_library(stereovo::stereovo_core ALIAS stereovo_core)
-target_link_libraries(stereovo_core INTERFACE stereovo_util stereovo_geometry stereovo_io
-                      stereovo_eval)
+target_link_libraries(stereovo_core INTERFACE stereovo_util stereovo_geometry stereovo_frame
+                      stereovo_config stereovo_io stereovo_eval)
 install(TARGETS stereovo_core EXPORT stereovoTargets)
 
-stereovo_library(stereovo_synth core/synth)
+stereovo_library(stereovo_synth synth)
 target_link_libraries(stereovo_synth PUBLIC stereovo_io)
 
 stereovo_library(stereovo_frontend frontend)
-target_link_libraries(stereovo_frontend PUBLIC stereovo_geometry stereovo_io)
+target_link_libraries(stereovo_frontend PUBLIC stereovo_geometry stereovo_frame
+                      ${STEREOVO_OPENCV_LIBS})
+
+# What calib-check measures on the frontend's matches (row offsets, disparity statistics).
+stereovo_library(stereovo_diagnostics frontend/diagnostics)
+target_link_libraries(stereovo_diagnostics PUBLIC stereovo_frontend)
 
 stereovo_library(stereovo_backend backend)
-target_link_libraries(stereovo_backend PUBLIC stereovo_frontend Ceres::ceres)
+target_link_libraries(stereovo_backend PUBLIC stereovo_frontend stereovo_config Ceres::ceres)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 add_executable(stereovo ${app_srcs})
-target_link_libraries(stereovo PRIVATE stereovo_backend stereovo_eval stereovo_synth CLI11::CLI11)
+target_link_libraries(stereovo PRIVATE stereovo_backend stereovo_diagnostics stereovo_eval
+                      stereovo_synth CLI11::CLI11)
 install(TARGETS stereovo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Installable CMake package: find_package(stereovo) gives stereovo::stereovo_core (util,
-# geometry, io, eval), stereovo::stereovo_synth, stereovo::stereovo_frontend and
-# stereovo::stereovo_backend.
+# geometry, frame, config, io, eval), stereovo::stereovo_synth, stereovo::stereovo_frontend,
+# stereovo::stereovo_diagnostics and stereovo::stereovo_backend.
 include(CMakePackageConfigHelpers)
 install(EXPORT stereovoTargets NAMESPACE stereovo:: DESTINATION ${STEREOVO_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/stereovoConfig.cmake.in

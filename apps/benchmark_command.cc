@@ -20,7 +20,7 @@
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
 #include "core/io/kitti_layout.h"
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 

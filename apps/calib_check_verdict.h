@@ -7,7 +7,7 @@
 
 #include "backend/odometry.h"
 #include "core/util/enum_names.h"
-#include "frontend/row_offset.h"
+#include "frontend/diagnostics/row_offset.h"
 
 namespace stereovo {
 

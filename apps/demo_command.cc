@@ -11,8 +11,8 @@
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
 #include "core/io/kitti_layout.h"
-#include "core/synth/options.h"
-#include "core/synth/sequence_writer.h"
+#include "synth/options.h"
+#include "synth/sequence_writer.h"
 #include "core/util/error.h"
 
 namespace stereovo {

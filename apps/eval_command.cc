@@ -18,7 +18,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/euroc_ground_truth.h"
 #include "core/io/kitti_oxts.h"
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"

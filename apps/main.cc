@@ -18,7 +18,7 @@
 #include "backend/odometry_options.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/sequence_layout.h"
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

@@ -12,8 +12,8 @@
 #include "core/io/stereo_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/stage_timer.h"
-#include "frontend/row_offset.h"
-#include "frontend/stereo_statistics.h"
+#include "frontend/diagnostics/row_offset.h"
+#include "frontend/diagnostics/stereo_statistics.h"
 
 namespace stereovo {
 
@@ -82,7 +82,7 @@ nlohmann::ordered_json StageTimesToJson(const StageTimes& times);
 
 // The camera the odometry ran with: rectified focal length, principal point and baseline, and
 // for a raw rig rectified on load the rotation between the raw and rectified left camera.
-// Also the row offsets of the stereo matches (frontend/row_offset.h) the run measured.
+// Also the row offsets of the stereo matches (frontend/diagnostics/row_offset.h) the run measured.
 nlohmann::ordered_json RectificationToJson(const StereoSequence& sequence, const RunResult& run);
 // The camera the odometry ran with (for a raw rig the rectified one made on load), as JSON:
 // rectified_on_load, then `focal_key` (fx), fy_px, cx_px, right_cx_offset_px, cy_px,

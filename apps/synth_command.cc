@@ -4,8 +4,8 @@
 #include <string>
 
 #include "apps/commands.h"
-#include "core/synth/sequence_writer.h"
-#include "core/synth/synthetic_config.h"
+#include "synth/sequence_writer.h"
+#include "synth/synthetic_config.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"
 

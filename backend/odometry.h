@@ -14,7 +14,7 @@
 #include "backend/window_scheduler.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
-#include "core/io/stereo_frame.h"
+#include "core/frame/stereo_frame.h"
 #include "core/util/stage_timer.h"
 #include "frontend/frontend.h"
 

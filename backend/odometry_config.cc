@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "core/io/config_reader.h"
+#include "core/config/config_reader.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"
 

@@ -7,7 +7,7 @@
 
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
-#include "core/io/stereo_frame.h"
+#include "core/frame/stereo_frame.h"
 #include "core/util/enum_names.h"
 #include "core/util/stage_timer.h"
 #include "frontend/correspondence_graph.h"

@@ -17,7 +17,8 @@ function(stereovo_test_suite name folder)
   endif()
   add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE stereovo_backend stereovo_eval stereovo_synth opencv_imgcodecs ZLIB::ZLIB
+  target_link_libraries(${name} PRIVATE stereovo_backend stereovo_diagnostics stereovo_eval stereovo_synth
+                        opencv_imgcodecs ZLIB::ZLIB
                         PkgConfig::STEREOVO_TURBOJPEG GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     STEREOVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -27,6 +28,7 @@ function(stereovo_test_suite name folder)
 endfunction()
 
 stereovo_test_suite(test_core core)
+stereovo_test_suite(test_synth synth)
 stereovo_test_suite(test_frontend frontend)
 stereovo_test_suite(test_backend backend)
 stereovo_test_suite(test_integration integration)

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"
 

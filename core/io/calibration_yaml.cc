@@ -4,7 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

@@ -7,7 +7,7 @@
 
 #include "core/io/calibration_yaml.h"
 #include "core/io/image_folder.h"
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

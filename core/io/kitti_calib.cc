@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

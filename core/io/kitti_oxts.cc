@@ -6,7 +6,7 @@
 #include <map>
 
 #include "core/io/kitti_raw_calib.h"
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

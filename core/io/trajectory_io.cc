@@ -8,7 +8,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/euroc_ground_truth.h"
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

@@ -8,7 +8,7 @@
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
-#include "backend/autodiff_cost_functors.h"
+#include "tests/backend/autodiff_cost_functors.h"
 #include "core/geometry/stereo_triangulation.h"
 #include "synthetic_scene.h"
 

@@ -8,7 +8,7 @@
 #include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 
-#include "backend/autodiff_cost_functors.h"
+#include "tests/backend/autodiff_cost_functors.h"
 #include "synthetic_scene.h"
 
 namespace stereovo {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/util/error.h"
-#include "frontend/row_offset.h"
+#include "frontend/diagnostics/row_offset.h"
 #include "synthetic_scene.h"
 
 namespace stereovo {

@@ -1,4 +1,4 @@
-#include "frontend/stereo_statistics.h"
+#include "frontend/diagnostics/stereo_statistics.h"
 
 #include <gtest/gtest.h>
 

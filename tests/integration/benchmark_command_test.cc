@@ -11,8 +11,8 @@
 #include "clip_util.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/trajectory_io.h"
-#include "core/synth/options.h"
-#include "core/synth/sequence_writer.h"
+#include "synth/options.h"
+#include "synth/sequence_writer.h"
 #include "test_support.h"
 
 namespace stereovo {

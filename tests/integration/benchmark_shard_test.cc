@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "clip_util.h"
-#include "core/synth/options.h"
-#include "core/synth/sequence_writer.h"
+#include "synth/options.h"
+#include "synth/sequence_writer.h"
 #include "test_support.h"
 
 namespace stereovo {

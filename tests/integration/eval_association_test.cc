@@ -13,8 +13,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/io/trajectory_io.h"
-#include "core/synth/options.h"
-#include "core/synth/sequence_writer.h"
+#include "synth/options.h"
+#include "synth/sequence_writer.h"
 #include "test_support.h"
 
 namespace stereovo {

@@ -15,7 +15,7 @@
 
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/kitti_raw_calib.h"
-#include "core/io/text_parsing.h"
+#include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "test_support.h"
 

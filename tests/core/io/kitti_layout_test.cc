@@ -10,8 +10,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/synth/options.h"
-#include "core/synth/sequence_writer.h"
+#include "synth/options.h"
+#include "synth/sequence_writer.h"
 #include "core/util/error.h"
 #include "png_test_util.h"
 #include "test_support.h"

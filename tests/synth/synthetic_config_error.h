@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+
+#include "synth/synthetic_config.h"
+#include "core/util/error.h"
+#include "test_support.h"
+
+namespace stereovo::test {
+
+// The InputError message LoadSyntheticOptions gives for a configuration whose synth: section is
+// `yaml`, loaded over the defaults of `format`; empty when it loads.
+inline std::string SyntheticConfigError(const std::string& yaml,
+                                        SyntheticFormat format = SyntheticFormat::kKitti) {
+  TempDir dir;
+  WriteTextFile(dir / "c.yaml", "%YAML:1.0\nsynth:\n" + yaml);
+  SyntheticSequenceOptions defaults;
+  defaults.format = format;
+  try {
+    LoadSyntheticOptions(dir / "c.yaml", defaults);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace stereovo::test
