@@ -25,7 +25,8 @@ int SynthCommand(const SynthArgs& args) {
     }
   }
   if (args.scene && !FromName(*args.scene, &defaults.scene)) {
-    ThrowConfigError("synth.scene", "--scene must be street or highway, got '" + *args.scene + "'");
+    ThrowConfigError(SyntheticKey(defaults, &defaults.scene),
+                     "--scene must be street or highway, got '" + *args.scene + "'");
   }
   if (args.trajectory_path) defaults.trajectory_path = *args.trajectory_path;
   SyntheticSequenceOptions options =
@@ -51,7 +52,8 @@ int SynthCommand(const SynthArgs& args) {
   if (args.baseline_error_m) r.baseline_error_m = *args.baseline_error_m;
   if (args.right_time_offset_ms) r.time_offset_ms = *args.right_time_offset_ms;
   if (args.scene) options.scene = defaults.scene;  // over the configuration's synth.scene
-  options.Validate();
+  // A bad value from a flag is reported by its key, as one from the file.
+  ValidateSyntheticOptions(options);
 
   const SyntheticSequenceInfo info =
       WriteSyntheticSequence(args.root, options, [](int done, int total) {

@@ -66,12 +66,10 @@ class Placer {
 
 void CourtyardOptions::Validate() const {
   if (!(width >= 8.0 && width <= 100.0)) {
-    ThrowConfigError("synth.courtyard_width",
-                     "must be within [8, 100] m, got " + std::to_string(width));
+    ThrowOptionError(&width, "must be within [8, 100] m, got " + std::to_string(width));
   }
   if (!(depth >= 8.0 && depth <= 100.0)) {
-    ThrowConfigError("synth.courtyard_depth",
-                     "must be within [8, 100] m, got " + std::to_string(depth));
+    ThrowOptionError(&depth, "must be within [8, 100] m, got " + std::to_string(depth));
   }
 }
 

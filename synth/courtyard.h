@@ -15,9 +15,9 @@ namespace stereovo {
 // at the centre of the yard, the inner faces of the buildings at x = +-width / 2 and
 // z = +-depth / 2.
 struct CourtyardOptions {
-  double width = 14.0;  // m, along x (synth.courtyard_width)
-  double depth = 10.0;  // m, along z (synth.courtyard_depth)
-  // Throws InputError naming the synth.* key of the bad field.
+  double width = 14.0;  // m, along x
+  double depth = 10.0;  // m, along z
+  // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).
   void Validate() const;
 };
 

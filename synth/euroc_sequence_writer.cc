@@ -6,10 +6,11 @@
 #include <filesystem>
 
 #include "core/io/atomic_file.h"
+#include "core/util/error.h"
 #include "synth/background_png_writer.h"
 #include "synth/pixel_rays.h"
 #include "synth/renderer.h"
-#include "core/util/error.h"
+#include "synth/synthetic_config.h"
 
 namespace stereovo {
 
@@ -123,7 +124,7 @@ std::string FormatEurocGroundTruth(const std::vector<int64_t>& t, const std::vec
 SyntheticSequenceInfo WriteSyntheticEurocSequence(const std::string& root,
                                                   const SyntheticSequenceOptions& options,
                                                   const std::function<void(int, int)>& progress) {
-  options.Validate();
+  ValidateSyntheticOptions(options);
   if (options.format != SyntheticFormat::kEuroc) {
     throw InputError("WriteSyntheticEurocSequence: the options are not of the euroc format");
   }

@@ -25,15 +25,13 @@ constexpr int kLoopPoints = 16384;
 
 void FlightTrajectoryOptions::Validate() const {
   if (!(speed > 0.0 && speed <= 10.0)) {
-    ThrowConfigError("synth.flight_speed",
-                     "must be within (0, 10] m/s, got " + std::to_string(speed));
+    ThrowOptionError(&speed, "must be within (0, 10] m/s, got " + std::to_string(speed));
   }
   if (!(height >= 0.5 && height <= 3.0)) {
-    ThrowConfigError("synth.flight_height",
-                     "must be within [0.5, 3] m, got " + std::to_string(height));
+    ThrowOptionError(&height, "must be within [0.5, 3] m, got " + std::to_string(height));
   }
   if (!(frame_interval > 0.0 && frame_interval < 10.0)) {
-    ThrowConfigError("synth.frame_interval", "must be within (0, 10) s");
+    ThrowOptionError(&frame_interval, "the frame interval must be within (0, 10) s");
   }
 }
 
@@ -62,7 +60,8 @@ std::vector<Pose> GenerateFlightTrajectory(int frames, uint64_t seed, const Cour
                                            const FlightTrajectoryOptions& options) {
   options.Validate();
   if (frames < 1) {
-    ThrowConfigError("synth.frames", "must be at least 1, got " + std::to_string(frames));
+    throw InputError("GenerateFlightTrajectory: frames must be at least 1, got " +
+                     std::to_string(frames));
   }
   const std::vector<Eigen::Vector2d> loop = FlightLoop(seed, yard);
   std::vector<double> arc(loop.size(), 0.0);

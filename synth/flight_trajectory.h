@@ -15,10 +15,10 @@ namespace stereovo {
 // the camera looking roughly along the path, a little down, with slow yaw, pitch and roll
 // sway. Poses are T_world_camera of cam0 (x right, y down, z forward) in the courtyard frame.
 struct FlightTrajectoryOptions {
-  double speed = 0.8;   // m/s, mean; varies by +-25 % (synth.flight_speed)
-  double height = 1.4;  // m above the ground, mean; varies by +-0.2 m (synth.flight_height)
+  double speed = 0.8;            // m/s, mean; varies by +-25 %
+  double height = 1.4;           // m above the ground, mean; varies by +-0.2 m
   double frame_interval = 0.05;  // s (20 Hz)
-  // Throws InputError naming the synth.* key of the bad field.
+  // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).
   void Validate() const;
 };
 

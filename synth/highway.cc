@@ -428,17 +428,17 @@ std::vector<RoadMover> Traffic(const RoadPath& road, const std::vector<uint8_t>&
 
 void HighwayOptions::Validate() const {
   if (lanes < 2 || lanes > 5) {
-    ThrowConfigError("synth.lanes", "must be within [2, 5], got " + std::to_string(lanes));
+    ThrowOptionError(&lanes, "must be within [2, 5], got " + std::to_string(lanes));
   }
   if (!(traffic_per_km >= 0.0 && traffic_per_km <= 60.0)) {
-    ThrowConfigError("synth.traffic_per_km",
+    ThrowOptionError(&traffic_per_km,
                      "must be within [0, 60], got " + std::to_string(traffic_per_km));
   }
   if (!(lane_width >= 2.5 && lane_width <= 5.0)) {
-    ThrowConfigError("synth.lane_width", "must be within [2.5, 5] m");
+    ThrowOptionError(&lane_width, "must be within [2.5, 5] m");
   }
   if (!(ramp_radius > 0.0 && ramp_radius < 1e4)) {
-    ThrowConfigError("synth.ramp_radius", "must be within (0, 1e4) m");
+    ThrowOptionError(&ramp_radius, "must be within (0, 1e4) m");
   }
 }
 

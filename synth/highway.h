@@ -17,11 +17,11 @@ namespace stereovo {
 // are drawn as a single-lane ramp between guard rails. The camera drives in the middle lane
 // (with two lanes, the right one) of the right-hand carriageway.
 struct HighwayOptions {
-  int lanes = 3;                // per direction (synth.lanes)
-  double traffic_per_km = 5.0;  // vehicles per km and direction (synth.traffic_per_km)
-  double lane_width = 3.75;     // m (synth.lane_width)
-  double ramp_radius = 250.0;   // m: sharper curves of the path are ramps (synth.ramp_radius)
-  // Throws InputError naming the synth.* key of the bad field.
+  int lanes = 3;                // per direction
+  double traffic_per_km = 5.0;  // vehicles per km and direction
+  double lane_width = 3.75;     // m
+  double ramp_radius = 250.0;   // m: sharper curves of the path are ramps
+  // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).
   void Validate() const;
 };
 

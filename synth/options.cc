@@ -1,5 +1,6 @@
 #include "synth/options.h"
 
+#include <initializer_list>
 #include <string>
 
 #include "core/util/error.h"
@@ -8,16 +9,67 @@ namespace stereovo {
 
 namespace {
 
+// A field (by address) with its value and default, compared as doubles.
 struct UsedField {
-  const char* key;
+  const void* field;
   double value, default_value;
 };
 
+template <typename T>
+UsedField Used(const T& field, const T& default_value) {
+  return {&field, static_cast<double>(field), static_cast<double>(default_value)};
+}
+
 // A field the format does not read must keep its default: a key of the other format in a
-// configuration is reported, not silently ignored.
-void RejectChanged(std::initializer_list<UsedField> fields, const std::string& why) {
+// configuration is reported, not silently ignored. `other` is the field of "{other}" in `why`.
+void RejectChanged(std::initializer_list<UsedField> fields, const std::string& why,
+                   const void* other = nullptr) {
   for (const UsedField& f : fields) {
-    if (f.value != f.default_value) ThrowConfigError(f.key, why);
+    if (f.value != f.default_value) ThrowOptionError(f.field, why, other);
+  }
+}
+
+// The frame count, the folder name and the PNG compression.
+void ValidateOutput(const SyntheticSequenceOptions& o) {
+  if (o.frames == 0 || o.frames < -1) {
+    ThrowOptionError(&o.frames, "must be at least 1, got " + std::to_string(o.frames));
+  }
+  if (o.name.find('/') != std::string::npos || o.name == "." || o.name == "..") {
+    ThrowOptionError(&o.name, "must be a plain folder name, got '" + o.name + "'");
+  }
+  if (o.png_compression < 0 || o.png_compression > 9) {
+    ThrowOptionError(&o.png_compression,
+                     "must be within [0, 9], got " + std::to_string(o.png_compression));
+  }
+}
+
+void ValidateCamera(const StereoCamera& c) {
+  if (c.width < 16 || c.height < 16 || c.width > 16384 || c.height > 16384) {
+    ThrowOptionError(&c.width, "image size must be within [16, 16384], got " +
+                                   std::to_string(c.width) + "x" + std::to_string(c.height));
+  }
+  if (!(c.fx > 0.0)) ThrowOptionError(&c.fx, "must be positive");
+  if (!(c.fy > 0.0)) ThrowOptionError(&c.fy, "must be positive");
+  if (!(c.baseline > 0.0)) ThrowOptionError(&c.baseline, "must be positive");
+  if (!(c.cx >= 0.0 && c.cx < c.width)) {
+    ThrowOptionError(&c.cx, "must lie inside the image, got " + std::to_string(c.cx));
+  }
+  if (!(c.cy >= 0.0 && c.cy < c.height)) {
+    ThrowOptionError(&c.cy, "must lie inside the image, got " + std::to_string(c.cy));
+  }
+}
+
+// The euroc format renders its right camera without calibration errors or antialiasing.
+void RejectKittiRendering(const SyntheticSequenceOptions& o) {
+  const RightCameraError& r = o.right_error;
+  RejectChanged(
+      {Used(r.cx_offset_px, 0.0), Used(r.cy_offset_px, 0.0), Used(r.rotation_x_deg, 0.0),
+       Used(r.rotation_y_deg, 0.0), Used(r.rotation_z_deg, 0.0), Used(r.baseline_error_m, 0.0)},
+      "calibration errors are rendered for --format kitti only (the euroc format "
+      "takes {other})",
+      &r.time_offset_ms);
+  if (o.image.antialias_samples != 1) {
+    ThrowOptionError(&o.image.antialias_samples, "applies to --format kitti only");
   }
 }
 
@@ -26,36 +78,83 @@ void ValidateScene(const SyntheticSequenceOptions& o) {
   if (o.scene == SyntheticSceneKind::kStreet) {
     const HighwayOptions h;
     RejectChanged(
-        {{"synth.lanes", static_cast<double>(o.highway.lanes), static_cast<double>(h.lanes)},
-         {"synth.traffic_per_km", o.highway.traffic_per_km, h.traffic_per_km},
-         {"synth.lane_width", o.highway.lane_width, h.lane_width},
-         {"synth.ramp_radius", o.highway.ramp_radius, h.ramp_radius}},
+        {Used(o.highway.lanes, h.lanes), Used(o.highway.traffic_per_km, h.traffic_per_km),
+         Used(o.highway.lane_width, h.lane_width), Used(o.highway.ramp_radius, h.ramp_radius)},
         "applies to --scene highway only");
     return;
   }
   if (o.format != SyntheticFormat::kKitti) {
-    ThrowConfigError("synth.scene", std::string(ToName(o.scene)) +
-                                        " applies to --format kitti only (the euroc format "
-                                        "flies through a courtyard or replays along a street)");
+    ThrowOptionError(&o.scene, std::string(ToName(o.scene)) +
+                                   " applies to --format kitti only (the euroc format "
+                                   "flies through a courtyard or replays along a street)");
+  }
+  const SyntheticWorldOptions w;
+  // OptionError names one other field: the highway's second key is written out.
+  RejectChanged({Used(o.world.moving_objects, w.moving_objects),
+                 Used(o.world.road_extension, w.road_extension),
+                 Used(o.world.object_clearance, w.object_clearance),
+                 Used(o.world.building_probability, w.building_probability),
+                 Used(o.world.parked_car_probability, w.parked_car_probability),
+                 Used(o.world.grid.margin, w.grid.margin)},
+                "applies to --scene street only (the highway has {other} and synth.traffic_per_km)",
+                &o.highway.lanes);
+}
+
+// The kitti format: the courtyard flight and the rig's distortion keep their defaults.
+void RejectEurocKeys(const SyntheticSequenceOptions& o) {
+  const SyntheticEurocOptions d;
+  const SyntheticEurocOptions& e = o.euroc;
+  RejectChanged(
+      {Used(e.courtyard.width, d.courtyard.width), Used(e.courtyard.depth, d.courtyard.depth),
+       Used(e.flight.speed, d.flight.speed), Used(e.flight.height, d.flight.height)},
+      "applies to the euroc format only");
+  if (e.distortion != d.distortion) {
+    throw InputError("--distortion applies to --format euroc only");
+  }
+}
+
+// The euroc format: the kitti camera and drive keep their defaults, and so do the courtyard
+// (with a replayed trajectory) or the street (without).
+void RejectKittiKeys(const SyntheticSequenceOptions& o) {
+  const StereoCamera c = SyntheticSequenceOptions::DefaultCamera();
+  RejectChanged({Used(o.camera.width, c.width), Used(o.camera.height, c.height),
+                 Used(o.camera.fx, c.fx), Used(o.camera.fy, c.fy), Used(o.camera.cx, c.cx),
+                 Used(o.camera.cy, c.cy), Used(o.camera.baseline, c.baseline)},
+                "does not apply to the euroc format (its rig is EuRoC's)");
+  const SyntheticTrajectoryOptions t;
+  const SyntheticTrajectoryOptions& ot = o.trajectory;
+  RejectChanged({Used(ot.min_speed, t.min_speed), Used(ot.max_speed, t.max_speed),
+                 Used(ot.turn_speed, t.turn_speed), Used(ot.min_turn_radius, t.min_turn_radius),
+                 Used(ot.max_turn_radius, t.max_turn_radius), Used(ot.min_straight, t.min_straight),
+                 Used(ot.max_straight, t.max_straight), Used(ot.slope, t.slope)},
+                "the street drive does not apply to the euroc format (it flies "
+                "{other} through a courtyard, or replays --trajectory)",
+                &o.euroc.flight.speed);
+  if (!o.trajectory_path.empty()) {
+    const SyntheticEurocOptions d;
+    const SyntheticEurocOptions& e = o.euroc;
+    RejectChanged(
+        {Used(e.courtyard.width, d.courtyard.width), Used(e.courtyard.depth, d.courtyard.depth),
+         Used(e.flight.speed, d.flight.speed), Used(e.flight.height, d.flight.height)},
+        "does not apply to a replayed trajectory (the street is laid out along it)");
+    return;
   }
   const SyntheticWorldOptions w;
   RejectChanged(
-      {{"synth.moving_objects", static_cast<double>(o.world.moving_objects),
-        static_cast<double>(w.moving_objects)},
-       {"synth.road_extension", o.world.road_extension, w.road_extension},
-       {"synth.object_clearance", o.world.object_clearance, w.object_clearance},
-       {"synth.building_probability", o.world.building_probability, w.building_probability},
-       {"synth.parked_car_probability", o.world.parked_car_probability, w.parked_car_probability},
-       {"synth.margin", o.world.grid.margin, w.grid.margin}},
-      "applies to --scene street only (the highway has synth.lanes and synth.traffic_per_km)");
+      {Used(o.world.camera_height, w.camera_height), Used(o.world.moving_objects, w.moving_objects),
+       Used(o.world.road_extension, w.road_extension),
+       Used(o.world.object_clearance, w.object_clearance),
+       Used(o.world.building_probability, w.building_probability),
+       Used(o.world.parked_car_probability, w.parked_car_probability),
+       Used(o.world.grid.cell_size, w.grid.cell_size), Used(o.world.grid.margin, w.grid.margin)},
+      "the street does not apply to the euroc format's courtyard (only with --trajectory)");
 }
 
 }  // namespace
 
 StereoCamera SyntheticSequenceOptions::DefaultCamera() {
   StereoCamera c;
-  c.fx = 718.856;
-  c.fy = 718.856;
+  c.fx = c.fy = 718.856;
   c.cx = 607.1928;
   c.cy = 185.2157;
   c.baseline = 0.54;
@@ -74,112 +173,26 @@ void SyntheticEurocOptions::Validate() const {
   courtyard.Validate();
   flight.Validate();
   if (!(clearance >= 0.2 && clearance < 10.0)) {
-    ThrowConfigError("synth.clearance", "must be within [0.2, 10) m");
+    ThrowOptionError(&clearance, "the courtyard's clearance must be within [0.2, 10) m");
   }
 }
 
 void SyntheticSequenceOptions::Validate() const {
-  if (frames == 0 || frames < -1) {
-    ThrowConfigError("synth.frames", "must be at least 1, got " + std::to_string(frames));
-  }
-  if (name.find('/') != std::string::npos || name == "." || name == "..") {
-    ThrowConfigError("synth.name", "must be a plain folder name, got '" + name + "'");
-  }
-  if (png_compression < 0 || png_compression > 9) {
-    ThrowConfigError("synth.png_compression",
-                     "must be within [0, 9], got " + std::to_string(png_compression));
-  }
-  if (camera.width < 16 || camera.height < 16 || camera.width > 16384 || camera.height > 16384) {
-    ThrowConfigError("synth.width", "image size must be within [16, 16384], got " +
-                                        std::to_string(camera.width) + "x" +
-                                        std::to_string(camera.height));
-  }
-  if (!(camera.fx > 0.0)) ThrowConfigError("synth.fx", "must be positive");
-  if (!(camera.fy > 0.0)) ThrowConfigError("synth.fy", "must be positive");
-  if (!(camera.baseline > 0.0)) ThrowConfigError("synth.baseline", "must be positive");
-  if (!(camera.cx >= 0.0 && camera.cx < camera.width)) {
-    ThrowConfigError("synth.cx", "must lie inside the image, got " + std::to_string(camera.cx));
-  }
-  if (!(camera.cy >= 0.0 && camera.cy < camera.height)) {
-    ThrowConfigError("synth.cy", "must lie inside the image, got " + std::to_string(camera.cy));
-  }
+  ValidateOutput(*this);
+  ValidateCamera(camera);
   right_error.Validate(camera);
-  if (format != SyntheticFormat::kKitti) {
-    const RightCameraError& r = right_error;
-    RejectChanged({{"synth.right_cx_offset", r.cx_offset_px, 0.0},
-                   {"synth.right_cy_offset", r.cy_offset_px, 0.0},
-                   {"synth.right_rotation_x_deg", r.rotation_x_deg, 0.0},
-                   {"synth.right_rotation_y_deg", r.rotation_y_deg, 0.0},
-                   {"synth.right_rotation_z_deg", r.rotation_z_deg, 0.0},
-                   {"synth.baseline_error_m", r.baseline_error_m, 0.0}},
-                  "calibration errors are rendered for --format kitti only (the euroc format "
-                  "takes synth.right_time_offset_ms)");
-    if (image.antialias_samples != 1) {
-      ThrowConfigError("synth.antialias_samples", "applies to --format kitti only");
-    }
-  }
+  if (format != SyntheticFormat::kKitti) RejectKittiRendering(*this);
   world.Validate();
   image.Validate();
   trajectory.Validate();
   euroc.Validate();
   highway.Validate();
   ValidateScene(*this);
-
   if (format == SyntheticFormat::kKitti) {
-    const SyntheticEurocOptions d;
-    RejectChanged({{"synth.courtyard_width", euroc.courtyard.width, d.courtyard.width},
-                   {"synth.courtyard_depth", euroc.courtyard.depth, d.courtyard.depth},
-                   {"synth.flight_speed", euroc.flight.speed, d.flight.speed},
-                   {"synth.flight_height", euroc.flight.height, d.flight.height}},
-                  "applies to the euroc format only");
-    if (euroc.distortion != SyntheticDistortion::kRadtan) {
-      throw InputError("--distortion applies to --format euroc only");
-    }
-    return;
+    RejectEurocKeys(*this);
+  } else {
+    RejectKittiKeys(*this);
   }
-  const StereoCamera c = DefaultCamera();
-  const std::string rig = "does not apply to the euroc format (its rig is EuRoC's)";
-  RejectChanged(
-      {{"synth.width", static_cast<double>(camera.width), static_cast<double>(c.width)},
-       {"synth.height", static_cast<double>(camera.height), static_cast<double>(c.height)},
-       {"synth.fx", camera.fx, c.fx},
-       {"synth.fy", camera.fy, c.fy},
-       {"synth.cx", camera.cx, c.cx},
-       {"synth.cy", camera.cy, c.cy},
-       {"synth.baseline", camera.baseline, c.baseline}},
-      rig);
-  const SyntheticTrajectoryOptions t;
-  RejectChanged({{"synth.min_speed", trajectory.min_speed, t.min_speed},
-                 {"synth.max_speed", trajectory.max_speed, t.max_speed},
-                 {"synth.turn_speed", trajectory.turn_speed, t.turn_speed},
-                 {"synth.min_turn_radius", trajectory.min_turn_radius, t.min_turn_radius},
-                 {"synth.max_turn_radius", trajectory.max_turn_radius, t.max_turn_radius},
-                 {"synth.min_straight", trajectory.min_straight, t.min_straight},
-                 {"synth.max_straight", trajectory.max_straight, t.max_straight},
-                 {"synth.slope", trajectory.slope, t.slope}},
-                "the street drive does not apply to the euroc format (it flies "
-                "synth.flight_speed through a courtyard, or replays --trajectory)");
-  if (!trajectory_path.empty()) {
-    RejectChanged({{"synth.courtyard_width", euroc.courtyard.width, CourtyardOptions().width},
-                   {"synth.courtyard_depth", euroc.courtyard.depth, CourtyardOptions().depth},
-                   {"synth.flight_speed", euroc.flight.speed, FlightTrajectoryOptions().speed},
-                   {"synth.flight_height", euroc.flight.height, FlightTrajectoryOptions().height}},
-                  "does not apply to a replayed trajectory (the street is laid out along it)");
-    return;
-  }
-  const SyntheticWorldOptions w;
-  RejectChanged(
-      {{"synth.camera_height", world.camera_height, w.camera_height},
-       {"synth.moving_objects", static_cast<double>(world.moving_objects),
-        static_cast<double>(w.moving_objects)},
-       {"synth.road_extension", world.road_extension, w.road_extension},
-       {"synth.object_clearance", world.object_clearance, w.object_clearance},
-       {"synth.building_probability", world.building_probability, w.building_probability},
-       {"synth.parked_car_probability", world.parked_car_probability, w.parked_car_probability},
-       {"synth.cell_size", world.grid.cell_size, w.grid.cell_size},
-       {"synth.margin", world.grid.margin, w.grid.margin}},
-      "the street does not apply to the euroc format's courtyard (only with "
-      "--trajectory)");
 }
 
 }  // namespace stereovo

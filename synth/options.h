@@ -24,7 +24,7 @@ constexpr std::array<EnumName<SyntheticFormat>, 2> EnumNames(SyntheticFormat) {
   return {{{SyntheticFormat::kKitti, "kitti"}, {SyntheticFormat::kEuroc, "euroc"}}};
 }
 
-// The world of a KITTI-layout sequence (synth.scene, --scene): a street with buildings, trees
+// The world of a KITTI-layout sequence (--scene): a street with buildings, trees
 // and parked cars, or a highway through open country (HighwayWorld).
 enum class SyntheticSceneKind { kStreet, kHighway };
 constexpr std::array<EnumName<SyntheticSceneKind>, 2> EnumNames(SyntheticSceneKind) {
@@ -41,7 +41,7 @@ struct SyntheticEurocOptions {
   FlightTrajectoryOptions flight;
   // Nothing in the courtyard comes closer than this to the loop of the flight (m).
   double clearance = 1.0;
-  // Throws InputError naming the synth.* key of the bad field.
+  // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).
   void Validate() const;
 };
 
@@ -56,9 +56,8 @@ struct SyntheticSequenceOptions {
   // kitti, "synthetic_euroc" for euroc (SequenceName()).
   std::string name;
   std::string trajectory_path;  // KITTI pose file to replay; empty: built-in drive
-  // synth.png_compression, 0..9: zlib's compression level of the PNGs (EncodePng): 0 stores
-  // them (no filtering, no compression, 468 KB per 1241x376 frame), 1 is the fastest (263 KB),
-  // 4 to 9 give 226-228 KB on these noisy frames at 2 to 5 times the time of 1.
+  // zlib's compression level of the PNGs (EncodePng), 0..9: 0 stores them, 1 is the fastest
+  // (sizes and times: docs/measurements.md, "Synthetic PNG compression").
   int png_compression = 1;
   StereoCamera camera = DefaultCamera();  // kitti: the calibration written to calib.txt
   // How the rendered right camera differs from it (kitti); euroc: only its time offset (cam1's).
@@ -71,12 +70,12 @@ struct SyntheticSequenceOptions {
   SyntheticTrajectoryOptions trajectory;  // the built-in kitti drive
   SyntheticEurocOptions euroc;
 
-  // KITTI 00-like: 1241x376, f = 718.856, principal point (607.1928, 185.2157), b = 0.54 m.
+  // KITTI 00-like (1241x376, b = 0.54 m).
   static StereoCamera DefaultCamera();
   std::string SequenceName() const;
-  // Throws InputError naming the key of the bad field, also of a field set away from its
-  // default that the format or scene does not use (e.g. synth.fx or synth.max_speed for euroc,
-  // synth.building_probability for the highway, synth.lanes for the street).
+  // Throws OptionError naming the bad field, also a field set away from its default that the
+  // format or scene does not use (e.g. the kitti camera or drive for euroc, the street's objects
+  // for the highway, the lanes for the street); ValidateSyntheticOptions names its key.
   void Validate() const;
 };
 

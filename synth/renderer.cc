@@ -234,30 +234,29 @@ double TraceDepth(const SyntheticWorld& world, const Pose& T_w_c, const Eigen::V
 
 void SyntheticImageOptions::Validate() const {
   if (!(noise_sigma >= 0.0 && noise_sigma <= 100.0)) {
-    ThrowConfigError("synth.noise_sigma",
+    ThrowOptionError(&noise_sigma,
                      "must be within [0, 100] grey levels, got " + std::to_string(noise_sigma));
   }
   if (!(exposure_jitter >= 0.0 && exposure_jitter < 1.0)) {
-    ThrowConfigError("synth.exposure_jitter",
+    ThrowOptionError(&exposure_jitter,
                      "must be within [0, 1), got " + std::to_string(exposure_jitter));
   }
   if (!(gain_mismatch > -1.0 && gain_mismatch < 1.0)) {
-    ThrowConfigError("synth.gain_mismatch",
+    ThrowOptionError(&gain_mismatch,
                      "must be within (-1, 1), got " + std::to_string(gain_mismatch));
   }
   if (motion_blur_samples < 1 || motion_blur_samples > 64) {
-    ThrowConfigError("synth.motion_blur_samples",
+    ThrowOptionError(&motion_blur_samples,
                      "must be within [1, 64], got " + std::to_string(motion_blur_samples));
   }
   if (!(brightness > 0.0 && brightness <= 1000.0)) {
-    ThrowConfigError("synth.brightness",
-                     "must be within (0, 1000], got " + std::to_string(brightness));
+    ThrowOptionError(&brightness, "must be within (0, 1000], got " + std::to_string(brightness));
   }
   if (threads < 1 || threads > 256) {
-    ThrowConfigError("synth.threads", "must be within [1, 256], got " + std::to_string(threads));
+    ThrowOptionError(&threads, "must be within [1, 256], got " + std::to_string(threads));
   }
   if (antialias_samples < 1 || antialias_samples > 8) {
-    ThrowConfigError("synth.antialias_samples",
+    ThrowOptionError(&antialias_samples,
                      "must be within [1, 8], got " + std::to_string(antialias_samples));
   }
 }

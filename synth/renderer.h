@@ -15,20 +15,19 @@ namespace stereovo {
 // (world seed, frame index, camera, pixel), so a frame renders the same whatever the order of
 // frames or the number of threads.
 struct SyntheticImageOptions {
-  double noise_sigma = 1.5;       // Gaussian pixel noise, grey levels (synth.noise_sigma)
-  double exposure_jitter = 0.03;  // smooth per-frame gain drift amplitude (synth.exposure_jitter)
-  double gain_mismatch = 0.02;    // right / left gain difference (synth.gain_mismatch)
-  bool motion_blur = false;       // average sub-frame renders along the motion (synth.motion_blur)
-  int motion_blur_samples = 3;    // (synth.motion_blur_samples)
-  double brightness = 215.0;      // grey level of a white surface in full sun (synth.brightness)
-  int threads = 2;                // render threads over image rows (synth.threads)
-  // Rays per pixel across the row (synth.antialias_samples), averaged: 1 casts one ray through
-  // each pixel centre, so primitive edges land on whole pixels and an edge moves in whole pixels
-  // when the camera moves by a fraction of one (disparities of edge features lock to integers);
-  // n > 1 samples n evenly spaced columns within the pixel (n times the render time). Pinhole
-  // pairs only (RenderStereoPair).
+  double noise_sigma = 1.5;       // Gaussian pixel noise, grey levels
+  double exposure_jitter = 0.03;  // smooth per-frame gain drift amplitude
+  double gain_mismatch = 0.02;    // right / left gain difference
+  bool motion_blur = false;       // average sub-frame renders along the motion
+  int motion_blur_samples = 3;    // sub-frame renders averaged for the motion blur
+  double brightness = 215.0;      // grey level of a white surface in full sun
+  int threads = 2;                // render threads over image rows
+  // Rays per pixel across the row, averaged: 1 casts one ray through each pixel centre, so
+  // primitive edges land on whole pixels and an edge moves in whole pixels when the camera moves
+  // by a fraction of one (disparities of edge features lock to integers); n > 1 samples n evenly
+  // spaced columns within the pixel (n times the render time). Pinhole pairs only.
   int antialias_samples = 1;
-  // Throws InputError naming the synth.* key of the bad field.
+  // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).
   void Validate() const;
 };
 

@@ -16,12 +16,12 @@ constexpr double kMaxOffsetPx = 50.0;
 constexpr double kMaxAngleDeg = 5.0;
 constexpr double kMaxTimeOffsetMs = 50.0;
 
-void CheckRange(const char* key, double value, double limit, const char* unit) {
+void CheckRange(const double& value, double limit, const char* unit) {
   if (!(std::abs(value) <= limit)) {
     char text[96];
     std::snprintf(text, sizeof(text), "must be within [-%g, %g] %s, got %g", limit, limit, unit,
                   value);
-    ThrowConfigError(key, text);
+    ThrowOptionError(&value, text);
   }
 }
 
@@ -34,18 +34,18 @@ bool RightCameraError::IsExact() const {
 }
 
 void RightCameraError::Validate(const StereoCamera& stated) const {
-  CheckRange("synth.right_cx_offset", cx_offset_px, kMaxOffsetPx, "px");
-  CheckRange("synth.right_cy_offset", cy_offset_px, kMaxOffsetPx, "px");
-  CheckRange("synth.right_rotation_x_deg", rotation_x_deg, kMaxAngleDeg, "deg");
-  CheckRange("synth.right_rotation_y_deg", rotation_y_deg, kMaxAngleDeg, "deg");
-  CheckRange("synth.right_rotation_z_deg", rotation_z_deg, kMaxAngleDeg, "deg");
-  CheckRange("synth.right_time_offset_ms", time_offset_ms, kMaxTimeOffsetMs, "ms");
+  CheckRange(cx_offset_px, kMaxOffsetPx, "px");
+  CheckRange(cy_offset_px, kMaxOffsetPx, "px");
+  CheckRange(rotation_x_deg, kMaxAngleDeg, "deg");
+  CheckRange(rotation_y_deg, kMaxAngleDeg, "deg");
+  CheckRange(rotation_z_deg, kMaxAngleDeg, "deg");
+  CheckRange(time_offset_ms, kMaxTimeOffsetMs, "ms");
   if (!std::isfinite(baseline_error_m) || !(stated.baseline + baseline_error_m > 0.0) ||
       std::abs(baseline_error_m) > 0.5 * stated.baseline) {
     char text[96];
     std::snprintf(text, sizeof(text), "must be within half the stated baseline (%g m), got %g",
                   0.5 * stated.baseline, baseline_error_m);
-    ThrowConfigError("synth.baseline_error_m", text);
+    ThrowOptionError(&baseline_error_m, text);
   }
 }
 

@@ -24,16 +24,16 @@ namespace stereovo {
 //    stay those of the left camera. Turning at w rad/s, it shifts the right image by about
 //    fx * w * offset px: a disparity error, mostly in the turns.
 struct RightCameraError {
-  double cx_offset_px = 0.0;      // synth.right_cx_offset
-  double cy_offset_px = 0.0;      // synth.right_cy_offset
-  double rotation_x_deg = 0.0;    // synth.right_rotation_x_deg (pitch: rows shift)
-  double rotation_y_deg = 0.0;    // synth.right_rotation_y_deg (yaw: disparities shift)
-  double rotation_z_deg = 0.0;    // synth.right_rotation_z_deg (roll: rows shift across u)
-  double baseline_error_m = 0.0;  // synth.baseline_error_m
-  double time_offset_ms = 0.0;    // synth.right_time_offset_ms
+  double cx_offset_px = 0.0;
+  double cy_offset_px = 0.0;
+  double rotation_x_deg = 0.0;  // pitch: rows shift
+  double rotation_y_deg = 0.0;  // yaw: disparities shift
+  double rotation_z_deg = 0.0;  // roll: rows shift across u
+  double baseline_error_m = 0.0;
+  double time_offset_ms = 0.0;
 
   bool IsExact() const;
-  // Throws InputError naming the synth.* key of a bad field (|offsets| <= 50 px, |angles| <= 5
+  // Throws OptionError naming the bad field (|offsets| <= 50 px, |angles| <= 5
   // deg, the rendered baseline positive, |time offset| <= 50 ms).
   void Validate(const StereoCamera& stated) const;
   // The camera the right image is rendered with: the stated one with the principal point moved.

@@ -83,13 +83,13 @@ double SegmentRectDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
 
 void SceneGridOptions::Validate() const {
   if (!(cell_size > 0.1) || !std::isfinite(cell_size)) {
-    ThrowConfigError("synth.cell_size", "must be > 0.1 m, got " + std::to_string(cell_size));
+    ThrowOptionError(&cell_size, "must be > 0.1 m, got " + std::to_string(cell_size));
   }
   if (!(margin >= 0.0) || !std::isfinite(margin)) {
-    ThrowConfigError("synth.margin", "must be >= 0, got " + std::to_string(margin));
+    ThrowOptionError(&margin, "must be >= 0, got " + std::to_string(margin));
   }
   if (!(road_reach >= 0.0) || !std::isfinite(road_reach)) {
-    ThrowConfigError("synth.road_reach", "must be >= 0, got " + std::to_string(road_reach));
+    ThrowOptionError(&road_reach, "the road reach must be >= 0, got " + std::to_string(road_reach));
   }
 }
 

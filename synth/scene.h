@@ -85,7 +85,7 @@ struct SceneGridOptions {
   double cell_size = 8.0;    // metres
   double margin = 150.0;     // ground and grid extend this far beyond the content
   double road_reach = 10.0;  // road segments are listed in cells closer than this
-  // Throws InputError naming the bad field.
+  // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).
   void Validate() const;
 };
 

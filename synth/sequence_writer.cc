@@ -6,14 +6,15 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/trajectory_io.h"
+#include "core/util/error.h"
 #include "synth/background_png_writer.h"
 #include "synth/courtyard.h"
 #include "synth/euroc_sequence_writer.h"
 #include "synth/flight_trajectory.h"
 #include "synth/highway.h"
 #include "synth/renderer.h"
+#include "synth/synthetic_config.h"
 #include "synth/trajectory.h"
-#include "core/util/error.h"
 
 namespace stereovo {
 
@@ -89,7 +90,7 @@ std::string FormatKittiTimes(int frames, double interval) {
 }
 
 std::vector<Pose> SyntheticSequencePoses(const SyntheticSequenceOptions& options) {
-  options.Validate();
+  ValidateSyntheticOptions(options);
   if (options.trajectory_path.empty()) {
     const int frames =
         options.frames > 0 ? options.frames : SyntheticSequenceOptions::kDefaultFrames;
@@ -122,7 +123,7 @@ std::vector<Pose> SyntheticSequencePoses(const SyntheticSequenceOptions& options
 
 SyntheticWorld SyntheticSequenceWorld(const SyntheticSequenceOptions& options,
                                       const std::vector<Pose>& poses) {
-  options.Validate();
+  ValidateSyntheticOptions(options);
   if (options.format == SyntheticFormat::kEuroc && options.trajectory_path.empty()) {
     const SyntheticEurocOptions& e = options.euroc;
     return CourtyardWorld(e.courtyard, FlightLoop(options.world.seed, e.courtyard), e.clearance,
@@ -141,7 +142,7 @@ SyntheticWorld SyntheticSequenceWorld(const SyntheticSequenceOptions& options,
 SyntheticSequenceInfo WriteSyntheticSequence(const std::string& root,
                                              const SyntheticSequenceOptions& options,
                                              const std::function<void(int, int)>& progress) {
-  options.Validate();
+  ValidateSyntheticOptions(options);
   if (options.format == SyntheticFormat::kEuroc) {
     return WriteSyntheticEurocSequence(root, options, progress);
   }

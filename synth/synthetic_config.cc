@@ -1,87 +1,125 @@
 #include "synth/synthetic_config.h"
 
+#include <charconv>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 
 #include "core/config/config_reader.h"
+#include "core/util/enum_names.h"
 #include "core/util/error.h"
 
 namespace stereovo {
 namespace {
 
-void ReadSyntheticKeys(ConfigReader* config, SyntheticSequenceOptions* o) {
-  config->Get("synth.scene", &o->scene);
-  config->Get("synth.frames", &o->frames);
-  config->Get("synth.name", &o->name);
-  config->Get("synth.trajectory", &o->trajectory_path);
-  config->Get("synth.png_compression", &o->png_compression);
-  int seed = static_cast<int>(o->world.seed);
-  config->Get("synth.seed", &seed);
-  if (seed < 0) ThrowConfigError("synth.seed", "must be >= 0, got " + std::to_string(seed));
-  o->world.seed = static_cast<uint64_t>(seed);
-  StereoCamera& c = o->camera;
-  const int width = c.width, height = c.height;
-  config->Get("synth.width", &c.width);
-  config->Get("synth.height", &c.height);
-  // A new image size moves the default principal point to its centre.
-  if (c.width != width) c.cx = 0.5 * c.width;
-  if (c.height != height) c.cy = 0.5 * c.height;
-  config->Get("synth.fx", &c.fx);
-  c.fy = c.fx;
-  config->Get("synth.fy", &c.fy);
-  config->Get("synth.cx", &c.cx);
-  config->Get("synth.cy", &c.cy);
-  config->Get("synth.baseline", &c.baseline);
-  RightCameraError& r = o->right_error;
-  config->Get("synth.right_cx_offset", &r.cx_offset_px);
-  config->Get("synth.right_cy_offset", &r.cy_offset_px);
-  config->Get("synth.right_rotation_x_deg", &r.rotation_x_deg);
-  config->Get("synth.right_rotation_y_deg", &r.rotation_y_deg);
-  config->Get("synth.right_rotation_z_deg", &r.rotation_z_deg);
-  config->Get("synth.baseline_error_m", &r.baseline_error_m);
-  config->Get("synth.right_time_offset_ms", &r.time_offset_ms);
+// The key table: key(name, &field) for every synth.* key, in reading order. derive_camera() is
+// called where the camera defaults that follow from the keys before it are set (see
+// DeriveCameraDefaults). `Options` is SyntheticSequenceOptions, const or not.
+template <typename Options, typename Key, typename DeriveCamera>
+void BindSyntheticKeys(Options* o, Key&& key, DeriveCamera&& derive_camera) {
+  key("synth.scene", &o->scene);
+  key("synth.frames", &o->frames);
+  key("synth.name", &o->name);
+  key("synth.trajectory", &o->trajectory_path);
+  key("synth.png_compression", &o->png_compression);
+  key("synth.seed", &o->world.seed);
 
-  SyntheticImageOptions& im = o->image;
-  config->Get("synth.noise_sigma", &im.noise_sigma);
-  config->Get("synth.exposure_jitter", &im.exposure_jitter);
-  config->Get("synth.gain_mismatch", &im.gain_mismatch);
-  config->Get("synth.motion_blur", &im.motion_blur);
-  config->Get("synth.motion_blur_samples", &im.motion_blur_samples);
-  config->Get("synth.brightness", &im.brightness);
-  config->Get("synth.threads", &im.threads);
-  config->Get("synth.antialias_samples", &im.antialias_samples);
+  auto& c = o->camera;
+  key("synth.width", &c.width);
+  key("synth.height", &c.height);
+  key("synth.fx", &c.fx);
+  derive_camera();
+  key("synth.fy", &c.fy);
+  key("synth.cx", &c.cx);
+  key("synth.cy", &c.cy);
+  key("synth.baseline", &c.baseline);
 
-  SyntheticWorldOptions& w = o->world;
-  config->Get("synth.camera_height", &w.camera_height);
-  config->Get("synth.moving_objects", &w.moving_objects);
-  config->Get("synth.road_extension", &w.road_extension);
-  config->Get("synth.object_clearance", &w.object_clearance);
-  config->Get("synth.building_probability", &w.building_probability);
-  config->Get("synth.parked_car_probability", &w.parked_car_probability);
-  config->Get("synth.cell_size", &w.grid.cell_size);
-  config->Get("synth.margin", &w.grid.margin);
+  auto& r = o->right_error;
+  key("synth.right_cx_offset", &r.cx_offset_px);
+  key("synth.right_cy_offset", &r.cy_offset_px);
+  key("synth.right_rotation_x_deg", &r.rotation_x_deg);
+  key("synth.right_rotation_y_deg", &r.rotation_y_deg);
+  key("synth.right_rotation_z_deg", &r.rotation_z_deg);
+  key("synth.baseline_error_m", &r.baseline_error_m);
+  key("synth.right_time_offset_ms", &r.time_offset_ms);
 
-  HighwayOptions& h = o->highway;
-  config->Get("synth.lanes", &h.lanes);
-  config->Get("synth.traffic_per_km", &h.traffic_per_km);
-  config->Get("synth.lane_width", &h.lane_width);
-  config->Get("synth.ramp_radius", &h.ramp_radius);
+  auto& im = o->image;
+  key("synth.noise_sigma", &im.noise_sigma);
+  key("synth.exposure_jitter", &im.exposure_jitter);
+  key("synth.gain_mismatch", &im.gain_mismatch);
+  key("synth.motion_blur", &im.motion_blur);
+  key("synth.motion_blur_samples", &im.motion_blur_samples);
+  key("synth.brightness", &im.brightness);
+  key("synth.threads", &im.threads);
+  key("synth.antialias_samples", &im.antialias_samples);
 
-  SyntheticTrajectoryOptions& t = o->trajectory;
-  config->Get("synth.min_speed", &t.min_speed);
-  config->Get("synth.max_speed", &t.max_speed);
-  config->Get("synth.turn_speed", &t.turn_speed);
-  config->Get("synth.min_turn_radius", &t.min_turn_radius);
-  config->Get("synth.max_turn_radius", &t.max_turn_radius);
-  config->Get("synth.min_straight", &t.min_straight);
-  config->Get("synth.max_straight", &t.max_straight);
-  config->Get("synth.slope", &t.slope);
+  auto& w = o->world;
+  key("synth.camera_height", &w.camera_height);
+  key("synth.moving_objects", &w.moving_objects);
+  key("synth.road_extension", &w.road_extension);
+  key("synth.object_clearance", &w.object_clearance);
+  key("synth.building_probability", &w.building_probability);
+  key("synth.parked_car_probability", &w.parked_car_probability);
+  key("synth.cell_size", &w.grid.cell_size);
+  key("synth.margin", &w.grid.margin);
 
-  SyntheticEurocOptions& e = o->euroc;
-  config->Get("synth.flight_speed", &e.flight.speed);
-  config->Get("synth.flight_height", &e.flight.height);
-  config->Get("synth.courtyard_width", &e.courtyard.width);
-  config->Get("synth.courtyard_depth", &e.courtyard.depth);
+  auto& h = o->highway;
+  key("synth.lanes", &h.lanes);
+  key("synth.traffic_per_km", &h.traffic_per_km);
+  key("synth.lane_width", &h.lane_width);
+  key("synth.ramp_radius", &h.ramp_radius);
+
+  auto& t = o->trajectory;
+  key("synth.min_speed", &t.min_speed);
+  key("synth.max_speed", &t.max_speed);
+  key("synth.turn_speed", &t.turn_speed);
+  key("synth.min_turn_radius", &t.min_turn_radius);
+  key("synth.max_turn_radius", &t.max_turn_radius);
+  key("synth.min_straight", &t.min_straight);
+  key("synth.max_straight", &t.max_straight);
+  key("synth.slope", &t.slope);
+
+  auto& e = o->euroc;
+  key("synth.flight_speed", &e.flight.speed);
+  key("synth.flight_height", &e.flight.height);
+  key("synth.courtyard_width", &e.courtyard.width);
+  key("synth.courtyard_depth", &e.courtyard.depth);
+}
+
+// The camera defaults that follow from other keys: fy is fx unless synth.fy is given, and an
+// image size other than `before`'s moves the principal point to the new image's centre unless
+// synth.cx / synth.cy are given (they are read after this).
+void DeriveCameraDefaults(const StereoCamera& before, StereoCamera* c) {
+  if (c->width != before.width) c->cx = 0.5 * c->width;
+  if (c->height != before.height) c->cy = 0.5 * c->height;
+  c->fy = c->fx;
+}
+
+template <typename T>
+void ReadKey(ConfigReader* config, const std::string& key, T* value) {
+  if constexpr (std::is_same_v<T, uint64_t>) {  // synth.seed: read as an int, not negative
+    int number = static_cast<int>(*value);
+    config->Get(key, &number);
+    if (number < 0) ThrowConfigError(key, "must be >= 0, got " + std::to_string(number));
+    *value = static_cast<uint64_t>(number);
+  } else {
+    config->Get(key, value);
+  }
+}
+
+template <typename T>
+std::string ValueText(const T& value) {
+  if constexpr (std::is_enum_v<T>) {
+    return ToName(value);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return value ? "true" : "false";
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return value;
+  } else {
+    char text[32];
+    const std::to_chars_result end = std::to_chars(text, text + sizeof(text), value);
+    return std::string(text, end.ptr);
+  }
 }
 
 }  // namespace
@@ -90,10 +128,43 @@ SyntheticSequenceOptions LoadSyntheticOptions(const std::string& path,
                                               const SyntheticSequenceOptions& defaults) {
   ConfigReader config = ConfigReader::FromFile(path);
   SyntheticSequenceOptions options = defaults;
-  ReadSyntheticKeys(&config, &options);
-  options.Validate();
+  BindSyntheticKeys(
+      &options, [&](const std::string& key, auto* field) { ReadKey(&config, key, field); },
+      [&] { DeriveCameraDefaults(defaults.camera, &options.camera); });
+  ValidateSyntheticOptions(options);
   config.RejectUnknownKeys();
   return options;
+}
+
+void ValidateSyntheticOptions(const SyntheticSequenceOptions& options) {
+  try {
+    options.Validate();
+  } catch (const OptionError& e) {
+    const std::string key = SyntheticKey(options, e.field());
+    if (key.empty()) throw;
+    ThrowConfigError(key, e.Message(SyntheticKey(options, e.other())));
+  }
+}
+
+std::string SyntheticKey(const SyntheticSequenceOptions& options, const void* field) {
+  std::string found;
+  BindSyntheticKeys(
+      &options,
+      [&](const char* key, const void* bound) {
+        if (field != nullptr && bound == field) found = key;
+      },
+      [] {});
+  return found;
+}
+
+std::vector<std::pair<std::string, std::string>> SyntheticConfigValues(
+    const SyntheticSequenceOptions& options) {
+  std::vector<std::pair<std::string, std::string>> values;
+  BindSyntheticKeys(
+      &options,
+      [&](const char* key, const auto* field) { values.emplace_back(key, ValueText(*field)); },
+      [] {});
+  return values;
 }
 
 }  // namespace stereovo

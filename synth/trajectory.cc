@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <random>
 #include <string>
 
@@ -21,32 +22,32 @@ double Uniform(std::mt19937_64* rng, double a, double b) {
   return a + (b - a) * static_cast<double>((*rng)() >> 11) * (1.0 / 9007199254740992.0);
 }
 
-void CheckPositive(const std::string& key, double v) {
+void CheckPositive(const double& v) {
   if (!(v > 0.0) || !std::isfinite(v)) {
-    ThrowConfigError(key, "must be positive, got " + std::to_string(v));
+    ThrowOptionError(&v, "must be positive, got " + std::to_string(v));
   }
 }
 
 }  // namespace
 
 void SyntheticTrajectoryOptions::Validate() const {
-  CheckPositive("synth.min_speed", min_speed);
-  CheckPositive("synth.max_speed", max_speed);
-  CheckPositive("synth.turn_speed", turn_speed);
-  CheckPositive("synth.min_turn_radius", min_turn_radius);
-  CheckPositive("synth.max_turn_radius", max_turn_radius);
-  CheckPositive("synth.min_straight", min_straight);
-  CheckPositive("synth.max_straight", max_straight);
-  CheckPositive("synth.frame_interval", frame_interval);
-  if (max_speed < min_speed) ThrowConfigError("synth.max_speed", "must be >= synth.min_speed");
+  for (const double* v : {&min_speed, &max_speed, &turn_speed, &min_turn_radius, &max_turn_radius,
+                          &min_straight, &max_straight}) {
+    CheckPositive(*v);
+  }
+  if (!(frame_interval > 0.0) || !std::isfinite(frame_interval)) {
+    ThrowOptionError(&frame_interval,
+                     "the frame interval must be positive, got " + std::to_string(frame_interval));
+  }
+  if (max_speed < min_speed) ThrowOptionError(&max_speed, "must be >= {other}", &min_speed);
   if (max_turn_radius < min_turn_radius) {
-    ThrowConfigError("synth.max_turn_radius", "must be >= synth.min_turn_radius");
+    ThrowOptionError(&max_turn_radius, "must be >= {other}", &min_turn_radius);
   }
   if (max_straight < min_straight) {
-    ThrowConfigError("synth.max_straight", "must be >= synth.min_straight");
+    ThrowOptionError(&max_straight, "must be >= {other}", &min_straight);
   }
   if (!(slope >= 0.0 && slope < 0.3)) {
-    ThrowConfigError("synth.slope", "must be within [0, 0.3), got " + std::to_string(slope));
+    ThrowOptionError(&slope, "must be within [0, 0.3), got " + std::to_string(slope));
   }
 }
 
@@ -54,7 +55,8 @@ std::vector<Pose> GenerateSyntheticTrajectory(int frames, uint64_t seed,
                                               const SyntheticTrajectoryOptions& options) {
   options.Validate();
   if (frames < 1) {
-    ThrowConfigError("synth.frames", "must be at least 1, got " + std::to_string(frames));
+    throw InputError("GenerateSyntheticTrajectory: frames must be at least 1, got " +
+                     std::to_string(frames));
   }
   std::mt19937_64 rng(HashU64(seed, 0x7472616aULL));
   const double needed = options.max_speed * options.frame_interval * frames + 50.0;

@@ -15,9 +15,9 @@ namespace stereovo {
 
 namespace {
 
-void CheckProbability(const std::string& key, double p) {
+void CheckProbability(const double& p) {
   if (!(p >= 0.0 && p <= 1.0)) {
-    ThrowConfigError(key, "must be within [0, 1], got " + std::to_string(p));
+    ThrowOptionError(&p, "must be within [0, 1], got " + std::to_string(p));
   }
 }
 
@@ -25,23 +25,23 @@ void CheckProbability(const std::string& key, double p) {
 
 void SyntheticWorldOptions::Validate() const {
   if (!(camera_height > 0.1 && camera_height < 100.0)) {
-    ThrowConfigError("synth.camera_height",
+    ThrowOptionError(&camera_height,
                      "must be within (0.1, 100) m, got " + std::to_string(camera_height));
   }
   if (moving_objects < 0 || moving_objects > 1000) {
-    ThrowConfigError("synth.moving_objects",
+    ThrowOptionError(&moving_objects,
                      "must be within [0, 1000], got " + std::to_string(moving_objects));
   }
   if (!(road_extension >= 0.0 && road_extension < 1e4)) {
-    ThrowConfigError("synth.road_extension", "must be within [0, 1e4) m");
+    ThrowOptionError(&road_extension, "must be within [0, 1e4) m");
   }
   if (!(object_clearance >= 0.0 && object_clearance < 100.0)) {
-    ThrowConfigError("synth.object_clearance", "must be within [0, 100) m");
+    ThrowOptionError(&object_clearance, "must be within [0, 100) m");
   }
-  CheckProbability("synth.building_probability", building_probability);
-  CheckProbability("synth.parked_car_probability", parked_car_probability);
+  CheckProbability(building_probability);
+  CheckProbability(parked_car_probability);
   if (!(frame_interval > 0.0 && frame_interval < 10.0)) {
-    ThrowConfigError("synth.frame_interval", "must be within (0, 10) s");
+    ThrowOptionError(&frame_interval, "the frame interval must be within (0, 10) s");
   }
   grid.Validate();
 }

@@ -15,15 +15,15 @@ namespace stereovo {
 // few cars driving on it. All of it is drawn from the seed; nothing is random at render time.
 struct SyntheticWorldOptions {
   uint64_t seed = 1;
-  double camera_height = 1.65;          // metres above the road (synth.camera_height)
-  int moving_objects = 2;               // cars driving on the road (synth.moving_objects)
+  double camera_height = 1.65;          // metres above the road
+  int moving_objects = 2;               // cars driving on the road
   double road_extension = 120.0;        // road continues this far beyond the path's ends
   double object_clearance = 4.0;        // nothing static closer than this to any part of the path
   double building_probability = 0.6;    // share of the roadside lots with a building
   double parked_car_probability = 0.3;  // per 6 m parking slot
   SceneGridOptions grid;
   double frame_interval = 0.1;  // s from one frame to the next, for the moving cars
-  // Throws InputError naming the synth.* key of the bad field.
+  // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).
   void Validate() const;
 };
 

@@ -4,9 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "core/util/error.h"
 #include "synth/flight_trajectory.h"
 #include "synth/renderer.h"
-#include "core/util/error.h"
+#include "synthetic_config_error.h"
 
 namespace stereovo {
 namespace {
@@ -55,12 +56,12 @@ TEST(Courtyard, WalledYardWithObjectsClearOfTheFlight) {
 TEST(Courtyard, RejectsASmallYardNamingTheKey) {
   CourtyardOptions yard;
   yard.depth = 3.0;
-  try {
-    CourtyardWorld(yard, {}, 1.0, 1);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("synth.courtyard_depth"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(test::OptionErrorField([&] { CourtyardWorld(yard, {}, 1.0, 1); }), &yard.depth);
+  SyntheticSequenceOptions options;
+  options.format = SyntheticFormat::kEuroc;
+  options.euroc.courtyard = yard;
+  const std::string message = test::SyntheticOptionsError(options);
+  EXPECT_NE(message.find("synth.courtyard_depth"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/util/error.h"
+#include "synthetic_config_error.h"
 
 namespace stereovo {
 namespace {
@@ -63,12 +64,13 @@ TEST(FlightTrajectory, LoopIsClosedAndSmooth) {
 TEST(FlightTrajectory, RejectsBadOptionsNamingTheKey) {
   FlightTrajectoryOptions o;
   o.speed = 0.0;
-  try {
-    GenerateFlightTrajectory(10, 1, CourtyardOptions(), o);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("synth.flight_speed"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(test::OptionErrorField([&] { GenerateFlightTrajectory(10, 1, CourtyardOptions(), o); }),
+            &o.speed);
+  SyntheticSequenceOptions options;
+  options.format = SyntheticFormat::kEuroc;
+  options.euroc.flight = o;
+  const std::string message = test::SyntheticOptionsError(options);
+  EXPECT_NE(message.find("synth.flight_speed"), std::string::npos) << message;
   o = FlightTrajectoryOptions();
   o.height = 5.0;
   EXPECT_THROW(o.Validate(), InputError);

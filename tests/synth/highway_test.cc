@@ -227,24 +227,26 @@ TEST(HighwayWorld, DeterministicForSeedAndThreadCount) {
 }
 
 TEST(HighwayOptions, RejectsBadValuesNamingTheKey) {
-  auto error = [](const HighwayOptions& o) {
-    try {
-      o.Validate();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+  // Validate() names the field, the key table its key.
+  SyntheticSequenceOptions options;
+  options.scene = SyntheticSceneKind::kHighway;
+  HighwayOptions& o = options.highway;
+  auto error = [&] {
+    EXPECT_NE(test::OptionErrorField([&] { o.Validate(); }), nullptr);
+    return test::SyntheticOptionsError(options);
   };
-  HighwayOptions o;
-  EXPECT_EQ(error(o), "");
+  EXPECT_EQ(test::SyntheticOptionsError(options), "");
   o.lanes = 1;
-  EXPECT_NE(error(o).find("synth.lanes"), std::string::npos);
+  EXPECT_EQ(test::OptionErrorField([&] { o.Validate(); }), &o.lanes);
+  EXPECT_NE(error().find("synth.lanes"), std::string::npos);
   o = HighwayOptions();
   o.traffic_per_km = -1.0;
-  EXPECT_NE(error(o).find("synth.traffic_per_km"), std::string::npos);
+  EXPECT_EQ(test::OptionErrorField([&] { o.Validate(); }), &o.traffic_per_km);
+  EXPECT_NE(error().find("synth.traffic_per_km"), std::string::npos);
   o = HighwayOptions();
   o.ramp_radius = 0.0;
-  EXPECT_NE(error(o).find("synth.ramp_radius"), std::string::npos);
+  EXPECT_EQ(test::OptionErrorField([&] { o.Validate(); }), &o.ramp_radius);
+  EXPECT_NE(error().find("synth.ramp_radius"), std::string::npos);
 }
 
 TEST(SyntheticHighwayOptions, SceneKeysAreCheckedNamingTheKey) {

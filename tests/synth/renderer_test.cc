@@ -8,12 +8,13 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/util/error.h"
 #include "synth/options.h"
 #include "synth/pixel_rays.h"
 #include "synth/synthetic_rig.h"
 #include "synth/trajectory.h"
 #include "synth/world.h"
-#include "core/util/error.h"
+#include "synthetic_config_error.h"
 
 namespace stereovo {
 namespace {
@@ -375,12 +376,12 @@ TEST(SyntheticRenderer, NoiseAndGainKnobs) {
   EXPECT_THROW(RenderStereoPair(world, cam, Pose::Identity(), 0, bad), InputError);
   bad.antialias_samples = 1;
   bad.noise_sigma = -1.0;
-  try {
-    RenderStereoPair(world, cam, Pose::Identity(), 0, bad);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("synth.noise_sigma"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(test::OptionErrorField([&] { RenderStereoPair(world, cam, Pose::Identity(), 0, bad); }),
+            &bad.noise_sigma);
+  SyntheticSequenceOptions options;
+  options.image = bad;
+  const std::string message = test::SyntheticOptionsError(options);
+  EXPECT_NE(message.find("synth.noise_sigma"), std::string::npos) << message;
 }
 
 // A textured room around the camera looking along +z: walls 3 to 6 m away, ceiling and floor.

@@ -82,13 +82,13 @@ TEST(RightCameraTimeOffset, ValidatedNamingTheKey) {
   for (const double ok : {-50.0, -1.0, 0.5, 50.0}) EXPECT_NO_THROW(TimeOffset(ok).Validate(cam));
   for (const double bad : {-50.5, 51.0, 1e9, std::numeric_limits<double>::quiet_NaN(),
                            std::numeric_limits<double>::infinity()}) {
-    try {
-      TimeOffset(bad).Validate(cam);
-      ADD_FAILURE() << bad << " was accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("synth.right_time_offset_ms"), std::string::npos)
-          << e.what();
-    }
+    SyntheticSequenceOptions options;
+    options.right_error = TimeOffset(bad);
+    const RightCameraError& r = options.right_error;
+    EXPECT_EQ(test::OptionErrorField([&] { r.Validate(cam); }), &r.time_offset_ms) << bad;
+    const std::string message = test::SyntheticOptionsError(options);
+    EXPECT_NE(message.find("synth.right_time_offset_ms"), std::string::npos)
+        << bad << ": " << message;
   }
   // The YAML key, in both formats.
   auto error = [](const std::string& yaml, SyntheticFormat format = SyntheticFormat::kKitti) {

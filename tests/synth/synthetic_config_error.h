@@ -24,4 +24,25 @@ inline std::string SyntheticConfigError(const std::string& yaml,
   return "";
 }
 
+// The InputError message ValidateSyntheticOptions gives for `options`; empty when they are valid.
+inline std::string SyntheticOptionsError(const SyntheticSequenceOptions& options) {
+  try {
+    ValidateSyntheticOptions(options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The field named by the OptionError that `f` throws; nullptr when it throws none.
+template <typename F>
+const void* OptionErrorField(F&& f) {
+  try {
+    f();
+  } catch (const OptionError& e) {
+    return e.field();
+  }
+  return nullptr;
+}
+
 }  // namespace stereovo::test
