@@ -539,16 +539,22 @@ bool SyntheticScene::NearestRoad(double x, double z, double* lateral, double* ar
   return true;
 }
 
-bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
-                           double t_max, const ScenePrimitive* dynamic, int dynamic_count,
-                           SurfaceHit* hit) const {
-  double best = t_max;
-  int best_prim = SurfaceHit::kNone;
-  bool best_dynamic = false;
-  const double dxz2 = d.x() * d.x() + d.z() * d.z();
+namespace {
+
+// The nearest hit of a ray so far: its parameter and what it hit.
+struct NearestHit {
+  double t;
+  int primitive = SurfaceHit::kNone;
+  bool dynamic = false;
+};
+
+// The moving primitives against the ray, each after a conservative x-z bounding-circle reject
+// like that of the static ones (which the grid holds).
+inline void TraceDynamic(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double dxz2,
+                         double t_min, const ScenePrimitive* dynamic, int dynamic_count,
+                         NearestHit* nearest) {
   for (int i = 0; i < dynamic_count; ++i) {
     const ScenePrimitive& p = dynamic[i];
-    // The same conservative x-z bounding-circle reject as for the static primitives below.
     const double r2 = p.kind == PrimitiveKind::kBox
                           ? p.half.x() * p.half.x() + p.half.z() * p.half.z()
                           : p.half.x() * p.half.x();
@@ -556,50 +562,88 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
     const double cross = ex * d.z() - ez * d.x();
     if (cross * cross > r2 * (1.0 + 4e-6) * dxz2 + 1e-12) continue;
     const double t = p.Intersect(o, d, t_min);
-    if (t < best) {
-      best = t;
-      best_prim = i;
-      best_dynamic = true;
-    }
+    if (t < nearest->t) *nearest = {t, i, true};
   }
+}
+
+// Clips the ray's [*t0, *t1] to the x-z rectangle [lo, hi] (x, z pairs; inv: 1 / direction, inf
+// for 0). False when nothing of the ray is left.
+inline bool ClipToRectangle(const double o[2], const double d[2], const double inv[2],
+                            const double lo[2], const double hi[2], double* t0, double* t1) {
+  for (int k = 0; k < 2 && *t0 <= *t1; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (o[k] < lo[k] || o[k] > hi[k]) *t1 = -1.0;
+      continue;
+    }
+    double ta = (lo[k] - o[k]) * inv[k], tb = (hi[k] - o[k]) * inv[k];
+    if (ta > tb) std::swap(ta, tb);
+    *t0 = std::max(*t0, ta);
+    *t1 = std::min(*t1, tb);
+  }
+  return *t0 <= *t1;
+}
+
+// The primitives tested last along a ray, so that one spanning several cells is tested once.
+class Mailbox {
+ public:
+  Mailbox() { std::fill(slots_, slots_ + kSize, 0xffffffffU); }
+  bool Seen(uint32_t index) const {
+#if defined(__SSE2__)
+    const __m128i key = _mm_set1_epi32(static_cast<int>(index));
+    const __m128i hit_lo =
+        _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(slots_)), key);
+    const __m128i hit_hi =
+        _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(slots_ + 4)), key);
+    return _mm_movemask_epi8(_mm_or_si128(hit_lo, hit_hi)) != 0;
+#else
+    bool seen = false;
+    for (int k = 0; k < kSize; ++k) seen |= slots_[k] == index;
+    return seen;
+#endif
+  }
+  void Add(uint32_t index) {
+    slots_[next_] = index;
+    next_ = (next_ + 1) & (kSize - 1);
+  }
+
+ private:
+  static constexpr int kSize = 8;  // a power of two; two SSE registers
+  alignas(16) uint32_t slots_[kSize];
+  int next_ = 0;
+};
+
+}  // namespace
+
+bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                           double t_max, const ScenePrimitive* dynamic, int dynamic_count,
+                           SurfaceHit* hit) const {
+  NearestHit nearest{t_max};
+  double& best = nearest.t;
+  const double dxz2 = d.x() * d.x() + d.z() * d.z();
+  TraceDynamic(o, d, dxz2, t_min, dynamic, dynamic_count, &nearest);
   // Clip the ray to the grid's x-z rectangle.
   const double c = options_.cell_size;
-  const double gx1 = x0_ + nx_ * c, gz1 = z0_ + nz_ * c;
   double t0 = t_min, t1 = best;
-  const double lo[2] = {x0_, z0_}, hi[2] = {gx1, gz1};
+  const double lo[2] = {x0_, z0_}, hi[2] = {x0_ + nx_ * c, z0_ + nz_ * c};
   const double inv_dx = d.x() != 0.0 ? 1.0 / d.x() : kInf;
   const double inv_dz = d.z() != 0.0 ? 1.0 / d.z() : kInf;
   const double oo[2] = {o.x(), o.z()}, dd[2] = {d.x(), d.z()}, inv[2] = {inv_dx, inv_dz};
-  for (int k = 0; k < 2 && t0 <= t1; ++k) {
-    if (std::abs(dd[k]) < 1e-15) {
-      if (oo[k] < lo[k] || oo[k] > hi[k]) t1 = -1.0;
-      continue;
-    }
-    double ta = (lo[k] - oo[k]) * inv[k], tb = (hi[k] - oo[k]) * inv[k];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  if (t0 <= t1) {
+  if (ClipToRectangle(oo, dd, inv, lo, hi, &t0, &t1)) {
     const double oy = o.y(), dy = d.y();
     bool stop = false;
-    constexpr int kMailbox = 8;  // a power of two
-    alignas(16) uint32_t mailbox[kMailbox];
-    std::fill(mailbox, mailbox + kMailbox, 0xffffffffU);
-    int mailbox_next = 0;
+    Mailbox mailbox;
     auto visit_cell = [&](int ix, int iz, double ta, double tb) {
       if (ta > best) {
         stop = true;
         return false;
       }
-      const int cell = CellIndex(ix, iz);
       const double ya = oy + dy * ta, yb = oy + dy * std::min(tb, best);
-      const WalkCell& wc = walk_cells_[cell];
+      const WalkCell& wc = walk_cells_[CellIndex(ix, iz)];
       if (std::max(ya, yb) < wc.top) return true;  // passes above everything here
       if (ground_enabled_ && std::max(ya, yb) >= wc.ground_top &&
           GroundCellHit(ix, iz, o, d, t_min, ta, tb, &best)) {
-        best_prim = SurfaceHit::kGround;
-        best_dynamic = false;
+        nearest.primitive = SurfaceHit::kGround;
+        nearest.dynamic = false;
       }
       const double ray_low = std::max(ya, yb);  // lowest point of the ray in this cell
       for (uint32_t j = wc.items_begin; j < wc.items_end; ++j) {
@@ -612,29 +656,10 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
         const double ex = cull.cx - o.x(), ez = cull.cz - o.z();
         const double cross = ex * d.z() - ez * d.x();
         if (cross * cross > cull.r2 * dxz2) continue;
-        const uint32_t idx = cull.index;
-        // Primitives spanning several cells are tested once per ray.
-#if defined(__SSE2__)
-        const __m128i key = _mm_set1_epi32(static_cast<int>(idx));
-        const __m128i hit_lo =
-            _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(mailbox)), key);
-        const __m128i hit_hi =
-            _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(mailbox + 4)), key);
-        if (_mm_movemask_epi8(_mm_or_si128(hit_lo, hit_hi)) != 0) continue;
-#else
-        bool seen = false;
-        for (int k = 0; k < kMailbox; ++k) seen |= mailbox[k] == idx;
-        if (seen) continue;
-#endif
-        mailbox[mailbox_next] = idx;
-        mailbox_next = (mailbox_next + 1) & (kMailbox - 1);
-        const ScenePrimitive& prim = primitives_[idx];
-        const double t = prim.Intersect(o, d, t_min);
-        if (t < best) {
-          best = t;
-          best_prim = static_cast<int>(idx);
-          best_dynamic = false;
-        }
+        if (mailbox.Seen(cull.index)) continue;
+        mailbox.Add(cull.index);
+        const double t = primitives_[cull.index].Intersect(o, d, t_min);
+        if (t < best) nearest = {t, static_cast<int>(cull.index), false};
       }
       return true;
     };
@@ -651,14 +676,15 @@ bool SyntheticScene::Trace(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
     WalkCells(o.x(), o.z(), d.x(), d.z(), inv_dx, inv_dz, t0, t1, x0_, z0_, c * kBlock,
               inv_cell_ / kBlock, 0, bnx_ - 1, 0, bnz_ - 1, visit_block);
   }
-  if (best_prim == SurfaceHit::kNone) return false;
+  if (nearest.primitive == SurfaceHit::kNone) return false;
   hit->t = best;
-  hit->primitive = best_prim;
-  hit->dynamic = best_dynamic;
-  if (best_prim == SurfaceHit::kGround) {
+  hit->primitive = nearest.primitive;
+  hit->dynamic = nearest.dynamic;
+  if (nearest.primitive == SurfaceHit::kGround) {
     FillGroundHit(o, d, hit);
   } else {
-    FillHit(best_dynamic ? dynamic[best_prim] : primitives_[best_prim], o, d, hit);
+    FillHit(nearest.dynamic ? dynamic[nearest.primitive] : primitives_[nearest.primitive], o, d,
+            hit);
   }
   return true;
 }

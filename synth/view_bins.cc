@@ -127,13 +127,114 @@ void PrimitiveBounds(const ScenePrimitive& p, Eigen::Vector3d (&corners)[8], dou
   }
 }
 
-struct Candidate {
-  double key;
-  uint32_t id;
-  int tx0, tx1, ty0, ty1;
+// The nearest hit of a ray so far: its parameter and what it hit.
+struct NearestHit {
+  double t;
+  int primitive = SurfaceHit::kNone;
+  bool dynamic = false;
 };
 
+// A ground cell's hit and where the ray enters the cell.
+struct GroundHit {
+  double ta, t;
+};
+
+// The walk meets the cells in the order of ta and takes a cell's hit when it is nearer than
+// anything before; it stops at a cell beyond the nearest hit. (A ground hit may lie up to 1e-6
+// outside its cell, so near a cell side two cells can offer slightly different t.)
+void TakeGroundHits(GroundHit* ground, int ground_hits, NearestHit* nearest) {
+  std::sort(ground, ground + ground_hits,
+            [](const GroundHit& a, const GroundHit& b) { return a.ta < b.ta; });
+  // An exact tie with a static primitive (a face meeting the ground) goes to the ground, which
+  // the walk tests first in the cell of the hit.
+  for (int k = 0; k < ground_hits && ground[k].ta <= nearest->t; ++k) {
+    if (ground[k].t < nearest->t ||
+        (ground[k].t == nearest->t && nearest->primitive >= 0 && !nearest->dynamic)) {
+      *nearest = {ground[k].t, SurfaceHit::kGround, false};
+    }
+  }
+}
+
 }  // namespace
+
+template <typename View, typename Add>
+void SceneViewBins::AddGroundCells(const View& view, Add&& add) {
+  const SyntheticScene& scene = *scene_;
+  const double c = scene.options_.cell_size;
+  const int vx = scene.nx_ + 1;
+  const int block = SyntheticScene::kBlock;
+  Eigen::Vector3d corners[8];
+  for (int bz = 0; bz < scene.bnz_; ++bz) {
+    for (int bx = 0; bx < scene.bnx_; ++bx) {
+      const int ix0 = bx * block, iz0 = bz * block;
+      const int ix1 = std::min(ix0 + block, scene.nx_), iz1 = std::min(iz0 + block, scene.nz_);
+      double y_lo = kInf, y_hi = -kInf;
+      for (int iz = iz0; iz <= iz1; ++iz) {
+        for (int ix = ix0; ix <= ix1; ++ix) {
+          y_lo = std::min(y_lo, scene.vertex_y_[iz * vx + ix]);
+          y_hi = std::max(y_hi, scene.vertex_y_[iz * vx + ix]);
+        }
+      }
+      const Eigen::Vector3d lo(scene.x0_ + ix0 * c, y_lo, scene.z0_ + iz0 * c);
+      const Eigen::Vector3d hi(scene.x0_ + ix1 * c, y_hi, scene.z0_ + iz1 * c);
+      if (!view.MaybeVisible(0.5 * (lo + hi), 0.5 * (hi - lo).norm())) continue;
+      for (int iz = iz0; iz < iz1; ++iz) {
+        for (int ix = ix0; ix < ix1; ++ix) {
+          double h_lo = kInf, h_hi = -kInf;
+          for (int k = 0; k < 4; ++k) {
+            const double h = scene.vertex_y_[(iz + k / 2) * vx + ix + k % 2];
+            h_lo = std::min(h_lo, h);
+            h_hi = std::max(h_hi, h);
+          }
+          GroundEntry g;
+          g.ix = ix;
+          g.iz = iz;
+          g.ground_top = scene.walk_cells_[scene.CellIndex(ix, iz)].ground_top;
+          // The cell's sides as the ray walk computes them.
+          g.x_lo = scene.x0_ + ix * c;
+          g.x_hi = scene.x0_ + (ix + 1) * c;
+          g.z_lo = scene.z0_ + iz * c;
+          g.z_hi = scene.z0_ + (iz + 1) * c;
+          const Eigen::Vector3d m = Eigen::Vector3d::Constant(kBoxMargin);
+          const Eigen::Vector3d cell_lo = Eigen::Vector3d(g.x_lo, h_lo, g.z_lo) - m;
+          const Eigen::Vector3d cell_hi = Eigen::Vector3d(g.x_hi, h_hi, g.z_hi) + m;
+          if (!view.MaybeVisible(0.5 * (cell_lo + cell_hi), 0.5 * (cell_hi - cell_lo).norm())) {
+            continue;
+          }
+          AxisBoxCorners(cell_lo, cell_hi, corners);
+          if (add(corners, (kGroundCell << 30) | static_cast<uint32_t>(ground_.size()))) {
+            ground_.push_back(g);
+          }
+        }
+      }
+    }
+  }
+}
+
+void SceneViewBins::DealOut(std::vector<Candidate>* candidates) {
+  std::sort(candidates->begin(), candidates->end(), [](const Candidate& a, const Candidate& b) {
+    return a.key < b.key || (a.key == b.key && a.id < b.id);
+  });
+  const int tiles = tiles_x_ * tiles_y_;
+  tile_start_.assign(tiles + 1, 0);
+  for (const Candidate& c : *candidates) {
+    for (int ty = c.ty0; ty <= c.ty1; ++ty) {
+      for (int tx = c.tx0; tx <= c.tx1; ++tx) ++tile_start_[ty * tiles_x_ + tx + 1];
+    }
+  }
+  for (int t = 0; t < tiles; ++t) tile_start_[t + 1] += tile_start_[t];
+  entries_.resize(tile_start_[tiles]);
+  std::vector<uint32_t> fill(tile_start_.begin(), tile_start_.end() - 1);
+  for (const Candidate& c : *candidates) {
+    // The largest float not above the key.
+    float key = static_cast<float>(c.key);
+    if (static_cast<double>(key) > c.key)
+      key = std::nextafter(key, -std::numeric_limits<float>::infinity());
+    for (int ty = c.ty0; ty <= c.ty1; ++ty) {
+      for (int tx = c.tx0; tx <= c.tx1; ++tx) entries_[fill[ty * tiles_x_ + tx]++] = {key, c.id};
+    }
+  }
+}
 
 SceneViewBins::SceneViewBins(const SyntheticScene& scene, const StereoCamera& camera,
                              const Pose& T_w_cam, const ScenePrimitive* dynamic, int dynamic_count,
@@ -151,14 +252,15 @@ SceneViewBins::SceneViewBins(const SyntheticScene& scene, const StereoCamera& ca
   // Hits have t > t_min, and t is the depth in this camera.
   const ViewProjector view(camera, T_w_cam, t_min * (1.0 - 1e-6));
   std::vector<Candidate> candidates;
+  // Lists what lies in view with its bounds, and says whether it does.
   auto add = [&](const Eigen::Vector3d(&corners)[8], uint32_t id) {
     ScreenBounds b;
-    if (!view.ProjectBox(corners, &b)) return;
+    if (!view.ProjectBox(corners, &b)) return false;
     const double key = b.key * (1.0 - 1e-9);
-    if (!(key < t_max)) return;
+    if (!(key < t_max)) return false;
     const double u0 = b.u0 - kPixelMargin, u1 = b.u1 + kPixelMargin;
     const double v0 = b.v0 - kPixelMargin, v1 = b.v1 + kPixelMargin;
-    if (u1 < 0.0 || v1 < 0.0 || u0 > width_ - 1 || v0 > height_ - 1) return;
+    if (u1 < 0.0 || v1 < 0.0 || u0 > width_ - 1 || v0 > height_ - 1) return false;
     Candidate c;
     c.key = key;
     c.id = id;
@@ -167,6 +269,7 @@ SceneViewBins::SceneViewBins(const SyntheticScene& scene, const StereoCamera& ca
     c.ty0 = static_cast<int>(std::max(v0, 0.0)) >> kTileShift;
     c.ty1 = static_cast<int>(std::min(v1, height_ - 1.0)) >> kTileShift;
     candidates.push_back(c);
+    return true;
   };
 
   Eigen::Vector3d corners[8];
@@ -182,81 +285,34 @@ SceneViewBins::SceneViewBins(const SyntheticScene& scene, const StereoCamera& ca
     if (!view.MaybeVisible(dynamic[i].center, radius)) continue;
     add(corners, (kDynamic << 30) | static_cast<uint32_t>(i));
   }
+  if (scene.ground_enabled_ && !scene.ground_.empty()) AddGroundCells(view, add);
+  DealOut(&candidates);
+}
 
-  if (scene.ground_enabled_ && !scene.ground_.empty()) {
-    const double c = scene.options_.cell_size;
-    const int vx = scene.nx_ + 1;
-    const int block = SyntheticScene::kBlock;
-    for (int bz = 0; bz < scene.bnz_; ++bz) {
-      for (int bx = 0; bx < scene.bnx_; ++bx) {
-        const int ix0 = bx * block, iz0 = bz * block;
-        const int ix1 = std::min(ix0 + block, scene.nx_), iz1 = std::min(iz0 + block, scene.nz_);
-        double y_lo = kInf, y_hi = -kInf;
-        for (int iz = iz0; iz <= iz1; ++iz) {
-          for (int ix = ix0; ix <= ix1; ++ix) {
-            y_lo = std::min(y_lo, scene.vertex_y_[iz * vx + ix]);
-            y_hi = std::max(y_hi, scene.vertex_y_[iz * vx + ix]);
-          }
-        }
-        const Eigen::Vector3d lo(scene.x0_ + ix0 * c, y_lo, scene.z0_ + iz0 * c);
-        const Eigen::Vector3d hi(scene.x0_ + ix1 * c, y_hi, scene.z0_ + iz1 * c);
-        if (!view.MaybeVisible(0.5 * (lo + hi), 0.5 * (hi - lo).norm())) continue;
-        for (int iz = iz0; iz < iz1; ++iz) {
-          for (int ix = ix0; ix < ix1; ++ix) {
-            double h_lo = kInf, h_hi = -kInf;
-            for (int k = 0; k < 4; ++k) {
-              const double h = scene.vertex_y_[(iz + k / 2) * vx + ix + k % 2];
-              h_lo = std::min(h_lo, h);
-              h_hi = std::max(h_hi, h);
-            }
-            GroundEntry g;
-            g.ix = ix;
-            g.iz = iz;
-            g.ground_top = scene.walk_cells_[scene.CellIndex(ix, iz)].ground_top;
-            // The cell's sides as the ray walk computes them.
-            g.x_lo = scene.x0_ + ix * c;
-            g.x_hi = scene.x0_ + (ix + 1) * c;
-            g.z_lo = scene.z0_ + iz * c;
-            g.z_hi = scene.z0_ + (iz + 1) * c;
-            const Eigen::Vector3d m = Eigen::Vector3d::Constant(kBoxMargin);
-            const Eigen::Vector3d cell_lo = Eigen::Vector3d(g.x_lo, h_lo, g.z_lo) - m;
-            const Eigen::Vector3d cell_hi = Eigen::Vector3d(g.x_hi, h_hi, g.z_hi) + m;
-            if (!view.MaybeVisible(0.5 * (cell_lo + cell_hi), 0.5 * (cell_hi - cell_lo).norm())) {
-              continue;
-            }
-            AxisBoxCorners(cell_lo, cell_hi, corners);
-            const size_t before = candidates.size();
-            add(corners, (kGroundCell << 30) | static_cast<uint32_t>(ground_.size()));
-            if (candidates.size() > before) ground_.push_back(g);
-          }
-        }
-      }
-    }
+bool SceneViewBins::SpanOverCell(const GroundEntry& g, const Eigen::Vector3d& o,
+                                 const Eigen::Vector3d& d, double inv_dx, double inv_dz,
+                                 double t_min, double* ta, double* tb) {
+  *ta = t_min;
+  *tb = kInf;
+  if (d.x() > 0.0) {
+    *ta = std::max(*ta, (g.x_lo - o.x()) * inv_dx);
+    *tb = std::min(*tb, (g.x_hi - o.x()) * inv_dx);
+  } else if (d.x() < 0.0) {
+    *ta = std::max(*ta, (g.x_hi - o.x()) * inv_dx);
+    *tb = std::min(*tb, (g.x_lo - o.x()) * inv_dx);
+  } else if (o.x() < g.x_lo || o.x() > g.x_hi) {
+    return false;
   }
-
-  // Nearest first in every tile: candidates sorted once, then dealt out in that order.
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.key < b.key || (a.key == b.key && a.id < b.id);
-  });
-  const int tiles = tiles_x_ * tiles_y_;
-  tile_start_.assign(tiles + 1, 0);
-  for (const Candidate& c : candidates) {
-    for (int ty = c.ty0; ty <= c.ty1; ++ty) {
-      for (int tx = c.tx0; tx <= c.tx1; ++tx) ++tile_start_[ty * tiles_x_ + tx + 1];
-    }
+  if (d.z() > 0.0) {
+    *ta = std::max(*ta, (g.z_lo - o.z()) * inv_dz);
+    *tb = std::min(*tb, (g.z_hi - o.z()) * inv_dz);
+  } else if (d.z() < 0.0) {
+    *ta = std::max(*ta, (g.z_hi - o.z()) * inv_dz);
+    *tb = std::min(*tb, (g.z_lo - o.z()) * inv_dz);
+  } else if (o.z() < g.z_lo || o.z() > g.z_hi) {
+    return false;
   }
-  for (int t = 0; t < tiles; ++t) tile_start_[t + 1] += tile_start_[t];
-  entries_.resize(tile_start_[tiles]);
-  std::vector<uint32_t> fill(tile_start_.begin(), tile_start_.end() - 1);
-  for (const Candidate& c : candidates) {
-    // The largest float not above the key.
-    float key = static_cast<float>(c.key);
-    if (static_cast<double>(key) > c.key)
-      key = std::nextafter(key, -std::numeric_limits<float>::infinity());
-    for (int ty = c.ty0; ty <= c.ty1; ++ty) {
-      for (int tx = c.tx0; tx <= c.tx1; ++tx) entries_[fill[ty * tiles_x_ + tx]++] = {key, c.id};
-    }
-  }
+  return true;
 }
 
 bool SceneViewBins::Trace(int u, int v, const Eigen::Vector3d& d, SurfaceHit* hit) const {
@@ -266,12 +322,8 @@ bool SceneViewBins::Trace(int u, int v, const Eigen::Vector3d& d, SurfaceHit* hi
   const SyntheticScene& scene = *scene_;
   const Eigen::Vector3d& o = origin_;
   // The nearest primitive hit, and the ground hits of the cells the ray crosses.
-  double best = t_max_;
-  int best_prim = SurfaceHit::kNone;
-  bool best_dynamic = false;
-  struct GroundHit {
-    double ta, t;
-  };
+  NearestHit nearest{t_max_};
+  const double& best = nearest.t;
   constexpr int kMaxGroundHits = 16;
   GroundHit ground[kMaxGroundHits];
   int ground_hits = 0;
@@ -282,24 +334,21 @@ bool SceneViewBins::Trace(int u, int v, const Eigen::Vector3d& d, SurfaceHit* hi
   // nearest hit so far cannot change the result (nor the order of the ground hits below).
   for (; e != end && e->key < std::min(best, ground_best); ++e) {
     const uint32_t kind = e->id >> 30, index = e->id & 0x3fffffffU;
+    const int i = static_cast<int>(index);
     // Exact ties (coplanar faces of overlapping primitives, e.g. the tops of two moving cars
     // passing through each other) go to whichever SyntheticScene::Trace tests first: the
     // dynamic primitives before everything else, lower indices first.
     if (kind == kStatic) {
       const double t = scene.primitives_[index].Intersect(o, d, t_min_);
       if (t < best ||
-          (t == best && best_prim >= 0 && !best_dynamic && static_cast<int>(index) < best_prim)) {
-        best = t;
-        best_prim = static_cast<int>(index);
-        best_dynamic = false;
+          (t == best && nearest.primitive >= 0 && !nearest.dynamic && i < nearest.primitive)) {
+        nearest = {t, i, false};
       }
     } else if (kind == kDynamic) {
       const double t = dynamic_[index].Intersect(o, d, t_min_);
-      if (t < best || (t == best && best_prim != SurfaceHit::kNone &&
-                       (!best_dynamic || static_cast<int>(index) < best_prim))) {
-        best = t;
-        best_prim = static_cast<int>(index);
-        best_dynamic = true;
+      if (t < best || (t == best && nearest.primitive != SurfaceHit::kNone &&
+                       (!nearest.dynamic || i < nearest.primitive))) {
+        nearest = {t, i, true};
       }
     } else {
       const GroundEntry& g = ground_[index];
@@ -308,26 +357,8 @@ bool SceneViewBins::Trace(int u, int v, const Eigen::Vector3d& d, SurfaceHit* hi
         inv_dz = d.z() != 0.0 ? 1.0 / d.z() : kInf;
         have_inverse = true;
       }
-      // The part of the ray over the cell's x-z rectangle: the walk's ta and tb.
-      double ta = t_min_, tb = kInf;
-      if (d.x() > 0.0) {
-        ta = std::max(ta, (g.x_lo - o.x()) * inv_dx);
-        tb = std::min(tb, (g.x_hi - o.x()) * inv_dx);
-      } else if (d.x() < 0.0) {
-        ta = std::max(ta, (g.x_hi - o.x()) * inv_dx);
-        tb = std::min(tb, (g.x_lo - o.x()) * inv_dx);
-      } else if (o.x() < g.x_lo || o.x() > g.x_hi) {
-        continue;
-      }
-      if (d.z() > 0.0) {
-        ta = std::max(ta, (g.z_lo - o.z()) * inv_dz);
-        tb = std::min(tb, (g.z_hi - o.z()) * inv_dz);
-      } else if (d.z() < 0.0) {
-        ta = std::max(ta, (g.z_hi - o.z()) * inv_dz);
-        tb = std::min(tb, (g.z_lo - o.z()) * inv_dz);
-      } else if (o.z() < g.z_lo || o.z() > g.z_hi) {
-        continue;
-      }
+      double ta, tb;
+      if (!SpanOverCell(g, o, d, inv_dx, inv_dz, t_min_, &ta, &tb)) continue;
       // A primitive hit before the cell ends the walk before it.
       if (ta > tb || ta > best) continue;
       // The ray passes above the cell's ground.
@@ -341,30 +372,17 @@ bool SceneViewBins::Trace(int u, int v, const Eigen::Vector3d& d, SurfaceHit* hi
       ground_best = std::min(ground_best, t);
     }
   }
-  // The walk meets the cells in the order of ta and takes a cell's hit when it is nearer than
-  // anything before; it stops at a cell beyond the nearest hit. (A ground hit may lie up to
-  // 1e-6 outside its cell, so near a cell side two cells can offer slightly different t.)
-  if (ground_hits > 0) {
-    std::sort(ground, ground + ground_hits,
-              [](const GroundHit& a, const GroundHit& b) { return a.ta < b.ta; });
-    // An exact tie with a static primitive (a face meeting the ground) goes to the ground,
-    // which the walk tests first in the cell of the hit.
-    for (int k = 0; k < ground_hits && ground[k].ta <= best; ++k) {
-      if (ground[k].t < best || (ground[k].t == best && best_prim >= 0 && !best_dynamic)) {
-        best = ground[k].t;
-        best_prim = SurfaceHit::kGround;
-        best_dynamic = false;
-      }
-    }
-  }
-  if (best_prim == SurfaceHit::kNone) return false;
+  if (ground_hits > 0) TakeGroundHits(ground, ground_hits, &nearest);
+  if (nearest.primitive == SurfaceHit::kNone) return false;
   hit->t = best;
-  hit->primitive = best_prim;
-  hit->dynamic = best_dynamic;
-  if (best_prim == SurfaceHit::kGround) {
+  hit->primitive = nearest.primitive;
+  hit->dynamic = nearest.dynamic;
+  if (nearest.primitive == SurfaceHit::kGround) {
     scene.FillGroundHit(o, d, hit);
   } else {
-    scene.FillHit(best_dynamic ? dynamic_[best_prim] : scene.primitives_[best_prim], o, d, hit);
+    scene.FillHit(
+        nearest.dynamic ? dynamic_[nearest.primitive] : scene.primitives_[nearest.primitive], o, d,
+        hit);
   }
   return true;
 }

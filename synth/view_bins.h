@@ -47,6 +47,22 @@ class SceneViewBins {
     double x_lo, x_hi, z_lo, z_hi;
   };
   static constexpr uint32_t kStatic = 0, kDynamic = 1, kGroundCell = 2;
+  // Something in view: the least depth of its bounds and the tiles they reach.
+  struct Candidate {
+    double key;
+    uint32_t id;
+    int tx0, tx1, ty0, ty1;
+  };
+
+  // Passes the ground cells in `view` to add(corners, id), listing those it takes in ground_.
+  template <typename View, typename Add>
+  void AddGroundCells(const View& view, Add&& add);
+  // The tiles' lists of entries: the candidates sorted once, nearest first, then dealt out.
+  void DealOut(std::vector<Candidate>* candidates);
+  // [*ta, *tb]: the part from t_min on of the ray over the x-z rectangle of `g` as the ray walk
+  // computes it; false when the ray runs parallel to the rectangle's side, outside it.
+  static bool SpanOverCell(const GroundEntry& g, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                           double inv_dx, double inv_dz, double t_min, double* ta, double* tb);
 
   const SyntheticScene* scene_ = nullptr;
   const ScenePrimitive* dynamic_ = nullptr;
