@@ -29,9 +29,9 @@ struct HighwayOptions {
 // options: what the world builder places and the ground's cross-section paint.
 struct HighwayProfile {
   explicit HighwayProfile(const HighwayOptions& options);
-  int lanes = 3;
-  int camera_lane = 1;  // counted from the right, 0 = the outer lane
-  double lane_width = 3.75;
+  int lanes = 0;        // those of the options
+  int camera_lane = 0;  // counted from the right, 0 = the outer lane
+  double lane_width = 0.0;
   double right_edge = 0.0;      // the own carriageway's outer edge line
   double left_edge = 0.0;       // its inner edge line, at the median
   double median = 0.0;          // centre of the median (its guard rails are 0.3 m either side)
