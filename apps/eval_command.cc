@@ -11,14 +11,13 @@
 
 #include "apps/commands.h"
 #include "apps/sequence_runner.h"
+#include "core/config/text_parsing.h"
 #include "core/eval/evaluation_json.h"
+#include "core/eval/ground_truth_pairing.h"
 #include "core/eval/trajectory_association.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
-#include "core/io/euroc_ground_truth.h"
-#include "core/io/kitti_oxts.h"
-#include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"
@@ -182,10 +181,9 @@ nlohmann::ordered_json ReportJson(const EvalArgs& args, const std::string& gt_fi
 }
 
 // Pairs the estimate with the ground truth by timestamp; fills e->gt_indices and e->poses.
-void PairByTime(const std::string& gt_path, const Trajectory& gt, const Trajectory& est,
-                const TimeAssociationOptions& options, Estimate* e) {
-  const std::vector<AssociatedPair> pairs =
-      AssociateByTime(TimestampsInNs(gt), TimestampsInNs(est), options);
+void PairEstimateByTime(const std::string& gt_path, const Trajectory& gt, const Trajectory& est,
+                        const TimeAssociationOptions& options, Estimate* e) {
+  const GroundTruthPairs pairs = PairByTime(gt, est, options);
   if (pairs.size() < 2) {
     char buf[200];
     std::snprintf(buf, sizeof(buf),
@@ -194,11 +192,9 @@ void PairByTime(const std::string& gt_path, const Trajectory& gt, const Trajecto
                   pairs.size(), est.size(), options.max_diff_s, options.offset_s);
     throw InputError(e->path + ": " + buf + " (ground truth " + gt_path + ")");
   }
-  for (const AssociatedPair& p : pairs) {
-    e->gt_indices.push_back(p.gt);
-    e->poses.push_back(est.poses[p.est]);
-  }
-  e->max_time_diff_s = MaxTimeDifferenceSeconds(pairs);
+  e->gt_indices = pairs.gt;
+  for (const int k : pairs.est) e->poses.push_back(est.poses[k]);
+  e->max_time_diff_s = pairs.max_time_diff_s;
   std::fprintf(stderr,
                "stereovo eval: %s: %zu of %zu poses associated by time with %s (largest "
                "difference %.6f s)\n",
@@ -207,8 +203,8 @@ void PairByTime(const std::string& gt_path, const Trajectory& gt, const Trajecto
 
 // Pairs pose i with ground-truth pose i, as the KITTI devkit does; fills e->gt_indices and
 // e->poses.
-void PairByIndex(const std::string& gt_path, const Trajectory& gt, const Trajectory& est,
-                 bool allow_truncate, Estimate* e) {
+void PairEstimateByIndex(const std::string& gt_path, const Trajectory& gt, const Trajectory& est,
+                         bool allow_truncate, Estimate* e) {
   size_t count = est.size();
   if (est.size() != gt.size()) {
     if (!allow_truncate) {
@@ -224,10 +220,9 @@ void PairByIndex(const std::string& gt_path, const Trajectory& gt, const Traject
                  gt_path.c_str(), gt.size(), e->path.c_str(), est.size(), count);
     e->truncated = true;
   }
-  for (size_t i = 0; i < count; ++i) {
-    e->gt_indices.push_back(static_cast<int>(i));
-    e->poses.push_back(est.poses[i]);
-  }
+  const GroundTruthPairs pairs = PairByIndex(0, static_cast<int>(count));
+  e->gt_indices = pairs.gt;
+  for (const int k : pairs.est) e->poses.push_back(est.poses[k]);
 }
 
 // Each estimate is drawn with its first evaluated pose on the ground truth's (for KITTI files,
@@ -255,107 +250,143 @@ void WritePlot(const std::string& path, const std::vector<Pose>& gt,
   WritePlotImage(path, RenderTrajectoryPlot(gt_drawn, series, TrajectoryPlotOptions()));
 }
 
+// The flags that say how to evaluate, checked.
+struct EvalSetup {
+  EvaluationOptions options;
+  Pairing pairing = Pairing::kAuto;
+  TimeAssociationOptions association;
+};
+
+EvalSetup ReadEvalFlags(const EvalArgs& args) {
+  if (!args.labels.empty() && args.labels.size() != args.est_paths.size()) {
+    throw InputError("--label given " + std::to_string(args.labels.size()) + " times for " +
+                     std::to_string(args.est_paths.size()) + " --est files");
+  }
+  EvalSetup setup;
+  if (!args.lengths_m.empty()) setup.options.kitti.lengths_m = args.lengths_m;
+  if (!FromName(args.align, &setup.options.alignment)) {
+    throw InputError("--align must be se3, sim3 or none, got '" + args.align + "'");
+  }
+  setup.options.Validate();
+  if (!FromName(args.associate, &setup.pairing)) {
+    throw InputError("--associate must be auto, time or index, got '" + args.associate + "'");
+  }
+  setup.association.max_diff_s = args.t_max_diff_s;
+  setup.association.offset_s = args.t_offset_s;
+  setup.association.Validate();
+  return setup;
+}
+
+struct EvalGroundTruth {
+  std::string path;  // the file read
+  Trajectory trajectory;
+  std::vector<int64_t> times_ns;  // empty without times
+};
+
+// The ground truth of --gt (ReadGroundTruth), with the times of --gt-times.
+EvalGroundTruth ReadEvalGroundTruth(const EvalArgs& args) {
+  EvalGroundTruth gt;
+  gt.trajectory = ReadGroundTruth(args.gt_path, &gt.path);
+  if (args.gt_times_path) {
+    if (gt.trajectory.has_timestamps()) {
+      throw InputError("--gt-times " + *args.gt_times_path + ": the ground truth " + gt.path +
+                       " has timestamps of its own");
+    }
+    ReadTimesInto(*args.gt_times_path, &gt.trajectory);
+  }
+  if (gt.trajectory.has_timestamps()) gt.times_ns = TimestampsInNs(gt.trajectory);
+  return gt;
+}
+
+// Pairs the estimate with the ground truth as `setup.pairing` says (auto: by time when both have
+// times); fills e->pairing, e->gt_indices and e->poses. Returns the times of the paired poses
+// (for the 1-second RPE), empty when neither has times.
+std::vector<int64_t> PairEstimate(const EvalGroundTruth& ground_truth, const Trajectory& est,
+                                  const EvalSetup& setup, bool allow_truncate, Estimate* e) {
+  const std::string& gt_path = ground_truth.path;
+  const Trajectory& gt = ground_truth.trajectory;
+  const std::vector<int64_t>& gt_ns = ground_truth.times_ns;
+  const Pairing pairing = setup.pairing;
+  if (pairing == Pairing::kTime) {
+    if (!gt.has_timestamps()) {
+      throw InputError("--associate time: the ground truth " + gt_path +
+                       " has no timestamps (give a KITTI pose file its times.txt with "
+                       "--gt-times)");
+    }
+    if (!est.has_timestamps()) {
+      throw InputError("--associate time: " + e->path + " has no timestamps (KITTI format)");
+    }
+  }
+  const bool by_time = pairing == Pairing::kTime ||
+                       (pairing == Pairing::kAuto && gt.has_timestamps() && est.has_timestamps());
+  std::vector<int64_t> times_ns;
+  if (by_time) {
+    e->pairing = Pairing::kTime;
+    PairEstimateByTime(gt_path, gt, est, setup.association, e);
+    for (const int g : e->gt_indices) times_ns.push_back(gt_ns[g]);
+    return times_ns;
+  }
+  e->pairing = Pairing::kIndex;
+  if (pairing == Pairing::kAuto && est.has_timestamps()) {
+    std::fprintf(stderr,
+                 "stereovo eval: note: %s has no timestamps; pairing %s with it line by line "
+                 "(--gt-times gives a KITTI ground truth its times.txt)\n",
+                 gt_path.c_str(), e->path.c_str());
+  }
+  PairEstimateByIndex(gt_path, gt, est, allow_truncate, e);
+  const std::vector<int64_t> source =
+      gt.has_timestamps() ? gt_ns
+                          : (est.has_timestamps() ? TimestampsInNs(est) : std::vector<int64_t>());
+  if (!source.empty()) times_ns.assign(source.begin(), source.begin() + e->poses.size());
+  return times_ns;
+}
+
+// Reads, pairs and evaluates the estimate in file `path`.
+Estimate EvaluateEstimate(const std::string& path, const std::string& label,
+                          const EvalGroundTruth& gt, const EvalSetup& setup, bool allow_truncate) {
+  Estimate e;
+  e.path = path;
+  e.label = label;
+  const Trajectory est = ReadTrajectory(e.path);
+  e.file_frames = est.size();
+  const std::vector<int64_t> times_ns = PairEstimate(gt, est, setup, allow_truncate, &e);
+  std::vector<Pose> gt_part;
+  for (const int g : e.gt_indices) gt_part.push_back(gt.trajectory.poses[g]);
+  e.evaluation = EvaluateTrajectory(gt_part, e.poses, times_ns, setup.options);
+  if (e.evaluation.kitti.segment_count() == 0) {
+    std::fprintf(stderr,
+                 "stereovo eval: warning: %s: no KITTI segments (ground-truth path %.2f m is "
+                 "not longer than the shortest segment length); t_err and r_err are undefined\n",
+                 e.path.c_str(), e.evaluation.path_length_m);
+  }
+  return e;
+}
+
 }  // namespace
 
 int EvalCommand(const EvalArgs& args) {
-  const std::vector<std::string>& est_paths = args.est_paths;
-  const std::vector<std::string>& labels = args.labels;
-  if (!labels.empty() && labels.size() != est_paths.size()) {
-    throw InputError("--label given " + std::to_string(labels.size()) + " times for " +
-                     std::to_string(est_paths.size()) + " --est files");
-  }
-  EvaluationOptions options;
-  if (!args.lengths_m.empty()) options.kitti.lengths_m = args.lengths_m;
-  if (!FromName(args.align, &options.alignment)) {
-    throw InputError("--align must be se3, sim3 or none, got '" + args.align + "'");
-  }
-  options.Validate();
-  Pairing pairing = Pairing::kAuto;
-  if (!FromName(args.associate, &pairing)) {
-    throw InputError("--associate must be auto, time or index, got '" + args.associate + "'");
-  }
-  TimeAssociationOptions association;
-  association.max_diff_s = args.t_max_diff_s;
-  association.offset_s = args.t_offset_s;
-  association.Validate();
-  const bool allow_truncate = args.allow_truncate;
+  const EvalSetup setup = ReadEvalFlags(args);
   if (args.json_path) CheckWritable(*args.json_path);
   if (args.plot_path) CheckWritable(*args.plot_path);
 
-  // A KITTI raw drive's oxts/ folder (or the drive) is converted to camera poses; anything
-  // else is a pose file or a EuRoC folder.
-  const bool oxts = IsKittiOxtsFolder(args.gt_path);
-  const std::string gt_path = oxts ? args.gt_path : ResolveGroundTruthPath(args.gt_path);
-  Trajectory gt = oxts ? ReadKittiOxtsGroundTruth(gt_path) : ReadTrajectory(gt_path);
-  if (args.gt_times_path) {
-    if (gt.has_timestamps()) {
-      throw InputError("--gt-times " + *args.gt_times_path + ": the ground truth " + gt_path +
-                       " has timestamps of its own");
-    }
-    ReadTimesInto(*args.gt_times_path, &gt);
-  }
-  const std::vector<FrameRange> interpolated = WarnAboutGroundTruth(gt_path, gt.poses, 0);
-  const std::vector<int64_t> gt_ns =
-      gt.has_timestamps() ? TimestampsInNs(gt) : std::vector<int64_t>();
+  const EvalGroundTruth gt = ReadEvalGroundTruth(args);
+  const std::vector<FrameRange> interpolated =
+      WarnAboutGroundTruth(gt.path, gt.trajectory.poses, 0);
   std::vector<Estimate> estimates;
-  for (size_t i = 0; i < est_paths.size(); ++i) {
-    Estimate e;
-    e.path = est_paths[i];
-    e.label = labels.empty() ? Stem(e.path) : labels[i];
-    const Trajectory est = ReadTrajectory(e.path);
-    e.file_frames = est.size();
-    if (pairing == Pairing::kTime) {
-      if (!gt.has_timestamps()) {
-        throw InputError("--associate time: the ground truth " + gt_path +
-                         " has no timestamps (give a KITTI pose file its times.txt with "
-                         "--gt-times)");
-      }
-      if (!est.has_timestamps()) {
-        throw InputError("--associate time: " + e.path + " has no timestamps (KITTI format)");
-      }
-    }
-    const bool by_time = pairing == Pairing::kTime ||
-                         (pairing == Pairing::kAuto && gt.has_timestamps() && est.has_timestamps());
-    std::vector<int64_t> times_ns;  // of the evaluated poses, for the 1-second RPE
-    if (by_time) {
-      e.pairing = Pairing::kTime;
-      PairByTime(gt_path, gt, est, association, &e);
-      for (const int g : e.gt_indices) times_ns.push_back(gt_ns[g]);
-    } else {
-      e.pairing = Pairing::kIndex;
-      if (pairing == Pairing::kAuto && est.has_timestamps()) {
-        std::fprintf(stderr,
-                     "stereovo eval: note: %s has no timestamps; pairing %s with it line by line "
-                     "(--gt-times gives a KITTI ground truth its times.txt)\n",
-                     gt_path.c_str(), e.path.c_str());
-      }
-      PairByIndex(gt_path, gt, est, allow_truncate, &e);
-      const std::vector<int64_t> source =
-          gt.has_timestamps()
-              ? gt_ns
-              : (est.has_timestamps() ? TimestampsInNs(est) : std::vector<int64_t>());
-      if (!source.empty()) times_ns.assign(source.begin(), source.begin() + e.poses.size());
-    }
-    std::vector<Pose> gt_part;
-    for (const int g : e.gt_indices) gt_part.push_back(gt.poses[g]);
-    e.evaluation = EvaluateTrajectory(gt_part, e.poses, times_ns, options);
-    if (e.evaluation.kitti.segment_count() == 0) {
-      std::fprintf(stderr,
-                   "stereovo eval: warning: %s: no KITTI segments (ground-truth path %.2f m is "
-                   "not longer than the shortest segment length); t_err and r_err are undefined\n",
-                   e.path.c_str(), e.evaluation.path_length_m);
-    }
-    estimates.push_back(std::move(e));
+  for (size_t i = 0; i < args.est_paths.size(); ++i) {
+    const std::string& path = args.est_paths[i];
+    estimates.push_back(EvaluateEstimate(path, args.labels.empty() ? Stem(path) : args.labels[i],
+                                         gt, setup, args.allow_truncate));
   }
 
-  PrintTable(gt_path, gt.size(), options, estimates);
-
+  const size_t gt_frames = gt.trajectory.size();
+  PrintTable(gt.path, gt_frames, setup.options, estimates);
   if (args.json_path) {
     WriteFileAtomically(*args.json_path,
-                        JsonReportText(ReportJson(args, gt_path, gt.size(), options, association,
-                                                  estimates, interpolated)));
+                        JsonReportText(ReportJson(args, gt.path, gt_frames, setup.options,
+                                                  setup.association, estimates, interpolated)));
   }
-  if (args.plot_path) WritePlot(*args.plot_path, gt.poses, estimates);
+  if (args.plot_path) WritePlot(*args.plot_path, gt.trajectory.poses, estimates);
   return kExitOk;
 }
 
