@@ -13,14 +13,14 @@
 
 #include "apps/benchmark_results.h"
 #include "apps/commands.h"
-#include "apps/sequence_runner.h"
+#include "apps/ground_truth_argument.h"
 #include "apps/shard_plan.h"
 #include "backend/odometry_config.h"
+#include "core/config/text_parsing.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
 #include "core/io/kitti_layout.h"
-#include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 

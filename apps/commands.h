@@ -77,7 +77,10 @@ int DemoCommand(const DemoArgs& args);  // stereovo demo
 
 struct CompareArgs {
   std::string sequence_dir;
-  std::string gt_path;
+  std::string layout = "auto";   // as for run
+  std::string rig_path;          // as for run
+  std::string frame = "camera";  // as for run
+  std::string gt_path;           // as run --gt takes it
   std::string out_dir = "compare_output";
   std::string config_path;
   std::vector<double> lengths_m;  // empty: the default KITTI lengths

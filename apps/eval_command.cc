@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "apps/sequence_runner.h"
+#include "apps/ground_truth_argument.h"
 #include "core/config/text_parsing.h"
 #include "core/eval/evaluation_json.h"
 #include "core/eval/ground_truth_pairing.h"

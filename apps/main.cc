@@ -304,9 +304,15 @@ Subcommand AddCompare(CLI::App* stereovo, CompareArgs* a) {
       stereovo->add_subcommand("compare", "run pnp, ba and ba+refine on one sequence and compare");
   c->footer(
       "Runs pnp, ba and ba+refine with the same config, prints ATE, drift, t_err, r_err and fps\n"
-      "for each, and writes DIR/{pnp,ba,ba_refine}.txt, DIR/compare.json and DIR/compare.png.");
-  AddText(c, "--sequence", &a->sequence_dir, "KITTI-layout sequence folder", "DIR")->required();
-  AddText(c, "--gt", &a->gt_path, "ground-truth poses of the sequence")->required();
+      "for each, and writes DIR/{pnp,ba,ba_refine}.txt, DIR/compare.json and DIR/compare.png.\n"
+      "Reads every layout run reads; --gt is paired with the frames as by run --gt.");
+  AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
+  AddChoice(c, "--frame", &a->frame, {"camera", "body"},
+            "poses of the left camera (default) or of the body frame");
+  AddText(c, "--gt", &a->gt_path,
+          "ground truth as eval takes it (a KITTI pose file by frame index; TUM, EuRoC or KITTI "
+          "raw oxts/ by time)")
+      ->required();
   AddText(c, "--out", &a->out_dir, "output folder (default compare_output)", "DIR");
   AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
   AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");

@@ -56,6 +56,16 @@ void SetFrameRange(const StereoSequence& sequence, int first, std::optional<int>
   }
 }
 
+bool BodyFrameArgument(const std::string& frame, const StereoSequence& sequence,
+                       const std::string& dir) {
+  const bool body_frame = frame == "body";
+  if (body_frame && !sequence.T_body_cam0()) {
+    throw InputError("--frame body: " + dir +
+                     " has no body frame (EuRoC's T_BS, or a camchain's T_cam_imu)");
+  }
+  return body_frame;
+}
+
 RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& options,
                       const RunSettings& settings) {
   const int last = settings.last < 0 ? static_cast<int>(sequence.size()) - 1 : settings.last;
@@ -169,37 +179,6 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
     result.interrupted_by = g_stop_signal;
   }
   return result;
-}
-
-std::vector<FrameRange> WarnAboutGroundTruth(const std::string& path, const std::vector<Pose>& gt,
-                                             int first_frame) {
-  std::vector<FrameRange> stretches = FindConstantRateStretches(gt);
-  for (FrameRange& r : stretches) {
-    r.first += first_frame;
-    r.last += first_frame;
-  }
-  if (!stretches.empty()) {
-    std::fprintf(stderr,
-                 "warning: %s: %s: the rotation rate is constant to %.0e rad per frame, which "
-                 "a car's is not (interpolated ground truth?); errors there measure the ground "
-                 "truth as much as the estimate\n",
-                 path.c_str(), FormatFrameRanges(stretches).c_str(),
-                 GroundTruthCheckOptions().max_rate_change_rad);
-  }
-  return stretches;
-}
-
-std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int last) {
-  const std::vector<Pose> all = ReadKittiPoses(path);
-  if (static_cast<int>(all.size()) < last + 1) {
-    throw InputError(path + ": has " + std::to_string(all.size()) + " poses, the run needs " +
-                     std::to_string(last + 1));
-  }
-  std::vector<Pose> range(all.begin() + first, all.begin() + last + 1);
-  WarnAboutGroundTruth(path, range, first);
-  const Pose inv0 = range.front().inverse();
-  for (Pose& p : range) p = inv0 * p;
-  return range;
 }
 
 nlohmann::ordered_json StageTimesToJson(const StageTimes& times) {

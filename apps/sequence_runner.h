@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include "backend/odometry.h"
-#include "core/eval/ground_truth_check.h"
 #include "core/io/stereo_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/stage_timer.h"
@@ -59,20 +58,16 @@ StereoSequence OpenSequenceArgument(const std::string& dir, const std::string& l
 void SetFrameRange(const StereoSequence& sequence, int first, std::optional<int> last,
                    RunSettings* settings);
 
+// --frame: true for "body" (poses of the body frame), false for "camera"; throws InputError when
+// the sequence (folder `dir`) has no body frame.
+bool BodyFrameArgument(const std::string& frame, const StereoSequence& sequence,
+                       const std::string& dir);
+
 // Runs the odometry over frames [first, last] of the sequence, one at a time. Stops early on
 // SIGINT/SIGTERM (see InstallStopSignals) or when a frame cannot be read; what was processed up
 // to then is in the result.
 RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& options,
                       const RunSettings& settings);
-
-// Ground truth for frames [first, last] of a pose file, re-expressed relative to frame `first`
-// (which is where a run over that range starts). Throws InputError when the file is too short.
-std::vector<Pose> ReadGroundTruthRange(const std::string& path, int first, int last);
-
-// Warns on stderr about stretches of `gt` (pose 0 = frame first_frame) that look interpolated
-// (FindConstantRateStretches); returns them in frame numbers.
-std::vector<FrameRange> WarnAboutGroundTruth(const std::string& path, const std::vector<Pose>& gt,
-                                             int first_frame);
 
 // Makes SIGINT and SIGTERM request a clean stop of RunOdometry instead of killing the process.
 void InstallStopSignals();
