@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/mode_argument.h"
 #include "apps/sequence_runner.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
@@ -11,9 +12,9 @@
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
 #include "core/io/kitti_layout.h"
+#include "core/util/error.h"
 #include "synth/options.h"
 #include "synth/sequence_writer.h"
-#include "core/util/error.h"
 
 namespace stereovo {
 
@@ -46,7 +47,7 @@ int DemoCommand(const DemoArgs& args) {
   for (const OdometryMode m : {OdometryMode::kPnp, OdometryMode::kBa}) {
     const char* mode = ToName(m);
     OdometryOptions options = base;
-    options.mode = m;
+    SelectOdometryMode(m, /*refine_flag=*/false, args.config_path, /*quiet=*/false, &options);
     RunSettings settings;
     settings.label = mode;
     const RunResult run = RunOdometry(seq, options, settings);

@@ -6,6 +6,7 @@
 
 #include "apps/commands.h"
 #include "apps/ground_truth_argument.h"
+#include "apps/mode_argument.h"
 #include "apps/sequence_runner.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
@@ -28,13 +29,14 @@ double PeakRssMegabytes() {
 // The configuration with the command line's --mode, --refine and --seed over it.
 OdometryOptions RunOptions(const RunArgs& args) {
   OdometryOptions options = LoadOdometryOptions(args.config_path);
-  if (args.mode && !FromName(*args.mode, &options.mode)) {
-    throw InputError("--mode must be pnp or ba, got '" + *args.mode + "'");
+  std::optional<OdometryMode> mode;
+  if (args.mode) {
+    mode.emplace();
+    if (!FromName(*args.mode, &*mode)) {
+      throw InputError("--mode must be pnp or ba, got '" + *args.mode + "'");
+    }
   }
-  if (args.refine) options.refine = true;
-  if (options.refine && options.mode != OdometryMode::kBa) {
-    throw InputError("--refine needs --mode ba");
-  }
+  SelectOdometryMode(mode, args.refine, args.config_path, args.quiet, &options);
   if (args.seed) {
     if (*args.seed < 0) throw InputError("--seed must be >= 0");
     options.seed = static_cast<uint64_t>(*args.seed);

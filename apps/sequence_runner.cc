@@ -66,6 +66,116 @@ bool BodyFrameArgument(const std::string& frame, const StereoSequence& sequence,
   return body_frame;
 }
 
+std::string ProgressLine(const std::string& label, int frames, int total, double fps,
+                         const Odometry& odometry, bool tty) {
+  const std::string prefix = label.empty() ? "" : label + " ";
+  const OdometryOptions& options = odometry.options();
+  // With the batch refinement: how many keyframes its blocks have refined so far.
+  const std::string refined =
+      options.mode == OdometryMode::kBa && options.refine
+          ? ", refined " + std::to_string(odometry.backend_stats().refine.keyframes)
+          : "";
+  char line[256];
+  if (tty) {
+    std::snprintf(line, sizeof(line), "\r%s[%5d/%5d] %6.1f fps, keyframes %d, lost %d%s",
+                  prefix.c_str(), frames, total, fps, odometry.num_keyframes(),
+                  odometry.lost_frames(), refined.c_str());
+  } else {
+    std::snprintf(line, sizeof(line), "%s[%d/%d] %.1f fps, keyframes %d, lost %d%s\n",
+                  prefix.c_str(), frames, total, fps, odometry.num_keyframes(),
+                  odometry.lost_frames(), refined.c_str());
+  }
+  return line;
+}
+
+namespace {
+
+// A frame read and its features extracted, ahead of the frame being tracked (on other threads
+// when two are allowed): extraction depends on the frame alone, so the results are the same.
+// The images are not needed after extraction.
+struct PreparedFrame {
+  double timestamp = 0.0;
+  StereoFeatures features;
+  std::vector<RowOffset> row_offsets;  // when the frame is one the rectification check measures
+  StageTimes times;
+};
+
+PreparedFrame PrepareFrame(const StereoSequence& sequence, const Frontend& frontend, int index,
+                           bool measure_row_offsets) {
+  PreparedFrame p;
+  const StereoFrame frame = sequence.Read(static_cast<size_t>(index), &p.times);
+  p.timestamp = frame.timestamp;
+  p.features = frontend.Extract(frame, &p.times);
+  if (measure_row_offsets) {
+    p.row_offsets =
+        MeasureRowOffsets(frame.left, frame.right, p.features, sequence.camera().right_cx_offset);
+  }
+  return p;
+}
+
+// The rectification check (row offsets of stereo matches) runs on every n-th frame: by default
+// every 5th, and on at most kRowOffsetFrames frames spread over a long run. Each costs about
+// 1 ms of a prefetch worker (docs/measurements.md, "EuRoC-like rigs").
+int RowOffsetEvery(const RunSettings& settings, int total) {
+  constexpr int kRowOffsetFrames = 500;
+  return settings.row_offset_every > 0 ? settings.row_offset_every
+                                       : std::max(5, total / kRowOffsetFrames);
+}
+
+// Tracks a prepared frame and adds it to the result; `decode_ms` is the wait for it ("decode").
+void TrackFrame(const PreparedFrame& prepared, double decode_ms, int row_offset_every,
+                Odometry* odometry, RunResult* result) {
+  result->times.Add("decode", decode_ms);
+  result->times.Merge(prepared.times);
+  result->stereo.AddFrame(prepared.features);
+  Stopwatch step;
+  odometry->ProcessFeatures(prepared.features, &result->times);
+  result->times.Add("frame", step.ElapsedMs() + decode_ms);
+  result->trajectory.timestamps.push_back(prepared.timestamp);
+  if ((result->frames % row_offset_every) == 0) ++result->row_offset_frames;
+  result->row_offsets.insert(result->row_offsets.end(), prepared.row_offsets.begin(),
+                             prepared.row_offsets.end());
+  ++result->frames;
+}
+
+// Ends the run: says what a long final refinement is waiting for, finishes the odometry and
+// fills the result's poses (of the raw left camera or the body), exact times and totals.
+void FinishRun(const StereoSequence& sequence, const RunSettings& settings, int total,
+               const Stopwatch& wall, Odometry* odometry, RunResult* result) {
+  const OdometryOptions& options = odometry->options();
+  // A refinement of this many keyframes takes seconds or more.
+  constexpr int kAnnouncedRefinement = 100;
+  const int unrefined = odometry->num_keyframes() - odometry->backend_stats().refine.keyframes;
+  if (settings.progress && options.refine && options.mode == OdometryMode::kBa &&
+      unrefined >= kAnnouncedRefinement) {
+    const std::string prefix = settings.label.empty() ? "" : settings.label + " ";
+    std::fprintf(stderr, "%srefining the last %d keyframes\n", prefix.c_str(), unrefined);
+  }
+  Stopwatch finish;
+  odometry->Finish();
+  if (odometry->num_frames() > 0) result->times.Add("finish", finish.ElapsedMs());
+  result->trajectory.poses = odometry->Poses();
+  // Exact times (EuRoC's nanoseconds) of the frames processed, for the TUM output.
+  const std::vector<int64_t>& ns = sequence.timestamps_ns();
+  if (!ns.empty()) {
+    result->trajectory.timestamps_ns.assign(ns.begin() + settings.first,
+                                            ns.begin() + settings.first + result->frames);
+  }
+  // The odometry tracks the rectified left camera; the files hold the raw one's (or the body's).
+  if (sequence.rectified_on_load() || settings.body_frame) {
+    for (Pose& p : result->trajectory.poses) p = sequence.OutputPose(p, settings.body_frame);
+  }
+  result->seconds = wall.ElapsedMs() / 1000.0;
+  result->keyframes = odometry->num_keyframes();
+  result->lost_frames = odometry->lost_frames();
+  result->backend = odometry->backend_stats();
+  if (g_stop_signal != 0 && result->interrupted_by == 0 && result->frames < total) {
+    result->interrupted_by = g_stop_signal;
+  }
+}
+
+}  // namespace
+
 RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& options,
                       const RunSettings& settings) {
   const int last = settings.last < 0 ? static_cast<int>(sequence.size()) - 1 : settings.last;
@@ -74,38 +184,16 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
   RunResult result;
   result.stereo = StereoStatistics(options.frontend.stereo.max_disparity_px);
   const bool tty = ::isatty(STDERR_FILENO);
-  const std::string prefix = settings.label.empty() ? "" : settings.label + " ";
+  const int row_offset_every = RowOffsetEvery(settings, total);
   Stopwatch wall;
-  // With two threads allowed, the next pairs are decoded and their features extracted ahead
-  // (on other threads) while the current frame is tracked and the window solved: extraction
-  // depends on the frame alone, so the results are the same. "decode" then measures the time
-  // spent waiting for the next extracted pair.
-  struct Prepared {
-    double timestamp = 0.0;
-    StereoFeatures features;  // the images are not needed after extraction
-    std::vector<RowOffset> row_offsets;
-    StageTimes times;
-  };
-  // The rectification check (row offsets of stereo matches), by default every 5th frame, and on
-  // at most kRowOffsetFrames frames spread over a long run. Each costs about 1 ms of a prefetch
-  // worker (150 Lucas-Kanade tracks, 21x21); every frame cost the 06 clip 5 % of its ba fps.
-  constexpr int kRowOffsetFrames = 500;
-  const int row_offset_every = settings.row_offset_every > 0
-                                   ? settings.row_offset_every
-                                   : std::max(5, total / kRowOffsetFrames);
+  // With two threads allowed, the next pairs are decoded and extracted while the current frame
+  // is tracked and the window solved; "decode" then measures the wait for the next pair.
   const Frontend& frontend = odometry.frontend();
-  OrderedPrefetcher<Prepared> frames(
+  OrderedPrefetcher<PreparedFrame> frames(
       settings.first, last, options.frontend.threads > 1 ? kFramesAhead : 0, kPrefetchWorkers,
       [&](int index) {
-        Prepared p;
-        const StereoFrame frame = sequence.Read(static_cast<size_t>(index), &p.times);
-        p.timestamp = frame.timestamp;
-        p.features = frontend.Extract(frame, &p.times);
-        if ((index - settings.first) % row_offset_every == 0) {
-          p.row_offsets = MeasureRowOffsets(frame.left, frame.right, p.features,
-                                            sequence.camera().right_cx_offset);
-        }
-        return p;
+        return PrepareFrame(sequence, frontend, index,
+                            (index - settings.first) % row_offset_every == 0);
       },
       "extract-frames");
   while (!frames.Done()) {
@@ -114,70 +202,22 @@ RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& opt
       break;
     }
     Stopwatch decode;
-    Prepared prepared;
+    PreparedFrame prepared;
     try {
       prepared = frames.Next();
     } catch (const InputError& e) {
       result.failure = e.what();
       break;
     }
-    result.times.Add("decode", decode.ElapsedMs());
-    result.times.Merge(prepared.times);
-    result.stereo.AddFrame(prepared.features);
-    Stopwatch step;
-    odometry.ProcessFeatures(prepared.features, &result.times);
-    result.times.Add("frame", step.ElapsedMs() + result.times.samples().at("decode").back());
-    result.trajectory.timestamps.push_back(prepared.timestamp);
-    if ((result.frames % row_offset_every) == 0) ++result.row_offset_frames;
-    result.row_offsets.insert(result.row_offsets.end(), prepared.row_offsets.begin(),
-                              prepared.row_offsets.end());
-    ++result.frames;
-    if (settings.progress) {
+    TrackFrame(prepared, decode.ElapsedMs(), row_offset_every, &odometry, &result);
+    if (settings.progress && (tty || result.frames % 100 == 0)) {
       const double fps = result.frames / std::max(1e-9, wall.ElapsedMs() / 1000.0);
-      // With the batch refinement: how many keyframes its blocks have refined so far.
-      const std::string refined =
-          options.refine ? ", refined " + std::to_string(odometry.backend_stats().refine.keyframes)
-                         : "";
-      if (tty) {
-        std::fprintf(stderr, "\r%s[%5d/%5d] %6.1f fps, keyframes %d, lost %d%s", prefix.c_str(),
-                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames(),
-                     refined.c_str());
-      } else if (result.frames % 100 == 0) {
-        std::fprintf(stderr, "%s[%d/%d] %.1f fps, keyframes %d, lost %d%s\n", prefix.c_str(),
-                     result.frames, total, fps, odometry.num_keyframes(), odometry.lost_frames(),
-                     refined.c_str());
-      }
+      std::fputs(ProgressLine(settings.label, result.frames, total, fps, odometry, tty).c_str(),
+                 stderr);
     }
   }
   if (settings.progress && tty) std::fprintf(stderr, "\n");
-  // A refinement of this many keyframes takes seconds or more: say what the wait is for.
-  constexpr int kAnnouncedRefinement = 100;
-  const int unrefined = odometry.num_keyframes() - odometry.backend_stats().refine.keyframes;
-  if (settings.progress && options.refine && options.mode == OdometryMode::kBa &&
-      unrefined >= kAnnouncedRefinement) {
-    std::fprintf(stderr, "%srefining the last %d keyframes\n", prefix.c_str(), unrefined);
-  }
-  Stopwatch finish;
-  odometry.Finish();
-  if (odometry.num_frames() > 0) result.times.Add("finish", finish.ElapsedMs());
-  result.trajectory.poses = odometry.Poses();
-  // Exact times (EuRoC's nanoseconds) of the frames processed, for the TUM output.
-  const std::vector<int64_t>& ns = sequence.timestamps_ns();
-  if (!ns.empty()) {
-    result.trajectory.timestamps_ns.assign(ns.begin() + settings.first,
-                                           ns.begin() + settings.first + result.frames);
-  }
-  // The odometry tracks the rectified left camera; the files hold the raw one's (or the body's).
-  if (sequence.rectified_on_load() || settings.body_frame) {
-    for (Pose& p : result.trajectory.poses) p = sequence.OutputPose(p, settings.body_frame);
-  }
-  result.seconds = wall.ElapsedMs() / 1000.0;
-  result.keyframes = odometry.num_keyframes();
-  result.lost_frames = odometry.lost_frames();
-  result.backend = odometry.backend_stats();
-  if (g_stop_signal != 0 && result.interrupted_by == 0 && result.frames < total) {
-    result.interrupted_by = g_stop_signal;
-  }
+  FinishRun(sequence, settings, total, wall, &odometry, &result);
   return result;
 }
 

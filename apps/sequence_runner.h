@@ -69,6 +69,12 @@ bool BodyFrameArgument(const std::string& frame, const StereoSequence& sequence,
 RunResult RunOdometry(const StereoSequence& sequence, const OdometryOptions& options,
                       const RunSettings& settings);
 
+// The progress line of a run after `frames` of `total` frames at `fps` frames per second: on a
+// terminal (`tty`) one that rewrites itself ("\r..."), otherwise a line of its own. When the batch
+// refinement runs (mode ba with refine) it also says how many keyframes it has refined so far.
+std::string ProgressLine(const std::string& label, int frames, int total, double fps,
+                         const Odometry& odometry, bool tty);
+
 // Makes SIGINT and SIGTERM request a clean stop of RunOdometry instead of killing the process.
 void InstallStopSignals();
 
