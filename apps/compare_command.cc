@@ -1,15 +1,13 @@
 #include <cstdio>
-#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
 #include "apps/ground_truth_argument.h"
+#include "apps/mode_comparison.h"
 #include "apps/sequence_runner.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
-#include "core/eval/trajectory_metrics.h"
-#include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
 #include "core/util/error.h"
 
@@ -17,11 +15,35 @@ namespace stereovo {
 
 namespace {
 
-struct Variant {
-  const char* name;
-  OdometryMode mode;
-  bool refine;
-};
+// pnp, ba and ba with the batch refinement, each with the configuration's other options.
+std::vector<ComparedMode> CompareModes(const OdometryOptions& base) {
+  struct Variant {
+    const char* name;
+    OdometryMode mode;
+    bool refine;
+  };
+  std::vector<ComparedMode> modes;
+  for (const Variant& v :
+       {Variant{"pnp", OdometryMode::kPnp, false}, Variant{"ba", OdometryMode::kBa, false},
+        Variant{"ba_refine", OdometryMode::kBa, true}}) {
+    OdometryOptions options = base;
+    options.mode = v.mode;
+    options.refine = v.refine;
+    modes.push_back({v.name, options});
+  }
+  return modes;
+}
+
+const ComparisonTable kCompareTable = {
+    "variant",
+    10,
+    {{"frames", 8, 0, [](const ComparedRun& r) { return double(r.run.frames); }},
+     {"ATE [m]", 9, 4, [](const ComparedRun& r) { return r.evaluation.ate.rmse_m; }},
+     {"drift %", 9, 3, [](const ComparedRun& r) { return r.evaluation.drift_pct; }},
+     {"t_err %", 12, 3, [](const ComparedRun& r) { return r.evaluation.kitti.t_err_pct(); }},
+     {"r_err", 8, 4, [](const ComparedRun& r) { return r.evaluation.kitti.r_err_deg_per_100m(); }},
+     {"fps", 7, 1, [](const ComparedRun& r) { return r.run.fps(); }},
+     {"lost", 5, 0, [](const ComparedRun& r) { return double(r.run.lost_frames); }}}};
 
 }  // namespace
 
@@ -40,47 +62,23 @@ int CompareCommand(const CompareArgs& args) {
   CreateFolders(out_dir);
 
   InstallStopSignals();
-  const Variant variants[] = {{"pnp", OdometryMode::kPnp, false},
-                              {"ba", OdometryMode::kBa, false},
-                              {"ba_refine", OdometryMode::kBa, true}};
-  std::vector<PlotSeries> series;
-  std::vector<Pose> gt_drawn;  // the ground truth paired with the runs' frames
-  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
-  std::printf("%-10s %8s %9s %9s %12s %8s %7s %5s\n", "variant", "frames", "ATE [m]", "drift %",
-              "t_err %", "r_err", "fps", "lost");
-  for (const Variant& v : variants) {
-    OdometryOptions options = base;
-    options.mode = v.mode;
-    options.refine = v.refine;
-    settings.label = v.name;
-    const RunResult run = RunOdometry(seq, options, settings);
-    if (run.interrupted_by != 0) return 128 + run.interrupted_by;
-    if (!run.failure.empty()) throw InputError(run.failure);
-    const std::string path = out_dir + "/" + v.name + ".txt";
-    WriteKittiPoses(path, run.trajectory.poses);
-    const PairedRun paired = PairRunWithGroundTruth(gt, run.trajectory);
-    const TrajectoryEvaluation e = EvaluateTrajectory(paired.gt, paired.est, eval_options);
-    std::printf("%-10s %8d %9.4f %9.3f %12.3f %8.4f %7.1f %5d\n", v.name, run.frames, e.ate.rmse_m,
-                e.drift_pct, e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(), run.fps(),
-                run.lost_frames);
-    nlohmann::ordered_json entry = EvaluationToJson(e);
-    entry["variant"] = v.name;
-    entry["trajectory"] = path;
-    entry["fps"] = run.fps();
-    entry["seconds"] = run.seconds;
-    entry["keyframes"] = run.keyframes;
-    entry["lost_frames"] = run.lost_frames;
-    entry["backend"] = BackendStatsToJson(run.backend);
-    runs.push_back(std::move(entry));
-    series.push_back({v.name, paired.est, e.kitti.per_length});
-    if (gt_drawn.empty()) gt_drawn = paired.gt;
-  }
+  int interrupted_by = 0;
+  const std::vector<ComparedRun> runs = RunComparison(
+      seq, CompareModes(base), settings, gt, eval_options, kCompareTable, out_dir, &interrupted_by);
+  if (interrupted_by != 0) return 128 + interrupted_by;
   std::printf("(r_err in deg/100 m; KITTI segment lengths as given by --lengths)\n");
-  const nlohmann::ordered_json report = {{"sequence", seq.dir()}, {"runs", std::move(runs)}};
+  nlohmann::ordered_json entries = nlohmann::ordered_json::array();
+  for (const ComparedRun& r : runs) {
+    nlohmann::ordered_json entry = ComparedRunJson(r, "variant");
+    entry["seconds"] = r.run.seconds;
+    entry["keyframes"] = r.run.keyframes;
+    entry["lost_frames"] = r.run.lost_frames;
+    entry["backend"] = BackendStatsToJson(r.run.backend);
+    entries.push_back(std::move(entry));
+  }
+  const nlohmann::ordered_json report = {{"sequence", seq.dir()}, {"runs", std::move(entries)}};
   WriteFileAtomically(out_dir + "/compare.json", JsonReportText(report));
-  TrajectoryPlotOptions plot;
-  plot.title = "pnp vs ba vs ba+refine: " + seq.dir();
-  WritePlotImage(out_dir + "/compare.png", RenderTrajectoryPlot(gt_drawn, series, plot));
+  WriteComparisonPlot(out_dir + "/compare.png", "pnp vs ba vs ba+refine: " + seq.dir(), runs);
   std::printf("wrote %s/{pnp,ba,ba_refine}.txt, compare.json, compare.png\n", out_dir.c_str());
   return kExitOk;
 }

@@ -1,15 +1,13 @@
 #include <cstdio>
-#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
 #include "apps/mode_argument.h"
+#include "apps/mode_comparison.h"
 #include "apps/sequence_runner.h"
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
-#include "core/eval/trajectory_metrics.h"
-#include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
 #include "core/io/kitti_layout.h"
 #include "core/util/error.h"
@@ -18,9 +16,10 @@
 
 namespace stereovo {
 
-int DemoCommand(const DemoArgs& args) {
-  const std::string& out_dir = args.out_dir;
-  const OdometryOptions base = LoadOdometryOptions(args.config_path);
+namespace {
+
+// The rendering options of --frames and --seed, checked.
+SyntheticSequenceOptions DemoSequenceOptions(const DemoArgs& args) {
   SyntheticSequenceOptions synth;
   synth.frames = args.frames;
   if (synth.frames < 10) throw InputError("--frames must be at least 10");
@@ -29,6 +28,26 @@ int DemoCommand(const DemoArgs& args) {
     synth.world.seed = static_cast<uint64_t>(*args.seed);
   }
   synth.Validate();
+  return synth;
+}
+
+const ComparisonTable kDemoTable = {
+    "mode",
+    5,
+    {{"frames", 7, 0, [](const ComparedRun& r) { return double(r.run.frames); }},
+     {"fps", 7, 1, [](const ComparedRun& r) { return r.run.fps(); }},
+     {"t_err %", 9, 3, [](const ComparedRun& r) { return r.evaluation.kitti.t_err_pct(); }},
+     {"r_err", 12, 4, [](const ComparedRun& r) { return r.evaluation.kitti.r_err_deg_per_100m(); }},
+     {"ATE m", 9, 3, [](const ComparedRun& r) { return r.evaluation.ate.rmse_m; }},
+     {"drift %", 9, 3, [](const ComparedRun& r) { return r.evaluation.drift_pct; }},
+     {"lost", 5, 0, [](const ComparedRun& r) { return double(r.run.lost_frames); }}}};
+
+}  // namespace
+
+int DemoCommand(const DemoArgs& args) {
+  const std::string& out_dir = args.out_dir;
+  const OdometryOptions base = LoadOdometryOptions(args.config_path);
+  const SyntheticSequenceOptions synth = DemoSequenceOptions(args);
   CreateFolders(out_dir);
 
   std::printf("rendering %d synthetic stereo frames ...\n", synth.frames);
@@ -36,55 +55,44 @@ int DemoCommand(const DemoArgs& args) {
   const SyntheticSequenceInfo info = WriteSyntheticSequence(out_dir + "/synthetic", synth);
   std::printf("rendered in %.1f s -> %s\n", info.render_seconds, info.sequence_dir.c_str());
   const StereoSequence seq = OpenKittiSequence(info.sequence_dir);
-  const std::vector<Pose> gt = ReadKittiPoses(info.poses_path);
+  RunGroundTruth gt;
+  gt.path = info.poses_path;
+  gt.trajectory.poses = ReadKittiPoses(info.poses_path);
 
   InstallStopSignals();
   EvaluationOptions eval_options;
   eval_options.kitti.lengths_m = {25, 50, 75, 100, 150, 200};  // the drive is a few hundred m
-  std::vector<PlotSeries> series;
-  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
-  std::vector<std::string> lines;
+  std::vector<ComparedMode> modes;
   for (const OdometryMode m : {OdometryMode::kPnp, OdometryMode::kBa}) {
-    const char* mode = ToName(m);
     OdometryOptions options = base;
     SelectOdometryMode(m, /*refine_flag=*/false, args.config_path, /*quiet=*/false, &options);
-    RunSettings settings;
-    settings.label = mode;
-    const RunResult run = RunOdometry(seq, options, settings);
-    if (run.interrupted_by != 0) return 128 + run.interrupted_by;
-    if (!run.failure.empty()) throw InputError(run.failure);
-    const std::string path = out_dir + "/" + mode + ".txt";
-    WriteKittiPoses(path, run.trajectory.poses);
-    const TrajectoryEvaluation e = EvaluateTrajectory(gt, run.trajectory.poses, eval_options);
-    char line[256];
-    std::snprintf(line, sizeof(line), "%-5s %7d %7.1f %9.3f %12.4f %9.3f %9.3f %5d", mode,
-                  run.frames, run.fps(), e.kitti.t_err_pct(), e.kitti.r_err_deg_per_100m(),
-                  e.ate.rmse_m, e.drift_pct, run.lost_frames);
-    lines.push_back(line);
-    nlohmann::ordered_json entry = EvaluationToJson(e);
-    entry["mode"] = mode;
-    entry["trajectory"] = path;
-    entry["fps"] = run.fps();
-    entry["keyframes"] = run.keyframes;
-    entry["lost_frames"] = run.lost_frames;
-    entry["stages"] = StageTimesToJson(run.times);
-    runs.push_back(std::move(entry));
-    series.push_back({mode, run.trajectory.poses, e.kitti.per_length});
+    modes.push_back({ToName(m), options});
   }
-  std::printf("\n%-5s %7s %7s %9s %12s %9s %9s %5s\n", "mode", "frames", "fps", "t_err %", "r_err",
-              "ATE m", "drift %", "lost");
-  for (const std::string& l : lines) std::printf("%s\n", l.c_str());
-  std::printf("(synthetic drive of %.0f m; t_err/r_err over %s m segments; r_err in deg/100 m)\n",
-              EvaluateTrajectory(gt, gt, eval_options).path_length_m, "25-200");
+  std::printf("\n");
+  int interrupted_by = 0;
+  const std::vector<ComparedRun> runs = RunComparison(seq, modes, RunSettings(), gt, eval_options,
+                                                      kDemoTable, out_dir, &interrupted_by);
+  if (interrupted_by != 0) return 128 + interrupted_by;
+  std::printf(
+      "(synthetic drive of %.0f m; t_err/r_err over %s m segments; r_err in deg/100 m)\n",
+      EvaluateTrajectory(gt.trajectory.poses, gt.trajectory.poses, eval_options).path_length_m,
+      "25-200");
 
+  nlohmann::ordered_json entries = nlohmann::ordered_json::array();
+  for (const ComparedRun& r : runs) {
+    nlohmann::ordered_json entry = ComparedRunJson(r, "mode");
+    entry["keyframes"] = r.run.keyframes;
+    entry["lost_frames"] = r.run.lost_frames;
+    entry["stages"] = StageTimesToJson(r.run.times);
+    entries.push_back(std::move(entry));
+  }
   const nlohmann::ordered_json report = {{"sequence", info.sequence_dir},
                                          {"ground_truth", info.poses_path},
                                          {"render_seconds", info.render_seconds},
-                                         {"runs", std::move(runs)}};
+                                         {"runs", std::move(entries)}};
   WriteFileAtomically(out_dir + "/report.json", JsonReportText(report));
-  TrajectoryPlotOptions plot;
-  plot.title = "StereoVO demo: synthetic drive, exact ground truth";
-  WritePlotImage(out_dir + "/top_view.png", RenderTrajectoryPlot(gt, series, plot));
+  WriteComparisonPlot(out_dir + "/top_view.png",
+                      "StereoVO demo: synthetic drive, exact ground truth", runs);
   std::printf("wrote %s/{pnp,ba}.txt, report.json, top_view.png\n", out_dir.c_str());
   return kExitOk;
 }
