@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/benchmark_results.h"
+#include "apps/child_processes.h"
 #include "apps/commands.h"
 #include "apps/ground_truth_argument.h"
 #include "apps/shard_plan.h"
@@ -74,7 +75,7 @@ std::string SelfPath() {
   return ec ? std::string("stereovo") : p.string();
 }
 
-// Runs `args` as a child process; returns its pid.
+// Runs `args` as a child process; returns its pid (-1 when fork fails).
 pid_t Spawn(const std::vector<std::string>& args) {
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -143,25 +144,12 @@ int FinishBenchmark(const ShardManifest& manifest, const std::vector<SequenceRes
   return summary.all_ok ? kExitOk : kExitFailure;
 }
 
-// `--merge D1,D2,..`: checks that the shard folders are the parts of one benchmark, each sequence
-// in exactly one, copies their files into `out_dir` and builds the table and benchmark.json from
-// their result files, as the whole run does from its own.
-int MergeShards(const BenchmarkArgs& args) {
-  const std::vector<std::string>& dirs = args.merge_dirs;
-  const std::string& out_dir = args.out_dir;
-  for (const std::string& d : dirs) {
-    std::error_code ec;
-    if (fs::equivalent(d, out_dir, ec)) {
-      throw InputError("--out " + out_dir + " is one of the --merge folders; give a new folder");
-    }
-  }
+// The manifests of the --merge folders, checked to be shards of one benchmark (same shard
+// count, mode, sequences and segment lengths).
+std::vector<ShardManifest> ReadShardManifests(const std::vector<std::string>& dirs) {
   std::vector<ShardManifest> manifests;
   for (const std::string& d : dirs) manifests.push_back(ReadShardManifest(d));
   const ShardManifest& first = manifests[0];
-  auto describe = [&](size_t i) {
-    return dirs[i] + " (shard " + std::to_string(manifests[i].shard.index) + "/" +
-           std::to_string(manifests[i].shard.count) + ")";
-  };
   for (size_t i = 1; i < manifests.size(); ++i) {
     const ShardManifest& m = manifests[i];
     auto differs = [&](const std::string& what) {
@@ -173,7 +161,18 @@ int MergeShards(const BenchmarkArgs& args) {
     if (m.sequences != first.sequences) differs("the sequences requested");
     if (m.lengths_m != first.lengths_m) differs("the segment lengths");
   }
-  // Which folder holds each requested sequence.
+  return manifests;
+}
+
+// Which folder (index into `dirs`) holds each requested sequence; throws InputError when one is
+// in two folders, in none, or a folder ran a sequence not requested.
+std::map<std::string, size_t> LocateSequences(const std::vector<std::string>& dirs,
+                                              const std::vector<ShardManifest>& manifests) {
+  const ShardManifest& first = manifests[0];
+  auto describe = [&](size_t i) {
+    return dirs[i] + " (shard " + std::to_string(manifests[i].shard.index) + "/" +
+           std::to_string(manifests[i].shard.count) + ")";
+  };
   std::map<std::string, size_t> holder;
   for (size_t i = 0; i < manifests.size(); ++i) {
     for (const std::string& n : manifests[i].ran) {
@@ -197,27 +196,31 @@ int MergeShards(const BenchmarkArgs& args) {
                      missing + " missing: in none of the shard folders given (of " +
                      std::to_string(first.shard.count) + " shards)");
   }
+  return holder;
+}
 
-  KittiMetricOptions kitti;
-  kitti.lengths_m = first.lengths_m;
-  try {
-    kitti.Validate();
-  } catch (const InputError& e) {
-    ThrowInputError(ManifestFile(dirs[0]), 0, std::string("lengths_m: ") + e.what());
-  }
-
-  // Everything is read and checked before anything is written.
+// The result of each requested sequence from the folder holding it; a run that succeeded must
+// have left its trajectory.
+std::vector<SequenceResult> ReadMergedResults(const std::vector<std::string>& dirs,
+                                              const std::vector<std::string>& sequences,
+                                              const std::map<std::string, size_t>& holder) {
   std::vector<SequenceResult> results;
-  for (const std::string& n : first.sequences) {
+  for (const std::string& n : sequences) {
     const std::string& dir = dirs[holder.at(n)];
     results.push_back(ReadSequenceResult(ResultFile(dir, n), n));
     if (results.back().exit_status == 0 && !fs::is_regular_file(TrajectoryFile(dir, n))) {
       ThrowInputError(TrajectoryFile(dir, n), 0, "missing (its result says the run succeeded)");
     }
   }
+  return results;
+}
+
+// Copies each sequence's trajectory, run report and result file into `out_dir`.
+void CopyShardFiles(const std::vector<std::string>& dirs, const std::vector<std::string>& sequences,
+                    const std::map<std::string, size_t>& holder, const std::string& out_dir) {
   std::error_code ec;
   CreateFolders(out_dir);
-  for (const std::string& n : first.sequences) {
+  for (const std::string& n : sequences) {
     const std::string& dir = dirs[holder.at(n)];
     for (const std::string& from :
          {TrajectoryFile(dir, n), RunReportFile(dir, n), ResultFile(dir, n)}) {
@@ -226,6 +229,33 @@ int MergeShards(const BenchmarkArgs& args) {
                           ReadFileText(from));
     }
   }
+}
+
+// `--merge D1,D2,..`: checks that the shard folders are the parts of one benchmark, each sequence
+// in exactly one, copies their files into `out_dir` and builds the table and benchmark.json from
+// their result files, as the whole run does from its own.
+int MergeShards(const BenchmarkArgs& args) {
+  const std::vector<std::string>& dirs = args.merge_dirs;
+  const std::string& out_dir = args.out_dir;
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    if (fs::equivalent(d, out_dir, ec)) {
+      throw InputError("--out " + out_dir + " is one of the --merge folders; give a new folder");
+    }
+  }
+  const std::vector<ShardManifest> manifests = ReadShardManifests(dirs);
+  const ShardManifest& first = manifests[0];
+  const std::map<std::string, size_t> holder = LocateSequences(dirs, manifests);
+  KittiMetricOptions kitti;
+  kitti.lengths_m = first.lengths_m;
+  try {
+    kitti.Validate();
+  } catch (const InputError& e) {
+    ThrowInputError(ManifestFile(dirs[0]), 0, std::string("lengths_m: ") + e.what());
+  }
+  // Everything is read and checked before anything is written.
+  const std::vector<SequenceResult> results = ReadMergedResults(dirs, first.sequences, holder);
+  CopyShardFiles(dirs, first.sequences, holder, out_dir);
   // The merged folder is the whole benchmark, as a run without --shard writes it.
   ShardManifest merged = first;
   merged.shard = ShardSpec{};
@@ -275,34 +305,32 @@ int BenchmarkCommand(const BenchmarkArgs& args) {
 
   // Run the sequences, `jobs` processes at a time.
   const std::string self = SelfPath();
-  std::map<pid_t, size_t> running;
-  std::vector<int> status(ran.size(), -1);
-  size_t next = 0;
-  while (next < ran.size() || !running.empty()) {
-    while (next < ran.size() && static_cast<int>(running.size()) < jobs) {
-      const std::string& n = ran[next];
-      const std::string sequence_dir = (fs::path(root) / "sequences" / n).string();
-      const std::string output = TrajectoryFile(out_dir, n);
-      const std::string report = RunReportFile(out_dir, n);
-      std::vector<std::string> cmd = {self,   "run",        "--quiet",    "--mode",
-                                      mode,   "--sequence", sequence_dir, "--output",
-                                      output, "--report",   report};
-      if (args.config_path) {
-        cmd.push_back("--config");
-        cmd.push_back(*args.config_path);
-      }
-      std::fprintf(stderr, "benchmark: sequence %s started\n", n.c_str());
-      running[Spawn(cmd)] = next++;
+  auto start = [&](size_t index) {
+    const std::string& n = ran[index];
+    std::vector<std::string> cmd = {self,
+                                    "run",
+                                    "--quiet",
+                                    "--mode",
+                                    mode,
+                                    "--sequence",
+                                    (fs::path(root) / "sequences" / n).string(),
+                                    "--output",
+                                    TrajectoryFile(out_dir, n),
+                                    "--report",
+                                    RunReportFile(out_dir, n)};
+    if (args.config_path) {
+      cmd.push_back("--config");
+      cmd.push_back(*args.config_path);
     }
-    int wstatus = 0;
-    const pid_t done = ::wait(&wstatus);
-    if (done < 0) break;
-    const size_t idx = running[done];
-    running.erase(done);
-    status[idx] = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-    std::fprintf(stderr, "benchmark: sequence %s finished (status %d)\n", ran[idx].c_str(),
-                 status[idx]);
-  }
+    std::fprintf(stderr, "benchmark: sequence %s started\n", n.c_str());
+    return Spawn(cmd);
+  };
+  auto ended = [&](size_t index, int status) {
+    std::fprintf(stderr, "benchmark: sequence %s finished (status %d)\n", ran[index].c_str(),
+                 status);
+  };
+  const std::vector<int> status = RunChildProcesses(
+      ran.size(), jobs, start, [](int* wstatus) { return ::wait(wstatus); }, ended);
 
   // The table and benchmark.json are built from the result files as written, as a merge of
   // shards builds them.

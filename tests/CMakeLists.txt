@@ -33,11 +33,12 @@ stereovo_test_suite(test_frontend frontend)
 stereovo_test_suite(test_backend backend)
 stereovo_test_suite(test_integration integration)
 # The command line's own logic that is worth a unit test (the shard plan and result files of
-# `benchmark`, the verdict of `calib-check`, the mode a command runs in, the progress line); the
-# stereovo executable compiles these sources too.
+# `benchmark` and its child-process loop, the verdict of `calib-check`, the mode a command runs in,
+# the progress line); the stereovo executable compiles these sources too.
 stereovo_test_suite(test_apps apps)
 target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/shard_plan.cc
                ${PROJECT_SOURCE_DIR}/apps/benchmark_results.cc
                ${PROJECT_SOURCE_DIR}/apps/calib_check_verdict.cc
+               ${PROJECT_SOURCE_DIR}/apps/child_processes.cc
                ${PROJECT_SOURCE_DIR}/apps/mode_argument.cc
                ${PROJECT_SOURCE_DIR}/apps/sequence_runner.cc)
