@@ -497,9 +497,9 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   // Every frame allocates and frees buffers of the same large sizes (images, pyramids, the
-  // window solve's Jacobian, on short-lived threads too). By default glibc maps many of them
-  // afresh and hands freed memory back, so each frame faults its pages in again; keeping
-  // them in the heap cut a ba run's page faults from 28 k to 13 k and its CPU time by 7 %.
+  // window solve's Jacobian). glibc's defaults would map them afresh and hand them back, faulting
+  // their pages in every frame; keeping them in the heap trades a little memory for CPU time
+  // (docs/measurements.md, "Allocator thresholds").
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // OpenCV would otherwise print its own error banners; the library reports errors itself.
