@@ -56,6 +56,7 @@ TEST_F(CompareCommandTest, BadGroundTruthOrFrameIsBadInput) {
   EXPECT_EQ(Compare("--gt " + short_gt + " --out " + (dir_ / "a"), &out), 2) << out;
   EXPECT_NE(out.find(short_gt + ": has 5 poses, the run needs 20"), std::string::npos) << out;
   const std::string kitti = test::SharedDataDir() + "/kitti/sequences/06";
+  STEREOVO_REQUIRE_SHARED_DATA(kitti);
   EXPECT_EQ(test::RunShell(test::StereovoBinary() + " compare --sequence " + kitti +
                                " --frame body --gt " + short_gt + " --out " + (dir_ / "b"),
                            &out),
