@@ -170,6 +170,99 @@ TEST(OdometryConfig, ErrorsNameTheFileAndKey) {
             std::string::npos);
 }
 
+// Every check of the options' Validate() functions, through the file: one bad value each and the
+// exact message, which names the key (and the other key a bound refers to).
+TEST(OdometryConfig, EveryValidationErrorNamesItsKey) {
+  struct Case {
+    std::string key, value, message;
+  };
+  std::vector<Case> cases = {
+      {"features.max_features", "10", "must be in [50, 100000]"},
+      {"features.scale_factor", "1.0", "must be in (1, 2]"},
+      {"features.levels", "0", "must be in [1, 16]"},
+      {"features.fast_threshold", "0", "must be in [1, 200]"},
+      {"features.min_fast_threshold", "500", "must be in [1, features.fast_threshold]"},
+      {"features.grid_cols", "0", "must be in [1, 100]"},
+      {"features.grid_rows", "101", "must be in [1, 100]"},
+      {"features.border_px", "-1", "must be in [0, 200]"},
+      {"features.overlap_margin_px", "-1", "must be in [0, 1000]"},
+      {"features.row_begin", "-1", "must be in [0, 100000]"},
+      {"features.row_end", "200000", "must be 0 (the last row) or in (features.row_begin, 100000]"},
+      {"stereo.row_tolerance_px", "-1.0", "must be in [0, 20]"},
+      {"stereo.min_disparity_px", "0.0", "must be > 0 and below stereo.max_disparity_px"},
+      {"stereo.max_disparity_px", "2000.0", "must be <= 1000"},
+      {"stereo.max_descriptor_distance", "0", "must be in [1, 256]"},
+      {"stereo.max_descriptor_distance_l2", "0.0", "must be positive"},
+      {"stereo.ratio", "1.5", "must be in (0, 1]"},
+      {"stereo.patch_radius", "0", "must be in [1, 15]"},
+      {"stereo.max_depth_baselines", "1.0", "must be in (1, 10000]"},
+      {"stereo.dense_block_size", "8", "must be odd and in [3, 31]"},
+      {"association.search_radius_px", "0.0", "must be in (0, 500]"},
+      {"association.wide_search_radius_px", "5.0",
+       "must be >= association.search_radius_px and <= 2000"},
+      {"association.min_guided_matches", "-1", "must be in [0, 10000]"},
+      {"association.rematch_radius_px", "-1.0", "must be in [0, 500] (0: off)"},
+      {"association.ratio", "0.0", "must be in (0, 1]"},
+      {"association.max_hamming", "0", "must be in [1, 256]"},
+      {"association.max_l2", "0.0", "must be positive"},
+      {"association.clique_abs_tolerance_m", "0.0", "must be in (0, 10)"},
+      {"association.clique_depth_tolerance_per_m2", "1.0", "must be in [0, 1)"},
+      {"association.clique_max_nodes", "5", "must be in [10, 5000]"},
+      {"motion.min_inliers", "3", "must be in [4, 1000]"},
+      {"motion.ransac_iterations", "0", "must be in [1, 100000]"},
+      {"motion.ransac_threshold_px", "0.0", "must be in (0, 50]"},
+      {"motion.refine_rounds", "0", "must be in [1, 20]"},
+      {"motion.refine_iterations", "0", "must be in [1, 100]"},
+      {"frontend.threads", "3", "must be 1 or 2"},
+      {"keyframes.min_tracked_ratio", "2.0", "must be in [0, 1]"},
+      {"keyframes.min_tracked", "-1", "must be in [0, 10000]"},
+      {"keyframes.max_frames_between", "0", "must be in [1, 1000]"},
+      {"keyframes.max_distance_m", "0.0", "must be in (0, 1000]"},
+      {"keyframes.every_frame_above_offset_px", "-0.1", "must be in [0, 100] (0: off)"},
+      {"window.size", "1", "must be in [2, 50]"},
+      {"window.fixed_keyframes", "0", "must be in [1, window.size - 1]"},
+      {"window.solve_every", "0", "must be in [1, window.size - 1]"},
+      {"window.apply_after_frames", "0", "must be in [1, 100]"},
+      {"backend.disparity_offset_prior_sigma_px", "0.0", "must be in (0, 100]"},
+      {"backend.disparity_offset_min_travel_baselines", "-1.0", "must be in [0, 1000]"},
+      {"backend.time_offset_prior_sigma_ms", "0.0", "must be in (0, 100]"},
+      {"backend.batch.block_keyframes", "-1", "must be >= 0"},
+      {"backend.batch.block_overlap", "0",
+       "must be at least 1 and less than backend.batch.block_keyframes"},
+      {"backend.batch.dense_schur_max_keyframes", "-1", "must be >= 0"}};
+  for (const std::string prefix : {"backend.", "backend.batch."}) {
+    const std::vector<Case> bundle = {
+        {"max_iterations", "0", "must be at least 1"},
+        {"loss_scale", "-1.0", "must be a positive number, got -1.000000"},
+        {"alignment_weight", "-1.0", "must be a non-negative number"},
+        {"alignment_min_disparity_px", "0.0", "must be a positive number, got 0.000000"},
+        {"chi2_threshold", "-1.0", "must be a positive number, got -1.000000"},
+        {"chi2_threshold_mono", "0.0", "must be a positive number, got 0.000000"},
+        {"outlier_rounds", "-1", "must be >= 0"},
+        {"refine_iterations_after_culling", "-1", "must be >= 0"},
+        {"num_threads", "0", "must be at least 1"},
+        {"disparity_sigma_ratio", "0.0", "must be a positive number, got 0.000000"},
+        {"min_landmark_depth", "0.0", "must be a positive number, got 0.000000"},
+        {"max_landmark_depth", "0.05", "must exceed " + prefix + "min_landmark_depth"}};
+    for (const Case& c : bundle) cases.push_back({prefix + c.key, c.value, c.message});
+  }
+  test::TempDir dir;
+  for (const Case& c : cases) {
+    const std::string path = WriteKey(dir, c.key, c.value);
+    EXPECT_EQ(LoadError(path), path + ": config key '" + c.key + "': " + c.message);
+  }
+}
+
+// A backend section is validated as soon as its keys are read: its errors come before those of
+// unknown keys and of the other sections.
+TEST(OdometryConfig, BackendErrorsComeFirst) {
+  test::TempDir dir;
+  const std::string path = dir / "c.yaml";
+  std::ofstream(path) << "%YAML:1.0\nwindow:\n  size: 1\nbackend:\n  max_iterations: 0\n"
+                         "  sise: 3\n";
+  EXPECT_EQ(LoadError(path), path + ": config key 'backend.max_iterations': must be at least 1");
+}
+
 TEST(OdometryConfig, PresetsLoad) {
   for (const char* name : {"fast", "accurate", "pnp", "far_field"}) {
     EXPECT_NO_THROW(LoadOdometryOptions(test::SourceDir() + "/configs/" + name + ".yaml")) << name;
