@@ -11,36 +11,19 @@
 namespace stereovo {
 namespace {
 
-// The keys shared by the two backend sections, `prefix` "backend." or "backend.batch.".
-template <typename Options, typename Key>
-void BindBundleKeys(const std::string& prefix, Options* o, Key& key) {
-  key(prefix + "max_iterations", &o->max_iterations);
-  key(prefix + "loss", &o->loss);
-  key(prefix + "loss_scale", &o->loss_scale);
-  key(prefix + "use_alignment_residual", &o->use_alignment_residual);
-  key(prefix + "alignment_weight", &o->alignment_weight);
-  key(prefix + "alignment_min_disparity_px", &o->alignment_min_disparity_px);
-  key(prefix + "chi2_threshold", &o->chi2_threshold);
-  key(prefix + "chi2_threshold_mono", &o->chi2_threshold_mono);
-  key(prefix + "outlier_rounds", &o->outlier_rounds);
-  key(prefix + "refine_iterations_after_culling", &o->refine_iterations_after_culling);
-  key(prefix + "num_threads", &o->num_threads);
-  key(prefix + "min_landmark_depth", &o->min_landmark_depth);
-  key(prefix + "max_landmark_depth", &o->max_landmark_depth);
-  key(prefix + "stereo_residual", &o->stereo_residual);
-  key(prefix + "disparity_sigma_ratio", &o->disparity_sigma_ratio);
-}
+// The key table, one binder per section: key(name, &field) for every configuration key, in
+// reading order. `Options` is OdometryOptions or const OdometryOptions (a walk that only reads
+// the fields), and so are the sections.
 
-// The key table: key(name, &field) for every configuration key, in reading order. Each backend
-// section is passed to section_read() as soon as its keys are read (it is validated there, so
-// that its errors come first, as they always have).
-template <typename Key, typename SectionRead>
-void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read) {
+template <typename Options, typename Key>
+void BindOdometryModeKeys(Options* o, Key& key) {
   key("odometry.mode", &o->mode);
   key("odometry.seed", &o->seed);
   key("odometry.refine", &o->refine);
+}
 
-  FeatureOptions& f = o->frontend.features;
+template <typename Features, typename Key>
+void BindFeatureKeys(Features& f, Key& key) {
   key("features.type", &f.type);
   key("features.max_features", &f.max_features);
   key("features.scale_factor", &f.scale_factor);
@@ -54,8 +37,10 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("features.overlap_margin_px", &f.overlap_margin_px);
   key("features.row_begin", &f.row_begin);
   key("features.row_end", &f.row_end);
+}
 
-  StereoOptions& s = o->frontend.stereo;
+template <typename Stereo, typename Key>
+void BindStereoKeys(Stereo& s, Key& key) {
   key("stereo.method", &s.method);
   key("stereo.row_tolerance_px", &s.row_tolerance_px);
   key("stereo.min_disparity_px", &s.min_disparity_px);
@@ -68,8 +53,10 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("stereo.patch_radius", &s.patch_radius);
   key("stereo.max_depth_baselines", &s.max_depth_baselines);
   key("stereo.dense_block_size", &s.dense_block_size);
+}
 
-  AssociationOptions& a = o->frontend.association;
+template <typename Association, typename Key>
+void BindAssociationKeys(Association& a, Key& key) {
   key("association.consistency", &a.consistency);
   key("association.search_radius_px", &a.search_radius_px);
   key("association.wide_search_radius_px", &a.wide_search_radius_px);
@@ -82,8 +69,10 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("association.clique_abs_tolerance_m", &a.clique.abs_tolerance_m);
   key("association.clique_depth_tolerance_per_m2", &a.clique.depth_tolerance_per_m2);
   key("association.clique_max_nodes", &a.clique.max_nodes);
+}
 
-  MotionOptions& m = o->frontend.motion;
+template <typename Motion, typename Key>
+void BindMotionKeys(Motion& m, Key& key) {
   key("motion.estimator", &m.estimator);
   key("motion.planar", &m.planar);
   key("motion.min_inliers", &m.min_inliers);
@@ -92,21 +81,49 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("motion.refine_rounds", &m.refiner.rounds);
   key("motion.refine_iterations", &m.refiner.iterations);
   key("motion.use_stereo_residual", &m.refiner.use_stereo);
+}
 
-  key("frontend.threads", &o->frontend.threads);
+template <typename Keyframes, typename Key>
+void BindKeyframeKeys(Keyframes& k, Key& key) {
+  key("keyframes.min_tracked_ratio", &k.min_tracked_ratio);
+  key("keyframes.min_tracked", &k.min_tracked);
+  key("keyframes.max_frames_between", &k.max_frames_between);
+  key("keyframes.max_distance_m", &k.max_distance_m);
+  key("keyframes.every_frame_above_offset_px", &k.every_frame_above_offset_px);
+}
 
-  key("keyframes.min_tracked_ratio", &o->keyframes.min_tracked_ratio);
-  key("keyframes.min_tracked", &o->keyframes.min_tracked);
-  key("keyframes.max_frames_between", &o->keyframes.max_frames_between);
-  key("keyframes.max_distance_m", &o->keyframes.max_distance_m);
-  key("keyframes.every_frame_above_offset_px", &o->keyframes.every_frame_above_offset_px);
+template <typename Window, typename Key>
+void BindWindowKeys(Window& w, Key& key) {
+  key("window.size", &w.size);
+  key("window.fixed_keyframes", &w.fixed_keyframes);
+  key("window.solve_every", &w.solve_every);
+  key("window.apply_after_frames", &w.apply_after_frames);
+}
 
-  key("window.size", &o->window.size);
-  key("window.fixed_keyframes", &o->window.fixed_keyframes);
-  key("window.solve_every", &o->window.solve_every);
-  key("window.apply_after_frames", &o->window.apply_after_frames);
+// The keys shared by the two backend sections, `prefix` "backend." or "backend.batch.".
+template <typename Bundle, typename Key>
+void BindBundleKeys(const std::string& prefix, Bundle& b, Key& key) {
+  key(prefix + "max_iterations", &b.max_iterations);
+  key(prefix + "loss", &b.loss);
+  key(prefix + "loss_scale", &b.loss_scale);
+  key(prefix + "use_alignment_residual", &b.use_alignment_residual);
+  key(prefix + "alignment_weight", &b.alignment_weight);
+  key(prefix + "alignment_min_disparity_px", &b.alignment_min_disparity_px);
+  key(prefix + "chi2_threshold", &b.chi2_threshold);
+  key(prefix + "chi2_threshold_mono", &b.chi2_threshold_mono);
+  key(prefix + "outlier_rounds", &b.outlier_rounds);
+  key(prefix + "refine_iterations_after_culling", &b.refine_iterations_after_culling);
+  key(prefix + "num_threads", &b.num_threads);
+  key(prefix + "min_landmark_depth", &b.min_landmark_depth);
+  key(prefix + "max_landmark_depth", &b.max_landmark_depth);
+  key(prefix + "stereo_residual", &b.stereo_residual);
+  key(prefix + "disparity_sigma_ratio", &b.disparity_sigma_ratio);
+}
 
-  BindBundleKeys("backend.", &o->optimizer, key);
+// The "backend." section: the window's bundle adjustment and the disparity offset.
+template <typename Options, typename Key>
+void BindWindowBackendKeys(Options* o, Key& key) {
+  BindBundleKeys("backend.", o->optimizer, key);
   key("backend.max_solver_time_s", &o->optimizer.max_solver_time_s);
   key("backend.host_disparity_landmarks", &o->optimizer.host_disparity_landmarks);
   key("backend.estimate_disparity_offset", &o->disparity_offset.estimate);
@@ -114,11 +131,31 @@ void BindOdometryKeys(OdometryOptions* o, Key&& key, SectionRead&& section_read)
   key("backend.disparity_offset_min_travel_baselines", &o->disparity_offset.min_travel_baselines);
   key("backend.estimate_time_offset", &o->disparity_offset.estimate_time_offset);
   key("backend.time_offset_prior_sigma_ms", &o->disparity_offset.time_offset_prior_sigma_ms);
+}
+
+template <typename Batch, typename Key>
+void BindBatchKeys(Batch& b, Key& key) {
+  BindBundleKeys("backend.batch.", b, key);
+  key("backend.batch.block_keyframes", &b.block_keyframes);
+  key("backend.batch.block_overlap", &b.block_overlap);
+  key("backend.batch.dense_schur_max_keyframes", &b.dense_schur_max_keyframes);
+}
+
+// The whole table. Each backend section is passed to section_read() as soon as its keys are read
+// (it is validated there, so that its errors come first, as they always have).
+template <typename Options, typename Key, typename SectionRead>
+void BindOdometryKeys(Options* o, Key&& key, SectionRead&& section_read) {
+  BindOdometryModeKeys(o, key);
+  BindFeatureKeys(o->frontend.features, key);
+  BindStereoKeys(o->frontend.stereo, key);
+  BindAssociationKeys(o->frontend.association, key);
+  BindMotionKeys(o->frontend.motion, key);
+  key("frontend.threads", &o->frontend.threads);
+  BindKeyframeKeys(o->keyframes, key);
+  BindWindowKeys(o->window, key);
+  BindWindowBackendKeys(o, key);
   section_read(o->optimizer);
-  BindBundleKeys("backend.batch.", &o->batch, key);
-  key("backend.batch.block_keyframes", &o->batch.block_keyframes);
-  key("backend.batch.block_overlap", &o->batch.block_overlap);
-  key("backend.batch.dense_schur_max_keyframes", &o->batch.dense_schur_max_keyframes);
+  BindBatchKeys(o->batch, key);
   section_read(o->batch);
 }
 
@@ -169,9 +206,8 @@ OdometryOptions LoadOdometryOptions(const std::string& path) {
 std::vector<std::pair<std::string, std::string>> OdometryConfigValues(
     const OdometryOptions& options) {
   std::vector<std::pair<std::string, std::string>> values;
-  OdometryOptions copy = options;
   BindOdometryKeys(
-      &copy,
+      &options,
       [&](const std::string& key, const auto* field) {
         values.emplace_back(key, ValueText(*field));
       },
