@@ -168,7 +168,7 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   // The offset is estimated in the window solves of ba, whatever the configuration's mode.
   options.mode = OdometryMode::kBa;
   options.disparity_offset.estimate = true;
-  options.Validate();
+  ValidateOdometryOptions(options);
   const TrajectoryFormat format = ParseTrajectoryFormat(args.format);
 
   const StereoSequence seq =

@@ -1,21 +1,16 @@
 #include "backend/batch_refiner.h"
 
-#include <cmath>
-
-#include "backend/bundle_options.h"
+#include "core/util/error.h"
 
 namespace stereovo {
 
 void BatchRefinerOptions::Validate() const {
-  ValidateBundleOptions(*this, "backend.batch.");
-  if (block_keyframes < 0) ThrowConfigError("backend.batch.block_keyframes", "must be >= 0");
+  bundle.Validate();
+  if (block_keyframes < 0) ThrowOptionError(&block_keyframes, "must be >= 0");
   if (block_keyframes > 0 && (block_overlap < 1 || block_overlap >= block_keyframes)) {
-    ThrowConfigError("backend.batch.block_overlap",
-                     "must be at least 1 and less than backend.batch.block_keyframes");
+    ThrowOptionError(&block_overlap, "must be at least 1 and less than {other}", &block_keyframes);
   }
-  if (dense_schur_max_keyframes < 0) {
-    ThrowConfigError("backend.batch.dense_schur_max_keyframes", "must be >= 0");
-  }
+  if (dense_schur_max_keyframes < 0) ThrowOptionError(&dense_schur_max_keyframes, "must be >= 0");
 }
 
 BatchRefiner::BatchRefiner(const BatchRefinerOptions& options) : options_(options) {
@@ -23,11 +18,10 @@ BatchRefiner::BatchRefiner(const BatchRefinerOptions& options) : options_(option
 }
 
 BatchRefineSummary BatchRefiner::Refine(const StereoCamera& camera, WindowProblem* problem) const {
-  BundleSettings s = ToBundleSettings(options_);
-  s.max_solver_time_s = 0.0;
-  s.fix_first_keyframe = true;
-  s.dense_schur_max_poses = options_.dense_schur_max_keyframes;
-  return SolveBundle(camera, s, problem);
+  BundleSolveSettings settings;
+  settings.fix_first_keyframe = true;
+  settings.dense_schur_max_poses = options_.dense_schur_max_keyframes;
+  return SolveBundle(camera, options_.bundle, settings, problem);
 }
 
 }  // namespace stereovo

@@ -34,14 +34,16 @@ struct ActiveObservation {
 // One SolveBundle() call: the parameter values it optimises and the observations still in use.
 class BundleRun {
  public:
-  BundleRun(const StereoCamera& camera, const BundleSettings& settings, WindowProblem* problem)
+  BundleRun(const StereoCamera& camera, const BundleOptions& options,
+            const BundleSolveSettings& settings, WindowProblem* problem)
       : camera_(camera),
         intrinsics_(StereoIntrinsics::From(camera)),
-        s_(settings),
+        options_(options),
+        settings_(settings),
         problem_(problem),
-        loss_(MakeLossFunction(settings.loss, settings.loss_scale)),
-        disparity_scale_(settings.stereo_residual == StereoResidual::kDisparity
-                             ? 1.0 / settings.disparity_sigma_ratio
+        loss_(MakeLossFunction(options.loss, options.loss_scale)),
+        disparity_scale_(options.stereo_residual == StereoResidual::kDisparity
+                             ? 1.0 / options.disparity_sigma_ratio
                              : 0.0) {}
 
   BundleSummary Run();
@@ -53,7 +55,7 @@ class BundleRun {
 
   void LoadParameters();
   void SelectObservations();
-  // With settings.host_disparity_landmarks: anchors every free landmark with a stereo
+  // With settings_.host_disparity_landmarks: anchors every free landmark with a stereo
   // observation in its first such keyframe and converts its parameters to (u, v, ρ).
   void AnchorLandmarks();
   // A landmark's world point from its parameters (anchored or not); false when an anchored one
@@ -80,7 +82,8 @@ class BundleRun {
 
   const StereoCamera& camera_;
   const StereoIntrinsics intrinsics_;
-  const BundleSettings& s_;
+  const BundleOptions& options_;
+  const BundleSolveSettings& settings_;
   WindowProblem* problem_;
   std::unique_ptr<ceres::LossFunction> loss_;
   // sigma / sigma_d of the disparity form's third residual; 0 for the right column's.
@@ -158,7 +161,7 @@ void BundleRun::LoadParameters() {
 void BundleRun::SelectObservations() {
   const auto kf_index = problem_->KeyframeIndex();
   const auto lm_index = problem_->LandmarkIndex();
-  const double min_depth = std::max(s_.min_landmark_depth, kMinProjectionDepth);
+  const double min_depth = std::max(options_.min_landmark_depth, kMinProjectionDepth);
   const bool time_offset_used = problem_->disparity_offset.time_used();
   new_outlier_.assign(problem_->observations.size(), 0);
   active_.clear();
@@ -191,7 +194,7 @@ void BundleRun::SelectObservations() {
 }
 
 void BundleRun::AnchorLandmarks() {
-  if (!s_.host_disparity_landmarks || s_.use_alignment_residual) return;
+  if (!settings_.host_disparity_landmarks || options_.alignment_used()) return;
   const auto& lms = problem_->landmarks;
   std::vector<int> host(lms.size(), -1);
   for (const ActiveObservation& a : active_) {
@@ -255,8 +258,8 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   summary->num_fixed_keyframes = 0;
   for (size_t i = 0; i < kfs.size(); ++i) {
     if (!pose_used_[i]) continue;
-    const bool constant =
-        kfs[i].fixed || (static_cast<int>(i) == gauge && (s_.fix_first_keyframe || !any_fixed));
+    const bool constant = kfs[i].fixed || (static_cast<int>(i) == gauge &&
+                                           (settings_.fix_first_keyframe || !any_fixed));
     pose_free_[i] = constant ? 0 : 1;
     num_free_poses += pose_free_[i];
     ++summary->num_keyframes;
@@ -314,12 +317,12 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
                             loss_.get(), q, t, p);
       }
       TriangulatedPoint tp;
-      if (s_.use_alignment_residual &&
+      if (options_.alignment_used() &&
           TriangulateStereoObservation(camera_, CorrectedMeasurement(a), o.sigma_px,
-                                       s_.alignment_min_disparity_px, &tp)) {
+                                       options_.alignment_min_disparity_px, &tp)) {
         cp.AddResidualBlock(
-            new StereoAlignmentError(tp.p_c, tp.sqrt_information, s_.alignment_weight), loss_.get(),
-            q, t, p);
+            new StereoAlignmentError(tp.p_c, tp.sqrt_information, options_.alignment_weight),
+            loss_.get(), q, t, p);
       }
     } else {
       cp.AddResidualBlock(new MonoReprojectionError(camera_, o.uvu.head<2>(), o.sigma_px),
@@ -356,15 +359,16 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.max_num_iterations = max_iterations;
-  if (s_.max_solver_time_s > 0.0) options.max_solver_time_in_seconds = s_.max_solver_time_s;
-  options.num_threads = s_.num_threads;
+  if (settings_.max_solver_time_s > 0.0)
+    options.max_solver_time_in_seconds = settings_.max_solver_time_s;
+  options.num_threads = options_.num_threads;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   if (num_free_points > 0 && num_free_poses > 0) {
     // Schur elimination needs both a non-empty landmark group and something left to solve.
-    const bool dense =
-        s_.linear_solver == SchurSolver::kDenseSchur ||
-        (s_.linear_solver == SchurSolver::kAuto && num_free_poses <= s_.dense_schur_max_poses);
+    const bool dense = settings_.linear_solver == SchurSolver::kDenseSchur ||
+                       (settings_.linear_solver == SchurSolver::kAuto &&
+                        num_free_poses <= settings_.dense_schur_max_poses);
     if (dense) {
       options.linear_solver_type = ceres::DENSE_SCHUR;
     } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
@@ -417,7 +421,7 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
 }
 
 int BundleRun::Cull() {
-  const double min_depth = std::max(s_.min_landmark_depth, kMinProjectionDepth);
+  const double min_depth = std::max(options_.min_landmark_depth, kMinProjectionDepth);
   int culled = 0;
   std::vector<ActiveObservation> kept;
   kept.reserve(active_.size());
@@ -427,16 +431,16 @@ int BundleRun::Cull() {
     bool inlier = WorldPoint(a.lm, &p_w);
     if (inlier) {
       TransformPoint(Quaternion(a.kf), Translation(a.kf), p_w.data(), &p_c, nullptr, nullptr);
-      inlier = p_c.z() > min_depth && p_c.z() <= s_.max_landmark_depth;
+      inlier = p_c.z() > min_depth && p_c.z() <= options_.max_landmark_depth;
     }
     Eigen::Vector3d predicted;
     if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
       Eigen::Vector3d r = (CorrectedMeasurement(a) - predicted) / o.sigma_px;
       if (o.IsStereo()) {
         if (disparity_scale_ > 0.0) ToDisparityResidual(disparity_scale_, r.data());
-        inlier = r.squaredNorm() <= s_.chi2_stereo;
+        inlier = r.squaredNorm() <= options_.chi2_threshold;
       } else {
-        inlier = r.head<2>().squaredNorm() <= s_.chi2_mono;
+        inlier = r.head<2>().squaredNorm() <= options_.chi2_threshold_mono;
       }
     } else {
       inlier = false;
@@ -498,14 +502,14 @@ BundleSummary BundleRun::Run() {
   summary.num_rejected_input =
       static_cast<int>(std::count(new_outlier_.begin(), new_outlier_.end(), static_cast<char>(1)));
 
-  bool ok = Solve(s_.max_iterations, &summary);
+  bool ok = Solve(options_.max_iterations, &summary);
   // After a solve cut short by the time budget the estimate may be far from converged, and the
   // chi-square gate would flag good observations; then no further culling is done.
-  for (int round = 0; ok && !summary.hit_time_limit && round < s_.outlier_rounds; ++round) {
+  for (int round = 0; ok && !summary.hit_time_limit && round < options_.outlier_rounds; ++round) {
     const int culled = Cull();
     summary.num_new_outliers += culled;
-    if (culled == 0 || s_.refine_iterations_after_culling <= 0) break;
-    ok = Solve(s_.refine_iterations_after_culling, &summary);
+    if (culled == 0 || options_.refine_iterations_after_culling <= 0) break;
+    ok = Solve(options_.refine_iterations_after_culling, &summary);
   }
   if (ok) {
     // Flags always describe the returned solution, also after the last re-solve. The block
@@ -522,10 +526,10 @@ BundleSummary BundleRun::Run() {
 
 }  // namespace
 
-BundleSummary SolveBundle(const StereoCamera& camera, const BundleSettings& settings,
-                          WindowProblem* problem) {
+BundleSummary SolveBundle(const StereoCamera& camera, const BundleOptions& options,
+                          const BundleSolveSettings& settings, WindowProblem* problem) {
   const auto start = std::chrono::steady_clock::now();
-  BundleRun run(camera, settings, problem);
+  BundleRun run(camera, options, settings, problem);
   BundleSummary summary = run.Run();
   summary.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,66 +1,50 @@
 #pragma once
 
-#include <cmath>
-#include <string>
-
-#include "backend/bundle_adjuster.h"
+#include "backend/disparity_residual.h"
 #include "backend/robust_loss.h"
-#include "core/util/error.h"
 
 namespace stereovo {
 
-// The option fields that WindowOptimizerOptions and BatchRefinerOptions share (same names, own
-// defaults), validated and turned into BundleSettings in one place. `prefix` is the config
-// section, "backend." or "backend.batch.". The keys are read in backend/odometry_config.cc.
+// The options of a stereo bundle adjustment that the sliding window (WindowOptimizerOptions,
+// config keys "backend.<name>") and the whole-run refinement (BatchRefinerOptions,
+// "backend.batch.<name>") share. The three whose defaults differ between the two have none here:
+// each user gives its own, so that every default is written once.
+struct BundleOptions {
+  BundleOptions(int max_iterations, int refine_iterations_after_culling, double max_landmark_depth)
+      : max_iterations(max_iterations),
+        refine_iterations_after_culling(refine_iterations_after_culling),
+        max_landmark_depth(max_landmark_depth) {}
 
-inline void RequirePositiveOption(const std::string& key, double value) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    ThrowConfigError(key, "must be a positive number, got " + std::to_string(value));
-  }
-}
+  int max_iterations;  // of the first solve
+  RobustLoss loss = RobustLoss::kHuber;
+  // In sigma units on the whitened residual norm; sqrt(7.815): quadratic inside the 95 % 3-dof
+  // chi-square gate, linear beyond.
+  double loss_scale = 2.7955;
+  // The 3D alignment residual of each stereo observation (StereoAlignmentError), at
+  // alignment_weight. Off: it re-uses the information of the reprojection term it accompanies,
+  // and its Gaussian approximation of the triangulated depth pulls landmarks towards the camera,
+  // which shrinks the trajectory and biases the disparity offset estimate (docs/measurements.md,
+  // "Alignment residual in a window solve", "Disparity offset self-calibration", "Batch
+  // refinement in blocks").
+  bool use_alignment_residual = false;
+  double alignment_weight = 0.5;
+  double alignment_min_disparity_px = 1.0;  // below this, no alignment residual (depth unusable)
+  double chi2_threshold = 7.815;            // stereo observations, 95 % with 3 dof
+  double chi2_threshold_mono = 5.991;       // monocular observations (u_right < 0), 95 % with 2 dof
+  int outlier_rounds = 1;                   // chi-square culling, each followed by a re-solve
+  int refine_iterations_after_culling;      // of each re-solve
+  int num_threads = 1;
+  double min_landmark_depth = 0.1;  // metres; shallower observations are outliers
+  double max_landmark_depth;        // metres; deeper observations are outliers
+  // The third residual of a stereo observation: the disparity with sigma_d = disparity_sigma_ratio
+  // x the keypoint's sigma, or the right image's column (backend/disparity_residual.h).
+  StereoResidual stereo_residual = StereoResidual::kDisparity;
+  double disparity_sigma_ratio = 1.0;
 
-template <typename Options>
-void ValidateBundleOptions(const Options& o, const std::string& prefix) {
-  if (o.max_iterations < 1) ThrowConfigError(prefix + "max_iterations", "must be at least 1");
-  RequirePositiveOption(prefix + "loss_scale", o.loss_scale);
-  if (!(o.alignment_weight >= 0.0) || !std::isfinite(o.alignment_weight)) {
-    ThrowConfigError(prefix + "alignment_weight", "must be a non-negative number");
-  }
-  RequirePositiveOption(prefix + "alignment_min_disparity_px", o.alignment_min_disparity_px);
-  RequirePositiveOption(prefix + "chi2_threshold", o.chi2_threshold);
-  RequirePositiveOption(prefix + "chi2_threshold_mono", o.chi2_threshold_mono);
-  if (o.outlier_rounds < 0) ThrowConfigError(prefix + "outlier_rounds", "must be >= 0");
-  if (o.refine_iterations_after_culling < 0) {
-    ThrowConfigError(prefix + "refine_iterations_after_culling", "must be >= 0");
-  }
-  if (o.num_threads < 1) ThrowConfigError(prefix + "num_threads", "must be at least 1");
-  RequirePositiveOption(prefix + "disparity_sigma_ratio", o.disparity_sigma_ratio);
-  RequirePositiveOption(prefix + "min_landmark_depth", o.min_landmark_depth);
-  RequirePositiveOption(prefix + "max_landmark_depth", o.max_landmark_depth);
-  if (o.max_landmark_depth <= o.min_landmark_depth) {
-    ThrowConfigError(prefix + "max_landmark_depth", "must exceed " + prefix + "min_landmark_depth");
-  }
-}
-
-template <typename Options>
-BundleSettings ToBundleSettings(const Options& o) {
-  BundleSettings s;
-  s.max_iterations = o.max_iterations;
-  s.loss = o.loss;
-  s.loss_scale = o.loss_scale;
-  s.use_alignment_residual = o.use_alignment_residual && o.alignment_weight > 0.0;
-  s.alignment_weight = o.alignment_weight;
-  s.alignment_min_disparity_px = o.alignment_min_disparity_px;
-  s.chi2_stereo = o.chi2_threshold;
-  s.chi2_mono = o.chi2_threshold_mono;
-  s.outlier_rounds = o.outlier_rounds;
-  s.refine_iterations_after_culling = o.refine_iterations_after_culling;
-  s.num_threads = o.num_threads;
-  s.min_landmark_depth = o.min_landmark_depth;
-  s.max_landmark_depth = o.max_landmark_depth;
-  s.stereo_residual = o.stereo_residual;
-  s.disparity_sigma_ratio = o.disparity_sigma_ratio;
-  return s;
-}
+  // Whether the solve adds alignment residuals: turned on and with a positive weight.
+  bool alignment_used() const { return use_alignment_residual && alignment_weight > 0.0; }
+  // Throws OptionError naming the first bad field.
+  void Validate() const;
+};
 
 }  // namespace stereovo

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "backend/cost_functions.h"
+#include "backend/odometry_config.h"
 #include "backend/sliding_window_optimizer.h"
 
 namespace stereovo {
@@ -64,12 +65,12 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
       window_scheduler_(
           [this](WindowProblem* problem) { return Optimize(camera_, options_.optimizer, problem); },
           options_.frontend.threads > 1) {
-  options_.Validate();
+  ValidateOdometryOptions(options_);
   // The 3D alignment residual linearises the stereo measurement, which holds only within the
   // depth trusted for translation: disparity >= fx / max_depth_baselines.
   const double trusted_disparity = camera.fx / options_.frontend.stereo.max_depth_baselines;
-  for (double* d : {&options_.optimizer.alignment_min_disparity_px,
-                    &options_.batch.alignment_min_disparity_px}) {
+  for (double* d : {&options_.optimizer.bundle.alignment_min_disparity_px,
+                    &options_.batch.bundle.alignment_min_disparity_px}) {
     *d = std::max(*d, trusted_disparity);
   }
   if (ba() && options_.refine) {

@@ -12,8 +12,8 @@ namespace stereovo {
 namespace {
 
 // The key table, one binder per section: key(name, &field) for every configuration key, in
-// reading order. `Options` is OdometryOptions or const OdometryOptions (a walk that only reads
-// the fields), and so are the sections.
+// reading order. `Options` is OdometryOptions or const OdometryOptions (a walk that only looks
+// at the fields' addresses), and so are the sections.
 
 template <typename Options, typename Key>
 void BindOdometryModeKeys(Options* o, Key& key) {
@@ -123,7 +123,7 @@ void BindBundleKeys(const std::string& prefix, Bundle& b, Key& key) {
 // The "backend." section: the window's bundle adjustment and the disparity offset.
 template <typename Options, typename Key>
 void BindWindowBackendKeys(Options* o, Key& key) {
-  BindBundleKeys("backend.", o->optimizer, key);
+  BindBundleKeys("backend.", o->optimizer.bundle, key);
   key("backend.max_solver_time_s", &o->optimizer.max_solver_time_s);
   key("backend.host_disparity_landmarks", &o->optimizer.host_disparity_landmarks);
   key("backend.estimate_disparity_offset", &o->disparity_offset.estimate);
@@ -135,7 +135,7 @@ void BindWindowBackendKeys(Options* o, Key& key) {
 
 template <typename Batch, typename Key>
 void BindBatchKeys(Batch& b, Key& key) {
-  BindBundleKeys("backend.batch.", b, key);
+  BindBundleKeys("backend.batch.", b.bundle, key);
   key("backend.batch.block_keyframes", &b.block_keyframes);
   key("backend.batch.block_overlap", &b.block_overlap);
   key("backend.batch.dense_schur_max_keyframes", &b.dense_schur_max_keyframes);
@@ -157,6 +157,27 @@ void BindOdometryKeys(Options* o, Key&& key, SectionRead&& section_read) {
   section_read(o->optimizer);
   BindBatchKeys(o->batch, key);
   section_read(o->batch);
+}
+
+// The key bound to the field at `field` of `options`; empty when no key is.
+std::string KeyOfField(const OdometryOptions& options, const void* field) {
+  std::string found;
+  BindOdometryKeys(
+      &options,
+      [&](const std::string& key, const auto* bound) {
+        if (static_cast<const void*>(bound) == field) found = key;
+      },
+      [](const auto&) {});
+  return found;
+}
+
+// Throws the configuration error of `e`, a bad field of `options`: its key, and in the message
+// the key of the other field it names.
+[[noreturn]] void ThrowKeyedError(const OdometryOptions& options, const OptionError& e) {
+  const std::string key = KeyOfField(options, e.field());
+  if (key.empty()) throw e;  // a field without a key: the message as it stands
+  const std::string other = e.other() ? KeyOfField(options, e.other()) : "";
+  ThrowConfigError(key, e.Message(other.empty() ? "another option" : other));
 }
 
 template <typename T>
@@ -186,15 +207,27 @@ std::string ValueText(const T& value) {
 
 }  // namespace
 
+void ValidateOdometryOptions(const OdometryOptions& options) {
+  try {
+    options.Validate();
+  } catch (const OptionError& e) {
+    ThrowKeyedError(options, e);
+  }
+}
+
 OdometryOptions LoadOdometryOptions(const std::string& path) {
   OdometryOptions options;
   ConfigReader config = path.empty() ? ConfigReader() : ConfigReader::FromFile(path);
   try {
-    BindOdometryKeys(
-        &options, [&](const std::string& key, auto* field) { ReadKey(&config, key, field); },
-        [](const auto& section) { section.Validate(); });
-    config.RejectUnknownKeys();
-    options.Validate();
+    try {
+      BindOdometryKeys(
+          &options, [&](const std::string& key, auto* field) { ReadKey(&config, key, field); },
+          [](const auto& section) { section.Validate(); });
+      config.RejectUnknownKeys();
+      options.Validate();
+    } catch (const OptionError& e) {
+      ThrowKeyedError(options, e);
+    }
   } catch (const InputError& e) {
     const std::string what = e.what();
     if (path.empty() || what.rfind(path, 0) == 0) throw;

@@ -17,6 +17,11 @@ namespace stereovo {
 // path gives the defaults.
 OdometryOptions LoadOdometryOptions(const std::string& path);
 
+// OdometryOptions::Validate() with the error of a bad field reported by its configuration key,
+// as the loader reports it ("config key 'window.size': must be in [2, 50]"). For options set
+// after loading (command-line flags) or built in code.
+void ValidateOdometryOptions(const OdometryOptions& options);
+
 // Every configuration key, in reading order, with the value `options` holds for it as a
 // configuration file would write it ("features.type" -> "fast_orb", "window.size" -> "8").
 std::vector<std::pair<std::string, std::string>> OdometryConfigValues(

@@ -6,43 +6,44 @@ namespace stereovo {
 
 void KeyframeOptions::Validate() const {
   if (!(min_tracked_ratio >= 0.0 && min_tracked_ratio <= 1.0)) {
-    ThrowConfigError("keyframes.min_tracked_ratio", "must be in [0, 1]");
+    ThrowOptionError(&min_tracked_ratio, "must be in [0, 1]");
   }
-  if (min_tracked < 0 || min_tracked > 10000)
-    ThrowConfigError("keyframes.min_tracked", "must be in [0, 10000]");
+  if (min_tracked < 0 || min_tracked > 10000) {
+    ThrowOptionError(&min_tracked, "must be in [0, 10000]");
+  }
   if (max_frames_between < 1 || max_frames_between > 1000) {
-    ThrowConfigError("keyframes.max_frames_between", "must be in [1, 1000]");
+    ThrowOptionError(&max_frames_between, "must be in [1, 1000]");
   }
   if (!(max_distance_m > 0.0 && max_distance_m <= 1000.0)) {
-    ThrowConfigError("keyframes.max_distance_m", "must be in (0, 1000]");
+    ThrowOptionError(&max_distance_m, "must be in (0, 1000]");
   }
   if (!(every_frame_above_offset_px >= 0.0 && every_frame_above_offset_px <= 100.0)) {
-    ThrowConfigError("keyframes.every_frame_above_offset_px", "must be in [0, 100] (0: off)");
+    ThrowOptionError(&every_frame_above_offset_px, "must be in [0, 100] (0: off)");
   }
 }
 
 void WindowOptions::Validate() const {
-  if (size < 2 || size > 50) ThrowConfigError("window.size", "must be in [2, 50]");
+  if (size < 2 || size > 50) ThrowOptionError(&size, "must be in [2, 50]");
   if (fixed_keyframes < 1 || fixed_keyframes >= size) {
-    ThrowConfigError("window.fixed_keyframes", "must be in [1, window.size - 1]");
+    ThrowOptionError(&fixed_keyframes, "must be in [1, {other} - 1]", &size);
   }
   if (solve_every < 1 || solve_every >= size) {
-    ThrowConfigError("window.solve_every", "must be in [1, window.size - 1]");
+    ThrowOptionError(&solve_every, "must be in [1, {other} - 1]", &size);
   }
   if (apply_after_frames < 1 || apply_after_frames > 100) {
-    ThrowConfigError("window.apply_after_frames", "must be in [1, 100]");
+    ThrowOptionError(&apply_after_frames, "must be in [1, 100]");
   }
 }
 
 void DisparityOffsetOptions::Validate() const {
   if (!(prior_sigma_px > 0.0 && prior_sigma_px <= 100.0)) {
-    ThrowConfigError("backend.disparity_offset_prior_sigma_px", "must be in (0, 100]");
+    ThrowOptionError(&prior_sigma_px, "must be in (0, 100]");
   }
   if (!(min_travel_baselines >= 0.0 && min_travel_baselines <= 1000.0)) {
-    ThrowConfigError("backend.disparity_offset_min_travel_baselines", "must be in [0, 1000]");
+    ThrowOptionError(&min_travel_baselines, "must be in [0, 1000]");
   }
   if (!(time_offset_prior_sigma_ms > 0.0 && time_offset_prior_sigma_ms <= 100.0)) {
-    ThrowConfigError("backend.time_offset_prior_sigma_ms", "must be in (0, 100]");
+    ThrowOptionError(&time_offset_prior_sigma_ms, "must be in (0, 100]");
   }
 }
 

@@ -74,25 +74,10 @@ struct DisparityOffsetOptions {
   void Validate() const;
 };
 
+// Everything the odometry reads from a configuration file (backend/odometry_config.h binds each
+// field to its key). The defaults are those of the option structs: deterministic (no solver time
+// budget), the disparity offset estimated, no 3D alignment residual.
 struct OdometryOptions {
-  // Deterministic by default: a solver time budget would make results depend on machine load.
-  // The disparity offset is estimated, and the 3D alignment residual is off in the window. The
-  // alignment residual is whitened by the covariance of the *measured* point, which pulls
-  // landmarks towards the camera under disparity noise and shrinks the trajectory; at half
-  // weight it used to offset part of the scale KITTI 06 shows against its ground truth, a
-  // disparity offset that the estimate now absorbs, and it biases that estimate (exact
-  // synthetic replay: +0.016 px without it, -0.043 px with it). docs/measurements.md,
-  // "Disparity offset self-calibration". The batch refinement, whose tracks are longer, leaves it
-  // out too: on the synthetic replays it shrank the trajectory and cost t_err
-  // (docs/measurements.md, "Batch refinement in blocks").
-  OdometryOptions() {
-    optimizer.max_solver_time_s = 0.0;
-    optimizer.use_alignment_residual = false;
-    optimizer.alignment_weight = 0.5;  // when turned on
-    batch.use_alignment_residual = false;
-    batch.alignment_weight = 0.5;  // when turned on
-  }
-
   OdometryMode mode = OdometryMode::kBa;
   uint64_t seed = 1;
   // ba: batch bundle adjustment over all keyframes, in blocks (backend/block_refinement.h)
@@ -104,6 +89,8 @@ struct OdometryOptions {
   BatchRefinerOptions batch;
   DisparityOffsetOptions disparity_offset;
 
+  // Throws OptionError naming the first bad field; ValidateOdometryOptions()
+  // (backend/odometry_config.h) reports it by its key.
   void Validate() const;
   // These options with every `auto` choice made for `mode`: features.pyramid direct in pnp,
   // cascade in ba; stereo.subpixel_method parabola in pnp, align in ba. On the real clips ba is

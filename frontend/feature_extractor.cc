@@ -12,30 +12,27 @@ namespace stereovo {
 
 void FeatureOptions::Validate() const {
   if (max_features < 50 || max_features > 100000) {
-    ThrowConfigError("features.max_features", "must be in [50, 100000]");
+    ThrowOptionError(&max_features, "must be in [50, 100000]");
   }
   if (!(scale_factor > 1.0 && scale_factor <= 2.0)) {
-    ThrowConfigError("features.scale_factor", "must be in (1, 2]");
+    ThrowOptionError(&scale_factor, "must be in (1, 2]");
   }
-  if (levels < 1 || levels > 16) ThrowConfigError("features.levels", "must be in [1, 16]");
+  if (levels < 1 || levels > 16) ThrowOptionError(&levels, "must be in [1, 16]");
   if (fast_threshold < 1 || fast_threshold > 200) {
-    ThrowConfigError("features.fast_threshold", "must be in [1, 200]");
+    ThrowOptionError(&fast_threshold, "must be in [1, 200]");
   }
   if (min_fast_threshold < 1 || min_fast_threshold > fast_threshold) {
-    ThrowConfigError("features.min_fast_threshold", "must be in [1, features.fast_threshold]");
+    ThrowOptionError(&min_fast_threshold, "must be in [1, {other}]", &fast_threshold);
   }
-  if (grid_cols < 1 || grid_cols > 100) ThrowConfigError("features.grid_cols", "must be in [1, 100]");
-  if (grid_rows < 1 || grid_rows > 100) ThrowConfigError("features.grid_rows", "must be in [1, 100]");
-  if (border_px < 0 || border_px > 200) ThrowConfigError("features.border_px", "must be in [0, 200]");
+  if (grid_cols < 1 || grid_cols > 100) ThrowOptionError(&grid_cols, "must be in [1, 100]");
+  if (grid_rows < 1 || grid_rows > 100) ThrowOptionError(&grid_rows, "must be in [1, 100]");
+  if (border_px < 0 || border_px > 200) ThrowOptionError(&border_px, "must be in [0, 200]");
   if (overlap_margin_px < 0 || overlap_margin_px > 1000) {
-    ThrowConfigError("features.overlap_margin_px", "must be in [0, 1000]");
+    ThrowOptionError(&overlap_margin_px, "must be in [0, 1000]");
   }
-  if (row_begin < 0 || row_begin > 100000) {
-    ThrowConfigError("features.row_begin", "must be in [0, 100000]");
-  }
+  if (row_begin < 0 || row_begin > 100000) ThrowOptionError(&row_begin, "must be in [0, 100000]");
   if (row_end != 0 && (row_end <= row_begin || row_end > 100000)) {
-    ThrowConfigError("features.row_end",
-                     "must be 0 (the last row) or in (features.row_begin, 100000]");
+    ThrowOptionError(&row_end, "must be 0 (the last row) or in ({other}, 100000]", &row_begin);
   }
 }
 

@@ -13,47 +13,48 @@ namespace stereovo {
 void AssociationOptions::Validate(bool binary) const {
   (void)binary;
   if (!(search_radius_px > 0.0 && search_radius_px <= 500.0)) {
-    ThrowConfigError("association.search_radius_px", "must be in (0, 500]");
+    ThrowOptionError(&search_radius_px, "must be in (0, 500]");
   }
   if (!(wide_search_radius_px >= search_radius_px && wide_search_radius_px <= 2000.0)) {
-    ThrowConfigError("association.wide_search_radius_px",
-                     "must be >= association.search_radius_px and <= 2000");
+    ThrowOptionError(&wide_search_radius_px, "must be >= {other} and <= 2000", &search_radius_px);
   }
   if (min_guided_matches < 0 || min_guided_matches > 10000) {
-    ThrowConfigError("association.min_guided_matches", "must be in [0, 10000]");
+    ThrowOptionError(&min_guided_matches, "must be in [0, 10000]");
   }
   if (!(rematch_radius_px >= 0.0 && rematch_radius_px <= 500.0)) {
-    ThrowConfigError("association.rematch_radius_px", "must be in [0, 500] (0: off)");
+    ThrowOptionError(&rematch_radius_px, "must be in [0, 500] (0: off)");
   }
   if (!(matcher.ratio > 0.0 && matcher.ratio <= 1.0)) {
-    ThrowConfigError("association.ratio", "must be in (0, 1]");
+    ThrowOptionError(&matcher.ratio, "must be in (0, 1]");
   }
   if (matcher.max_hamming < 1 || matcher.max_hamming > 256) {
-    ThrowConfigError("association.max_hamming", "must be in [1, 256]");
+    ThrowOptionError(&matcher.max_hamming, "must be in [1, 256]");
   }
-  if (!(matcher.max_l2 > 0.0)) ThrowConfigError("association.max_l2", "must be positive");
+  if (!(matcher.max_l2 > 0.0)) ThrowOptionError(&matcher.max_l2, "must be positive");
   if (!(clique.abs_tolerance_m > 0.0 && clique.abs_tolerance_m < 10.0)) {
-    ThrowConfigError("association.clique_abs_tolerance_m", "must be in (0, 10)");
+    ThrowOptionError(&clique.abs_tolerance_m, "must be in (0, 10)");
   }
   if (!(clique.depth_tolerance_per_m2 >= 0.0 && clique.depth_tolerance_per_m2 < 1.0)) {
-    ThrowConfigError("association.clique_depth_tolerance_per_m2", "must be in [0, 1)");
+    ThrowOptionError(&clique.depth_tolerance_per_m2, "must be in [0, 1)");
   }
   if (clique.max_nodes < 10 || clique.max_nodes > 5000) {
-    ThrowConfigError("association.clique_max_nodes", "must be in [10, 5000]");
+    ThrowOptionError(&clique.max_nodes, "must be in [10, 5000]");
   }
 }
 
 void MotionOptions::Validate() const {
-  if (min_inliers < 4 || min_inliers > 1000) ThrowConfigError("motion.min_inliers", "must be in [4, 1000]");
+  if (min_inliers < 4 || min_inliers > 1000) ThrowOptionError(&min_inliers, "must be in [4, 1000]");
   if (ransac.max_iterations < 1 || ransac.max_iterations > 100000) {
-    ThrowConfigError("motion.ransac_iterations", "must be in [1, 100000]");
+    ThrowOptionError(&ransac.max_iterations, "must be in [1, 100000]");
   }
   if (!(ransac.reprojection_threshold_px > 0.0 && ransac.reprojection_threshold_px <= 50.0)) {
-    ThrowConfigError("motion.ransac_threshold_px", "must be in (0, 50]");
+    ThrowOptionError(&ransac.reprojection_threshold_px, "must be in (0, 50]");
   }
-  if (refiner.rounds < 1 || refiner.rounds > 20) ThrowConfigError("motion.refine_rounds", "must be in [1, 20]");
+  if (refiner.rounds < 1 || refiner.rounds > 20) {
+    ThrowOptionError(&refiner.rounds, "must be in [1, 20]");
+  }
   if (refiner.iterations < 1 || refiner.iterations > 100) {
-    ThrowConfigError("motion.refine_iterations", "must be in [1, 100]");
+    ThrowOptionError(&refiner.iterations, "must be in [1, 100]");
   }
 }
 
@@ -62,7 +63,7 @@ void FrontendOptions::Validate() const {
   stereo.Validate();
   association.Validate(features.binary());
   motion.Validate();
-  if (threads < 1 || threads > 2) ThrowConfigError("frontend.threads", "must be 1 or 2");
+  if (threads < 1 || threads > 2) ThrowOptionError(&threads, "must be 1 or 2");
 }
 
 Frontend::Frontend(const StereoCamera& camera, const FrontendOptions& options)

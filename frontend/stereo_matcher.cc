@@ -15,26 +15,25 @@ namespace stereovo {
 
 void StereoOptions::Validate() const {
   if (!(row_tolerance_px >= 0.0 && row_tolerance_px <= 20.0)) {
-    ThrowConfigError("stereo.row_tolerance_px", "must be in [0, 20]");
+    ThrowOptionError(&row_tolerance_px, "must be in [0, 20]");
   }
   if (!(min_disparity_px > 0.0 && min_disparity_px < max_disparity_px)) {
-    ThrowConfigError("stereo.min_disparity_px", "must be > 0 and below stereo.max_disparity_px");
+    ThrowOptionError(&min_disparity_px, "must be > 0 and below {other}", &max_disparity_px);
   }
-  if (!(max_disparity_px <= 1000.0)) ThrowConfigError("stereo.max_disparity_px", "must be <= 1000");
+  if (!(max_disparity_px <= 1000.0)) ThrowOptionError(&max_disparity_px, "must be <= 1000");
   if (max_descriptor_distance < 1 || max_descriptor_distance > 256) {
-    ThrowConfigError("stereo.max_descriptor_distance", "must be in [1, 256]");
+    ThrowOptionError(&max_descriptor_distance, "must be in [1, 256]");
   }
   if (!(max_descriptor_distance_l2 > 0.0)) {
-    ThrowConfigError("stereo.max_descriptor_distance_l2", "must be positive");
+    ThrowOptionError(&max_descriptor_distance_l2, "must be positive");
   }
-  if (!(ratio > 0.0 && ratio <= 1.0)) ThrowConfigError("stereo.ratio", "must be in (0, 1]");
-  if (patch_radius < 1 || patch_radius > 15)
-    ThrowConfigError("stereo.patch_radius", "must be in [1, 15]");
+  if (!(ratio > 0.0 && ratio <= 1.0)) ThrowOptionError(&ratio, "must be in (0, 1]");
+  if (patch_radius < 1 || patch_radius > 15) ThrowOptionError(&patch_radius, "must be in [1, 15]");
   if (!(max_depth_baselines > 1.0 && max_depth_baselines <= 10000.0)) {
-    ThrowConfigError("stereo.max_depth_baselines", "must be in (1, 10000]");
+    ThrowOptionError(&max_depth_baselines, "must be in (1, 10000]");
   }
   if (dense_block_size < 3 || dense_block_size > 31 || dense_block_size % 2 == 0) {
-    ThrowConfigError("stereo.dense_block_size", "must be odd and in [3, 31]");
+    ThrowOptionError(&dense_block_size, "must be odd and in [3, 31]");
   }
 }
 

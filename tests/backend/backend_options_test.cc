@@ -21,12 +21,12 @@ TEST(BackendOptions, ReadFromYaml) {
                                    "    max_iterations: 50\n";
   const OdometryOptions options = LoadOdometryOptions(dir / "c.yaml");
   const WindowOptimizerOptions& window = options.optimizer;
-  EXPECT_EQ(window.max_iterations, 7);
-  EXPECT_EQ(window.loss, RobustLoss::kCauchy);
-  EXPECT_FALSE(window.use_alignment_residual);  // the odometry's default: true
-  EXPECT_EQ(window.max_solver_time_s, 0.02);    // the odometry's default: 0
-  EXPECT_EQ(window.chi2_threshold, 7.815);      // absent: default kept
-  EXPECT_EQ(options.batch.max_iterations, 50);
+  EXPECT_EQ(window.bundle.max_iterations, 7);
+  EXPECT_EQ(window.bundle.loss, RobustLoss::kCauchy);
+  EXPECT_FALSE(window.bundle.use_alignment_residual);
+  EXPECT_EQ(window.max_solver_time_s, 0.02);       // the default: 0
+  EXPECT_EQ(window.bundle.chi2_threshold, 7.815);  // absent: default kept
+  EXPECT_EQ(options.batch.bundle.max_iterations, 50);
 }
 
 // What the binary accepts: every key of the documented configuration, and no key of the

@@ -56,14 +56,17 @@ TEST(BatchRefiner, ReducesTheErrorOfAThirtyKeyframeRun) {
   EXPECT_TRUE(problem.keyframes[0].T_c_w.isApprox(scene.initial.keyframes[0].T_c_w, 0.0));
 }
 
-TEST(BatchRefinerOptions, ValidateNamesTheKey) {
+// The key each field is bound to is checked in odometry_config_test.cc.
+TEST(BatchRefinerOptions, ValidateNamesTheField) {
   BatchRefinerOptions options;
-  options.max_iterations = 0;
+  options.bundle.max_iterations = 0;
+  EXPECT_THROW(BatchRefiner{options}, OptionError);
   try {
-    BatchRefiner refiner(options);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.batch.max_iterations"), std::string::npos);
+    options.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &options.bundle.max_iterations);
+    EXPECT_STREQ(e.what(), "must be at least 1");
   }
 }
 

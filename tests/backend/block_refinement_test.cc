@@ -181,8 +181,9 @@ TEST(BatchRefinerOptions, BlockKeysAreValidated) {
     try {
       o.Validate();
       ADD_FAILURE() << "overlap " << overlap << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("backend.batch.block_overlap"), std::string::npos);
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.field(), &o.block_overlap);
+      EXPECT_EQ(e.other(), &o.block_keyframes);
     }
   }
   o.block_overlap = 9;
@@ -194,9 +195,8 @@ TEST(BatchRefinerOptions, BlockKeysAreValidated) {
   try {
     o.Validate();
     ADD_FAILURE() << "dense_schur_max_keyframes -1 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.batch.dense_schur_max_keyframes"),
-              std::string::npos);
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &o.dense_schur_max_keyframes);
   }
 }
 

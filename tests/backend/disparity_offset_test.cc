@@ -118,23 +118,23 @@ TEST(DisparityOffsetTracker, TimeOffsetOnlyWhenAskedFor) {
   EXPECT_TRUE(tracker.RefinementTerm().estimate_time);
 }
 
-TEST(DisparityOffsetOptions, ValidateNamesTheKey) {
+// The key each field is bound to is checked in odometry_config_test.cc.
+TEST(DisparityOffsetOptions, ValidateNamesTheField) {
   DisparityOffsetOptions o;
   o.prior_sigma_px = 0.0;
   try {
     o.Validate();
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.disparity_offset_prior_sigma_px"),
-              std::string::npos);
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &o.prior_sigma_px);
   }
   DisparityOffsetOptions t;
   t.time_offset_prior_sigma_ms = -1.0;
   try {
     t.Validate();
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.time_offset_prior_sigma_ms"), std::string::npos);
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &t.time_offset_prior_sigma_ms);
   }
 }
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/util/error.h"
+
 namespace stereovo {
 namespace {
 
@@ -92,16 +94,15 @@ TEST(KeyframePolicy, EveryFrameWhileTheDisparityOffsetIsLarge) {
   EXPECT_FALSE(off.NeedKeyframe(1, At(0.0), 300, At(0.0)));
 }
 
-TEST(KeyframeOptions, ValidateNamesTheOffsetKey) {
+// The key each field is bound to is checked in odometry_config_test.cc.
+TEST(KeyframeOptions, ValidateNamesTheOffsetField) {
   KeyframeOptions o;
   o.every_frame_above_offset_px = -0.1;
   try {
     o.Validate();
     FAIL() << "no error";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("keyframes.every_frame_above_offset_px"),
-              std::string::npos)
-        << e.what();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &o.every_frame_above_offset_px) << e.what();
   }
 }
 

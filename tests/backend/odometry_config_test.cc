@@ -1,6 +1,7 @@
 #include "backend/odometry_config.h"
 
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -261,6 +262,42 @@ TEST(OdometryConfig, BackendErrorsComeFirst) {
   std::ofstream(path) << "%YAML:1.0\nwindow:\n  size: 1\nbackend:\n  max_iterations: 0\n"
                          "  sise: 3\n";
   EXPECT_EQ(LoadError(path), path + ": config key 'backend.max_iterations': must be at least 1");
+}
+
+// Options changed after loading (command-line flags) or built in code are reported by key too.
+TEST(OdometryConfig, ValidateOdometryOptionsNamesTheKey) {
+  OdometryOptions options;
+  EXPECT_NO_THROW(ValidateOdometryOptions(options));
+  const auto error = [](const OdometryOptions& o) {
+    try {
+      ValidateOdometryOptions(o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  options.window.solve_every = 8;
+  EXPECT_EQ(error(options), "config key 'window.solve_every': must be in [1, window.size - 1]");
+  options = OdometryOptions();
+  options.batch.bundle.max_landmark_depth = 0.05;
+  EXPECT_EQ(error(options),
+            "config key 'backend.batch.max_landmark_depth': must exceed "
+            "backend.batch.min_landmark_depth");
+  options = OdometryOptions();
+  options.optimizer.max_solver_time_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(error(options),
+            "config key 'backend.max_solver_time_s': must be finite (<= 0 disables the limit)");
+  options = OdometryOptions();
+  options.frontend.threads = 0;
+  EXPECT_EQ(error(options), "config key 'frontend.threads': must be 1 or 2");
+  // The options' own Validate() names no key: the field's address is all it knows.
+  try {
+    options.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &options.frontend.threads);
+    EXPECT_STREQ(e.what(), "must be 1 or 2");
+  }
 }
 
 TEST(OdometryConfig, PresetsLoad) {

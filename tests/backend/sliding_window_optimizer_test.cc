@@ -63,6 +63,13 @@ WindowOptimizerOptions DeterministicOptions() {
   return options;
 }
 
+// The settings these tests solve with directly: what BundleSettings held by default before the
+// options were shared (10 iterations, 5 after culling, landmarks up to 200 m, no time budget).
+BundleOptions DirectBundleOptions() {
+  return BundleOptions(/*max_iterations=*/10, /*refine_iterations_after_culling=*/5,
+                       /*max_landmark_depth=*/200.0);
+}
+
 // Thresholds measured on this scene (seed 42): reprojection only reaches 0.003 m / 0.018 deg
 // with 0.04 % of clean observations flagged; with the alignment term at weight 0.3, 0.005 m and
 // 1.1 % (other seeds: up to 0.008 m, and 0.011 m / 1.5 % with alignment). Observations have sigma
@@ -97,25 +104,25 @@ void ExpectAccurateWindow(const WindowOptimizerOptions& options, double max_posi
 
 TEST(SlidingWindowOptimizer, RecoversPosesAndFlagsOutliers) {
   WindowOptimizerOptions options = DeterministicOptions();
-  options.use_alignment_residual = false;
+  options.bundle.use_alignment_residual = false;
   ExpectAccurateWindow(options, 0.015, 0.005);
 }
 
 TEST(SlidingWindowOptimizer, RecoversPosesWithAlignmentResidual) {
   WindowOptimizerOptions options = DeterministicOptions();
-  options.use_alignment_residual = true;
-  options.alignment_weight = 0.3;
+  options.bundle.use_alignment_residual = true;
+  options.bundle.alignment_weight = 0.3;
   ExpectAccurateWindow(options, 0.02, 0.02);
 }
 
 TEST(SlidingWindowOptimizer, SparseAndDenseSchurAgree) {
   const test::Scene scene = test::MakeScene(test::SceneSpec{});
-  BundleSettings dense, sparse;
+  BundleSolveSettings dense, sparse;
   dense.linear_solver = SchurSolver::kDenseSchur;
   sparse.linear_solver = SchurSolver::kSparseSchur;
   WindowProblem a = scene.initial, b = scene.initial;
-  ASSERT_TRUE(SolveBundle(scene.camera, dense, &a).usable);
-  ASSERT_TRUE(SolveBundle(scene.camera, sparse, &b).usable);
+  ASSERT_TRUE(SolveBundle(scene.camera, DirectBundleOptions(), dense, &a).usable);
+  ASSERT_TRUE(SolveBundle(scene.camera, DirectBundleOptions(), sparse, &b).usable);
   for (size_t i = 0; i < a.keyframes.size(); ++i) {
     EXPECT_LT(test::PositionError(a.keyframes[i].T_c_w, b.keyframes[i].T_c_w), 1e-6);
   }
@@ -297,8 +304,8 @@ TEST(SlidingWindowOptimizer, DisparityResidualFitsKeypointNoiseSharedByBothColum
       WindowProblem problem = measured;
       problem.disparity_offset.estimate = true;
       WindowOptimizerOptions options = DeterministicOptions();
-      options.max_iterations = 50;
-      options.stereo_residual = form;
+      options.bundle.max_iterations = 50;
+      options.bundle.stereo_residual = form;
       EXPECT_TRUE(Optimize(scene.camera, options, &problem).usable);
       const WindowErrors e = Measure(scene, problem);
       std::printf("seed %u, %s: offset %.4f px, position %.4f m, landmarks %.3f m\n", seed,
@@ -370,22 +377,38 @@ TEST(SlidingWindowOptimizer, HostDisparityLandmarksFollowTheOffset) {
   EXPECT_LE(anchored_iterations, world_iterations);
 }
 
-TEST(WindowOptimizerOptions, ValidateNamesTheKey) {
+// The key each field is bound to is checked in odometry_config_test.cc.
+TEST(WindowOptimizerOptions, ValidateNamesTheField) {
   WindowOptimizerOptions options;
   EXPECT_NO_THROW(options.Validate());
-  options.chi2_threshold = -1.0;
+  options.bundle.chi2_threshold = -1.0;
   try {
     options.Validate();
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.chi2_threshold"), std::string::npos) << e.what();
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &options.bundle.chi2_threshold) << e.what();
   }
   options = WindowOptimizerOptions();
-  options.loss_scale = 0.0;
+  options.bundle.loss_scale = 0.0;
   EXPECT_THROW(options.Validate(), InputError);
   options = WindowOptimizerOptions();
-  options.max_landmark_depth = 0.05;
-  EXPECT_THROW(options.Validate(), InputError);
+  options.bundle.max_landmark_depth = 0.05;
+  try {
+    options.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &options.bundle.max_landmark_depth);
+    EXPECT_EQ(e.other(), &options.bundle.min_landmark_depth);
+  }
+  options = WindowOptimizerOptions();
+  options.max_solver_time_s = std::numeric_limits<double>::infinity();
+  try {
+    options.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &options.max_solver_time_s);
+    EXPECT_STREQ(e.what(), "must be finite (<= 0 disables the limit)");
+  }
 }
 
 }  // namespace

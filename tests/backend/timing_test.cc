@@ -40,25 +40,30 @@ TEST(DISABLED_Timing, WindowAndBatch) {
   for (const SchurSolver solver :
        {SchurSolver::kAuto, SchurSolver::kSparseSchur, SchurSolver::kDenseSchur}) {
     for (bool align : {false, true}) {
-      BundleSettings s;  // the window defaults, minus the time budget
+      // What BundleSettings held by default before the options were shared, no time budget.
+      BundleOptions o(/*max_iterations=*/10, /*refine_iterations_after_culling=*/5,
+                      /*max_landmark_depth=*/200.0);
+      o.use_alignment_residual = align;
+      o.alignment_weight = 1.0;
+      BundleSolveSettings s;
       s.linear_solver = solver;
-      s.use_alignment_residual = align;
       int iterations = 0;
       const double ms = MedianMs(21, [&] {
         WindowProblem p = scene.initial;
-        iterations = SolveBundle(scene.camera, s, &p).iterations;
+        iterations = SolveBundle(scene.camera, o, s, &p).iterations;
       });
       std::printf("window 8 kf / 400 lm / %zu obs, %s, alignment %d: median %.2f ms (%d it)\n",
                   scene.initial.observations.size(), ToName(solver), align, ms, iterations);
     }
   }
   {
-    WindowOptimizerOptions options;  // defaults, including the 0.05 s budget
+    WindowOptimizerOptions options;  // defaults, with the 0.05 s budget they had
+    options.max_solver_time_s = 0.05;
     const double ms = MedianMs(21, [&] {
       WindowProblem p = scene.initial;
       Optimize(scene.camera, options, &p);
     });
-    std::printf("Optimize() with default options: median %.2f ms\n", ms);
+    std::printf("Optimize() with default options and a 0.05 s budget: median %.2f ms\n", ms);
   }
 
   test::SceneSpec spec;
@@ -66,14 +71,14 @@ TEST(DISABLED_Timing, WindowAndBatch) {
   spec.landmarks = 1500;
   const test::Scene big = test::MakeScene(spec);
   for (const SchurSolver solver : {SchurSolver::kSparseSchur, SchurSolver::kDenseSchur}) {
-    BundleSettings s;
-    s.max_iterations = 100;
-    s.refine_iterations_after_culling = 20;
+    const BundleOptions o(/*max_iterations=*/100, /*refine_iterations_after_culling=*/20,
+                          /*max_landmark_depth=*/200.0);
+    BundleSolveSettings s;
     s.fix_first_keyframe = true;
     s.linear_solver = solver;
     const double batch_ms = MedianMs(3, [&] {
       WindowProblem p = big.initial;
-      SolveBundle(big.camera, s, &p);
+      SolveBundle(big.camera, o, s, &p);
     });
     std::printf("batch 30 kf / 1500 lm / %zu obs, %s: median %.1f ms\n",
                 big.initial.observations.size(), ToName(solver), batch_ms);

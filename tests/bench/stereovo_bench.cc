@@ -453,8 +453,8 @@ const test::Scene& GetScene(int keyframes) {
 }
 
 // One sliding-window solve (Optimize, the window defaults) on the perturbed synthetic window,
-// without the wall-time budget so that every iteration does the same work (with the default
-// 0.05 s budget the result would depend on the machine load).
+// without a wall-time budget (stated, though it is the default) so that every iteration does the
+// same work whatever the machine load.
 void BM_WindowSolve(benchmark::State& state) {
   const test::Scene& scene = GetScene(static_cast<int>(state.range(0)));
   WindowOptimizerOptions options;

@@ -307,51 +307,53 @@ TEST(FeatureExtractor, TinyImageGivesNoFeatures) {
   EXPECT_EQ(f.size(), 0u);
 }
 
-void ExpectRejected(const FeatureOptions& o, const std::string& key) {
+// Validate() names the bad field (the key bound to it is checked in odometry_config_test.cc).
+template <typename T>
+void ExpectRejected(const FeatureOptions& o, T FeatureOptions::*field) {
   try {
     o.Validate();
-    ADD_FAILURE() << "expected InputError for " << key;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    ADD_FAILURE() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &(o.*field)) << e.what();
   }
 }
 
-TEST(FeatureOptions, ValidateNamesTheKey) {
+TEST(FeatureOptions, ValidateNamesTheField) {
   EXPECT_NO_THROW(FeatureOptions().Validate());
   FeatureOptions o;
   o.max_features = 10;
-  ExpectRejected(o, "features.max_features");
+  ExpectRejected(o, &FeatureOptions::max_features);
   o = FeatureOptions();
   o.scale_factor = 1.0;
-  ExpectRejected(o, "features.scale_factor");
+  ExpectRejected(o, &FeatureOptions::scale_factor);
   o = FeatureOptions();
   o.levels = 0;
-  ExpectRejected(o, "features.levels");
+  ExpectRejected(o, &FeatureOptions::levels);
   o = FeatureOptions();
   o.fast_threshold = 0;
-  ExpectRejected(o, "features.fast_threshold");
+  ExpectRejected(o, &FeatureOptions::fast_threshold);
   o = FeatureOptions();
   o.min_fast_threshold = o.fast_threshold + 1;
-  ExpectRejected(o, "features.min_fast_threshold");
+  ExpectRejected(o, &FeatureOptions::min_fast_threshold);
   o = FeatureOptions();
   o.grid_cols = 0;
-  ExpectRejected(o, "features.grid_cols");
+  ExpectRejected(o, &FeatureOptions::grid_cols);
   o = FeatureOptions();
   o.grid_rows = 101;
-  ExpectRejected(o, "features.grid_rows");
+  ExpectRejected(o, &FeatureOptions::grid_rows);
   o = FeatureOptions();
   o.border_px = -1;
-  ExpectRejected(o, "features.border_px");
+  ExpectRejected(o, &FeatureOptions::border_px);
   o = FeatureOptions();
   o.overlap_margin_px = 1001;
-  ExpectRejected(o, "features.overlap_margin_px");
+  ExpectRejected(o, &FeatureOptions::overlap_margin_px);
   o = FeatureOptions();
   o.row_begin = -1;
-  ExpectRejected(o, "features.row_begin");
+  ExpectRejected(o, &FeatureOptions::row_begin);
   o = FeatureOptions();
   o.row_begin = 100;
   o.row_end = 100;
-  ExpectRejected(o, "features.row_end");
+  ExpectRejected(o, &FeatureOptions::row_end);
   // The constructor validates too.
   o = FeatureOptions();
   o.max_features = 0;

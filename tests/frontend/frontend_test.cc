@@ -182,20 +182,29 @@ TEST_F(FrontendPlane, TrackIsDeterministic) {
   EXPECT_EQ(r1.inlier_matches, r2.inlier_matches);
 }
 
-TEST(FrontendOptions, ValidateNamesTheKey) {
+// Validate() names the bad field (the key bound to it is checked in odometry_config_test.cc).
+TEST(FrontendOptions, ValidateNamesTheField) {
   const StereoCamera cam = test::MakeCamera();
   FrontendOptions o;
   EXPECT_NO_THROW(o.Validate());
   o.threads = 3;
+  EXPECT_THROW(Frontend(cam, o), OptionError);  // the constructor validates
   try {
-    Frontend frontend(cam, o);
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("frontend.threads"), std::string::npos) << e.what();
+    o.Validate();
+    ADD_FAILURE() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &o.threads) << e.what();
+    EXPECT_STREQ(e.what(), "must be 1 or 2");
   }
   o = FrontendOptions();
   o.association.wide_search_radius_px = 5.0;  // below the narrow radius
-  EXPECT_THROW(o.Validate(), InputError);
+  try {
+    o.Validate();
+    ADD_FAILURE() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &o.association.wide_search_radius_px);
+    EXPECT_EQ(e.other(), &o.association.search_radius_px);
+  }
 }
 
 TEST(Frontend, SigmaGrowsWithOctave) {

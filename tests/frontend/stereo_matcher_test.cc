@@ -241,28 +241,29 @@ TEST_P(DenseStereo, DisparityMatchesShift) {
 INSTANTIATE_TEST_SUITE_P(BmAndSgbm, DenseStereo,
                          ::testing::Values(StereoMethod::kBm, StereoMethod::kSgbm));
 
-TEST(StereoOptions, ValidateNamesTheKey) {
+// Validate() names the bad field (the key bound to it is checked in odometry_config_test.cc).
+TEST(StereoOptions, ValidateNamesTheField) {
   EXPECT_NO_THROW(StereoOptions().Validate());
-  auto expect_key = [](const StereoOptions& o, const std::string& key) {
+  auto expect_field = [](const StereoOptions& o, const void* field) {
     try {
       o.Validate();
-      ADD_FAILURE() << "expected InputError for " << key;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      ADD_FAILURE() << "expected OptionError";
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
     }
   };
   StereoOptions o;
   o.min_disparity_px = 0.0;
-  expect_key(o, "stereo.min_disparity_px");
+  expect_field(o, &o.min_disparity_px);
   o = StereoOptions();
   o.ratio = 1.5;
-  expect_key(o, "stereo.ratio");
+  expect_field(o, &o.ratio);
   o = StereoOptions();
   o.dense_block_size = 8;
-  expect_key(o, "stereo.dense_block_size");
+  expect_field(o, &o.dense_block_size);
   o = StereoOptions();
   o.max_depth_baselines = 1.0;
-  expect_key(o, "stereo.max_depth_baselines");
+  expect_field(o, &o.max_depth_baselines);
 }
 
 TEST(DescriptorDistance, HammingAndL2) {
