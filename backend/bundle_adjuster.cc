@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <ceres/loss_function.h>
@@ -61,8 +62,27 @@ class BundleRun {
   // A landmark's world point from its parameters (anchored or not); false when an anchored one
   // has no finite positive depth.
   bool WorldPoint(int lm, Eigen::Vector3d* p_w) const;
-  // Builds and solves the Ceres problem over active_; false on a numerical failure.
+  // Builds and solves the Ceres problem over active_; false on a numerical failure. The steps:
+  struct FreeBlocks {
+    int poses = 0;
+    int points = 0;
+  };
   bool Solve(int max_iterations, BundleSummary* summary);
+  // Which blocks the active observations use and which of those are free (pose_used_,
+  // pose_free_, point_used_, point_free_, and the summary's counts).
+  FreeBlocks MarkBlocks(BundleSummary* summary);
+  // Adds the residuals of one observation; true when they involve the offset block.
+  bool AddObservation(const ActiveObservation& a, ceres::Problem* cp);
+  // Manifolds, constant blocks and the elimination order (landmarks first); the offset prior.
+  std::shared_ptr<ceres::ParameterBlockOrdering> SetOrdering(bool offset_in_problem,
+                                                             ceres::Problem* cp);
+  ceres::Solver::Options SetMinimizerOptions(int max_iterations) const;
+  void SetLinearSolver(const FreeBlocks& free,
+                       std::shared_ptr<ceres::ParameterBlockOrdering> ordering,
+                       ceres::Solver::Options* solver) const;
+  // Adds the solve to the summary; false when its result is not usable.
+  bool ReadResult(const ceres::Solver::Summary& result, int max_iterations,
+                  BundleSummary* summary) const;
   // A stereo observation's cost function `f` (3 residuals: u_l, v, u_r) in the configured form.
   ceres::CostFunction* Stereo(ceres::CostFunction* f) const {
     return disparity_scale_ > 0.0 ? new DisparityResidualError(f, disparity_scale_) : f;
@@ -103,7 +123,7 @@ class BundleRun {
   std::vector<char> new_outlier_;  // per observation
   std::vector<ActiveObservation> active_;
   // Per solve: which blocks were used and which were free (written back at the end).
-  std::vector<char> pose_used_, pose_free_, point_free_;
+  std::vector<char> pose_used_, pose_free_, point_used_, point_free_;
 };
 
 // The prior of an estimated offset block: (δ - prior) / sigma, (τ - time prior) / time sigma
@@ -230,17 +250,18 @@ bool BundleRun::WorldPoint(int lm, Eigen::Vector3d* p_w) const {
   return true;
 }
 
-bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
+BundleRun::FreeBlocks BundleRun::MarkBlocks(BundleSummary* summary) {
   const auto& kfs = problem_->keyframes;
   const auto& lms = problem_->landmarks;
-  // Which blocks take part, and which are held constant.
   pose_used_.assign(kfs.size(), 0);
+  point_used_.assign(lms.size(), 0);
   std::vector<int> stereo_count(lms.size(), 0);
   std::vector<int> first_kf(lms.size(), -1);
   std::vector<char> multi_view(lms.size(), 0);
   for (const ActiveObservation& a : active_) {
     pose_used_[a.kf] = 1;
     if (host_[a.lm] >= 0) pose_used_[host_[a.lm]] = 1;  // its pose places the landmark
+    point_used_[a.lm] = 1;
     if (problem_->observations[a.obs].IsStereo()) ++stereo_count[a.lm];
     if (first_kf[a.lm] < 0) first_kf[a.lm] = a.kf;
     if (first_kf[a.lm] != a.kf) multi_view[a.lm] = 1;
@@ -252,8 +273,8 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     if (gauge < 0) gauge = static_cast<int>(i);
     any_fixed = any_fixed || kfs[i].fixed;
   }
+  FreeBlocks free;
   pose_free_.assign(kfs.size(), 0);
-  int num_free_poses = 0;
   summary->num_keyframes = 0;
   summary->num_fixed_keyframes = 0;
   for (size_t i = 0; i < kfs.size(); ++i) {
@@ -261,140 +282,144 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     const bool constant = kfs[i].fixed || (static_cast<int>(i) == gauge &&
                                            (settings_.fix_first_keyframe || !any_fixed));
     pose_free_[i] = constant ? 0 : 1;
-    num_free_poses += pose_free_[i];
+    free.poses += pose_free_[i];
     ++summary->num_keyframes;
     summary->num_fixed_keyframes += constant ? 1 : 0;
   }
   // A landmark seen once and only monocularly has an unobservable depth: keep it constant (its
   // residual still constrains the pose). A single stereo observation does fix all 3 dof.
   point_free_.assign(lms.size(), 0);
-  int num_free_points = 0;
   summary->num_landmarks = 0;
   for (size_t i = 0; i < lms.size(); ++i) {
-    if (first_kf[i] < 0) continue;
+    if (!point_used_[i]) continue;
     ++summary->num_landmarks;
     point_free_[i] = !lms[i].fixed && (stereo_count[i] > 0 || multi_view[i]);
-    num_free_points += point_free_[i];
+    free.points += point_free_[i];
   }
-  if (active_.empty() || (num_free_poses == 0 && num_free_points == 0)) return true;
+  return free;
+}
 
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  // The blocks come from SelectObservations() (finite, in front of the camera) and each is
-  // added once: Ceres's own checks per AddResidualBlock() cost 5 % of a window solve.
-  problem_options.disable_all_safety_checks = true;
-  ceres::Problem cp(problem_options);
-  const DisparityOffsetTerm& offset = problem_->disparity_offset;
-  bool offset_in_problem = false;
-  for (const ActiveObservation& a : active_) {
-    const StereoObservation& o = problem_->observations[a.obs];
-    double* q = Quaternion(a.kf);
-    double* t = Translation(a.kf);
-    double* p = Point(a.lm);
-    const int h = host_[a.lm];
-    if (h == a.kf) {
-      cp.AddResidualBlock(Stereo(new HostStereoObservationError(o.uvu, o.sigma_px)), loss_.get(),
-                          p);
-      continue;
-    }
-    if (h >= 0) {
-      ceres::CostFunction* hosted =
-          NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo());
-      cp.AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
-                          Translation(h), q, t, p, offset_param_);
-      offset_in_problem = true;
-      continue;
-    }
-    if (o.IsStereo()) {
-      if (offset.used()) {
-        cp.AddResidualBlock(
-            Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)),
-            loss_.get(), q, t, p, offset_param_);
-        offset_in_problem = true;
-      } else {
-        cp.AddResidualBlock(Stereo(new StereoReprojectionError(camera_, o.uvu, o.sigma_px)),
-                            loss_.get(), q, t, p);
-      }
-      TriangulatedPoint tp;
-      if (options_.alignment_used() &&
-          TriangulateStereoObservation(camera_, CorrectedMeasurement(a), o.sigma_px,
-                                       options_.alignment_min_disparity_px, &tp)) {
-        cp.AddResidualBlock(
-            new StereoAlignmentError(tp.p_c, tp.sqrt_information, options_.alignment_weight),
-            loss_.get(), q, t, p);
-      }
-    } else {
-      cp.AddResidualBlock(new MonoReprojectionError(camera_, o.uvu.head<2>(), o.sigma_px),
-                          loss_.get(), q, t, p);
-    }
+bool BundleRun::AddObservation(const ActiveObservation& a, ceres::Problem* cp) {
+  const StereoObservation& o = problem_->observations[a.obs];
+  double* q = Quaternion(a.kf);
+  double* t = Translation(a.kf);
+  double* p = Point(a.lm);
+  const int h = host_[a.lm];
+  if (h == a.kf) {
+    cp->AddResidualBlock(Stereo(new HostStereoObservationError(o.uvu, o.sigma_px)), loss_.get(), p);
+    return false;
   }
+  if (h >= 0) {
+    ceres::CostFunction* hosted =
+        NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo());
+    cp->AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
+                         Translation(h), q, t, p, offset_param_);
+    return true;
+  }
+  if (!o.IsStereo()) {
+    cp->AddResidualBlock(new MonoReprojectionError(camera_, o.uvu.head<2>(), o.sigma_px),
+                         loss_.get(), q, t, p);
+    return false;
+  }
+  const bool with_offset = problem_->disparity_offset.used();
+  if (with_offset) {
+    cp->AddResidualBlock(
+        Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)), loss_.get(),
+        q, t, p, offset_param_);
+  } else {
+    cp->AddResidualBlock(Stereo(new StereoReprojectionError(camera_, o.uvu, o.sigma_px)),
+                         loss_.get(), q, t, p);
+  }
+  TriangulatedPoint tp;
+  if (options_.alignment_used() &&
+      TriangulateStereoObservation(camera_, CorrectedMeasurement(a), o.sigma_px,
+                                   options_.alignment_min_disparity_px, &tp)) {
+    cp->AddResidualBlock(
+        new StereoAlignmentError(tp.p_c, tp.sqrt_information, options_.alignment_weight),
+        loss_.get(), q, t, p);
+  }
+  return with_offset;
+}
+
+std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetOrdering(bool offset_in_problem,
+                                                                      ceres::Problem* cp) {
   // Landmarks are eliminated first (Schur complement), then the poses are solved for.
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  for (size_t i = 0; i < kfs.size(); ++i) {
+  for (size_t i = 0; i < pose_used_.size(); ++i) {
     if (!pose_used_[i]) continue;
-    cp.SetManifold(Quaternion(i), &quaternion_manifold_);
+    cp->SetManifold(Quaternion(i), &quaternion_manifold_);
     if (!pose_free_[i]) {
-      cp.SetParameterBlockConstant(Quaternion(i));
-      cp.SetParameterBlockConstant(Translation(i));
+      cp->SetParameterBlockConstant(Quaternion(i));
+      cp->SetParameterBlockConstant(Translation(i));
     }
     ordering->AddElementToGroup(Quaternion(i), 1);
     ordering->AddElementToGroup(Translation(i), 1);
   }
-  for (size_t i = 0; i < lms.size(); ++i) {
-    if (first_kf[i] < 0) continue;
-    if (!point_free_[i]) cp.SetParameterBlockConstant(Point(i));
+  for (size_t i = 0; i < point_used_.size(); ++i) {
+    if (!point_used_[i]) continue;
+    if (!point_free_[i]) cp->SetParameterBlockConstant(Point(i));
     ordering->AddElementToGroup(Point(i), 0);
   }
   if (offset_in_problem) {
+    const DisparityOffsetTerm& offset = problem_->disparity_offset;
     ordering->AddElementToGroup(offset_param_, 1);
     if (offset.estimate) {
-      cp.AddResidualBlock(new OffsetPrior(offset), nullptr, offset_param_);
+      cp->AddResidualBlock(new OffsetPrior(offset), nullptr, offset_param_);
     } else {
-      cp.SetParameterBlockConstant(offset_param_);
+      cp->SetParameterBlockConstant(offset_param_);
     }
   }
+  return ordering;
+}
 
-  ceres::Solver::Options options;
-  options.minimizer_type = ceres::TRUST_REGION;
-  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.max_num_iterations = max_iterations;
-  if (settings_.max_solver_time_s > 0.0)
-    options.max_solver_time_in_seconds = settings_.max_solver_time_s;
-  options.num_threads = options_.num_threads;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  if (num_free_points > 0 && num_free_poses > 0) {
+ceres::Solver::Options BundleRun::SetMinimizerOptions(int max_iterations) const {
+  ceres::Solver::Options solver;
+  solver.minimizer_type = ceres::TRUST_REGION;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver.max_num_iterations = max_iterations;
+  if (settings_.max_solver_time_s > 0.0) {
+    solver.max_solver_time_in_seconds = settings_.max_solver_time_s;
+  }
+  solver.num_threads = options_.num_threads;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  return solver;
+}
+
+void BundleRun::SetLinearSolver(const FreeBlocks& free,
+                                std::shared_ptr<ceres::ParameterBlockOrdering> ordering,
+                                ceres::Solver::Options* solver) const {
+  if (free.points > 0 && free.poses > 0) {
     // Schur elimination needs both a non-empty landmark group and something left to solve.
     const bool dense = settings_.linear_solver == SchurSolver::kDenseSchur ||
                        (settings_.linear_solver == SchurSolver::kAuto &&
-                        num_free_poses <= settings_.dense_schur_max_poses);
+                        free.poses <= settings_.dense_schur_max_poses);
     if (dense) {
-      options.linear_solver_type = ceres::DENSE_SCHUR;
+      solver->linear_solver_type = ceres::DENSE_SCHUR;
     } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
-      options.linear_solver_type = ceres::SPARSE_SCHUR;
-      options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      solver->linear_solver_type = ceres::SPARSE_SCHUR;
+      solver->sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
     } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
-      options.linear_solver_type = ceres::SPARSE_SCHUR;
-      options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      solver->linear_solver_type = ceres::SPARSE_SCHUR;
+      solver->sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
     } else {
-      options.linear_solver_type = ceres::DENSE_SCHUR;
+      solver->linear_solver_type = ceres::DENSE_SCHUR;
     }
-    options.linear_solver_ordering = ordering;
-  } else {
-    // Only points (independent 3x3 blocks) or only poses: no elimination to exploit.
-    options.linear_solver_type =
-        num_free_points > 0 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
-    if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) &&
-        !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
-      options.linear_solver_type = ceres::DENSE_QR;
-    } else if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
-      options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-    }
+    solver->linear_solver_ordering = std::move(ordering);
+    return;
   }
+  // Only points (independent 3x3 blocks) or only poses: no elimination to exploit.
+  solver->linear_solver_type = free.points > 0 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) &&
+      !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+    solver->linear_solver_type = ceres::DENSE_QR;
+  } else if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    solver->sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  }
+}
 
-  ceres::Solver::Summary result;
-  ceres::Solve(options, &cp, &result);
+bool BundleRun::ReadResult(const ceres::Solver::Summary& result, int max_iterations,
+                           BundleSummary* summary) const {
   if (summary->num_solves == 0) summary->initial_cost = result.initial_cost;
   ++summary->num_solves;
   const int steps = result.num_successful_steps + result.num_unsuccessful_steps;
@@ -418,6 +443,29 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     return false;
   }
   return true;
+}
+
+bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
+  const FreeBlocks free = MarkBlocks(summary);
+  if (active_.empty() || (free.poses == 0 && free.points == 0)) return true;
+
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // The blocks come from SelectObservations() (finite, in front of the camera) and each is
+  // added once: Ceres's own checks per AddResidualBlock() cost 5 % of a window solve.
+  problem_options.disable_all_safety_checks = true;
+  ceres::Problem cp(problem_options);
+  bool offset_in_problem = false;
+  for (const ActiveObservation& a : active_) {
+    if (AddObservation(a, &cp)) offset_in_problem = true;
+  }
+  ceres::Solver::Options solver = SetMinimizerOptions(max_iterations);
+  SetLinearSolver(free, SetOrdering(offset_in_problem, &cp), &solver);
+
+  ceres::Solver::Summary result;
+  ceres::Solve(solver, &cp, &result);
+  return ReadResult(result, max_iterations, summary);
 }
 
 int BundleRun::Cull() {
