@@ -10,8 +10,7 @@
 
 namespace stereovo {
 
-void AssociationOptions::Validate(bool binary) const {
-  (void)binary;
+void AssociationOptions::Validate() const {
   if (!(search_radius_px > 0.0 && search_radius_px <= 500.0)) {
     ThrowOptionError(&search_radius_px, "must be in (0, 500]");
   }
@@ -61,7 +60,7 @@ void MotionOptions::Validate() const {
 void FrontendOptions::Validate() const {
   features.Validate();
   stereo.Validate();
-  association.Validate(features.binary());
+  association.Validate();
   motion.Validate();
   if (threads < 1 || threads > 2) ThrowOptionError(&threads, "must be 1 or 2");
 }

@@ -51,7 +51,8 @@ struct AssociationOptions {
   MatcherOptions matcher;
   CliqueOptions clique;
 
-  void Validate(bool binary) const;
+  // Both descriptor bounds are checked whatever the feature type, as the stereo ones are.
+  void Validate() const;
 };
 
 struct MotionOptions {
