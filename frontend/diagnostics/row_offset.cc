@@ -36,6 +36,7 @@ void RowOffsetOptions::Validate() const {
 std::vector<RowOffset> MeasureRowOffsets(const cv::Mat& left, const cv::Mat& right,
                                          const StereoFeatures& features, double right_cx_offset,
                                          const RowOffsetOptions& options) {
+  options.Validate();
   std::vector<size_t> matched;
   for (size_t i = 0; i < features.size(); ++i) {
     if (features.HasDepth(i)) matched.push_back(i);

@@ -31,7 +31,7 @@ struct RowOffsetOptions {
 // Measures up to max_points_per_frame matches of `features` (images rectified, 8-bit gray).
 // `right_cx_offset` (StereoCamera::right_cx_offset): the matches' u_right are as if the right
 // principal point were the left one's, the right image's columns lie that much further right.
-// Deterministic.
+// Deterministic. Throws InputError when the options are invalid.
 std::vector<RowOffset> MeasureRowOffsets(const cv::Mat& left, const cv::Mat& right,
                                          const StereoFeatures& features, double right_cx_offset,
                                          const RowOffsetOptions& options = {});
