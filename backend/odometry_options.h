@@ -20,15 +20,13 @@ constexpr std::array<EnumName<OdometryMode>, 2> EnumNames(OdometryMode) {
 struct KeyframeOptions {
   double min_tracked_ratio = 0.5;  // of the inliers the current reference had when created
   int min_tracked = 100;           // absolute floor of tracked inliers
-  // 1: every tracked frame (most accurate on short street drives; every second frame is better
-  // on the highway, the 06 clip and long replays: configs/far_field.yaml, docs/measurements.md,
-  // "Keyframes by the calibration")
+  // 1: every tracked frame; configs/far_field.yaml takes every second one, the better choice on
+  // highways and long drives (docs/measurements.md, "Keyframes by the calibration").
   int max_frames_between = 1;
   double max_distance_m = 5.0;  // distance travelled since the reference keyframe
   // While the estimated disparity offset exceeds this many px in magnitude, every tracked frame
-  // is a keyframe whatever max_frames_between says: the window solves then re-estimate it over
-  // twice the keyframes, which converges where every second frame stalls (docs/measurements.md,
-  // "Keyframes by the calibration"). 0: off.
+  // is a keyframe whatever max_frames_between says, so that the window solves re-estimate it
+  // over more keyframes (docs/measurements.md, "Keyframes by the calibration"). 0: off.
   double every_frame_above_offset_px = 0.3;
 
   void Validate() const;
@@ -37,17 +35,16 @@ struct KeyframeOptions {
 // The sliding window of the `ba` mode.
 struct WindowOptions {
   // Keyframes optimized together, and a window solve after every n-th keyframe (and after
-  // tracking loss). Each keyframe takes part in size / solve_every solves. 8 and 4: at least as
-  // accurate as a solve after every keyframe over 6, for less CPU (docs/measurements.md,
+  // tracking loss): each keyframe takes part in size / solve_every solves (docs/measurements.md,
   // "Window size and solve interval").
   int size = 8;
   int fixed_keyframes = 1;  // the oldest ones held constant (the gauge)
   int solve_every = 4;
   // A solve runs on a second thread while the next frames are tracked; its result is applied
   // before tracking the frame this many frames after the keyframe that started it (or when the
-  // next solve starts, if sooner). 1: before the very next frame. Deterministic for any value.
-  // 1 is the most accurate; a longer lag lets the solve overlap more tracking (less waiting) at
-  // some accuracy (docs/measurements.md, "Window solve lag").
+  // next solve starts, if sooner). Deterministic for any value. 1, before the very next frame, is
+  // the most accurate; a longer lag overlaps more tracking (docs/measurements.md, "Window solve
+  // lag").
   int apply_after_frames = 1;
 
   void Validate() const;
@@ -92,10 +89,9 @@ struct OdometryOptions {
   // Throws OptionError naming the first bad field; ValidateOdometryOptions()
   // (backend/odometry_config.h) reports it by its key.
   void Validate() const;
-  // These options with every `auto` choice made for `mode`: features.pyramid direct in pnp,
-  // cascade in ba; stereo.subpixel_method parabola in pnp, align in ba. On the real clips ba is
-  // best with cascade and align, pnp with direct and parabola (docs/measurements.md, "Real clips
-  // decide the pnp defaults").
+  // These options with every `auto` choice made for `mode`, the best of each on the real clips:
+  // features.pyramid direct in pnp, cascade in ba; stereo.subpixel_method parabola in pnp, align
+  // in ba (docs/measurements.md, "Real clips decide the pnp defaults").
   OdometryOptions Resolved() const;
 };
 
