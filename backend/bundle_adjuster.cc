@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <ceres/loss_function.h>
@@ -34,14 +35,16 @@ struct ActiveObservation {
 // One SolveBundle() call: the parameter values it optimises and the observations still in use.
 class BundleRun {
  public:
-  BundleRun(const StereoCamera& camera, const BundleSettings& settings, WindowProblem* problem)
+  BundleRun(const StereoCamera& camera, const BundleOptions& options,
+            const BundleSolveSettings& settings, WindowProblem* problem)
       : camera_(camera),
         intrinsics_(StereoIntrinsics::From(camera)),
-        s_(settings),
+        options_(options),
+        settings_(settings),
         problem_(problem),
-        loss_(MakeLossFunction(settings.loss, settings.loss_scale)),
-        disparity_scale_(settings.stereo_residual == StereoResidual::kDisparity
-                             ? 1.0 / settings.disparity_sigma_ratio
+        loss_(MakeLossFunction(options.loss, options.loss_scale)),
+        disparity_scale_(options.stereo_residual == StereoResidual::kDisparity
+                             ? 1.0 / options.disparity_sigma_ratio
                              : 0.0) {}
 
   BundleSummary Run();
@@ -53,14 +56,33 @@ class BundleRun {
 
   void LoadParameters();
   void SelectObservations();
-  // With settings.host_disparity_landmarks: anchors every free landmark with a stereo
+  // With settings_.host_disparity_landmarks: anchors every free landmark with a stereo
   // observation in its first such keyframe and converts its parameters to (u, v, ρ).
   void AnchorLandmarks();
   // A landmark's world point from its parameters (anchored or not); false when an anchored one
   // has no finite positive depth.
   bool WorldPoint(int lm, Eigen::Vector3d* p_w) const;
-  // Builds and solves the Ceres problem over active_; false on a numerical failure.
+  // Builds and solves the Ceres problem over active_; false on a numerical failure. The steps:
+  struct FreeBlocks {
+    int poses = 0;
+    int points = 0;
+  };
   bool Solve(int max_iterations, BundleSummary* summary);
+  // Which blocks the active observations use and which of those are free (pose_used_,
+  // pose_free_, point_used_, point_free_, and the summary's counts).
+  FreeBlocks MarkBlocks(BundleSummary* summary);
+  // Adds the residuals of one observation; true when they involve the offset block.
+  bool AddObservation(const ActiveObservation& a, ceres::Problem* cp);
+  // Manifolds, constant blocks and the elimination order (landmarks first); the offset prior.
+  std::shared_ptr<ceres::ParameterBlockOrdering> SetOrdering(bool offset_in_problem,
+                                                             ceres::Problem* cp);
+  ceres::Solver::Options SetMinimizerOptions(int max_iterations) const;
+  void SetLinearSolver(const FreeBlocks& free,
+                       std::shared_ptr<ceres::ParameterBlockOrdering> ordering,
+                       ceres::Solver::Options* solver) const;
+  // Adds the solve to the summary; false when its result is not usable.
+  bool ReadResult(const ceres::Solver::Summary& result, int max_iterations,
+                  BundleSummary* summary) const;
   // A stereo observation's cost function `f` (3 residuals: u_l, v, u_r) in the configured form.
   ceres::CostFunction* Stereo(ceres::CostFunction* f) const {
     return disparity_scale_ > 0.0 ? new DisparityResidualError(f, disparity_scale_) : f;
@@ -80,7 +102,8 @@ class BundleRun {
 
   const StereoCamera& camera_;
   const StereoIntrinsics intrinsics_;
-  const BundleSettings& s_;
+  const BundleOptions& options_;
+  const BundleSolveSettings& settings_;
   WindowProblem* problem_;
   std::unique_ptr<ceres::LossFunction> loss_;
   // sigma / sigma_d of the disparity form's third residual; 0 for the right column's.
@@ -100,7 +123,7 @@ class BundleRun {
   std::vector<char> new_outlier_;  // per observation
   std::vector<ActiveObservation> active_;
   // Per solve: which blocks were used and which were free (written back at the end).
-  std::vector<char> pose_used_, pose_free_, point_free_;
+  std::vector<char> pose_used_, pose_free_, point_used_, point_free_;
 };
 
 // The prior of an estimated offset block: (δ - prior) / sigma, (τ - time prior) / time sigma
@@ -158,7 +181,7 @@ void BundleRun::LoadParameters() {
 void BundleRun::SelectObservations() {
   const auto kf_index = problem_->KeyframeIndex();
   const auto lm_index = problem_->LandmarkIndex();
-  const double min_depth = std::max(s_.min_landmark_depth, kMinProjectionDepth);
+  const double min_depth = std::max(options_.min_landmark_depth, kMinProjectionDepth);
   const bool time_offset_used = problem_->disparity_offset.time_used();
   new_outlier_.assign(problem_->observations.size(), 0);
   active_.clear();
@@ -191,7 +214,7 @@ void BundleRun::SelectObservations() {
 }
 
 void BundleRun::AnchorLandmarks() {
-  if (!s_.host_disparity_landmarks || s_.use_alignment_residual) return;
+  if (!settings_.host_disparity_landmarks || options_.alignment_used()) return;
   const auto& lms = problem_->landmarks;
   std::vector<int> host(lms.size(), -1);
   for (const ActiveObservation& a : active_) {
@@ -227,17 +250,18 @@ bool BundleRun::WorldPoint(int lm, Eigen::Vector3d* p_w) const {
   return true;
 }
 
-bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
+BundleRun::FreeBlocks BundleRun::MarkBlocks(BundleSummary* summary) {
   const auto& kfs = problem_->keyframes;
   const auto& lms = problem_->landmarks;
-  // Which blocks take part, and which are held constant.
   pose_used_.assign(kfs.size(), 0);
+  point_used_.assign(lms.size(), 0);
   std::vector<int> stereo_count(lms.size(), 0);
   std::vector<int> first_kf(lms.size(), -1);
   std::vector<char> multi_view(lms.size(), 0);
   for (const ActiveObservation& a : active_) {
     pose_used_[a.kf] = 1;
     if (host_[a.lm] >= 0) pose_used_[host_[a.lm]] = 1;  // its pose places the landmark
+    point_used_[a.lm] = 1;
     if (problem_->observations[a.obs].IsStereo()) ++stereo_count[a.lm];
     if (first_kf[a.lm] < 0) first_kf[a.lm] = a.kf;
     if (first_kf[a.lm] != a.kf) multi_view[a.lm] = 1;
@@ -249,148 +273,153 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
     if (gauge < 0) gauge = static_cast<int>(i);
     any_fixed = any_fixed || kfs[i].fixed;
   }
+  FreeBlocks free;
   pose_free_.assign(kfs.size(), 0);
-  int num_free_poses = 0;
   summary->num_keyframes = 0;
   summary->num_fixed_keyframes = 0;
   for (size_t i = 0; i < kfs.size(); ++i) {
     if (!pose_used_[i]) continue;
-    const bool constant =
-        kfs[i].fixed || (static_cast<int>(i) == gauge && (s_.fix_first_keyframe || !any_fixed));
+    const bool constant = kfs[i].fixed || (static_cast<int>(i) == gauge &&
+                                           (settings_.fix_first_keyframe || !any_fixed));
     pose_free_[i] = constant ? 0 : 1;
-    num_free_poses += pose_free_[i];
+    free.poses += pose_free_[i];
     ++summary->num_keyframes;
     summary->num_fixed_keyframes += constant ? 1 : 0;
   }
   // A landmark seen once and only monocularly has an unobservable depth: keep it constant (its
   // residual still constrains the pose). A single stereo observation does fix all 3 dof.
   point_free_.assign(lms.size(), 0);
-  int num_free_points = 0;
   summary->num_landmarks = 0;
   for (size_t i = 0; i < lms.size(); ++i) {
-    if (first_kf[i] < 0) continue;
+    if (!point_used_[i]) continue;
     ++summary->num_landmarks;
     point_free_[i] = !lms[i].fixed && (stereo_count[i] > 0 || multi_view[i]);
-    num_free_points += point_free_[i];
+    free.points += point_free_[i];
   }
-  if (active_.empty() || (num_free_poses == 0 && num_free_points == 0)) return true;
+  return free;
+}
 
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  // The blocks come from SelectObservations() (finite, in front of the camera) and each is
-  // added once: Ceres's own checks per AddResidualBlock() cost 5 % of a window solve.
-  problem_options.disable_all_safety_checks = true;
-  ceres::Problem cp(problem_options);
-  const DisparityOffsetTerm& offset = problem_->disparity_offset;
-  bool offset_in_problem = false;
-  for (const ActiveObservation& a : active_) {
-    const StereoObservation& o = problem_->observations[a.obs];
-    double* q = Quaternion(a.kf);
-    double* t = Translation(a.kf);
-    double* p = Point(a.lm);
-    const int h = host_[a.lm];
-    if (h == a.kf) {
-      cp.AddResidualBlock(Stereo(new HostStereoObservationError(o.uvu, o.sigma_px)), loss_.get(),
-                          p);
-      continue;
-    }
-    if (h >= 0) {
-      ceres::CostFunction* hosted =
-          NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo());
-      cp.AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
-                          Translation(h), q, t, p, offset_param_);
-      offset_in_problem = true;
-      continue;
-    }
-    if (o.IsStereo()) {
-      if (offset.used()) {
-        cp.AddResidualBlock(
-            Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)),
-            loss_.get(), q, t, p, offset_param_);
-        offset_in_problem = true;
-      } else {
-        cp.AddResidualBlock(Stereo(new StereoReprojectionError(camera_, o.uvu, o.sigma_px)),
-                            loss_.get(), q, t, p);
-      }
-      TriangulatedPoint tp;
-      if (s_.use_alignment_residual &&
-          TriangulateStereoObservation(camera_, CorrectedMeasurement(a), o.sigma_px,
-                                       s_.alignment_min_disparity_px, &tp)) {
-        cp.AddResidualBlock(
-            new StereoAlignmentError(tp.p_c, tp.sqrt_information, s_.alignment_weight), loss_.get(),
-            q, t, p);
-      }
-    } else {
-      cp.AddResidualBlock(new MonoReprojectionError(camera_, o.uvu.head<2>(), o.sigma_px),
-                          loss_.get(), q, t, p);
-    }
+bool BundleRun::AddObservation(const ActiveObservation& a, ceres::Problem* cp) {
+  const StereoObservation& o = problem_->observations[a.obs];
+  double* q = Quaternion(a.kf);
+  double* t = Translation(a.kf);
+  double* p = Point(a.lm);
+  const int h = host_[a.lm];
+  if (h == a.kf) {
+    cp->AddResidualBlock(Stereo(new HostStereoObservationError(o.uvu, o.sigma_px)), loss_.get(), p);
+    return false;
   }
+  if (h >= 0) {
+    ceres::CostFunction* hosted =
+        NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo());
+    cp->AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
+                         Translation(h), q, t, p, offset_param_);
+    return true;
+  }
+  if (!o.IsStereo()) {
+    cp->AddResidualBlock(new MonoReprojectionError(camera_, o.uvu.head<2>(), o.sigma_px),
+                         loss_.get(), q, t, p);
+    return false;
+  }
+  const bool with_offset = problem_->disparity_offset.used();
+  if (with_offset) {
+    cp->AddResidualBlock(
+        Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)), loss_.get(),
+        q, t, p, offset_param_);
+  } else {
+    cp->AddResidualBlock(Stereo(new StereoReprojectionError(camera_, o.uvu, o.sigma_px)),
+                         loss_.get(), q, t, p);
+  }
+  TriangulatedPoint tp;
+  if (options_.alignment_used() &&
+      TriangulateStereoObservation(camera_, CorrectedMeasurement(a), o.sigma_px,
+                                   options_.alignment_min_disparity_px, &tp)) {
+    cp->AddResidualBlock(
+        new StereoAlignmentError(tp.p_c, tp.sqrt_information, options_.alignment_weight),
+        loss_.get(), q, t, p);
+  }
+  return with_offset;
+}
+
+std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetOrdering(bool offset_in_problem,
+                                                                      ceres::Problem* cp) {
   // Landmarks are eliminated first (Schur complement), then the poses are solved for.
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  for (size_t i = 0; i < kfs.size(); ++i) {
+  for (size_t i = 0; i < pose_used_.size(); ++i) {
     if (!pose_used_[i]) continue;
-    cp.SetManifold(Quaternion(i), &quaternion_manifold_);
+    cp->SetManifold(Quaternion(i), &quaternion_manifold_);
     if (!pose_free_[i]) {
-      cp.SetParameterBlockConstant(Quaternion(i));
-      cp.SetParameterBlockConstant(Translation(i));
+      cp->SetParameterBlockConstant(Quaternion(i));
+      cp->SetParameterBlockConstant(Translation(i));
     }
     ordering->AddElementToGroup(Quaternion(i), 1);
     ordering->AddElementToGroup(Translation(i), 1);
   }
-  for (size_t i = 0; i < lms.size(); ++i) {
-    if (first_kf[i] < 0) continue;
-    if (!point_free_[i]) cp.SetParameterBlockConstant(Point(i));
+  for (size_t i = 0; i < point_used_.size(); ++i) {
+    if (!point_used_[i]) continue;
+    if (!point_free_[i]) cp->SetParameterBlockConstant(Point(i));
     ordering->AddElementToGroup(Point(i), 0);
   }
   if (offset_in_problem) {
+    const DisparityOffsetTerm& offset = problem_->disparity_offset;
     ordering->AddElementToGroup(offset_param_, 1);
     if (offset.estimate) {
-      cp.AddResidualBlock(new OffsetPrior(offset), nullptr, offset_param_);
+      cp->AddResidualBlock(new OffsetPrior(offset), nullptr, offset_param_);
     } else {
-      cp.SetParameterBlockConstant(offset_param_);
+      cp->SetParameterBlockConstant(offset_param_);
     }
   }
+  return ordering;
+}
 
-  ceres::Solver::Options options;
-  options.minimizer_type = ceres::TRUST_REGION;
-  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.max_num_iterations = max_iterations;
-  if (s_.max_solver_time_s > 0.0) options.max_solver_time_in_seconds = s_.max_solver_time_s;
-  options.num_threads = s_.num_threads;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  if (num_free_points > 0 && num_free_poses > 0) {
+ceres::Solver::Options BundleRun::SetMinimizerOptions(int max_iterations) const {
+  ceres::Solver::Options solver;
+  solver.minimizer_type = ceres::TRUST_REGION;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver.max_num_iterations = max_iterations;
+  if (settings_.max_solver_time_s > 0.0) {
+    solver.max_solver_time_in_seconds = settings_.max_solver_time_s;
+  }
+  solver.num_threads = options_.num_threads;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  return solver;
+}
+
+void BundleRun::SetLinearSolver(const FreeBlocks& free,
+                                std::shared_ptr<ceres::ParameterBlockOrdering> ordering,
+                                ceres::Solver::Options* solver) const {
+  if (free.points > 0 && free.poses > 0) {
     // Schur elimination needs both a non-empty landmark group and something left to solve.
-    const bool dense =
-        s_.linear_solver == SchurSolver::kDenseSchur ||
-        (s_.linear_solver == SchurSolver::kAuto && num_free_poses <= s_.dense_schur_max_poses);
+    const bool dense = settings_.linear_solver == SchurSolver::kDenseSchur ||
+                       (settings_.linear_solver == SchurSolver::kAuto &&
+                        free.poses <= settings_.dense_schur_max_poses);
     if (dense) {
-      options.linear_solver_type = ceres::DENSE_SCHUR;
+      solver->linear_solver_type = ceres::DENSE_SCHUR;
     } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
-      options.linear_solver_type = ceres::SPARSE_SCHUR;
-      options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      solver->linear_solver_type = ceres::SPARSE_SCHUR;
+      solver->sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
     } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
-      options.linear_solver_type = ceres::SPARSE_SCHUR;
-      options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      solver->linear_solver_type = ceres::SPARSE_SCHUR;
+      solver->sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
     } else {
-      options.linear_solver_type = ceres::DENSE_SCHUR;
+      solver->linear_solver_type = ceres::DENSE_SCHUR;
     }
-    options.linear_solver_ordering = ordering;
-  } else {
-    // Only points (independent 3x3 blocks) or only poses: no elimination to exploit.
-    options.linear_solver_type =
-        num_free_points > 0 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
-    if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) &&
-        !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
-      options.linear_solver_type = ceres::DENSE_QR;
-    } else if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
-      options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-    }
+    solver->linear_solver_ordering = std::move(ordering);
+    return;
   }
+  // Only points (independent 3x3 blocks) or only poses: no elimination to exploit.
+  solver->linear_solver_type = free.points > 0 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) &&
+      !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+    solver->linear_solver_type = ceres::DENSE_QR;
+  } else if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    solver->sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  }
+}
 
-  ceres::Solver::Summary result;
-  ceres::Solve(options, &cp, &result);
+bool BundleRun::ReadResult(const ceres::Solver::Summary& result, int max_iterations,
+                           BundleSummary* summary) const {
   if (summary->num_solves == 0) summary->initial_cost = result.initial_cost;
   ++summary->num_solves;
   const int steps = result.num_successful_steps + result.num_unsuccessful_steps;
@@ -416,8 +445,31 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   return true;
 }
 
+bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
+  const FreeBlocks free = MarkBlocks(summary);
+  if (active_.empty() || (free.poses == 0 && free.points == 0)) return true;
+
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // The blocks come from SelectObservations() (finite, in front of the camera) and each is
+  // added once: Ceres's own checks per AddResidualBlock() cost 5 % of a window solve.
+  problem_options.disable_all_safety_checks = true;
+  ceres::Problem cp(problem_options);
+  bool offset_in_problem = false;
+  for (const ActiveObservation& a : active_) {
+    if (AddObservation(a, &cp)) offset_in_problem = true;
+  }
+  ceres::Solver::Options solver = SetMinimizerOptions(max_iterations);
+  SetLinearSolver(free, SetOrdering(offset_in_problem, &cp), &solver);
+
+  ceres::Solver::Summary result;
+  ceres::Solve(solver, &cp, &result);
+  return ReadResult(result, max_iterations, summary);
+}
+
 int BundleRun::Cull() {
-  const double min_depth = std::max(s_.min_landmark_depth, kMinProjectionDepth);
+  const double min_depth = std::max(options_.min_landmark_depth, kMinProjectionDepth);
   int culled = 0;
   std::vector<ActiveObservation> kept;
   kept.reserve(active_.size());
@@ -427,16 +479,16 @@ int BundleRun::Cull() {
     bool inlier = WorldPoint(a.lm, &p_w);
     if (inlier) {
       TransformPoint(Quaternion(a.kf), Translation(a.kf), p_w.data(), &p_c, nullptr, nullptr);
-      inlier = p_c.z() > min_depth && p_c.z() <= s_.max_landmark_depth;
+      inlier = p_c.z() > min_depth && p_c.z() <= options_.max_landmark_depth;
     }
     Eigen::Vector3d predicted;
     if (inlier && ProjectStereoPoint(intrinsics_, p_c, &predicted, nullptr)) {
       Eigen::Vector3d r = (CorrectedMeasurement(a) - predicted) / o.sigma_px;
       if (o.IsStereo()) {
         if (disparity_scale_ > 0.0) ToDisparityResidual(disparity_scale_, r.data());
-        inlier = r.squaredNorm() <= s_.chi2_stereo;
+        inlier = r.squaredNorm() <= options_.chi2_threshold;
       } else {
-        inlier = r.head<2>().squaredNorm() <= s_.chi2_mono;
+        inlier = r.head<2>().squaredNorm() <= options_.chi2_threshold_mono;
       }
     } else {
       inlier = false;
@@ -498,14 +550,14 @@ BundleSummary BundleRun::Run() {
   summary.num_rejected_input =
       static_cast<int>(std::count(new_outlier_.begin(), new_outlier_.end(), static_cast<char>(1)));
 
-  bool ok = Solve(s_.max_iterations, &summary);
+  bool ok = Solve(options_.max_iterations, &summary);
   // After a solve cut short by the time budget the estimate may be far from converged, and the
   // chi-square gate would flag good observations; then no further culling is done.
-  for (int round = 0; ok && !summary.hit_time_limit && round < s_.outlier_rounds; ++round) {
+  for (int round = 0; ok && !summary.hit_time_limit && round < options_.outlier_rounds; ++round) {
     const int culled = Cull();
     summary.num_new_outliers += culled;
-    if (culled == 0 || s_.refine_iterations_after_culling <= 0) break;
-    ok = Solve(s_.refine_iterations_after_culling, &summary);
+    if (culled == 0 || options_.refine_iterations_after_culling <= 0) break;
+    ok = Solve(options_.refine_iterations_after_culling, &summary);
   }
   if (ok) {
     // Flags always describe the returned solution, also after the last re-solve. The block
@@ -522,10 +574,10 @@ BundleSummary BundleRun::Run() {
 
 }  // namespace
 
-BundleSummary SolveBundle(const StereoCamera& camera, const BundleSettings& settings,
-                          WindowProblem* problem) {
+BundleSummary SolveBundle(const StereoCamera& camera, const BundleOptions& options,
+                          const BundleSolveSettings& settings, WindowProblem* problem) {
   const auto start = std::chrono::steady_clock::now();
-  BundleRun run(camera, settings, problem);
+  BundleRun run(camera, options, settings, problem);
   BundleSummary summary = run.Run();
   summary.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
