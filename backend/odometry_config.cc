@@ -1,8 +1,6 @@
 #include "backend/odometry_config.h"
 
-#include <charconv>
 #include <cstdint>
-#include <type_traits>
 
 #include "core/config/config_reader.h"
 #include "core/util/enum_names.h"
@@ -180,31 +178,6 @@ std::string KeyOfField(const OdometryOptions& options, const void* field) {
   ThrowConfigError(key, e.Message(other.empty() ? "another option" : other));
 }
 
-template <typename T>
-void ReadKey(ConfigReader* config, const std::string& key, T* value) {
-  if constexpr (std::is_same_v<T, uint64_t>) {  // odometry.seed: read as an int, not negative
-    int number = static_cast<int>(*value);
-    config->Get(key, &number);
-    if (number < 0) ThrowConfigError(key, "must be >= 0");
-    *value = static_cast<uint64_t>(number);
-  } else {
-    config->Get(key, value);
-  }
-}
-
-template <typename T>
-std::string ValueText(const T& value) {
-  if constexpr (std::is_enum_v<T>) {
-    return ToName(value);
-  } else if constexpr (std::is_same_v<T, bool>) {
-    return value ? "true" : "false";
-  } else {
-    char text[32];
-    const std::to_chars_result end = std::to_chars(text, text + sizeof(text), value);
-    return std::string(text, end.ptr);
-  }
-}
-
 }  // namespace
 
 void ValidateOdometryOptions(const OdometryOptions& options) {
@@ -221,7 +194,7 @@ OdometryOptions LoadOdometryOptions(const std::string& path) {
   try {
     try {
       BindOdometryKeys(
-          &options, [&](const std::string& key, auto* field) { ReadKey(&config, key, field); },
+          &options, [&](const std::string& key, auto* field) { config.Get(key, field); },
           [](const auto& section) { section.Validate(); });
       config.RejectUnknownKeys();
       options.Validate();
@@ -242,7 +215,7 @@ std::vector<std::pair<std::string, std::string>> OdometryConfigValues(
   BindOdometryKeys(
       &options,
       [&](const std::string& key, const auto* field) {
-        values.emplace_back(key, ValueText(*field));
+        values.emplace_back(key, ConfigValueText(*field));
       },
       [](const auto&) {});
   return values;

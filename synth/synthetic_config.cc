@@ -1,9 +1,7 @@
 #include "synth/synthetic_config.h"
 
-#include <charconv>
 #include <cstdint>
 #include <string>
-#include <type_traits>
 
 #include "core/config/config_reader.h"
 #include "core/util/enum_names.h"
@@ -95,33 +93,6 @@ void DeriveCameraDefaults(const StereoCamera& before, StereoCamera* c) {
   c->fy = c->fx;
 }
 
-template <typename T>
-void ReadKey(ConfigReader* config, const std::string& key, T* value) {
-  if constexpr (std::is_same_v<T, uint64_t>) {  // synth.seed: read as an int, not negative
-    int number = static_cast<int>(*value);
-    config->Get(key, &number);
-    if (number < 0) ThrowConfigError(key, "must be >= 0, got " + std::to_string(number));
-    *value = static_cast<uint64_t>(number);
-  } else {
-    config->Get(key, value);
-  }
-}
-
-template <typename T>
-std::string ValueText(const T& value) {
-  if constexpr (std::is_enum_v<T>) {
-    return ToName(value);
-  } else if constexpr (std::is_same_v<T, bool>) {
-    return value ? "true" : "false";
-  } else if constexpr (std::is_same_v<T, std::string>) {
-    return value;
-  } else {
-    char text[32];
-    const std::to_chars_result end = std::to_chars(text, text + sizeof(text), value);
-    return std::string(text, end.ptr);
-  }
-}
-
 }  // namespace
 
 SyntheticSequenceOptions LoadSyntheticOptions(const std::string& path,
@@ -129,7 +100,7 @@ SyntheticSequenceOptions LoadSyntheticOptions(const std::string& path,
   ConfigReader config = ConfigReader::FromFile(path);
   SyntheticSequenceOptions options = defaults;
   BindSyntheticKeys(
-      &options, [&](const std::string& key, auto* field) { ReadKey(&config, key, field); },
+      &options, [&](const std::string& key, auto* field) { config.Get(key, field); },
       [&] { DeriveCameraDefaults(defaults.camera, &options.camera); });
   ValidateSyntheticOptions(options);
   config.RejectUnknownKeys();
@@ -162,7 +133,7 @@ std::vector<std::pair<std::string, std::string>> SyntheticConfigValues(
   std::vector<std::pair<std::string, std::string>> values;
   BindSyntheticKeys(
       &options,
-      [&](const char* key, const auto* field) { values.emplace_back(key, ValueText(*field)); },
+      [&](const char* key, const auto* field) { values.emplace_back(key, ConfigValueText(*field)); },
       [] {});
   return values;
 }

@@ -93,6 +93,13 @@ void ConfigReader::Get(const std::string& key, int* value) {
   *value = static_cast<int>(number);
 }
 
+void ConfigReader::Get(const std::string& key, uint64_t* value) {
+  int number = static_cast<int>(*value);
+  Get(key, &number);
+  if (number < 0) ThrowConfigError(key, "must be >= 0, got " + std::to_string(number));
+  *value = static_cast<uint64_t>(number);
+}
+
 void ConfigReader::Get(const std::string& key, double* value) {
   std::string text;
   bool is_number = false;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <charconv>
+#include <cstdint>
 #include <memory>
 #include <set>
 #include <string>
@@ -31,6 +33,8 @@ class ConfigReader {
   static ConfigReader FromFile(const std::string& path);
 
   void Get(const std::string& key, int* value);
+  // A seed: an integer from 0 to INT_MAX (a negative one is rejected).
+  void Get(const std::string& key, uint64_t* value);
   void Get(const std::string& key, double* value);
   void Get(const std::string& key, bool* value);
   void Get(const std::string& key, std::string* value);
@@ -58,5 +62,22 @@ class ConfigReader {
   std::unique_ptr<cv::FileStorage> storage_;
   std::set<std::string> known_;
 };
+
+// A key's value as a configuration file writes it: enums by name, bools as true/false, numbers
+// in the shortest form that reads back exactly (std::to_chars). For the key tables' listings.
+template <typename T>
+std::string ConfigValueText(const T& value) {
+  if constexpr (std::is_enum_v<T>) {
+    return ToName(value);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return value ? "true" : "false";
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return value;
+  } else {
+    char text[32];
+    const std::to_chars_result end = std::to_chars(text, text + sizeof(text), value);
+    return std::string(text, end.ptr);
+  }
+}
 
 }  // namespace stereovo

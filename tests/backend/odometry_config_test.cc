@@ -163,7 +163,7 @@ TEST(OdometryConfig, ErrorsNameTheFileAndKey) {
   std::string path = WriteKey(dir, "keyframes.min_tracked", "-1");
   EXPECT_EQ(LoadError(path), path + ": config key 'keyframes.min_tracked': must be in [0, 10000]");
   path = WriteKey(dir, "odometry.seed", "-1");
-  EXPECT_EQ(LoadError(path), path + ": config key 'odometry.seed': must be >= 0");
+  EXPECT_EQ(LoadError(path), path + ": config key 'odometry.seed': must be >= 0, got -1");
   path = WriteKey(dir, "window.sise", "4");
   EXPECT_NE(LoadError(path).find(path + ": key 'window.sise': unknown key"), std::string::npos);
   path = WriteKey(dir, "stereo.subpixel", "maybe");
