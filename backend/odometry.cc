@@ -19,17 +19,6 @@ uint64_t FrameSeed(uint64_t seed, int frame) {
   return z ^ (z >> 31);
 }
 
-FrameStatus TrackingStatus(const TrackingResult& tracking) {
-  FrameStatus status;
-  status.tracked = tracking.ok;
-  if (tracking.ok) {
-    status.inliers = static_cast<int>(tracking.inlier_matches.size());
-  } else {
-    status.note = tracking.failure;
-  }
-  return status;
-}
-
 // How static points move in the camera's frame (WindowKeyframe::point_velocity) when the camera
 // made `step` (T_c(k)_c(k-1)) in dt seconds: p_k = R p_k-1 + t, so dp/dt = (log R / dt) x p + t /
 // dt to first order. Zero without a positive dt.
@@ -79,11 +68,7 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
 
 Odometry::~Odometry() = default;
 
-FrameStatus Odometry::ProcessFrame(const StereoFrame& frame, StageTimes* times) {
-  return ProcessFeatures(frontend_.Extract(frame, times), times);
-}
-
-FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes* times) {
+void Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes* times) {
   const int index = static_cast<int>(trajectory_.size());
   if (window_scheduler_.DueBefore(index)) LandWindowSolve(times);
   // With an estimated disparity offset, the frame is tracked and mapped with corrected
@@ -98,7 +83,10 @@ FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes
                                        options_.frontend.stereo.max_depth_baselines);
   }
   const StereoFeatures& features = applied_offsets_.empty() ? measured : corrected;
-  if (map_.num_keyframes() == 0) return StartMap(index, features);
+  if (map_.num_keyframes() == 0) {
+    StartMap(index, features);
+    return;
+  }
 
   const Pose T_w_prev = trajectory_.T_w_c(index - 1, map_);
   const Pose predicted_T_c_w = motion_.Predict(T_w_prev);
@@ -112,19 +100,18 @@ FrameStatus Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes
   lost_frames_ += tracking.ok ? 0 : 1;
   trajectory_.Append(T_w_c, map_);
 
-  FrameStatus status = TrackingStatus(tracking);
   const bool reinit =
       !tracking.ok && features.CountWithDepth() >= options_.frontend.motion.min_inliers;
   keyframe_policy_.SetDisparityOffset(offset);
-  status.keyframe =
-      reinit || (tracking.ok && keyframe_policy_.NeedKeyframe(index, T_w_c, status.inliers,
+  const int inliers = static_cast<int>(tracking.inlier_matches.size());
+  const bool keyframe =
+      reinit || (tracking.ok && keyframe_policy_.NeedKeyframe(index, T_w_c, inliers,
                                                               map_.newest_keyframe().T_w_c));
-  if (!status.keyframe) return status;
+  if (!keyframe) return;
   AddKeyframe(index, T_w_c, features, Tracks(tracking.inlier_matches, points), reinit);
   if (ba() && (reinit || ++keyframes_since_solve_ >= options_.window.solve_every)) {
     StartWindowSolve(index, times);
   }
-  return status;
 }
 
 std::vector<double> Odometry::AppliedOffsets(const StereoFeatures& measured,
@@ -142,18 +129,14 @@ std::vector<double> Odometry::AppliedOffsets(const StereoFeatures& measured,
   return offsets;
 }
 
-FrameStatus Odometry::StartMap(int index, const StereoFeatures& features) {
+void Odometry::StartMap(int index, const StereoFeatures& features) {
   // Start (or keep waiting for) the first keyframe at the identity.
   const Pose T_w_c = index == 0 ? Pose::Identity() : trajectory_.T_w_c(index - 1, map_);
   trajectory_.Append(T_w_c, map_);
   if (index > 0) ++lost_frames_;
-  FrameStatus status;
-  status.tracked = index == 0;
   if (features.CountWithDepth() >= options_.frontend.motion.min_inliers) {
     AddKeyframe(index, T_w_c, features, {}, false);
-    status.keyframe = true;
   }
-  return status;
 }
 
 void Odometry::AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& features,

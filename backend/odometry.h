@@ -1,7 +1,6 @@
 #pragma once
 
 #include <memory>
-#include <string>
 #include <vector>
 
 #include "backend/block_refinement.h"
@@ -14,19 +13,10 @@
 #include "backend/window_scheduler.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
-#include "core/frame/stereo_frame.h"
 #include "core/util/stage_timer.h"
 #include "frontend/frontend.h"
 
 namespace stereovo {
-
-// What happened to one input frame.
-struct FrameStatus {
-  bool tracked = false;  // false: lost, the pose is the constant-velocity prediction
-  bool keyframe = false;
-  int inliers = 0;
-  std::string note;
-};
 
 // Summary of the last window solve and of the offline refinement, for reports.
 struct BackendStats {
@@ -48,10 +38,10 @@ class Odometry {
   Odometry(const StereoCamera& camera, const OdometryOptions& options);
   ~Odometry();
 
-  FrameStatus ProcessFrame(const StereoFrame& frame, StageTimes* times = nullptr);
-  // The same for a frame whose features were already extracted with frontend().Extract()
-  // (which may run ahead, on other threads: it depends on the frame only).
-  FrameStatus ProcessFeatures(const StereoFeatures& features, StageTimes* times = nullptr);
+  // Tracks the next frame, from its features extracted with frontend().Extract() (which may
+  // run ahead, on other threads: it depends on the frame only), and gives it a pose: a lost
+  // frame keeps the constant-velocity prediction and counts in lost_frames().
+  void ProcessFeatures(const StereoFeatures& features, StageTimes* times = nullptr);
   const Frontend& frontend() const { return frontend_; }
   // Ends the run: waits for a window solve still running; with options.refine (ba), refines the
   // keyframes the batch refinement has not refined yet (blocks of keyframes that left the window
@@ -69,7 +59,7 @@ class Odometry {
 
  private:
   bool ba() const { return options_.mode == OdometryMode::kBa; }
-  FrameStatus StartMap(int index, const StereoFeatures& features);
+  void StartMap(int index, const StereoFeatures& features);
   void AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& features,
                    const std::vector<WindowMap::Track>& tracks, bool anchor);
   void StartWindowSolve(int index, StageTimes* times);

@@ -83,8 +83,6 @@ class StereoSequence {
     std::mutex mutex;
     cv::Mat left, right;
   };
-  // Checks the size and rectifies.
-  void Prepare(size_t i, cv::Mat* left, cv::Mat* right, StageTimes* times) const;
 
   std::string dir_;
   std::string layout_;
