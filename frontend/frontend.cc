@@ -149,6 +149,96 @@ std::vector<Match> Frontend::CheckConsistency(const StereoFeatures& current,
   return out;
 }
 
+bool Frontend::AlignmentHypothesis(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                                   const std::vector<Match>& matches, uint64_t seed, Pose* initial,
+                                   std::vector<bool>* inlier) const {
+  std::vector<Eigen::Vector3d> a, b;
+  std::vector<int> idx;
+  for (size_t k = 0; k < matches.size(); ++k) {
+    if (!current.HasDepth(matches[k].second)) continue;
+    a.push_back(map[matches[k].first].p_w);
+    b.push_back(current.points[matches[k].second]);
+    idx.push_back(static_cast<int>(k));
+  }
+  AlignmentRansacOptions ao;
+  ao.min_inliers = options_.motion.min_inliers;
+  std::vector<bool> sub;
+  if (!AlignPointsRansac(a, b, ao, seed, initial, &sub)) return false;
+  // Matches without depth are judged by the refiner, starting as inliers.
+  inlier->assign(matches.size(), true);
+  for (size_t j = 0; j < idx.size(); ++j) (*inlier)[idx[j]] = sub[j];
+  return true;
+}
+
+bool Frontend::PnpHypothesis(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                             const std::vector<Match>& matches, const Pose& predicted,
+                             uint64_t seed, Pose* initial, std::vector<bool>* inlier) const {
+  std::vector<Eigen::Vector3d> p_w;
+  std::vector<Eigen::Vector2d> uv;
+  std::vector<double> sigma;
+  for (const Match& m : matches) {
+    const cv::KeyPoint& kp = current.left.keypoints[m.second];
+    p_w.push_back(map[m.first].p_w);
+    uv.emplace_back(kp.pt.x, kp.pt.y);
+    sigma.push_back(Sigma(kp.octave));
+  }
+  const PnpResult pnp =
+      SolvePnpRansac(camera_, p_w, uv, sigma, options_.motion.ransac, seed, &predicted);
+  if (!pnp.ok) return false;
+  *initial = pnp.T_c_w;
+  *inlier = pnp.inliers;
+  return true;
+}
+
+std::vector<PoseObservation> Frontend::PoseObservations(const StereoFeatures& current,
+                                                        const std::vector<MapPoint>& map,
+                                                        const std::vector<Match>& chosen) const {
+  std::vector<PoseObservation> obs;
+  obs.reserve(chosen.size());
+  for (const Match& m : chosen) {
+    const int f = m.second;
+    const cv::KeyPoint& kp = current.left.keypoints[f];
+    PoseObservation o;
+    o.p_w = map[m.first].p_w;
+    o.uv = Eigen::Vector2d(kp.pt.x, kp.pt.y);
+    o.u_right = current.HasDepth(f) ? current.u_right[f] : -1.0;
+    o.sigma_px = Sigma(kp.octave);
+    obs.push_back(o);
+  }
+  return obs;
+}
+
+Frontend::RefinedPose Frontend::RefineInliers(const StereoFeatures& current,
+                                              const std::vector<MapPoint>& map, const Pose& initial,
+                                              const std::vector<Match>& matches,
+                                              const std::vector<bool>& inlier) const {
+  RefinedPose refined;
+  for (size_t k = 0; k < matches.size(); ++k) {
+    if (inlier[k]) refined.used.push_back(matches[k]);
+  }
+  refined.T_c_w = initial;
+  refined.count = RefinePose(camera_, PoseObservations(current, map, refined.used),
+                             options_.motion.refiner, &refined.T_c_w, &refined.inlier);
+  return refined;
+}
+
+void Frontend::Rematch(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                       RefinedPose* refined) const {
+  const AssociationOptions& a = options_.association;
+  std::vector<Match> again =
+      MatchByProjection(camera_, map, refined->T_c_w, current, a.rematch_radius_px, a.matcher);
+  if (again.size() <= refined->used.size()) return;
+  Pose T_again = refined->T_c_w;
+  std::vector<bool> again_inlier;
+  const int n = RefinePose(camera_, PoseObservations(current, map, again), options_.motion.refiner,
+                           &T_again, &again_inlier);
+  if (n <= refined->count) return;
+  refined->count = n;
+  refined->T_c_w = T_again;
+  refined->used = std::move(again);
+  refined->inlier = std::move(again_inlier);
+}
+
 TrackingResult Frontend::Track(const StereoFeatures& current, const std::vector<MapPoint>& map,
                                const Pose& predicted, uint64_t seed, StageTimes* times) const {
   TrackingResult result;
@@ -168,105 +258,31 @@ TrackingResult Frontend::Track(const StereoFeatures& current, const std::vector<
     return result;
   }
 
-  // Initial guess and inlier set.
+  // Initial guess and inlier set, then a motion-only refinement on the inliers (with the
+  // right-image column where there is one).
   Pose initial = predicted;
   std::vector<bool> inlier;
-  bool ok = false;
-  if (motion.estimator == MotionEstimator::kAlignment) {
-    std::vector<Eigen::Vector3d> a, b;
-    std::vector<int> idx;
-    for (size_t k = 0; k < matches.size(); ++k) {
-      if (!current.HasDepth(matches[k].second)) continue;
-      a.push_back(map[matches[k].first].p_w);
-      b.push_back(current.points[matches[k].second]);
-      idx.push_back(static_cast<int>(k));
-    }
-    AlignmentRansacOptions ao;
-    ao.min_inliers = motion.min_inliers;
-    std::vector<bool> sub;
-    ok = AlignPointsRansac(a, b, ao, seed, &initial, &sub);
-    if (ok) {
-      // Matches without depth are judged by the refiner below, starting as inliers.
-      inlier.assign(matches.size(), true);
-      for (size_t j = 0; j < idx.size(); ++j) inlier[idx[j]] = sub[j];
-    }
-  } else {
-    std::vector<Eigen::Vector3d> p_w;
-    std::vector<Eigen::Vector2d> uv;
-    std::vector<double> sigma;
-    for (const Match& m : matches) {
-      const cv::KeyPoint& kp = current.left.keypoints[m.second];
-      p_w.push_back(map[m.first].p_w);
-      uv.emplace_back(kp.pt.x, kp.pt.y);
-      sigma.push_back(Sigma(kp.octave));
-    }
-    const PnpResult pnp = SolvePnpRansac(camera_, p_w, uv, sigma, motion.ransac, seed, &predicted);
-    ok = pnp.ok;
-    if (ok) {
-      initial = pnp.T_c_w;
-      inlier = pnp.inliers;
-    }
-  }
+  const bool ok = motion.estimator == MotionEstimator::kAlignment
+                      ? AlignmentHypothesis(current, map, matches, seed, &initial, &inlier)
+                      : PnpHypothesis(current, map, matches, predicted, seed, &initial, &inlier);
   if (!ok) {
     result.failure = "no consistent motion hypothesis";
     if (times) times->Add("pose", watch.ElapsedMs());
     return result;
   }
-
-  // Motion-only refinement on the inliers, with the right-image column where there is one.
-  auto observations_of = [&](const std::vector<Match>& chosen) {
-    std::vector<PoseObservation> obs;
-    obs.reserve(chosen.size());
-    for (const Match& m : chosen) {
-      const int f = m.second;
-      const cv::KeyPoint& kp = current.left.keypoints[f];
-      PoseObservation o;
-      o.p_w = map[m.first].p_w;
-      o.uv = Eigen::Vector2d(kp.pt.x, kp.pt.y);
-      o.u_right = current.HasDepth(f) ? current.u_right[f] : -1.0;
-      o.sigma_px = Sigma(kp.octave);
-      obs.push_back(o);
-    }
-    return obs;
-  };
-  std::vector<Match> used;
-  for (size_t k = 0; k < matches.size(); ++k) {
-    if (inlier[k]) used.push_back(matches[k]);
-  }
-  Pose T = initial;
-  std::vector<bool> refined_inlier;
-  int count = RefinePose(camera_, observations_of(used), motion.refiner, &T, &refined_inlier);
-  const AssociationOptions& a = options_.association;
-  if (count >= motion.min_inliers && a.rematch_radius_px > 0.0) {
-    // The map again, projected with the estimated pose instead of the prediction: after a
-    // sharp turn the prediction can be off by more than the search radius, and the guided
-    // matches it found are then few or partly wrong (a synthetic sharp turn: 104 inliers and
-    // a pose 0.5 m / 0.5 deg off; with this pass 503 inliers). The tight second search
-    // recovers the rest; its refinement replaces the first when it keeps more inliers.
-    std::vector<Match> again =
-        MatchByProjection(camera_, map, T, current, a.rematch_radius_px, a.matcher);
-    if (again.size() > used.size()) {
-      Pose T_again = T;
-      std::vector<bool> again_inlier;
-      const int n = RefinePose(camera_, observations_of(again), motion.refiner, &T_again,
-                               &again_inlier);
-      if (n > count) {
-        count = n;
-        T = T_again;
-        used = std::move(again);
-        refined_inlier = std::move(again_inlier);
-      }
-    }
+  RefinedPose refined = RefineInliers(current, map, initial, matches, inlier);
+  if (refined.count >= motion.min_inliers && options_.association.rematch_radius_px > 0.0) {
+    Rematch(current, map, &refined);
   }
   if (times) times->Add("pose", watch.ElapsedMs());
-  if (count < motion.min_inliers) {
-    result.failure = "too few inliers after refinement (" + std::to_string(count) + ")";
+  if (refined.count < motion.min_inliers) {
+    result.failure = "too few inliers after refinement (" + std::to_string(refined.count) + ")";
     return result;
   }
   result.ok = true;
-  result.T_c_w = T;
-  for (size_t k = 0; k < used.size(); ++k) {
-    if (refined_inlier[k]) result.inlier_matches.push_back(used[k]);
+  result.T_c_w = refined.T_c_w;
+  for (size_t k = 0; k < refined.used.size(); ++k) {
+    if (refined.inlier[k]) result.inlier_matches.push_back(refined.used[k]);
   }
   return result;
 }

@@ -109,6 +109,37 @@ class Frontend {
                                       const std::vector<MapPoint>& map, const Pose& predicted,
                                       const std::vector<Match>& matches) const;
 
+  // The pose a motion estimator finds for `matches` and its inliers, written to *initial and
+  // *inlier (one per match); false when it finds none. Alignment: 3D-3D RANSAC on the matches
+  // with depth (the others start as inliers); Pnp: P3P RANSAC, guided by `predicted`.
+  bool AlignmentHypothesis(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                           const std::vector<Match>& matches, uint64_t seed, Pose* initial,
+                           std::vector<bool>* inlier) const;
+  bool PnpHypothesis(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                     const std::vector<Match>& matches, const Pose& predicted, uint64_t seed,
+                     Pose* initial, std::vector<bool>* inlier) const;
+
+  // A motion-only refinement: the matches it used, its pose and per used match an inlier flag.
+  struct RefinedPose {
+    Pose T_c_w = Pose::Identity();
+    std::vector<Match> used;
+    std::vector<bool> inlier;
+    int count = 0;  // inliers
+  };
+  // The refiner's observations of `chosen`: pixel, right column where stereo, octave's sigma.
+  std::vector<PoseObservation> PoseObservations(const StereoFeatures& current,
+                                                const std::vector<MapPoint>& map,
+                                                const std::vector<Match>& chosen) const;
+  // Refines `initial` on the matches flagged in `inlier`.
+  RefinedPose RefineInliers(const StereoFeatures& current, const std::vector<MapPoint>& map,
+                            const Pose& initial, const std::vector<Match>& matches,
+                            const std::vector<bool>& inlier) const;
+  // Matches the map again, projected with the refined pose within association.rematch_radius_px:
+  // a poor prediction (a sharp turn) misses matches or finds wrong ones, the refined pose does
+  // not (docs/measurements.md, "Second guided search"). Keeps the one with more inliers.
+  void Rematch(const StereoFeatures& current, const std::vector<MapPoint>& map,
+               RefinedPose* refined) const;
+
   StereoCamera camera_;
   FrontendOptions options_;
   FeatureExtractor extractor_;
