@@ -101,6 +101,39 @@ TEST(StereoRectifier, RectifiedRowsAgreeAndDisparityGivesDepth) {
   EXPECT_EQ(checked, 4);
 }
 
+// Near the corners the lens bends most (EuRoC cam0, k1 = -0.28): five fixed-point iterations,
+// cv::undistortPoints' default, leave up to 0.29 px there (at (76, 0)). Every rectified point of
+// the image's border must re-distort onto the raw pixel it came from.
+TEST(StereoRectifier, BorderPointsRedistortOntoTheRawPixel) {
+  const StereoRig rig = EurocLikeRig();
+  const StereoRectifier rectifier(rig, "test rig");
+  const StereoCamera& cam = rectifier.camera();
+  const double right = rig.cam0.width - 1.0, bottom = rig.cam0.height - 1.0;
+  std::vector<cv::Point2d> border = {{right, 0.0}, {0.0, bottom}, {right, bottom}};
+  for (double u = 0.0; u < right; u += 4.0) {
+    border.emplace_back(u, 0.0);
+    border.emplace_back(u, bottom);
+  }
+  for (double v = 4.0; v < bottom; v += 4.0) {
+    border.emplace_back(0.0, v);
+    border.emplace_back(right, v);
+  }
+  double worst_px = 0.0;
+  cv::Point2d worst_at;
+  for (const cv::Point2d& raw : border) {
+    const Eigen::Vector2d rectified = rectifier.RectifyLeftPoint(raw.x, raw.y);
+    // The ray of the rectified pixel, in cam0 coordinates, through cam0's lens.
+    const Eigen::Vector3d ray =
+        rectifier.T_cam0_rect() * cam.BackProject(rectified.x(), rectified.y(), 1.0);
+    const double error_px = cv::norm(ProjectRaw(rig, 0, ray) - raw);
+    if (error_px > worst_px) {
+      worst_px = error_px;
+      worst_at = raw;
+    }
+  }
+  EXPECT_LT(worst_px, 1e-3) << "at raw pixel " << worst_at;
+}
+
 TEST(StereoRectifier, AlignedPinholePairIsLeftAlone) {
   StereoRig rig;
   rig.cam0 = {500.0, 500.0, 320.0, 240.0, DistortionModel::kNone, {}, 640, 480, 0.0};
