@@ -9,13 +9,15 @@ find_package(ZLIB REQUIRED)
 
 # One test executable per area; each file below the folder is one component's tests, in
 # sub-folders that mirror the sources (tests/core/io/kitti_layout_test.cc tests
-# core/io/kitti_layout.cc).
+# core/io/kitti_layout.cc). Every suite gets the shared helpers: test_support.cc, and the
+# synthetic images and bundle adjustment scenes of tests/support.
 function(stereovo_test_suite name folder)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
   if(NOT srcs)
     return()
   endif()
-  add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc)
+  add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/support/synthetic_scene.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE stereovo_backend stereovo_diagnostics stereovo_eval stereovo_synth
                         opencv_imgcodecs ZLIB::ZLIB

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/util/error.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "core/geometry/se3.h"
 #include "core/util/error.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

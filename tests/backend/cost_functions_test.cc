@@ -10,7 +10,7 @@
 
 #include "tests/backend/autodiff_cost_functors.h"
 #include "core/geometry/stereo_triangulation.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "backend/cost_functions.h"
 #include "backend/host_disparity_landmark.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/backend/autodiff_cost_functors.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "backend/batch_refiner.h"
 #include "backend/sliding_window_optimizer.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

@@ -4,7 +4,7 @@
 # themselves when it is missing. The backend ones reuse the synthetic window of the backend tests.
 add_executable(stereovo_bench
   ${CMAKE_CURRENT_SOURCE_DIR}/stereovo_bench.cc
-  ${PROJECT_SOURCE_DIR}/tests/backend/synthetic_scene.cc)
+  ${PROJECT_SOURCE_DIR}/tests/support/synthetic_scene.cc)
 target_include_directories(stereovo_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # opencv_imgcodecs only here, to make the JPEG file of the JPEG decoding benchmark.
 find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)

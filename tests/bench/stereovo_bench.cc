@@ -3,7 +3,7 @@
 // The frontend benchmarks run on frames 0 and 1 of the shared KITTI clip
 // ../shared/data/kitti/sequences/06 (relative to the project root); without the data they are
 // skipped with SkipWithError. The backend benchmarks use the synthetic window of the backend
-// tests (tests/backend/synthetic_scene.h, fixed seed). Everything is single-threaded except
+// tests (tests/support/synthetic_scene.h, fixed seed). Everything is single-threaded except
 // where noted, and every random choice has a fixed seed.
 //
 //   build/bin/stereovo_bench [--benchmark_filter=REGEX] [--benchmark_repetitions=3 ...]
@@ -21,7 +21,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "backend/sliding_window_optimizer.h"
-#include "backend/synthetic_scene.h"
 #include "core/io/euroc_layout.h"
 #include "core/io/gray_image.h"
 #include "core/io/kitti_layout.h"
@@ -40,6 +39,7 @@
 #include "frontend/pnp_ransac.h"
 #include "frontend/pose_refiner.h"
 #include "frontend/stereo_matcher.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

@@ -12,7 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

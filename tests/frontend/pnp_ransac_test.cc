@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "frontend/pose_refiner.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

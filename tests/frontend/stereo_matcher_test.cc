@@ -6,7 +6,7 @@
 
 #include "core/util/error.h"
 #include "frontend/diagnostics/row_offset.h"
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {

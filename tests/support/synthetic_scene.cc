@@ -1,4 +1,4 @@
-#include "synthetic_scene.h"
+#include "support/synthetic_scene.h"
 
 #include <cmath>
 #include <random>
@@ -25,6 +25,40 @@ Pose PerturbWith(const Pose& T, double meters, double degrees, std::mt19937* rng
 }
 
 }  // namespace
+
+cv::Mat MakeTexture(cv::Size size, uint64_t seed, double blur_sigma) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> uniform(0.0f, 255.0f);
+  cv::Mat noise(size, CV_32F);
+  for (int y = 0; y < size.height; ++y) {
+    float* row = noise.ptr<float>(y);
+    for (int x = 0; x < size.width; ++x) row[x] = uniform(rng);
+  }
+  cv::Mat blurred;
+  cv::GaussianBlur(noise, blurred, cv::Size(0, 0), blur_sigma);
+  cv::Mat out;
+  cv::normalize(blurred, out, 0.0, 255.0, cv::NORM_MINMAX, CV_8U);
+  return out;
+}
+
+cv::Mat ShiftX(const cv::Mat& src, double dx, int width, int interpolation) {
+  const cv::Matx23d M(1.0, 0.0, dx, 0.0, 1.0, 0.0);
+  cv::Mat warped;
+  cv::warpAffine(src, warped, M, src.size(), interpolation, cv::BORDER_REFLECT101);
+  return warped(cv::Rect(0, 0, width, src.rows)).clone();
+}
+
+StereoCamera MakeCamera(int width, int height, double f, double baseline) {
+  StereoCamera cam;
+  cam.fx = f;
+  cam.fy = f;
+  cam.cx = (width - 1) / 2.0;
+  cam.cy = (height - 1) / 2.0;
+  cam.baseline = baseline;
+  cam.width = width;
+  cam.height = height;
+  return cam;
+}
 
 StereoCamera TestCamera() {
   StereoCamera cam;
@@ -107,6 +141,10 @@ double PositionError(const Pose& estimate, const Pose& truth) {
   const Eigen::Vector3d c_est = -estimate.linear().transpose() * estimate.translation();
   const Eigen::Vector3d c_true = -truth.linear().transpose() * truth.translation();
   return (c_est - c_true).norm();
+}
+
+double TranslationError(const Pose& a, const Pose& b) {
+  return (a.translation() - b.translation()).norm();
 }
 
 double RotationErrorDeg(const Pose& estimate, const Pose& truth) {

@@ -1,13 +1,42 @@
 #pragma once
 
+// Synthetic data of the frontend and backend tests, all of it seeded: textured images and a
+// pinhole rig for the frontend, a bundle adjustment window with noise and outliers for the
+// backend, and the pose errors both measure. (synth/ renders whole sequences.)
+
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "backend/window_problem.h"
 #include "core/geometry/camera.h"
+#include "core/geometry/se3.h"
 
 namespace stereovo::test {
+
+// Blurred uniform noise stretched to [0, 255]: dense, non-repetitive texture with plenty of FAST
+// corners and well-conditioned SAD costs.
+cv::Mat MakeTexture(cv::Size size, uint64_t seed, double blur_sigma = 1.5);
+
+// The image content moved by `dx` pixels along x (negative: to the left), cropped to `width`
+// columns. The source should be wider than `width` by more than |dx| so no border is sampled.
+cv::Mat ShiftX(const cv::Mat& src, double dx, int width, int interpolation = cv::INTER_CUBIC);
+
+// A rectified pinhole pair with its principal point at the image centre.
+StereoCamera MakeCamera(int width = 640, int height = 360, double f = 500.0, double baseline = 0.5);
+
+// The median of `v` (the upper one for an even count; 0 when empty).
+template <typename T>
+T Median(std::vector<T> v) {
+  if (v.empty()) return T(0);
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
 
 // A reproducible synthetic stereo scene for the backend tests: a forward trajectory with small
 // rotations, landmarks spread over the views, noisy stereo observations with gross outliers and a
@@ -44,11 +73,15 @@ Eigen::Vector3d Draw3(Distribution* d, std::mt19937* rng) {
   return v;
 }
 
+// KITTI's rectified camera (1241x376, 0.54 m baseline), the camera of the backend scenes.
 StereoCamera TestCamera();
 Scene MakeScene(const SceneSpec& spec);
 
-// Position error (metres) and rotation error (degrees) of an estimated T_c_w against the truth.
+// Position error (metres: of the camera centre) of an estimated T_c_w against the truth.
 double PositionError(const Pose& estimate, const Pose& truth);
+// Distance (metres) between the translation parts of two poses.
+double TranslationError(const Pose& a, const Pose& b);
+// Angle (degrees) of the rotation between two poses.
 double RotationErrorDeg(const Pose& estimate, const Pose& truth);
 
 // Pose perturbation by `meters` along a random direction and `degrees` about a random axis.
