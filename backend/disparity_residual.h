@@ -20,11 +20,8 @@ namespace stereovo {
 //
 // kDisparity: ((u_l - u_r) - (û_l - û_r)) / sigma_d, the disparity with its own sigma, beside the
 // left pixel's two residuals: the covariance of a keypoint error shared by both columns plus an
-// independent disparity error. On 18 replays (docs/measurements.md, "Stereo residual: disparity
-// or right column") it is better by 5 % in geometric mean, on every highway replay with a 1.3 px
-// disparity offset by 14-48 % (the offset estimate shrinks less towards 0: -1.27 against -1.22
-// px on the 600-frame highway), on the 06 clip and the 4541-frame street; worse on the short exact
-// street replays. sigma_d = 1.0 x sigma by measurement (0.7 and 1.4 measured less well).
+// independent disparity error. The better of the two on replays, with sigma_d = sigma
+// (docs/measurements.md, "Stereo residual: disparity or right column").
 enum class StereoResidual { kDisparity, kRightColumn };
 constexpr std::array<EnumName<StereoResidual>, 2> EnumNames(StereoResidual) {
   return {

@@ -18,7 +18,8 @@
 
 namespace stereovo {
 
-// Summary of the last window solve and of the offline refinement, for reports.
+// Run totals of the window solves, the batch refinement's so far, and the disparity offset
+// estimated so far, for reports.
 struct BackendStats {
   int window_solves = 0;
   int failed_solves = 0;
