@@ -20,13 +20,10 @@ constexpr std::array<EnumName<FeatureType>, 3> EnumNames(FeatureType) {
 
 // fast_orb: how the pyramid levels FAST runs on are made. cascade: each level shrunk from the one
 // before by scale_factor (bilinear), as OpenCV's ORB does, so the coarse levels are smoothed on
-// the way | direct: each level shrunk straight from the image (bilinear: 2 x 2 image pixels per
-// level pixel whatever the level's scale, so the coarse levels are aliased; before 2026-12-24).
-// On aliased levels keypoints follow the image's motion only in part: the exact synthetic
-// highway's first 51 frames shrink by 1.3-2.1 % direct, 0.1-1.0 % cascade, and on 18 replays
-// the error is 0.72 x (docs/measurements.md, "An anti-aliased pyramid"). auto: the odometry
-// picks per mode (OdometryOptions::Resolved: direct in pnp, cascade in ba, as the real clips
-// decided; docs/measurements.md, "Real clips decide the pnp defaults"); elsewhere cascade.
+// the way | direct: each level shrunk straight from the image, whose coarse levels are aliased
+// (their keypoints follow the image's motion only in part; docs/measurements.md, "An
+// anti-aliased pyramid") | auto: the odometry picks per mode (OdometryOptions::Resolved: direct
+// in pnp, cascade in ba; "Real clips decide the pnp defaults"); elsewhere cascade.
 enum class PyramidMethod { kAuto, kCascade, kDirect };
 constexpr std::array<EnumName<PyramidMethod>, 3> EnumNames(PyramidMethod) {
   return {{{PyramidMethod::kAuto, "auto"},
