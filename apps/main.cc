@@ -16,9 +16,9 @@
 #include "apps/calib_check_verdict.h"
 #include "apps/commands.h"
 #include "backend/odometry_options.h"
+#include "core/config/text_parsing.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/sequence_layout.h"
-#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

@@ -4,10 +4,10 @@
 #include <string>
 
 #include "apps/commands.h"
-#include "synth/sequence_writer.h"
-#include "synth/synthetic_config.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"
+#include "synth/sequence_writer.h"
+#include "synth/synthetic_config.h"
 
 namespace stereovo {
 

@@ -14,9 +14,8 @@ std::vector<int> GreedyConsistentClique(const std::vector<Eigen::Vector3d>& poin
   std::vector<int> nodes(total);
   std::iota(nodes.begin(), nodes.end(), 0);
   if (total > options.max_nodes) {
-    std::stable_sort(nodes.begin(), nodes.end(), [&](int i, int j) {
-      return points_b[i].z() < points_b[j].z();
-    });
+    std::stable_sort(nodes.begin(), nodes.end(),
+                     [&](int i, int j) { return points_b[i].z() < points_b[j].z(); });
     nodes.resize(options.max_nodes);
     std::sort(nodes.begin(), nodes.end());
   }
@@ -45,7 +44,8 @@ std::vector<int> GreedyConsistentClique(const std::vector<Eigen::Vector3d>& poin
   // Seed with the node of highest degree, then grow: among candidates adjacent to every member,
   // take the one with the most connections to the other candidates.
   std::vector<int> clique;
-  const int seed = static_cast<int>(std::max_element(degree.begin(), degree.end()) - degree.begin());
+  const int seed =
+      static_cast<int>(std::max_element(degree.begin(), degree.end()) - degree.begin());
   clique.push_back(seed);
   std::vector<int> candidates;
   for (int j = 0; j < n; ++j) {

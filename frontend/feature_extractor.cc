@@ -37,15 +37,17 @@ void FeatureOptions::Validate() const {
 }
 
 std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypoints,
-                                          const cv::Size& image_size, int grid_cols,
-                                          int grid_rows, int max_keypoints) {
+                                          const cv::Size& image_size, int grid_cols, int grid_rows,
+                                          int max_keypoints) {
   if (static_cast<int>(keypoints.size()) <= max_keypoints) return keypoints;
   const int cells = grid_cols * grid_rows;
   std::vector<std::vector<int>> cell_members(cells);
   for (int i = 0; i < static_cast<int>(keypoints.size()); ++i) {
     const cv::Point2f& p = keypoints[i].pt;
-    const int cx = std::clamp(static_cast<int>(p.x * grid_cols / image_size.width), 0, grid_cols - 1);
-    const int cy = std::clamp(static_cast<int>(p.y * grid_rows / image_size.height), 0, grid_rows - 1);
+    const int cx =
+        std::clamp(static_cast<int>(p.x * grid_cols / image_size.width), 0, grid_cols - 1);
+    const int cy =
+        std::clamp(static_cast<int>(p.y * grid_rows / image_size.height), 0, grid_rows - 1);
     cell_members[cy * grid_cols + cx].push_back(i);
   }
   // Strongest first within each cell; ties broken by index for determinism.
@@ -157,7 +159,8 @@ std::vector<cv::KeyPoint> FeatureExtractor::DetectFastPyramid(const cv::Mat& ima
           if (x < x0 || x >= x1 || y < y0 || y >= y1) continue;
           kp.pt = LevelToImage(x, y, level_img.size(), image.size());
           // The rounded level ROI can reach ~scale/2 px past the full-resolution ROI (the mask).
-          if (kp.pt.x < roi.x || kp.pt.x >= roi.br().x || kp.pt.y < roi.y || kp.pt.y >= roi.br().y) {
+          if (kp.pt.x < roi.x || kp.pt.x >= roi.br().x || kp.pt.y < roi.y ||
+              kp.pt.y >= roi.br().y) {
             continue;
           }
           kp.octave = level;

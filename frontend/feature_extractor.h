@@ -33,13 +33,13 @@ constexpr std::array<EnumName<PyramidMethod>, 3> EnumNames(PyramidMethod) {
 
 struct FeatureOptions {
   FeatureType type = FeatureType::kFastOrb;
-  int max_features = 2000;   // per image, after bucketing
+  int max_features = 2000;    // per image, after bucketing
   double scale_factor = 1.2;  // image pyramid (orb, fast_orb)
   int levels = 8;
   PyramidMethod pyramid = PyramidMethod::kAuto;  // fast_orb
-  int fast_threshold = 20;  // orb, fast_orb
+  int fast_threshold = 20;                       // orb, fast_orb
   int min_fast_threshold = 7;  // fast_orb: retried in cells where the first pass finds nothing
-  int grid_cols = 16;  // bucketing grid: features are spread over the image
+  int grid_cols = 16;          // bucketing grid: features are spread over the image
   int grid_rows = 6;
   int border_px = 16;  // keypoints closer to the image border are dropped
   // Width of the strip that the other camera does not see (left image: left strip, right image:
@@ -86,7 +86,7 @@ cv::Point2f LevelToImage(float x, float y, const cv::Size& level, const cv::Size
 // Keeps the strongest keypoints spread over a grid: each cell keeps its best ones, the global
 // quota `max_keypoints` is shared evenly, unused quota goes to the strongest of the rest.
 std::vector<cv::KeyPoint> BucketKeypoints(const std::vector<cv::KeyPoint>& keypoints,
-                                          const cv::Size& image_size, int grid_cols,
-                                          int grid_rows, int max_keypoints);
+                                          const cv::Size& image_size, int grid_cols, int grid_rows,
+                                          int max_keypoints);
 
 }  // namespace stereovo

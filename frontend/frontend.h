@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "core/frame/stereo_frame.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
-#include "core/frame/stereo_frame.h"
 #include "core/util/enum_names.h"
 #include "core/util/stage_timer.h"
 #include "frontend/correspondence_graph.h"
@@ -38,7 +38,7 @@ constexpr std::array<EnumName<MotionEstimator>, 2> EnumNames(MotionEstimator) {
 
 struct AssociationOptions {
   Consistency consistency = Consistency::kBoth;
-  double search_radius_px = 15.0;    // around the constant-velocity prediction
+  double search_radius_px = 15.0;       // around the constant-velocity prediction
   double wide_search_radius_px = 60.0;  // retried when the narrow search finds too few
   // Below: widen, then unguided descriptor matching. A prediction far off still finds tens of
   // coarse matches on the top octaves (the radius scales with 1.2^octave), too few for a good
@@ -57,7 +57,7 @@ struct AssociationOptions {
 
 struct MotionOptions {
   MotionEstimator estimator = MotionEstimator::kPnp;
-  bool planar = false;            // 3 dof (x, z, yaw) for ground robots
+  bool planar = false;  // 3 dof (x, z, yaw) for ground robots
   int min_inliers = 15;
   PnpRansacOptions ransac;
   PoseRefinerOptions refiner;

@@ -100,8 +100,8 @@ std::vector<Match> MatchByProjection(const StereoCamera& camera, const std::vect
   return ResolveConflicts(matches, distances, kps.size());
 }
 
-std::vector<Match> MatchByDescriptor(const std::vector<MapPoint>& map, const StereoFeatures& current,
-                                     const MatcherOptions& options) {
+std::vector<Match> MatchByDescriptor(const std::vector<MapPoint>& map,
+                                     const StereoFeatures& current, const MatcherOptions& options) {
   std::vector<Match> matches;
   if (map.empty() || current.size() < 2) return matches;
   cv::Mat map_desc;

@@ -11,10 +11,10 @@
 namespace stereovo {
 
 struct MatcherOptions {
-  double ratio = 0.8;                // Lowe's ratio test (best / second best)
-  int max_hamming = 64;              // binary descriptors
-  double max_l2 = 300.0;             // SIFT
-  bool cross_check = false;          // unguided matching: keep mutual best matches only
+  double ratio = 0.8;        // Lowe's ratio test (best / second best)
+  int max_hamming = 64;      // binary descriptors
+  double max_l2 = 300.0;     // SIFT
+  bool cross_check = false;  // unguided matching: keep mutual best matches only
 };
 
 // A candidate correspondence: map point index -> current feature index.
@@ -28,7 +28,7 @@ std::vector<Match> MatchByProjection(const StereoCamera& camera, const std::vect
                                      double radius_px, const MatcherOptions& options);
 
 // Brute-force k-NN (k = 2) descriptor matching with Lowe's ratio test, optionally mutual.
-std::vector<Match> MatchByDescriptor(const std::vector<MapPoint>& map, const StereoFeatures& current,
-                                     const MatcherOptions& options);
+std::vector<Match> MatchByDescriptor(const std::vector<MapPoint>& map,
+                                     const StereoFeatures& current, const MatcherOptions& options);
 
 }  // namespace stereovo

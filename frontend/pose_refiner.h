@@ -19,9 +19,9 @@ struct PoseObservation {
 };
 
 struct PoseRefinerOptions {
-  int rounds = 4;       // outlier reclassification rounds (as in ORB-SLAM's pose optimization)
-  int iterations = 10;  // Gauss-Newton iterations per round
-  double chi2_mono = 5.991;    // 95%, 2 dof
+  int rounds = 4;            // outlier reclassification rounds (as in ORB-SLAM's pose optimization)
+  int iterations = 10;       // Gauss-Newton iterations per round
+  double chi2_mono = 5.991;  // 95%, 2 dof
   double chi2_stereo = 7.815;  // 95%, 3 dof
   bool use_stereo = true;
   bool planar = false;  // 3 dof: camera moves in the world x-z plane and turns about world y

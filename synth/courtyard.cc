@@ -5,9 +5,9 @@
 #include <random>
 #include <string>
 
+#include "core/util/error.h"
 #include "synth/procedural_texture.h"
 #include "synth/seeded_random.h"
-#include "core/util/error.h"
 
 namespace stereovo {
 

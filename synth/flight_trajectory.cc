@@ -7,8 +7,8 @@
 
 #include <Eigen/Geometry>
 
-#include "synth/procedural_texture.h"
 #include "core/util/error.h"
+#include "synth/procedural_texture.h"
 
 namespace stereovo {
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <string>
 
+#include "core/util/error.h"
 #include "synth/path_clearance.h"
 #include "synth/procedural_texture.h"
 #include "synth/seeded_random.h"
-#include "core/util/error.h"
 
 namespace stereovo {
 

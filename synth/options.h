@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/geometry/camera.h"
+#include "core/util/enum_names.h"
 #include "synth/courtyard.h"
 #include "synth/flight_trajectory.h"
 #include "synth/highway.h"
@@ -13,7 +14,6 @@
 #include "synth/synthetic_rig.h"
 #include "synth/trajectory.h"
 #include "synth/world.h"
-#include "core/util/enum_names.h"
 
 namespace stereovo {
 

@@ -7,11 +7,11 @@
 #include <thread>
 #include <vector>
 
+#include "core/util/error.h"
 #include "synth/materials.h"
 #include "synth/pixel_rays.h"
 #include "synth/procedural_texture.h"
 #include "synth/view_bins.h"
-#include "core/util/error.h"
 
 namespace stereovo {
 

@@ -9,8 +9,8 @@
 #include <limits>
 #include <string>
 
-#include "synth/procedural_texture.h"
 #include "core/util/error.h"
+#include "synth/procedural_texture.h"
 
 namespace stereovo {
 

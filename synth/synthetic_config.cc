@@ -133,7 +133,9 @@ std::vector<std::pair<std::string, std::string>> SyntheticConfigValues(
   std::vector<std::pair<std::string, std::string>> values;
   BindSyntheticKeys(
       &options,
-      [&](const char* key, const auto* field) { values.emplace_back(key, ConfigValueText(*field)); },
+      [&](const char* key, const auto* field) {
+        values.emplace_back(key, ConfigValueText(*field));
+      },
       [] {});
   return values;
 }

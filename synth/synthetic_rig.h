@@ -3,8 +3,8 @@
 #include <array>
 
 #include "core/geometry/se3.h"
-#include "synth/radtan_camera.h"
 #include "core/util/enum_names.h"
+#include "synth/radtan_camera.h"
 
 namespace stereovo {
 

@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include "synth/procedural_texture.h"
 #include "core/util/error.h"
+#include "synth/procedural_texture.h"
 
 namespace stereovo {
 

@@ -6,10 +6,10 @@
 #include <random>
 #include <string>
 
+#include "core/util/error.h"
 #include "synth/path_clearance.h"
 #include "synth/procedural_texture.h"
 #include "synth/seeded_random.h"
-#include "core/util/error.h"
 
 namespace stereovo {
 

@@ -46,8 +46,7 @@ Eigen::Matrix3d InverseLeftJacobianSO3(const Eigen::Vector3d& phi) {
   if (theta < 1e-8) return Eigen::Matrix3d::Identity() - 0.5 * W;
   const double half = 0.5 * theta;
   const double cot_half = std::cos(half) / std::sin(half);
-  return Eigen::Matrix3d::Identity() - 0.5 * W +
-         (1.0 - half * cot_half) / (theta * theta) * W * W;
+  return Eigen::Matrix3d::Identity() - 0.5 * W + (1.0 - half * cot_half) / (theta * theta) * W * W;
 }
 }  // namespace
 

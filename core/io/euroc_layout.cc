@@ -5,9 +5,9 @@
 #include <map>
 #include <set>
 
+#include "core/config/text_parsing.h"
 #include "core/io/calibration_yaml.h"
 #include "core/io/image_folder.h"
-#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

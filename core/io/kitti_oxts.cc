@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <map>
 
-#include "core/io/kitti_raw_calib.h"
 #include "core/config/text_parsing.h"
+#include "core/io/kitti_raw_calib.h"
 #include "core/util/error.h"
 
 namespace stereovo {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "core/frame/stereo_frame.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
-#include "core/frame/stereo_frame.h"
 #include "core/io/stereo_rectifier.h"
 #include "core/io/stereo_rig.h"
 #include "core/util/stage_timer.h"

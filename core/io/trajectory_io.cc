@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/config/text_parsing.h"
 #include "core/io/atomic_file.h"
 #include "core/io/euroc_ground_truth.h"
-#include "core/config/text_parsing.h"
 #include "core/util/error.h"
 
 namespace stereovo {

@@ -8,9 +8,9 @@
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
-#include "tests/backend/autodiff_cost_functors.h"
 #include "core/geometry/stereo_triangulation.h"
 #include "support/synthetic_scene.h"
+#include "tests/backend/autodiff_cost_functors.h"
 
 namespace stereovo {
 namespace {

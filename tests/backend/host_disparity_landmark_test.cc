@@ -8,8 +8,8 @@
 #include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 
-#include "tests/backend/autodiff_cost_functors.h"
 #include "support/synthetic_scene.h"
+#include "tests/backend/autodiff_cost_functors.h"
 
 namespace stereovo {
 namespace {

@@ -28,10 +28,6 @@
 #include "core/io/png_image.h"
 #include "core/io/stereo_rectifier.h"
 #include "core/io/trajectory_io.h"
-#include "synth/options.h"
-#include "synth/renderer.h"
-#include "synth/sequence_writer.h"
-#include "synth/world.h"
 #include "frontend/correspondence_graph.h"
 #include "frontend/feature_extractor.h"
 #include "frontend/frontend.h"
@@ -40,6 +36,10 @@
 #include "frontend/pose_refiner.h"
 #include "frontend/stereo_matcher.h"
 #include "support/synthetic_scene.h"
+#include "synth/options.h"
+#include "synth/renderer.h"
+#include "synth/sequence_writer.h"
+#include "synth/world.h"
 
 namespace stereovo {
 namespace {

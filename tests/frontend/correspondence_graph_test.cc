@@ -60,8 +60,8 @@ Candidates MakeCandidates(uint64_t seed) {
 TEST(GreedyConsistentClique, KeepsInliersRejectsOutliers) {
   const Candidates c = MakeCandidates(31);
   CliqueOptions o;
-  o.abs_tolerance_m = 0.05;          // 1 cm noise per coordinate: distance noise well below this
-  o.depth_tolerance_per_m2 = 0.0;    // the noise here does not grow with depth
+  o.abs_tolerance_m = 0.05;        // 1 cm noise per coordinate: distance noise well below this
+  o.depth_tolerance_per_m2 = 0.0;  // the noise here does not grow with depth
   const std::vector<int> clique = GreedyConsistentClique(c.a, c.b, o);
   int inliers = 0, outliers = 0;
   for (int k : clique) (c.is_inlier[k] ? inliers : outliers)++;

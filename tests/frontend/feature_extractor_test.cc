@@ -23,7 +23,8 @@ std::vector<cv::KeyPoint> RandomKeypoints(int n, cv::Size size, uint64_t seed) {
   std::uniform_real_distribution<float> uy(0.0f, static_cast<float>(size.height - 1));
   std::uniform_real_distribution<float> resp(0.0f, 100.0f);
   std::vector<cv::KeyPoint> kps;
-  for (int i = 0; i < n; ++i) kps.emplace_back(cv::Point2f(ux(rng), uy(rng)), 7.0f, -1.0f, resp(rng));
+  for (int i = 0; i < n; ++i)
+    kps.emplace_back(cv::Point2f(ux(rng), uy(rng)), 7.0f, -1.0f, resp(rng));
   return kps;
 }
 
@@ -56,7 +57,8 @@ TEST(BucketKeypoints, KeepsAtMostMaxAndSpreadsOverCells) {
   // A cluster of very strong keypoints in one corner must not take the whole quota.
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<float> u(0.0f, 30.0f);
-  for (int i = 0; i < 2000; ++i) kps.emplace_back(cv::Point2f(u(rng), u(rng)), 7.0f, -1.0f, 1000.0f + u(rng));
+  for (int i = 0; i < 2000; ++i)
+    kps.emplace_back(cv::Point2f(u(rng), u(rng)), 7.0f, -1.0f, 1000.0f + u(rng));
   const int cols = 8, rows = 4, max_kp = 320;  // quota 10 per cell
   const auto out = BucketKeypoints(kps, size, cols, rows, max_kp);
   EXPECT_EQ(static_cast<int>(out.size()), max_kp);  // enough candidates: the quota is filled
@@ -78,7 +80,8 @@ TEST(BucketKeypoints, EveryNonEmptyCellKeepsOneAndStrongestWin) {
   const int cols = 4, rows = 2;  // 8 cells of 100 x 100
   std::vector<cv::KeyPoint> kps;
   // Cell 0: 40 weak keypoints; cells 1..7: 5 strong keypoints each except cell 5 (empty).
-  for (int i = 0; i < 40; ++i) kps.emplace_back(cv::Point2f(10.0f + i, 50.0f), 7.0f, -1.0f, 1.0f + 0.01f * i);
+  for (int i = 0; i < 40; ++i)
+    kps.emplace_back(cv::Point2f(10.0f + i, 50.0f), 7.0f, -1.0f, 1.0f + 0.01f * i);
   for (int c = 1; c < 8; ++c) {
     if (c == 5) continue;
     const float x0 = 100.0f * (c % cols), y0 = 100.0f * (c / cols);
@@ -290,10 +293,12 @@ TEST(LevelToImage, MatchesWhereCvResizeSamples) {
     cv::resize(ramp_y, ly, size, 0, 0, cv::INTER_LINEAR);
     for (int y = 0; y < size.height; y += 7) {
       for (int x = 0; x < size.width; x += 5) {
-        const cv::Point2f p = LevelToImage(static_cast<float>(x), static_cast<float>(y), size, image);
+        const cv::Point2f p =
+            LevelToImage(static_cast<float>(x), static_cast<float>(y), size, image);
         ASSERT_NEAR(p.x, lx.at<float>(y, x), 2e-3) << "level " << level << " x " << x;
         ASSERT_NEAR(p.y, ly.at<float>(y, x), 2e-3) << "level " << level << " y " << y;
-        worst_nominal = std::max(worst_nominal, std::abs((x + 0.5) * scale - 0.5 - lx.at<float>(y, x)));
+        worst_nominal =
+            std::max(worst_nominal, std::abs((x + 0.5) * scale - 0.5 - lx.at<float>(y, x)));
       }
     }
   }

@@ -82,7 +82,8 @@ TEST(MatchByProjection, RespectsRadiusScaledByOctave) {
   // Projections 10 px to the right of their own feature.
   const StereoFeatures f0 = GridFeatures(cam, 73, 0);
   EXPECT_TRUE(MatchByProjection(cam, MapFromFeatures(cam, f0, 10.0, 0), Pose::Identity(), f0, 8.0,
-                                MatcherOptions()).empty());
+                                MatcherOptions())
+                  .empty());
   const auto wide = MatchByProjection(cam, MapFromFeatures(cam, f0, 10.0, 0), Pose::Identity(), f0,
                                       10.5, MatcherOptions());
   EXPECT_GT(wide.size(), f0.size() * 9 / 10);  // all but those projecting outside the image
@@ -94,7 +95,8 @@ TEST(MatchByProjection, RespectsRadiusScaledByOctave) {
   EXPECT_EQ(scaled.size(), wide.size());
   // Octaves more than one level apart are not compared.
   EXPECT_TRUE(MatchByProjection(cam, MapFromFeatures(cam, f2, 0.0, 0), Pose::Identity(), f2, 15.0,
-                                MatcherOptions()).empty());
+                                MatcherOptions())
+                  .empty());
 }
 
 TEST(MatchByProjection, RejectsDistantDescriptorsAndPointsOutOfView) {
@@ -122,8 +124,9 @@ TEST(MatchByProjection, ResolvesConflictsOneToOne) {
   for (const Match& m : matches) ++claimed[m.second];
   for (int c : claimed) EXPECT_LE(c, 1);
   EXPECT_NE(std::find(matches.begin(), matches.end(), Match(5, 5)), matches.end());
-  EXPECT_EQ(std::find_if(matches.begin(), matches.end(), [](const Match& m) { return m.first == 0; }),
-            matches.end());
+  EXPECT_EQ(
+      std::find_if(matches.begin(), matches.end(), [](const Match& m) { return m.first == 0; }),
+      matches.end());
   EXPECT_EQ(matches.size(), map.size() - 1);
 }
 

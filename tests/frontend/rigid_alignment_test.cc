@@ -62,7 +62,7 @@ TEST(AlignPoints, RejectsDegenerateInput) {
   const auto a = RandomPoints(2, 53);
   EXPECT_FALSE(AlignPoints(a, a, {1.0, 1.0}, &est));
   const auto c = RandomPoints(5, 54);
-  EXPECT_FALSE(AlignPoints(c, c, {1.0, 1.0, 1.0}, &est));          // size mismatch
+  EXPECT_FALSE(AlignPoints(c, c, {1.0, 1.0, 1.0}, &est));              // size mismatch
   EXPECT_FALSE(AlignPoints(c, c, std::vector<double>(5, 0.0), &est));  // no weight
   // Collinear points leave the rotation about the line undetermined.
   std::vector<Eigen::Vector3d> line;

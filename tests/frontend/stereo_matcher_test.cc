@@ -71,8 +71,8 @@ TEST(StereoMatcher, IntegerShiftMatchesMostKeypoints) {
   EXPECT_EQ(sf.CountWithDepth(), s.matched);
   EXPECT_LT(test::Median(s.abs_error), 0.1);
   // Almost no gross mismatches.
-  const auto gross = std::count_if(s.abs_error.begin(), s.abs_error.end(),
-                                   [](double e) { return e > 1.0; });
+  const auto gross =
+      std::count_if(s.abs_error.begin(), s.abs_error.end(), [](double e) { return e > 1.0; });
   EXPECT_LE(gross, s.matched / 50);
 }
 
@@ -215,7 +215,10 @@ TEST_P(DenseStereo, DisparityMatchesShift) {
   for (int v = 60; v < kHeight - 60; ++v) {
     for (int u = 120; u < kWidth - 60; ++u) {
       const float x = disp.at<float>(v, u);
-      if (x > 0.0f) valid.push_back(x); else ++invalid;
+      if (x > 0.0f)
+        valid.push_back(x);
+      else
+        ++invalid;
     }
   }
   ASSERT_GT(valid.size(), 10u * static_cast<size_t>(invalid));
@@ -228,8 +231,8 @@ TEST_P(DenseStereo, DisparityMatchesShift) {
   // Match() samples the dense map at the left keypoints.
   FeatureOptions fo;
   const FeatureExtractor extractor(fo);
-  const StereoFeatures sf = matcher.Match(pair.left, pair.right,
-                                          extractor.Extract(pair.left, CameraSide::kLeft), FeatureSet());
+  const StereoFeatures sf = matcher.Match(
+      pair.left, pair.right, extractor.Extract(pair.left, CameraSide::kLeft), FeatureSet());
   ASSERT_GT(sf.CountWithDepth(), 100);
   std::vector<double> kp_err;
   for (size_t i = 0; i < sf.size(); ++i) {

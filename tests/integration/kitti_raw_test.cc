@@ -13,9 +13,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/config/text_parsing.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/kitti_raw_calib.h"
-#include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
 #include "test_support.h"
 

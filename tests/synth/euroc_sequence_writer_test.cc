@@ -13,10 +13,10 @@
 
 #include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
+#include "core/util/error.h"
 #include "synth/pixel_rays.h"
 #include "synth/renderer.h"
 #include "synth/synthetic_config.h"
-#include "core/util/error.h"
 #include "synthetic_config_error.h"
 #include "test_support.h"
 

@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "core/util/error.h"
 #include "synth/renderer.h"
 #include "synth/synthetic_config.h"
-#include "core/util/error.h"
 #include "synthetic_config_error.h"
 #include "test_support.h"
 

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
-#include "synth/synthetic_rig.h"
 #include "core/util/error.h"
+#include "synth/synthetic_rig.h"
 
 namespace stereovo {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "synth/options.h"
 #include "core/util/error.h"
+#include "synth/options.h"
 #include "synthetic_config_error.h"
 
 namespace stereovo {

@@ -9,14 +9,14 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/config/text_parsing.h"
 #include "core/geometry/camera.h"
 #include "core/io/kitti_calib.h"
 #include "core/io/kitti_layout.h"
-#include "core/config/text_parsing.h"
 #include "core/io/trajectory_io.h"
+#include "core/util/error.h"
 #include "synth/renderer.h"
 #include "synth/synthetic_config.h"
-#include "core/util/error.h"
 #include "synthetic_config_error.h"
 #include "test_support.h"
 

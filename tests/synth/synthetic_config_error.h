@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "synth/synthetic_config.h"
 #include "core/util/error.h"
+#include "synth/synthetic_config.h"
 #include "test_support.h"
 
 namespace stereovo::test {

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "synth/world.h"
 #include "core/util/error.h"
+#include "synth/world.h"
 
 namespace stereovo {
 namespace {

@@ -10,9 +10,7 @@
 namespace stereovo {
 namespace {
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 const char* kKitti06Calib =
     "P0: 7.070912000000e+02 0.000000000000e+00 6.018873000000e+02 0.000000000000e+00 "
@@ -78,11 +76,14 @@ TEST(KittiCalib, RejectsElevenNumbersWithLine) {
 
 TEST(KittiCalib, RejectsTextZeroFocalAndNoBaseline) {
   test::TempDir dir;
-  WriteText(dir / "a.txt", "P0: 700 0 600 0 0 700 180 0 0 0 1 zero\nP1: 700 0 600 -350 0 700 180 0 0 0 1 0\n");
+  WriteText(dir / "a.txt",
+            "P0: 700 0 600 0 0 700 180 0 0 0 1 zero\nP1: 700 0 600 -350 0 700 180 0 0 0 1 0\n");
   EXPECT_THROW(LoadKittiCalib(dir / "a.txt"), InputError);
-  WriteText(dir / "b.txt", "P0: 0 0 600 0 0 700 180 0 0 0 1 0\nP1: 700 0 600 -350 0 700 180 0 0 0 1 0\n");
+  WriteText(dir / "b.txt",
+            "P0: 0 0 600 0 0 700 180 0 0 0 1 0\nP1: 700 0 600 -350 0 700 180 0 0 0 1 0\n");
   EXPECT_THROW(LoadKittiCalib(dir / "b.txt"), InputError);
-  WriteText(dir / "c.txt", "P0: 700 0 600 0 0 700 180 0 0 0 1 0\nP1: 700 0 600 0 0 700 180 0 0 0 1 0\n");
+  WriteText(dir / "c.txt",
+            "P0: 700 0 600 0 0 700 180 0 0 0 1 0\nP1: 700 0 600 0 0 700 180 0 0 0 1 0\n");
   EXPECT_THROW(LoadKittiCalib(dir / "c.txt"), InputError);
   EXPECT_THROW(LoadKittiCalib(dir / "missing.txt"), InputError);
   WriteText(dir / "empty.txt", "");

@@ -10,10 +10,10 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "synth/options.h"
-#include "synth/sequence_writer.h"
 #include "core/util/error.h"
 #include "png_test_util.h"
+#include "synth/options.h"
+#include "synth/sequence_writer.h"
 #include "test_support.h"
 
 namespace stereovo {
