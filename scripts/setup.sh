@@ -12,6 +12,9 @@ packages=(cmake g++ make libceres-dev libeigen3-dev libopencv-dev libsuitesparse
 if [[ "${1:-}" == "--sanitize" || "${1:-}" == "--fuzz" ]]; then
   packages+=(clang libclang-rt-14-dev)
 fi
+if [[ "${1:-}" == "--format" ]]; then
+  packages=(clang-format)  # scripts/format-check.sh
+fi
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(time python3)  # scripts/bench.sh: /usr/bin/time -v for peak RSS, python3 for the table
 fi

@@ -2,6 +2,7 @@
 # Installs what is missing, builds, and runs every test. Non-zero on any failure.
 #   scripts/test.sh             Release build in build/
 #   scripts/test.sh --sanitize  ASan + UBSan build in build-sanitize/
+# The Release run also checks the formatting (scripts/format-check.sh), after the tests.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 mode=${1:-}
@@ -17,4 +18,9 @@ else
 fi
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 cd "$build_dir"
-ctest --output-on-failure -j "$jobs"
+status=0
+ctest --output-on-failure -j "$jobs" || status=$?
+if [[ "$mode" != "--sanitize" ]]; then
+  "$root/scripts/format-check.sh" || status=1
+fi
+exit "$status"
