@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -98,6 +99,32 @@ std::vector<Pose> StraightDrive(int frames, double scale) {
     poses.push_back(T);
   }
   return poses;
+}
+
+std::map<std::string, std::string> YamlKeyValues(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::string, std::string> values;
+  std::vector<std::pair<size_t, std::string>> sections;  // indentation, name
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string::npos || line[indent] == '#' || line[indent] == '%') continue;
+    const size_t colon = line.find(':', indent);
+    if (colon == std::string::npos) continue;
+    while (!sections.empty() && sections.back().first >= indent) sections.pop_back();
+    const std::string name = line.substr(indent, colon - indent);
+    const size_t value = line.find_first_not_of(' ', colon + 1);
+    if (value == std::string::npos || line[value] == '#') {
+      sections.emplace_back(indent, name);
+      continue;
+    }
+    std::string key;
+    for (const auto& section : sections) key += section.second + ".";
+    const std::string text = line.substr(value);
+    EXPECT_TRUE(values.emplace(key + name, text == "\"\"" ? "" : text).second)
+        << "listed twice: " << key + name;
+  }
+  return values;
 }
 
 }  // namespace stereovo::test

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,11 @@ nlohmann::ordered_json ReadJsonFile(const std::string& path);
 
 // The keys of a JSON object in their order (empty for anything else).
 std::vector<std::string> JsonKeys(const nlohmann::ordered_json& object);
+
+// The dotted keys that a YAML file of nested maps sets ("backend.batch.loss"), with their values
+// as written ("" read as the empty string); comments and the directive skipped. Enough for the
+// configs/ files; a key listed twice fails the calling test.
+std::map<std::string, std::string> YamlKeyValues(const std::string& path);
 
 }  // namespace stereovo::test
 

@@ -18,29 +18,10 @@ namespace {
 
 std::string KittiYaml() { return test::SourceDir() + "/configs/kitti.yaml"; }
 
-// The dotted keys that a YAML file of nested maps sets ("backend.batch.loss"), comments and
-// the directive skipped; enough for the configs/ files.
+// The dotted keys that a YAML file of nested maps sets ("backend.batch.loss").
 std::set<std::string> KeysOfYaml(const std::string& path) {
-  std::ifstream in(path);
   std::set<std::string> keys;
-  std::vector<std::pair<size_t, std::string>> sections;  // indentation, name
-  std::string line;
-  while (std::getline(in, line)) {
-    const size_t indent = line.find_first_not_of(' ');
-    if (indent == std::string::npos || line[indent] == '#' || line[indent] == '%') continue;
-    const size_t colon = line.find(':', indent);
-    if (colon == std::string::npos) continue;
-    while (!sections.empty() && sections.back().first >= indent) sections.pop_back();
-    const std::string name = line.substr(indent, colon - indent);
-    const size_t value = line.find_first_not_of(' ', colon + 1);
-    if (value == std::string::npos || line[value] == '#') {
-      sections.emplace_back(indent, name);
-      continue;
-    }
-    std::string key;
-    for (const auto& section : sections) key += section.second + ".";
-    keys.insert(key + name);
-  }
+  for (const auto& [key, value] : test::YamlKeyValues(path)) keys.insert(key);
   return keys;
 }
 

@@ -17,34 +17,6 @@ namespace {
 
 std::string SynthYaml() { return test::SourceDir() + "/configs/synth.yaml"; }
 
-// The dotted keys that a YAML file of nested maps sets, with their values as written ("" read
-// as the empty string); comments and the directive skipped. Enough for configs/synth.yaml.
-std::map<std::string, std::string> KeyValuesOfYaml(const std::string& path) {
-  std::ifstream in(path);
-  std::map<std::string, std::string> values;
-  std::vector<std::pair<size_t, std::string>> sections;  // indentation, name
-  std::string line;
-  while (std::getline(in, line)) {
-    const size_t indent = line.find_first_not_of(' ');
-    if (indent == std::string::npos || line[indent] == '#' || line[indent] == '%') continue;
-    const size_t colon = line.find(':', indent);
-    if (colon == std::string::npos) continue;
-    while (!sections.empty() && sections.back().first >= indent) sections.pop_back();
-    const std::string name = line.substr(indent, colon - indent);
-    const size_t value = line.find_first_not_of(' ', colon + 1);
-    if (value == std::string::npos || line[value] == '#') {
-      sections.emplace_back(indent, name);
-      continue;
-    }
-    std::string key;
-    for (const auto& section : sections) key += section.second + ".";
-    const std::string text = line.substr(value);
-    EXPECT_TRUE(values.emplace(key + name, text == "\"\"" ? "" : text).second)
-        << "listed twice: " << key + name;
-  }
-  return values;
-}
-
 std::map<std::string, std::string> ValuesOf(const SyntheticSequenceOptions& options) {
   std::map<std::string, std::string> values;
   for (const auto& [key, value] : SyntheticConfigValues(options)) {
@@ -62,7 +34,7 @@ SyntheticSequenceOptions Defaults(SyntheticFormat format) {
 TEST(SyntheticConfig, DocumentedConfigListsEveryKeyWithItsDefault) {
   const std::map<std::string, std::string> bound = ValuesOf(SyntheticSequenceOptions());
   EXPECT_EQ(bound.size(), SyntheticConfigValues(SyntheticSequenceOptions()).size());
-  EXPECT_EQ(KeyValuesOfYaml(SynthYaml()), bound);
+  EXPECT_EQ(test::YamlKeyValues(SynthYaml()), bound);
 }
 
 TEST(SyntheticConfig, DocumentedConfigLoadsToTheDefaults) {
