@@ -5,26 +5,16 @@
 #include <gtest/gtest.h>
 
 #include "apps/sequence_runner.h"
+#include "support/synthetic_scene.h"
 
 namespace stereovo {
 namespace {
-
-StereoCamera KittiLikeCamera() {
-  StereoCamera camera;
-  camera.fx = camera.fy = 718.856;
-  camera.cx = 607.19;
-  camera.cy = 185.22;
-  camera.baseline = 0.537;
-  camera.width = 1241;
-  camera.height = 376;
-  return camera;
-}
 
 std::string LineFor(OdometryMode mode, bool refine, bool tty) {
   OdometryOptions options;
   options.mode = mode;
   options.refine = refine;
-  const Odometry odometry(KittiLikeCamera(), options);
+  const Odometry odometry(test::TestCamera(), options);
   return ProgressLine("seq", 100, 250, 20.0, odometry, tty);
 }
 
