@@ -147,6 +147,9 @@ void Odometry::AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& f
     map_.SlideWindow();
     k = map_.AddKeyframe(T_w_c, anchor, features, tracks,
                          applied_offsets_.empty() ? nullptr : &applied_offsets_, frame_velocity_);
+    if (closes_loops()) {
+      loop_keyframes_.push_back(MakeLoopKeyframe(index, features, options_.loops.max_features));
+    }
     if (refinement_) {
       refinement_->SetDisparityOffset(disparity_offset_.RefinementTerm());
       refinement_->Advance(camera_, &map_);
@@ -205,6 +208,26 @@ void Odometry::Finish() {
   refinement_->Finish(camera_, &map_);
   stats_.refined = refinement_->stats().blocks > 0;
   stats_.refine = refinement_->stats();
+  if (closes_loops()) CloseRunLoops();
+}
+
+void Odometry::CloseRunLoops() {
+  const int n = map_.num_keyframes();
+  std::vector<Pose> T_w_c;
+  std::vector<bool> anchors;
+  for (int k = 0; k < n; ++k) {
+    T_w_c.push_back(map_.keyframe(k).T_w_c);
+    anchors.push_back(map_.keyframe(k).anchor);
+  }
+  LoopClosureResult result =
+      CloseLoops(camera_, loop_keyframes_, anchors, options_.frontend.features.scale_factor,
+                 options_.loops, options_.seed, &T_w_c);
+  if (result.stats.corrected) {
+    for (int k = 0; k < n; ++k) map_.SetKeyframePose(k, T_w_c[static_cast<size_t>(k)]);
+  }
+  loops_ = std::move(result.loops);
+  stats_.loops = result.stats;
+  loop_keyframes_ = {};
 }
 
 }  // namespace stereovo

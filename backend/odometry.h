@@ -7,6 +7,8 @@
 #include "backend/disparity_offset.h"
 #include "backend/frame_trajectory.h"
 #include "backend/keyframe_policy.h"
+#include "backend/loop_closer.h"
+#include "backend/loop_keyframes.h"
 #include "backend/motion_model.h"
 #include "backend/odometry_options.h"
 #include "backend/window_map.h"
@@ -27,6 +29,7 @@ struct BackendStats {
   bool refined = false;  // the batch refinement ran (refine.blocks > 0)
   BlockRefinementStats refine;
   DisparityOffsetEstimate disparity_offset;
+  LoopClosureStats loops;  // loops.ran: the loop closer ran (ba, refine, loops.enable)
 };
 
 // The odometry pipeline: frames go in one at a time and every frame gets a pose.
@@ -46,8 +49,11 @@ class Odometry {
   const Frontend& frontend() const { return frontend_; }
   // Ends the run: waits for a window solve still running; with options.refine (ba), refines the
   // keyframes the batch refinement has not refined yet (blocks of keyframes that left the window
-  // were refined during the run, see backend/block_refinement.h).
+  // were refined during the run, see backend/block_refinement.h); with options.loops.enable too,
+  // then closes the loops of the run (backend/loop_closer.h).
   void Finish();
+  // The loops accepted by Finish() (ba with refine and loops.enable).
+  const std::vector<LoopClosure>& loops() const { return loops_; }
 
   // Poses T_w_c of every processed frame (the first is the identity); call after Finish().
   std::vector<Pose> Poses() const { return trajectory_.Poses(map_); }
@@ -69,6 +75,9 @@ class Odometry {
   std::vector<double> AppliedOffsets(const StereoFeatures& measured,
                                      const Eigen::Matrix<double, 6, 1>& velocity) const;
   void LandWindowSolve(StageTimes* times);
+  bool closes_loops() const { return refinement_ && options_.loops.enable; }
+  // Closes the loops of the refined run and moves the keyframes by the pose graph's correction.
+  void CloseRunLoops();
 
   StereoCamera camera_;
   OdometryOptions options_;
@@ -86,6 +95,8 @@ class Odometry {
   BackendStats stats_;
   DisparityOffsetTracker disparity_offset_;
   std::unique_ptr<BlockRefinement> refinement_;  // ba with options.refine
+  std::vector<LoopKeyframe> loop_keyframes_;     // by keyframe id, while closes_loops()
+  std::vector<LoopClosure> loops_;
   WindowScheduler window_scheduler_;  // declared last: joins a running solve before the rest goes
 };
 

@@ -139,6 +139,35 @@ void BindBatchKeys(Batch& b, Key& key) {
   key("backend.batch.dense_schur_max_keyframes", &b.dense_schur_max_keyframes);
 }
 
+template <typename Loops, typename Key>
+void BindLoopKeys(Loops& l, Key& key) {
+  key("loops.enable", &l.enable);
+  key("loops.min_path_m", &l.min_path_m);
+  key("loops.min_radius_m", &l.min_radius_m);
+  key("loops.drift_percent", &l.drift_percent);
+  key("loops.max_radius_m", &l.max_radius_m);
+  key("loops.max_view_angle_deg", &l.max_view_angle_deg);
+  key("loops.candidates_per_keyframe", &l.candidates_per_keyframe);
+  key("loops.max_features", &l.max_features);
+  key("loops.ratio", &l.matcher.ratio);
+  key("loops.ransac_iterations", &l.ransac.max_iterations);
+  key("loops.ransac_threshold_px", &l.ransac.reprojection_threshold_px);
+  key("loops.min_inliers", &l.min_inliers);
+  key("loops.min_inlier_ratio", &l.min_inlier_ratio);
+  key("loops.max_rotation_drift_deg", &l.max_rotation_drift_deg);
+  key("loops.rotation_drift_deg_per_100m", &l.rotation_drift_deg_per_100m);
+  key("loops.neighbour_keyframes", &l.neighbour_keyframes);
+  key("loops.agreement_m", &l.agreement_m);
+  key("loops.agreement_deg", &l.agreement_deg);
+  key("loops.odometry_sigma_m", &l.odometry_sigma_m);
+  key("loops.odometry_sigma_ratio", &l.odometry_sigma_ratio);
+  key("loops.odometry_sigma_deg", &l.odometry_sigma_deg);
+  key("loops.loop_sigma_m", &l.loop_sigma_m);
+  key("loops.loop_sigma_deg", &l.loop_sigma_deg);
+  key("loops.loop_loss_scale", &l.loop_loss_scale);
+  key("loops.pose_graph_iterations", &l.pose_graph_iterations);
+}
+
 // The whole table. Each backend section is passed to section_read() as soon as its keys are read
 // (it is validated there, so that its errors come first, as they always have).
 template <typename Options, typename Key, typename SectionRead>
@@ -155,6 +184,8 @@ void BindOdometryKeys(Options* o, Key&& key, SectionRead&& section_read) {
   section_read(o->optimizer);
   BindBatchKeys(o->batch, key);
   section_read(o->batch);
+  BindLoopKeys(o->loops, key);
+  section_read(o->loops);
 }
 
 // The key bound to the field at `field` of `options`; empty when no key is.

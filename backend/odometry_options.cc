@@ -68,6 +68,7 @@ void OdometryOptions::Validate() const {
   optimizer.Validate();
   batch.Validate();
   disparity_offset.Validate();
+  loops.Validate();
 }
 
 }  // namespace stereovo

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "backend/batch_refiner.h"
+#include "backend/loop_options.h"
 #include "backend/sliding_window_optimizer.h"
 #include "core/util/enum_names.h"
 #include "frontend/frontend.h"
@@ -85,6 +86,7 @@ struct OdometryOptions {
   WindowOptimizerOptions optimizer;
   BatchRefinerOptions batch;
   DisparityOffsetOptions disparity_offset;
+  LoopOptions loops;  // used in ba with refine only
 
   // Throws OptionError naming the first bad field; ValidateOdometryOptions()
   // (backend/odometry_config.h) reports it by its key.

@@ -198,6 +198,47 @@ backend:
     # there), larger ones a sparse one (SuiteSparse)
     dense_schur_max_keyframes: 300
 
+# Loop closure in the offline refinement (run --refine --loops): keyframe pairs far apart in the
+# drive whose refined positions lie within the drift bound are verified geometrically, accepted
+# when a neighbouring pair agrees, and closed by an SE(3) pose graph over the keyframes.
+loops:
+  enable: false
+  # candidates: at least this much path between the two keyframes
+  min_path_m: 50.0
+  # ... positions within min_radius_m + drift_percent % of that path, at most max_radius_m
+  min_radius_m: 3.0
+  drift_percent: 1.0
+  max_radius_m: 30.0
+  # ... optical axes within this angle (places revisited in the opposite direction: not proposed)
+  max_view_angle_deg: 30.0
+  # the nearest this many candidates of each keyframe are verified
+  candidates_per_keyframe: 2
+  # strongest features with depth kept per keyframe for verification
+  max_features: 600
+  # verification: descriptor ratio test (mutual matches), P3P RANSAC, robust pose refinement
+  ratio: 0.8
+  ransac_iterations: 300
+  ransac_threshold_px: 2.0
+  min_inliers: 60
+  min_inlier_ratio: 0.3
+  # ... and the relative pose within the drift bound of the odometry's: the radius above, and
+  # max_rotation_drift_deg + rotation_drift_deg_per_100m per 100 m of path
+  max_rotation_drift_deg: 2.0
+  rotation_drift_deg_per_100m: 0.5
+  # accepted only when a verified pair of a keyframe within this many keyframes agrees
+  neighbour_keyframes: 3
+  agreement_m: 0.3
+  agreement_deg: 1.0
+  # pose graph: odometry edges (sigma odometry_sigma_m + odometry_sigma_ratio * step length,
+  # odometry_sigma_deg), loop edges (loop_sigma_m, loop_sigma_deg) under a Cauchy loss (whitened)
+  odometry_sigma_m: 0.002
+  odometry_sigma_ratio: 0.002
+  odometry_sigma_deg: 0.01
+  loop_sigma_m: 0.05
+  loop_sigma_deg: 0.1
+  loop_loss_scale: 2.0
+  pose_graph_iterations: 100
+
 # `stereovo synth --config FILE` reads synth.* keys instead; `run` rejects them, so they are not
 # listed above. The one about the image files, with its default:
 # synth:
