@@ -142,11 +142,31 @@ void DrawMarker(cv::Mat* img, const cv::Point2d& p, Marker marker, const cv::Sca
   }
 }
 
+// A thin dashed line from a to b with a small ring at each end, white inside so that it shows on
+// the series' own line: a loop in the top view (after a correction, its two ends are close).
+void DrawLoopLine(cv::Mat* img, const cv::Point2d& a, const cv::Point2d& b, const cv::Scalar& color,
+                  const Style& st) {
+  const double length = cv::norm(b - a);
+  const double dash = 6.0 * st.scale;
+  const double period = dash + 4.0 * st.scale;
+  const cv::Point2d dir = length > 0.0 ? (b - a) / length : cv::Point2d(0.0, 0.0);
+  for (double s = 0.0; s < length; s += period) {
+    const cv::Point2d end = a + dir * std::min(s + dash, length);
+    cv::line(*img, Fixed(a + dir * s), Fixed(end), color, st.thin(), cv::LINE_AA, kShift);
+  }
+  const int radius = st.px(3.5) << kShift;
+  for (const cv::Point2d& end : {a, b}) {
+    cv::circle(*img, Fixed(end), radius, kWhite, cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(*img, Fixed(end), radius, color, st.thin(), cv::LINE_AA, kShift);
+  }
+}
+
 struct LegendEntry {
   std::string label;
   cv::Scalar color;
   bool line = true;
   Marker marker = Marker::kNone;
+  bool loop_line = false;  // the sample is DrawLoopLine's (then `line` and `marker` are unused)
 };
 
 // Draws the legend in the corner of the plot that covers the fewest of `points`.
@@ -186,8 +206,12 @@ void DrawLegend(cv::Mat* img, const cv::Rect& plot, const std::vector<LegendEntr
     const double cy = best.y + pad + row * (i + 0.5);
     const cv::Point2d a(best.x + pad, cy);
     const cv::Point2d b(best.x + pad + sample, cy);
-    if (e.line) cv::line(*img, Fixed(a), Fixed(b), e.color, t + 1, cv::LINE_AA, kShift);
-    if (e.marker != Marker::kNone) {
+    if (e.loop_line) {
+      DrawLoopLine(img, a, b, e.color, st);
+    } else if (e.line) {
+      cv::line(*img, Fixed(a), Fixed(b), e.color, t + 1, cv::LINE_AA, kShift);
+    }
+    if (!e.loop_line && e.marker != Marker::kNone) {
       DrawMarker(img, (a + b) * 0.5, e.marker, e.color, st, e.marker == Marker::kLineAndDot);
     }
     PutText(img, e.label, b.x + pad, cy + st.px(5), st.tick_font(), kText, t);
@@ -250,6 +274,17 @@ void DrawTopView(cv::Mat* img, const cv::Rect& rect, const std::vector<Pose>& gt
     const cv::Scalar color = c == 0 ? kBlack : SeriesColor(c - 1);
     DrawPolyline(img, pixel_curves[c], color, c == 0 ? st.thin() + 3 : st.thin() + 1);
   }
+  for (size_t i = 0; i < estimates.size(); ++i) {
+    for (const auto& [a, b] : estimates[i].loops) {
+      const Eigen::Vector3d pa = estimates[i].poses[a].translation();
+      const Eigen::Vector3d pb = estimates[i].poses[b].translation();
+      if (!std::isfinite(pa.x()) || !std::isfinite(pa.z()) || !std::isfinite(pb.x()) ||
+          !std::isfinite(pb.z())) {
+        continue;
+      }
+      DrawLoopLine(img, f.ToPixel(pa.x(), pa.z()), f.ToPixel(pb.x(), pb.z()), SeriesColor(i), st);
+    }
+  }
   for (size_t c = 0; c < curves.size(); ++c) {
     if (pixel_curves[c].empty()) continue;
     const cv::Scalar color = c == 0 ? kBlack : SeriesColor(c - 1);
@@ -259,11 +294,26 @@ void DrawTopView(cv::Mat* img, const cv::Rect& rect, const std::vector<Pose>& gt
   legend.push_back({"ground truth", kBlack, true, Marker::kNone});
   for (size_t i = 0; i < estimates.size(); ++i) {
     legend.push_back({estimates[i].label, SeriesColor(i), true, Marker::kNone});
+    const size_t loops = estimates[i].loops.size();
+    if (loops > 0) {
+      legend.push_back({std::to_string(loops) + (loops == 1 ? " loop" : " loops"), SeriesColor(i),
+                        false, Marker::kNone, true});
+    }
   }
   const cv::Scalar mark_color(90, 90, 90);
   legend.push_back({"start", mark_color, false, Marker::kCircle});
   legend.push_back({"end", mark_color, false, Marker::kSquare});
   DrawLegend(img, rect, legend, all_points, st);
+}
+
+void CheckLoopIndices(const PlotSeries& series) {
+  const int n = static_cast<int>(series.poses.size());
+  for (const auto& [a, b] : series.loops) {
+    if (a < 0 || a >= n || b < 0 || b >= n) {
+      throw InputError("plot series '" + series.label + "': loop (" + std::to_string(a) + ", " +
+                       std::to_string(b) + ") is outside its " + std::to_string(n) + " poses");
+    }
+  }
 }
 
 void DrawErrorPanel(cv::Mat* img, const cv::Rect& rect, const std::vector<PlotSeries>& estimates,
@@ -337,6 +387,7 @@ cv::Scalar SeriesColor(size_t index) {
 cv::Mat RenderTrajectoryPlot(const std::vector<Pose>& gt, const std::vector<PlotSeries>& estimates,
                              const TrajectoryPlotOptions& options) {
   options.Validate();
+  for (const PlotSeries& s : estimates) CheckLoopIndices(s);
   Style st;
   st.scale = std::min(options.height / 800.0, options.width / 1600.0 * 1.25);
   cv::Mat img(options.height, options.width, CV_8UC3, kWhite);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -15,6 +16,10 @@ struct PlotSeries {
   std::string label;
   std::vector<Pose> poses;
   std::vector<KittiLengthError> per_length;  // lengths without segments are left out
+  // Loops closed by the run, as index pairs into `poses`: each is drawn in the top view as a
+  // thin dashed line between the two camera positions, and the legend counts them. (The "= {}"
+  // lets a braced {label, poses, per_length} leave it out without -Wmissing-field-initializers.)
+  std::vector<std::pair<int, int>> loops = {};
 };
 
 struct TrajectoryPlotOptions {
@@ -29,6 +34,7 @@ struct TrajectoryPlotOptions {
 // Two panels on a white background: (1) top view (x right, z up) of the ground truth in black and
 // each estimate in its own colour, with start (circle) and end (square) marks, equal axis
 // scaling and a legend; (2) translation error (%) against segment length for each estimate.
+// Throws InputError naming the series and the pair when a loop's index is outside its poses.
 cv::Mat RenderTrajectoryPlot(const std::vector<Pose>& gt, const std::vector<PlotSeries>& estimates,
                              const TrajectoryPlotOptions& options);
 
