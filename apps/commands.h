@@ -40,6 +40,7 @@ struct EvalArgs {
   std::vector<double> lengths_m;    // empty: the default KITTI lengths
   std::optional<std::string> json_path;
   std::optional<std::string> plot_path;
+  std::optional<std::string> loops_path;  // a run's loops file, marked on the first estimate
   bool allow_truncate = false;
   std::string associate = "auto";  // auto, time or index
   double t_max_diff_s = 0.01;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/commands.h"
@@ -18,6 +19,7 @@
 #include "core/eval/trajectory_metrics.h"
 #include "core/eval/trajectory_plot.h"
 #include "core/io/atomic_file.h"
+#include "core/io/loop_file.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/enum_names.h"
 #include "core/util/error.h"
@@ -40,6 +42,7 @@ struct Estimate {
   Pairing pairing = Pairing::kIndex;  // kTime or kIndex: how it was paired
   double max_time_diff_s = 0.0;       // of the time association
   std::vector<int> gt_indices;        // the ground-truth pose of each evaluated pose
+  std::vector<int> est_indices;       // the line (from 0) of the file of each evaluated pose
   std::vector<Pose> poses;            // the evaluated poses, in time order
   TrajectoryEvaluation evaluation;
 };
@@ -193,6 +196,7 @@ void PairEstimateByTime(const std::string& gt_path, const Trajectory& gt, const 
     throw InputError(e->path + ": " + buf + " (ground truth " + gt_path + ")");
   }
   e->gt_indices = pairs.gt;
+  e->est_indices = pairs.est;
   for (const int k : pairs.est) e->poses.push_back(est.poses[k]);
   e->max_time_diff_s = pairs.max_time_diff_s;
   std::fprintf(stderr,
@@ -222,14 +226,17 @@ void PairEstimateByIndex(const std::string& gt_path, const Trajectory& gt, const
   }
   const GroundTruthPairs pairs = PairByIndex(0, static_cast<int>(count));
   e->gt_indices = pairs.gt;
+  e->est_indices = pairs.est;
   for (const int k : pairs.est) e->poses.push_back(est.poses[k]);
 }
 
 // Each estimate is drawn with its first evaluated pose on the ground truth's (for KITTI files,
 // both the identity: the poses as they are). The ground truth is drawn whole, or over the time
-// the estimates cover when all are paired by time.
+// the estimates cover when all are paired by time. `first_loops` (pairs of evaluated poses) are
+// marked on the first estimate.
 void WritePlot(const std::string& path, const std::vector<Pose>& gt,
-               const std::vector<Estimate>& estimates) {
+               const std::vector<Estimate>& estimates,
+               const std::vector<std::pair<int, int>>& first_loops) {
   bool all_by_time = true;
   int gt_first = static_cast<int>(gt.size()) - 1;
   int gt_last = 0;
@@ -245,6 +252,7 @@ void WritePlot(const std::string& path, const std::vector<Pose>& gt,
     for (const Pose& T : e.poses) placed.push_back(place * T);
     series.push_back({e.label, std::move(placed), e.evaluation.kitti.per_length});
   }
+  series.front().loops = first_loops;
   const std::vector<Pose> gt_drawn =
       all_by_time ? std::vector<Pose>(gt.begin() + gt_first, gt.begin() + gt_last + 1) : gt;
   WritePlotImage(path, RenderTrajectoryPlot(gt_drawn, series, TrajectoryPlotOptions()));
@@ -258,6 +266,10 @@ struct EvalSetup {
 };
 
 EvalSetup ReadEvalFlags(const EvalArgs& args) {
+  if (args.loops_path && !args.plot_path) {
+    throw InputError("--loops " + *args.loops_path +
+                     ": the loops are drawn on the --plot image; give --plot FILE.png too");
+  }
   if (!args.labels.empty() && args.labels.size() != args.est_paths.size()) {
     throw InputError("--label given " + std::to_string(args.labels.size()) + " times for " +
                      std::to_string(args.est_paths.size()) + " --est files");
@@ -362,12 +374,58 @@ Estimate EvaluateEstimate(const std::string& path, const std::string& label,
   return e;
 }
 
+// The loops of a run's loops file (--loops), and those of them drawn on the first estimate.
+struct EvalLoops {
+  std::string path;
+  std::vector<LoopFileEntry> entries;
+  std::vector<std::pair<int, int>> drawn;  // index pairs into the estimate's evaluated poses
+};
+
+// Maps the loops' frame indices (lines of the estimate's file) to the estimate's evaluated poses
+// into loops->drawn. A frame beyond the file is bad input (the loops file of another run); a loop
+// whose frame was left out of the evaluation (not associated by time, or truncated) is not drawn,
+// with a note.
+void PlaceLoops(const Estimate& e, EvalLoops* loops) {
+  std::vector<int> evaluated_index(e.file_frames, -1);
+  for (size_t k = 0; k < e.est_indices.size(); ++k) {
+    evaluated_index[e.est_indices[k]] = static_cast<int>(k);
+  }
+  size_t left_out = 0;
+  for (size_t i = 0; i < loops->entries.size(); ++i) {
+    const LoopFileEntry& loop = loops->entries[i];
+    if (static_cast<size_t>(loop.frame_b) >= e.file_frames) {
+      throw InputError(loops->path + ": loop " + std::to_string(i + 1) + " joins frames " +
+                       std::to_string(loop.frame_a) + " and " + std::to_string(loop.frame_b) +
+                       ", but the estimate " + e.path + " has " + std::to_string(e.file_frames) +
+                       " poses (frames 0-" + std::to_string(e.file_frames - 1) + ")");
+    }
+    const int a = evaluated_index[loop.frame_a];
+    const int b = evaluated_index[loop.frame_b];
+    if (a < 0 || b < 0) {
+      ++left_out;
+      continue;
+    }
+    loops->drawn.emplace_back(a, b);
+  }
+  if (left_out > 0) {
+    std::fprintf(stderr,
+                 "stereovo eval: note: %s: %zu of %zu loops join a frame that is not among the "
+                 "evaluated poses of %s and are not drawn\n",
+                 loops->path.c_str(), left_out, loops->entries.size(), e.path.c_str());
+  }
+}
+
 }  // namespace
 
 int EvalCommand(const EvalArgs& args) {
   const EvalSetup setup = ReadEvalFlags(args);
   if (args.json_path) CheckWritable(*args.json_path);
   if (args.plot_path) CheckWritable(*args.plot_path);
+  EvalLoops loops;
+  if (args.loops_path) {
+    loops.path = *args.loops_path;
+    loops.entries = ReadLoopFile(loops.path);
+  }
 
   const EvalGroundTruth gt = ReadEvalGroundTruth(args);
   const std::vector<FrameRange> interpolated =
@@ -379,14 +437,25 @@ int EvalCommand(const EvalArgs& args) {
                                          gt, setup, args.allow_truncate));
   }
 
+  if (args.loops_path) PlaceLoops(estimates.front(), &loops);
+
   const size_t gt_frames = gt.trajectory.size();
   PrintTable(gt.path, gt_frames, setup.options, estimates);
-  if (args.json_path) {
-    WriteFileAtomically(*args.json_path,
-                        JsonReportText(ReportJson(args, gt.path, gt_frames, setup.options,
-                                                  setup.association, estimates, interpolated)));
+  if (args.loops_path) {
+    std::printf("\nloops: %zu in %s, %zu drawn on %s\n", loops.entries.size(), loops.path.c_str(),
+                loops.drawn.size(), estimates.front().label.c_str());
   }
-  if (args.plot_path) WritePlot(*args.plot_path, gt.trajectory.poses, estimates);
+  if (args.json_path) {
+    nlohmann::ordered_json report = ReportJson(args, gt.path, gt_frames, setup.options,
+                                               setup.association, estimates, interpolated);
+    if (args.loops_path) {
+      report["loops_file"] = loops.path;
+      report["loops"] = loops.entries.size();
+      report["loops_drawn"] = loops.drawn.size();
+    }
+    WriteFileAtomically(*args.json_path, JsonReportText(report));
+  }
+  if (args.plot_path) WritePlot(*args.plot_path, gt.trajectory.poses, estimates, loops.drawn);
   return kExitOk;
 }
 

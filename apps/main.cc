@@ -209,6 +209,8 @@ Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
   AddLengths(c, &a->lengths_m, "KITTI segment lengths in metres (default 100,200,...,800)");
   AddText(c, "--json", &a->json_path, "write the metrics as JSON");
   AddText(c, "--plot", &a->plot_path, "write a top-view and error-vs-length plot", "FILE.png");
+  AddText(c, "--loops", &a->loops_path,
+          "with --plot: draw the loops of a run's loops file on the first --est", "FILE");
   c->add_flag("--allow-truncate", a->allow_truncate,
               "paired by index: evaluate the common prefix when the frame counts differ");
   AddChoice(c, "--associate", &a->associate, {"auto", "time", "index"},

@@ -4,11 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/config/text_parsing.h"
+#include "core/io/loop_file.h"
 #include "core/io/trajectory_io.h"
 #include "test_support.h"
 
@@ -221,6 +224,115 @@ TEST_F(EvalCommandTest, WritesValidPlot) {
   EXPECT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --plot " + (dir_ / "plot.jpg"), &out), 2);
   EXPECT_NE(out.find("use the extension .png, not '.jpg'"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "plot.jpg"));
+}
+
+// A loops file as `run` writes it, of loops between the frame pairs given.
+void WriteLoops(const std::string& path, const std::vector<std::pair<int, int>>& frames) {
+  std::vector<LoopFileEntry> loops;
+  for (const auto& [a, b] : frames) {
+    LoopFileEntry e;
+    e.keyframe_a = a / 3;
+    e.keyframe_b = b / 3;
+    e.frame_a = a;
+    e.frame_b = b;
+    e.inliers = 120;
+    e.inlier_ratio = 0.6;
+    e.T_a_b = Pose::Identity();
+    loops.push_back(e);
+  }
+  WriteLoopFile(path, loops);
+}
+
+TEST_F(EvalCommandTest, LoopsAreDrawnOnThePlotAndCounted) {
+  const std::string loops = dir_ / "loops.txt";
+  WriteLoops(loops, {{10, 200}, {50, 250}});
+  std::string out;
+  const std::string plain = dir_ / "plain.png";
+  const std::string looped = dir_ / "looped.png";
+  const std::string json = dir_ / "l.json";
+  ASSERT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --lengths 50 --plot " + plain, &out), 0)
+      << out;
+  EXPECT_EQ(out.find("loops:"), std::string::npos) << out;
+  ASSERT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --lengths 50 --plot " + looped +
+                     " --loops " + loops + " --json " + json,
+                 &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("loops: 2 in " + loops + ", 2 drawn on est"), std::string::npos) << out;
+  nlohmann::ordered_json j = test::ReadJsonFile(json);
+  EXPECT_EQ(j["loops_file"], loops);
+  EXPECT_EQ(j["loops"], 2);
+  EXPECT_EQ(j["loops_drawn"], 2);
+  const cv::Mat a = cv::imread(plain);
+  const cv::Mat b = cv::imread(looped);
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_GT(cv::norm(a, b, cv::NORM_INF), 0.0);
+
+  // A header-only file: no loops, the plot as without --loops.
+  WriteLoops(loops, {});
+  ASSERT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --lengths 50 --plot " + looped +
+                     " --loops " + loops,
+                 &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("loops: 0 in " + loops), std::string::npos) << out;
+  EXPECT_EQ(ReadFileText(plain), ReadFileText(looped));
+}
+
+TEST_F(EvalCommandTest, LoopsNeedThePlotAndFramesOfTheEstimate) {
+  const std::string loops = dir_ / "loops.txt";
+  WriteLoops(loops, {{10, 200}});
+  std::string out;
+  EXPECT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --loops " + loops, &out), 2) << out;
+  EXPECT_NE(out.find("--loops " + loops + ": the loops are drawn on the --plot image"),
+            std::string::npos)
+      << out;
+
+  // Frame 300 of a 300-pose estimate: the loops file of another run.
+  WriteLoops(loops, {{10, 200}, {100, 300}});
+  const std::string png = dir_ / "p.png";
+  EXPECT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --plot " + png + " --loops " + loops, &out),
+            2)
+      << out;
+  EXPECT_NE(out.find(loops + ": loop 2 joins frames 100 and 300, but the estimate " + Est() +
+                     " has 300 poses"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(png));
+
+  test::WriteTextFile(loops, "# stereovo loops v1\n1 2 10 20 30 0.5 0 0 0 0 0 0 2\n");
+  EXPECT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --plot " + png + " --loops " + loops, &out),
+            2)
+      << out;
+  EXPECT_NE(out.find(loops + ":2: the quaternion is not a unit quaternion"), std::string::npos)
+      << out;
+  EXPECT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --plot " + png + " --loops " +
+                     (dir_ / "missing.txt"),
+                 &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("missing.txt"), std::string::npos) << out;
+}
+
+TEST_F(EvalCommandTest, LoopsOutsideTheEvaluatedPosesAreNotDrawn) {
+  // The ground truth is shorter: the first 250 of the estimate's 300 poses are evaluated.
+  WriteKittiPoses(dir_ / "gt250.txt", Drive(250, 1.0));
+  const std::string loops = dir_ / "loops.txt";
+  WriteLoops(loops, {{10, 200}, {50, 280}});
+  std::string out;
+  const std::string json = dir_ / "l.json";
+  ASSERT_EQ(Eval("--gt " + (dir_ / "gt250.txt") + " --est " + Est() +
+                     " --allow-truncate --lengths 50 --plot " + (dir_ / "p.png") + " --loops " +
+                     loops + " --json " + json,
+                 &out),
+            0)
+      << out;
+  EXPECT_NE(out.find(loops + ": 1 of 2 loops join a frame that is not among the evaluated poses"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("loops: 2 in " + loops + ", 1 drawn on est"), std::string::npos) << out;
+  EXPECT_EQ(test::ReadJsonFile(json)["loops_drawn"], 1);
 }
 
 TEST_F(EvalCommandTest, TooShortClipReportsZeroSegments) {
