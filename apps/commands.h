@@ -21,7 +21,9 @@ struct RunArgs {
   std::string config_path;          // empty: the defaults
   std::optional<std::string> mode;  // pnp or ba; default from the config
   bool refine = false;
-  std::string format = "kitti";  // kitti or tum
+  bool loops = false;                     // close loops in the refinement (loops.enable)
+  std::optional<std::string> loops_path;  // default: OUTPUT without .txt, then .loops.txt
+  std::string format = "kitti";           // kitti or tum
   std::optional<std::string> gt_path;
   std::vector<double> lengths_m;  // empty: the default KITTI lengths
   std::optional<std::string> report_path;
@@ -87,6 +89,7 @@ struct CompareArgs {
   std::vector<double> lengths_m;  // empty: the default KITTI lengths
   int first = 0;
   std::optional<int> last;  // default: the last frame
+  bool loops = false;       // ba_refine closes loops (as the config's loops.enable)
 };
 int CompareCommand(const CompareArgs& args);  // stereovo compare
 

@@ -9,13 +9,15 @@
 #include "backend/odometry_config.h"
 #include "core/eval/evaluation_json.h"
 #include "core/io/atomic_file.h"
+#include "core/io/loop_file.h"
 #include "core/util/error.h"
 
 namespace stereovo {
 
 namespace {
 
-// pnp, ba and ba with the batch refinement, each with the configuration's other options.
+// pnp, ba and ba with the batch refinement, each with the configuration's other options; the
+// loop closer (loops.enable) runs in the refinement only.
 std::vector<ComparedMode> CompareModes(const OdometryOptions& base) {
   struct Variant {
     const char* name;
@@ -29,6 +31,7 @@ std::vector<ComparedMode> CompareModes(const OdometryOptions& base) {
     OdometryOptions options = base;
     options.mode = v.mode;
     options.refine = v.refine;
+    options.loops.enable = v.refine && base.loops.enable;
     modes.push_back({v.name, options});
   }
   return modes;
@@ -49,7 +52,8 @@ const ComparisonTable kCompareTable = {
 
 int CompareCommand(const CompareArgs& args) {
   const std::string& out_dir = args.out_dir;
-  const OdometryOptions base = LoadOdometryOptions(args.config_path);
+  OdometryOptions base = LoadOdometryOptions(args.config_path);
+  if (args.loops) base.loops.enable = true;
   EvaluationOptions eval_options;
   if (!args.lengths_m.empty()) eval_options.kitti.lengths_m = args.lengths_m;
   eval_options.Validate();
@@ -80,6 +84,11 @@ int CompareCommand(const CompareArgs& args) {
   WriteFileAtomically(out_dir + "/compare.json", JsonReportText(report));
   WriteComparisonPlot(out_dir + "/compare.png", "pnp vs ba vs ba+refine: " + seq.dir(), runs);
   std::printf("wrote %s/{pnp,ba,ba_refine}.txt, compare.json, compare.png\n", out_dir.c_str());
+  if (base.loops.enable) {
+    const std::vector<LoopClosure>& loops = runs.back().run.loops;
+    WriteLoopFile(out_dir + "/ba_refine.loops.txt", LoopFileEntries(loops));
+    std::printf("wrote %s/ba_refine.loops.txt (%zu loops)\n", out_dir.c_str(), loops.size());
+  }
   return kExitOk;
 }
 

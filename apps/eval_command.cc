@@ -266,10 +266,6 @@ struct EvalSetup {
 };
 
 EvalSetup ReadEvalFlags(const EvalArgs& args) {
-  if (args.loops_path && !args.plot_path) {
-    throw InputError("--loops " + *args.loops_path +
-                     ": the loops are drawn on the --plot image; give --plot FILE.png too");
-  }
   if (!args.labels.empty() && args.labels.size() != args.est_paths.size()) {
     throw InputError("--label given " + std::to_string(args.labels.size()) + " times for " +
                      std::to_string(args.est_paths.size()) + " --est files");
@@ -374,17 +370,59 @@ Estimate EvaluateEstimate(const std::string& path, const std::string& label,
   return e;
 }
 
-// The loops of a run's loops file (--loops), and those of them drawn on the first estimate.
+// The loops of a run's loops file (--loops), those of them drawn on the first estimate, and their
+// relative poses against the ground truth's.
 struct EvalLoops {
   std::string path;
   std::vector<LoopFileEntry> entries;
   std::vector<std::pair<int, int>> drawn;  // index pairs into the estimate's evaluated poses
+  std::vector<size_t> drawn_entries;       // the entry of each drawn loop
+  // Per drawn loop: how far its T_a_b is from the ground truth's relative pose of its frames.
+  std::vector<double> error_m;
+  std::vector<double> error_deg;
+  size_t Wrong() const;  // beyond kWrongLoopM or kWrongLoopDeg
 };
 
+// A loop further than this from the ground truth's relative pose counts as wrong (issue 29).
+constexpr double kWrongLoopM = 0.3;
+constexpr double kWrongLoopDeg = 1.0;
+
+size_t EvalLoops::Wrong() const {
+  size_t wrong = 0;
+  for (size_t i = 0; i < error_m.size(); ++i) {
+    wrong += error_m[i] > kWrongLoopM || error_deg[i] > kWrongLoopDeg ? 1 : 0;
+  }
+  return wrong;
+}
+
+// Compares each drawn loop's relative pose with the ground truth's between its two frames.
+void CheckLoops(const Estimate& e, const std::vector<Pose>& gt, EvalLoops* loops) {
+  for (size_t d = 0; d < loops->drawn.size(); ++d) {
+    const LoopFileEntry& loop = loops->entries[loops->drawn_entries[d]];
+    const auto [a, b] = loops->drawn[d];
+    const Pose truth = gt[static_cast<size_t>(e.gt_indices[static_cast<size_t>(a)])].inverse() *
+                       gt[static_cast<size_t>(e.gt_indices[static_cast<size_t>(b)])];
+    const Pose delta = truth.inverse() * loop.T_a_b;
+    loops->error_m.push_back(delta.translation().norm());
+    loops->error_deg.push_back(RotationAngle(delta.linear()) * 180.0 / M_PI);
+  }
+}
+
+// One line: the loops' worst errors against the ground truth and how many are wrong.
+void PrintLoopCheck(const EvalLoops& loops) {
+  if (loops.error_m.empty()) return;
+  const double worst_m = *std::max_element(loops.error_m.begin(), loops.error_m.end());
+  const double worst_deg = *std::max_element(loops.error_deg.begin(), loops.error_deg.end());
+  std::printf(
+      "loops against the ground truth: worst %.3f m, %.3f deg; %zu beyond %.1f m or "
+      "%.0f deg\n",
+      worst_m, worst_deg, loops.Wrong(), kWrongLoopM, kWrongLoopDeg);
+}
+
 // Maps the loops' frame indices (lines of the estimate's file) to the estimate's evaluated poses
-// into loops->drawn. A frame beyond the file is bad input (the loops file of another run); a loop
-// whose frame was left out of the evaluation (not associated by time, or truncated) is not drawn,
-// with a note.
+// into loops->drawn (and drawn_entries). A frame beyond the file is bad input (the loops file of
+// another run); a loop whose frame was left out of the evaluation (not associated by time, or
+// truncated) is not drawn, with a note.
 void PlaceLoops(const Estimate& e, EvalLoops* loops) {
   std::vector<int> evaluated_index(e.file_frames, -1);
   for (size_t k = 0; k < e.est_indices.size(); ++k) {
@@ -406,6 +444,7 @@ void PlaceLoops(const Estimate& e, EvalLoops* loops) {
       continue;
     }
     loops->drawn.emplace_back(a, b);
+    loops->drawn_entries.push_back(i);
   }
   if (left_out > 0) {
     std::fprintf(stderr,
@@ -437,13 +476,17 @@ int EvalCommand(const EvalArgs& args) {
                                          gt, setup, args.allow_truncate));
   }
 
-  if (args.loops_path) PlaceLoops(estimates.front(), &loops);
+  if (args.loops_path) {
+    PlaceLoops(estimates.front(), &loops);
+    CheckLoops(estimates.front(), gt.trajectory.poses, &loops);
+  }
 
   const size_t gt_frames = gt.trajectory.size();
   PrintTable(gt.path, gt_frames, setup.options, estimates);
   if (args.loops_path) {
     std::printf("\nloops: %zu in %s, %zu drawn on %s\n", loops.entries.size(), loops.path.c_str(),
                 loops.drawn.size(), estimates.front().label.c_str());
+    PrintLoopCheck(loops);
   }
   if (args.json_path) {
     nlohmann::ordered_json report = ReportJson(args, gt.path, gt_frames, setup.options,
@@ -452,6 +495,9 @@ int EvalCommand(const EvalArgs& args) {
       report["loops_file"] = loops.path;
       report["loops"] = loops.entries.size();
       report["loops_drawn"] = loops.drawn.size();
+      report["loop_errors_m"] = loops.error_m;
+      report["loop_errors_deg"] = loops.error_deg;
+      report["loops_wrong"] = loops.Wrong();
     }
     WriteFileAtomically(*args.json_path, JsonReportText(report));
   }

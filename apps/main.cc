@@ -156,6 +156,12 @@ Subcommand AddRun(CLI::App* stereovo, RunArgs* a) {
   c->add_flag(
       "--refine", a->refine,
       "batch bundle adjustment over all keyframes, in blocks as they leave the window (ba)");
+  c->add_flag("--loops", a->loops,
+              "close loops in the refinement (needs --refine; sets loops.enable): verified "
+              "revisits, an SE(3) pose graph");
+  AddText(c, "--loops-file", &a->loops_path,
+          "where --loops writes the accepted loops (default: OUTPUT with .loops.txt for .txt)",
+          "FILE");
   AddChoice(c, "--format", &a->format, {"kitti", "tum"}, "output format (default kitti)");
   AddText(c, "--gt", &a->gt_path,
           "ground truth as eval takes it, for the summary (a KITTI pose file by frame index; TUM, "
@@ -210,7 +216,9 @@ Subcommand AddEval(CLI::App* stereovo, EvalArgs* a) {
   AddText(c, "--json", &a->json_path, "write the metrics as JSON");
   AddText(c, "--plot", &a->plot_path, "write a top-view and error-vs-length plot", "FILE.png");
   AddText(c, "--loops", &a->loops_path,
-          "with --plot: draw the loops of a run's loops file on the first --est", "FILE");
+          "a run's loops file: each loop's relative pose against the ground truth's; with --plot "
+          "drawn on the first --est",
+          "FILE");
   c->add_flag("--allow-truncate", a->allow_truncate,
               "paired by index: evaluate the common prefix when the frame counts differ");
   AddChoice(c, "--associate", &a->associate, {"auto", "time", "index"},
@@ -317,6 +325,9 @@ Subcommand AddCompare(CLI::App* stereovo, CompareArgs* a) {
       ->required();
   AddText(c, "--out", &a->out_dir, "output folder (default compare_output)", "DIR");
   AddText(c, "--config", &a->config_path, "YAML configuration of the odometry");
+  c->add_flag("--loops", a->loops,
+              "ba_refine closes loops (loops.enable); they are written to DIR/ba_refine.loops.txt "
+              "and marked in compare.png");
   AddLengths(c, &a->lengths_m, "KITTI segment lengths (default 100,...,800 m)");
   AddFrameRangeFlags(c, &a->first, &a->last);
   return {c, [a] { return CompareCommand(*a); }};

@@ -69,6 +69,9 @@ void WriteComparisonPlot(const std::string& path, const std::string& title,
   std::vector<PlotSeries> series;
   for (const ComparedRun& r : runs) {
     series.push_back({r.name, r.paired.est, r.evaluation.kitti.per_length});
+    // The loops, by frame: marked when every frame was paired (pose k of the plot is frame k).
+    if (r.paired.est.size() != r.run.trajectory.poses.size()) continue;
+    for (const LoopClosure& l : r.run.loops) series.back().loops.emplace_back(l.frame_a, l.frame_b);
   }
   TrajectoryPlotOptions plot;
   plot.title = title;

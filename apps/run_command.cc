@@ -12,6 +12,7 @@
 #include "core/eval/evaluation_json.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/io/atomic_file.h"
+#include "core/io/loop_file.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/error.h"
 
@@ -37,11 +38,28 @@ OdometryOptions RunOptions(const RunArgs& args) {
     }
   }
   SelectOdometryMode(mode, args.refine, args.config_path, args.quiet, &options);
+  if (args.loops) {
+    if (!options.refine) throw InputError("--loops needs --refine (the loops are closed there)");
+    options.loops.enable = true;
+  }
+  if (args.loops_path && !options.loops.enable) {
+    throw InputError("--loops-file needs --loops (or loops.enable: true)");
+  }
   if (args.seed) {
     if (*args.seed < 0) throw InputError("--seed must be >= 0");
     options.seed = static_cast<uint64_t>(*args.seed);
   }
   return options;
+}
+
+// Where --loops writes the accepted loops: --loops-file, or the output with .loops.txt for .txt.
+std::string LoopsPath(const RunArgs& args) {
+  if (args.loops_path) return *args.loops_path;
+  const std::string& out = args.output;
+  const std::string stem = out.size() > 4 && out.compare(out.size() - 4, 4, ".txt") == 0
+                               ? out.substr(0, out.size() - 4)
+                               : out;
+  return stem + ".loops.txt";
 }
 
 // The report of --report without the evaluation: what ran, on what, and how fast.
@@ -108,6 +126,15 @@ void PrintRunSummary(const RunResult& run, const OdometryOptions& options,
                  r.keyframes, r.blocks, r.failed_blocks, r.landmarks, r.initial_cost, r.final_cost,
                  r.seconds);
   }
+  if (run.backend.loops.ran) {
+    const LoopClosureStats& l = run.backend.loops;
+    std::fprintf(stderr,
+                 "loops: %d accepted of %d candidates (%d verified without agreement), search "
+                 "%.2f s, verification %.2f s, pose graph %.2f s\n",
+                 l.accepted(), l.candidates,
+                 l.outcomes[static_cast<size_t>(LoopRejection::kNoAgreement)], l.search_s,
+                 l.verification_s, l.graph.seconds);
+  }
   if (e) {
     std::fprintf(stderr,
                  "evaluation: t_err %.3f %%  r_err %.4f deg/100m (%d segments)  ATE %.4f m  "
@@ -136,6 +163,8 @@ int RunCommand(const RunArgs& args) {
   if (args.gt_path) gt = ReadRunGroundTruth(*args.gt_path, settings.first, settings.last);
   CheckWritable(args.output);
   if (args.report_path) CheckWritable(*args.report_path);
+  const std::string loops_path = options.loops.enable ? LoopsPath(args) : "";
+  if (!loops_path.empty()) CheckWritable(loops_path);
 
   InstallStopSignals();
   const RunResult run = RunOdometry(seq, options, settings);
@@ -145,7 +174,9 @@ int RunCommand(const RunArgs& args) {
                      " poses before it are in " + args.output + ")");
   }
   const bool complete = run.interrupted_by == 0;
+  if (!loops_path.empty() && complete) WriteLoopFile(loops_path, LoopFileEntries(run.loops));
   nlohmann::ordered_json report = RunReport(args, seq, options, settings, run);
+  if (!loops_path.empty()) report["loops_file"] = loops_path;
   std::optional<TrajectoryEvaluation> evaluation;
   if (gt && complete) {
     evaluation = EvaluateRun(*gt, run, eval_options, args.quiet);

@@ -162,8 +162,11 @@ void FinishRun(const StereoSequence& sequence, const RunSettings& settings, int 
                                             ns.begin() + settings.first + result->frames);
   }
   // The odometry tracks the rectified left camera; the files hold the raw one's (or the body's).
+  result->loops = odometry->loops();
   if (sequence.rectified_on_load() || settings.body_frame) {
     for (Pose& p : result->trajectory.poses) p = sequence.OutputPose(p, settings.body_frame);
+    for (LoopClosure& l : result->loops)
+      l.T_a_b = sequence.OutputPose(l.T_a_b, settings.body_frame);
   }
   result->seconds = wall.ElapsedMs() / 1000.0;
   result->keyframes = odometry->num_keyframes();
@@ -278,6 +281,30 @@ nlohmann::ordered_json StereoToJson(const StereoStatistics& stereo) {
           {"disparity_px", disparity}};
 }
 
+namespace {
+
+nlohmann::ordered_json LoopStatsToJson(const LoopClosureStats& stats) {
+  nlohmann::ordered_json outcomes;
+  for (const auto& [outcome, name] : EnumNames(LoopRejection{})) {
+    outcomes[name] = stats.outcomes[static_cast<size_t>(outcome)];
+  }
+  nlohmann::ordered_json j = {
+      {"keyframes", stats.keyframes},     {"candidates", stats.candidates},
+      {"accepted", stats.accepted()},     {"outcomes", outcomes},
+      {"search_seconds", stats.search_s}, {"verification_seconds", stats.verification_s},
+      {"corrected", stats.corrected}};
+  if (stats.accepted() > 0) {
+    j["pose_graph"] = {{"usable", stats.graph.usable},
+                       {"iterations", stats.graph.iterations},
+                       {"initial_cost", stats.graph.initial_cost},
+                       {"final_cost", stats.graph.final_cost},
+                       {"seconds", stats.graph.seconds}};
+  }
+  return j;
+}
+
+}  // namespace
+
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
   nlohmann::ordered_json b = {{"window_solves", stats.window_solves},
                               {"failed_solves", stats.failed_solves},
@@ -305,7 +332,17 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
                    {"unconverged_blocks", r.unconverged_blocks},
                    {"seconds", r.seconds}};
   }
+  if (stats.loops.ran) b["loops"] = LoopStatsToJson(stats.loops);
   return b;
+}
+
+std::vector<LoopFileEntry> LoopFileEntries(const std::vector<LoopClosure>& loops) {
+  std::vector<LoopFileEntry> entries;
+  for (const LoopClosure& l : loops) {
+    entries.push_back(
+        {l.keyframe_a, l.keyframe_b, l.frame_a, l.frame_b, l.inliers, l.inlier_ratio, l.T_a_b});
+  }
+  return entries;
 }
 
 }  // namespace stereovo

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "backend/odometry.h"
+#include "core/io/loop_file.h"
 #include "core/io/stereo_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/util/stage_timer.h"
@@ -36,6 +37,8 @@ struct RunResult {
   int keyframes = 0;
   int lost_frames = 0;
   BackendStats backend;
+  // Accepted by the loop closer (loops.enable); T_a_b in the frame of the trajectory's poses.
+  std::vector<LoopClosure> loops;
   int interrupted_by = 0;  // signal number, 0 when the run completed
   std::string failure;     // InputError met while reading a frame (empty: none)
   // Vertical offsets of stereo matches (the rectification check), from row_offset_frames frames.
@@ -96,5 +99,8 @@ nlohmann::ordered_json StereoToJson(const StereoStatistics& stereo);
 
 // Window solve counts and the offline refinement's cost before/after and time, as JSON.
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats);
+
+// The accepted loops as the loops file holds them (core/io/loop_file.h).
+std::vector<LoopFileEntry> LoopFileEntries(const std::vector<LoopClosure>& loops);
 
 }  // namespace stereovo

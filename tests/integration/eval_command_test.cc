@@ -280,14 +280,44 @@ TEST_F(EvalCommandTest, LoopsAreDrawnOnThePlotAndCounted) {
   EXPECT_EQ(ReadFileText(plain), ReadFileText(looped));
 }
 
-TEST_F(EvalCommandTest, LoopsNeedThePlotAndFramesOfTheEstimate) {
+// Each loop's relative pose against the ground truth's: a loop with the true relative pose of
+// its frames is right; one claiming frames 200 m apart are at the same place is wrong.
+TEST_F(EvalCommandTest, LoopsAreCheckedAgainstTheGroundTruth) {
+  const std::vector<Pose> gt = Drive(300, 1.0);
+  LoopFileEntry right;
+  right.keyframe_a = 1;
+  right.keyframe_b = 2;
+  right.frame_a = 20;
+  right.frame_b = 280;
+  right.inliers = 100;
+  right.inlier_ratio = 0.5;
+  right.T_a_b = gt[20].inverse() * gt[280];
+  LoopFileEntry wrong = right;
+  wrong.keyframe_b = 3;
+  wrong.frame_b = 290;
+  wrong.T_a_b = Pose::Identity();
+  const std::string loops = dir_ / "loops.txt";
+  WriteLoopFile(loops, {right, wrong});
+  const std::string json = dir_ / "l.json";
+  std::string out;
+  ASSERT_EQ(
+      Eval("--gt " + Gt() + " --est " + Est() + " --loops " + loops + " --json " + json, &out), 0)
+      << out;
+  EXPECT_NE(out.find("loops: 2 in " + loops), std::string::npos) << out;
+  EXPECT_NE(out.find("; 1 beyond 0.3 m or 1 deg"), std::string::npos) << out;
+  const nlohmann::ordered_json j = test::ReadJsonFile(json);
+  EXPECT_EQ(j["loops_wrong"], 1);
+  ASSERT_EQ(j["loop_errors_m"].size(), 2u);
+  // The ground truth file holds 9 significant digits.
+  EXPECT_LT(j["loop_errors_m"][0].get<double>(), 1e-5);
+  EXPECT_LT(j["loop_errors_deg"][0].get<double>(), 1e-3);
+  EXPECT_GT(j["loop_errors_m"][1].get<double>(), 100.0);
+}
+
+TEST_F(EvalCommandTest, LoopsNeedFramesOfTheEstimate) {
   const std::string loops = dir_ / "loops.txt";
   WriteLoops(loops, {{10, 200}});
   std::string out;
-  EXPECT_EQ(Eval("--gt " + Gt() + " --est " + Est() + " --loops " + loops, &out), 2) << out;
-  EXPECT_NE(out.find("--loops " + loops + ": the loops are drawn on the --plot image"),
-            std::string::npos)
-      << out;
 
   // Frame 300 of a 300-pose estimate: the loops file of another run.
   WriteLoops(loops, {{10, 200}, {100, 300}});

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "clip_util.h"
+#include "core/io/loop_file.h"
 #include "test_support.h"
 
 namespace stereovo {
@@ -55,6 +56,37 @@ TEST_F(RunModeTest, RefineWithPnpIsAnErrorWhenAskedFor) {
   EXPECT_EQ(Run("--config " + both, &err), 2) << err;
   EXPECT_EQ(err, "stereovo run: error: " + both +
                      ": odometry.refine: true needs odometry.mode ba, the file sets pnp\n");
+}
+
+// --loops closes loops in the refinement: it needs --refine, and --loops-file needs --loops; a
+// drive that never revisits a place writes a loops file without loops and reports the search.
+TEST_F(RunModeTest, LoopsNeedTheRefinementAndWriteTheirFile) {
+  std::string err;
+  EXPECT_EQ(Run("--mode ba --loops", &err), 2) << err;
+  EXPECT_EQ(err, "stereovo run: error: --loops needs --refine (the loops are closed there)\n");
+  EXPECT_EQ(Run("--mode ba --refine --loops-file " + (dir_ / "l.txt"), &err), 2) << err;
+  EXPECT_EQ(err, "stereovo run: error: --loops-file needs --loops (or loops.enable: true)\n");
+  const std::string loops_only = dir_ / "loops.yaml";
+  test::WriteTextFile(loops_only, "%YAML:1.0\nloops:\n  enable: true\n");
+  EXPECT_EQ(Run("--mode ba --config " + loops_only, &err), 2) << err;
+  EXPECT_EQ(err, "stereovo run: error: " + loops_only +
+                     ": loops.enable: true needs the offline refinement (odometry.refine: true or "
+                     "--refine)\n");
+
+  ASSERT_EQ(Run("--mode ba --refine --loops --quiet", &err), 0) << err;
+  EXPECT_TRUE(ReadLoopFile(dir_ / "out.loops.txt").empty());
+  const nlohmann::ordered_json report = test::ReadJsonFile(dir_ / "out.json");
+  EXPECT_EQ(report["loops_file"], dir_ / "out.loops.txt");
+  const nlohmann::ordered_json& loops = report["backend"]["loops"];
+  EXPECT_EQ(loops["keyframes"], 5);
+  EXPECT_EQ(loops["candidates"], 0);
+  EXPECT_EQ(loops["accepted"], 0);
+  EXPECT_EQ(loops["corrected"], false);
+  // The loops are closed after the refinement: without any, its trajectory is unchanged.
+  ASSERT_EQ(test::RunShell("cp " + (dir_ / "out.txt") + " " + (dir_ / "loops.txt"), &err), 0);
+  ASSERT_EQ(Run("--mode ba --refine --quiet", &err), 0) << err;
+  EXPECT_EQ(test::RunShell("cmp " + (dir_ / "out.txt") + " " + (dir_ / "loops.txt"), &err), 0)
+      << err;
 }
 
 }  // namespace
