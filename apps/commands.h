@@ -64,6 +64,7 @@ struct SynthArgs {
   std::vector<double> right_rotation_deg;  // empty or x, y, z
   std::optional<double> baseline_error_m;
   std::optional<double> right_time_offset_ms;
+  std::optional<double> repeat_roadside_m;  // synth.repeat_roadside_m, over the configuration's
 };
 int SynthCommand(const SynthArgs& args);  // stereovo synth
 

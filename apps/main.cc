@@ -280,6 +280,10 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
             "take the right (euroc: cam1) images T ms after the left, |T| <= 50 (times.txt, "
             "ground truth and calib.txt stay the left's)",
             "T");
+  AddNumber(c, "--repeat-roadside-m", &a->repeat_roadside_m,
+            "street: lay the same roadside (buildings, trees, cars, textures) every P m of road, "
+            "P >= 20, so that places P m apart look alike (default 0: off)",
+            "P");
   AddText(c, "--config", &a->config_path,
           "YAML with synth.* keys (image size, noise, exposure, blur, flight speed, ...)");
   return {c, [a] { return SynthCommand(*a); }};

@@ -51,6 +51,7 @@ int SynthCommand(const SynthArgs& args) {
   }
   if (args.baseline_error_m) r.baseline_error_m = *args.baseline_error_m;
   if (args.right_time_offset_ms) r.time_offset_ms = *args.right_time_offset_ms;
+  if (args.repeat_roadside_m) options.world.roadside_period = *args.repeat_roadside_m;
   if (args.scene) options.scene = defaults.scene;  // over the configuration's synth.scene
   // A bad value from a flag is reported by its key, as one from the file.
   ValidateSyntheticOptions(options);
@@ -74,6 +75,9 @@ int SynthCommand(const SynthArgs& args) {
         "right images taken %g ms %s the left ones (the timestamps, ground truth and "
         "calibration are the left camera's)\n",
         std::abs(r.time_offset_ms), r.time_offset_ms > 0.0 ? "after" : "before");
+  }
+  if (options.world.roadside_period > 0.0) {
+    std::printf("roadside repeated every %g m of road\n", options.world.roadside_period);
   }
   std::printf("wrote %d frames to %s (ground truth %s) in %.1f s, %.2f frames/s\n", info.frames,
               info.sequence_dir.c_str(), info.poses_path.c_str(), info.render_seconds,

@@ -76,6 +76,10 @@ synth:
   building_probability: 0.6
   # street: probability of a car in each 6 m parking slot
   parked_car_probability: 0.3
+  # street: the roadside (buildings, walls, trees, lamps, parked cars, their textures and the
+  # ground's) repeats every this many metres of road, so that places that far apart look alike;
+  # 0: off, else >= 20
+  repeat_roadside_m: 0
   # cell of the ray tracer's grid, m
   cell_size: 8
   # street: ground and grid extend this far beyond the content, m

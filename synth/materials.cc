@@ -108,9 +108,17 @@ float CrossSectionGroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hi
 
 float GroundAlbedo(const SyntheticScene& scene, const SurfaceHit& hit, double fp, uint32_t seed) {
   if (!scene.cross_sections().empty()) return CrossSectionGroundAlbedo(scene, hit, fp, seed);
-  const double x = hit.point.x(), z = hit.point.z();
+  // x, z: the texture's coordinates, the world's; on a repeating street, where a road is near,
+  // the road's (the arc length modulo the period, s too, and the lateral offset).
+  double x = hit.point.x(), z = hit.point.z();
   double lateral = 1e9, s = 0.0;
-  scene.NearestRoad(x, z, &lateral, &s);
+  const bool near_road = scene.NearestRoad(x, z, &lateral, &s);
+  const double period = scene.ground_texture_period();
+  if (period > 0.0 && near_road) {
+    s -= period * std::floor(s / period);
+    x = s;
+    z = lateral;
+  }
   const double a = std::abs(lateral);
   // Gravel-like grain (nearly equal octave amplitudes) over mild large patches.
   const float grain = FilteredFbm(x, z, fp, 0.4, 6, 0.9f, seed + 11);
@@ -270,7 +278,8 @@ float SurfaceAlbedo(const SyntheticScene& scene, const ScenePrimitive* prim, con
       return Clamp01(p.albedo *
                      (1.0f + 0.5f * FilteredFbm(u * 6.0, h * 0.6, fp * 6.0, 1.0, 5, 0.6f, p.seed)));
     case Material::kFoliage: {
-      const Eigen::Vector3d& q = hit.point;
+      const Eigen::Vector3d q =
+          p.param0 != 0.0f ? Eigen::Vector3d(hit.point - p.center) : hit.point;
       // Leaf clusters: high-contrast noise with nearly equal octave amplitudes; with fewer
       // octaves at distance its contrast drops towards the canopy's mean.
       const float n = FilteredFbm(q.x() + q.z(), q.y(), fp, 0.9, 6, 0.85f, p.seed) +

@@ -90,14 +90,15 @@ void ValidateScene(const SyntheticSequenceOptions& o) {
   }
   const SyntheticWorldOptions w;
   // OptionError names one other field: the highway's second key is written out.
-  RejectChanged({Used(o.world.moving_objects, w.moving_objects),
-                 Used(o.world.road_extension, w.road_extension),
-                 Used(o.world.object_clearance, w.object_clearance),
-                 Used(o.world.building_probability, w.building_probability),
-                 Used(o.world.parked_car_probability, w.parked_car_probability),
-                 Used(o.world.grid.margin, w.grid.margin)},
-                "applies to --scene street only (the highway has {other} and synth.traffic_per_km)",
-                &o.highway.lanes);
+  RejectChanged(
+      {Used(o.world.moving_objects, w.moving_objects),
+       Used(o.world.road_extension, w.road_extension),
+       Used(o.world.object_clearance, w.object_clearance),
+       Used(o.world.building_probability, w.building_probability),
+       Used(o.world.parked_car_probability, w.parked_car_probability),
+       Used(o.world.roadside_period, w.roadside_period), Used(o.world.grid.margin, w.grid.margin)},
+      "applies to --scene street only (the highway has {other} and synth.traffic_per_km)",
+      &o.highway.lanes);
 }
 
 // The kitti format: the courtyard flight and the rig's distortion keep their defaults.
@@ -146,6 +147,7 @@ void RejectKittiKeys(const SyntheticSequenceOptions& o) {
        Used(o.world.object_clearance, w.object_clearance),
        Used(o.world.building_probability, w.building_probability),
        Used(o.world.parked_car_probability, w.parked_car_probability),
+       Used(o.world.roadside_period, w.roadside_period),
        Used(o.world.grid.cell_size, w.grid.cell_size), Used(o.world.grid.margin, w.grid.margin)},
       "the street does not apply to the euroc format's courtyard (only with --trajectory)");
 }

@@ -220,6 +220,10 @@ SyntheticScene::SyntheticScene(std::vector<ScenePrimitive> primitives,
   ground_enabled_ = ground.enabled;
   default_ground_y_ = ground.default_y;
   cross_sections_ = ground.cross_sections;
+  ground_texture_period_ = ground.texture_period;
+  if (!(ground_texture_period_ >= 0.0) || !std::isfinite(ground_texture_period_)) {
+    ThrowInputError("synthetic world", 0, "the ground's texture period must be >= 0");
+  }
   for (const RoadSegment& s : road_) {
     if (!cross_sections_.empty() && s.profile >= cross_sections_.size()) {
       ThrowInputError("synthetic world", 0, "a road segment's profile has no cross-section");

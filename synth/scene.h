@@ -33,7 +33,10 @@ struct ScenePrimitive {
   Material material = Material::kTestPattern;
   uint32_t seed = 0;    // per-object texture seed
   float albedo = 0.5f;  // mean reflectance, [0, 1]
-  float param0 = 0.0f;  // material parameters (facade: window spacing; floor height in param1)
+  // Material parameters. Facade: window spacing, floor height in param1. Foliage: param0 != 0
+  // fixes the leaf texture to the primitive (coordinates from its centre) instead of the world,
+  // so that a copy of the crown elsewhere looks the same.
+  float param0 = 0.0f;
   float param1 = 0.0f;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   // Box: half extents along its local axes (u, y, w). Cylinder (vertical): (radius, half height,
@@ -130,6 +133,10 @@ struct GroundSpec {
   // The look of the ground near the road, by RoadSegment::profile. Empty: the street's lanes,
   // parking strips and sidewalks (materials.cc).
   std::vector<RoadCrossSection> cross_sections;
+  // > 0 (the street without cross-sections only): where a road is near, the street's ground
+  // texture is laid in road coordinates, (arc length modulo this period, lateral offset), rather
+  // than in world x-z, so that it repeats every texture_period metres along the road.
+  double texture_period = 0.0;
 };
 
 class SyntheticScene {
@@ -158,6 +165,7 @@ class SyntheticScene {
   const std::vector<ScenePrimitive>& primitives() const { return primitives_; }
   const std::vector<RoadSegment>& road() const { return road_; }
   const std::vector<RoadCrossSection>& cross_sections() const { return cross_sections_; }
+  double ground_texture_period() const { return ground_texture_period_; }
   bool has_ground() const { return ground_enabled_; }
   int cells_x() const { return nx_; }
   int cells_z() const { return nz_; }
@@ -200,6 +208,7 @@ class SyntheticScene {
   std::vector<ScenePrimitive> primitives_;
   std::vector<RoadSegment> road_;
   std::vector<RoadCrossSection> cross_sections_;
+  double ground_texture_period_ = 0.0;
   SceneGridOptions options_;
   bool ground_enabled_ = false;
   double default_ground_y_ = 1.65;

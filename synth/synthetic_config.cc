@@ -58,6 +58,7 @@ void BindSyntheticKeys(Options* o, Key&& key, DeriveCamera&& derive_camera) {
   key("synth.object_clearance", &w.object_clearance);
   key("synth.building_probability", &w.building_probability);
   key("synth.parked_car_probability", &w.parked_car_probability);
+  key("synth.repeat_roadside_m", &w.roadside_period);
   key("synth.cell_size", &w.grid.cell_size);
   key("synth.margin", &w.grid.margin);
 

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "core/util/error.h"
 #include "synth/path_clearance.h"
@@ -14,6 +16,55 @@
 namespace stereovo {
 
 namespace {
+
+// The shortest roadside lot of the street, m.
+constexpr double kMinLot = 10.0;
+
+// On a repeating street, the ground within this distance of the road (beyond the roadside's
+// first buildings) takes its texture in road coordinates, m.
+constexpr double kRepeatedGroundReach = 40.0;
+
+// A primitive's clearance that is not checked (a car's cabin above its checked body).
+constexpr double kUnchecked = -1.0;
+
+// The road's frame at arc length s on one side (+1: right of the direction of travel, -1:
+// left), in which the roadside is laid out.
+struct RoadFrame {
+  double s = 0.0;
+  int side = 1;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // ground point on the centre line
+  Eigen::Vector2d t = Eigen::Vector2d::Zero();  // tangent
+  Eigen::Vector2d n = Eigen::Vector2d::Zero();  // normal towards the side
+  double yaw = 0.0;                             // of a box whose u axis is the tangent
+};
+
+// Primitives placed together (a tree's trunk and crown, a car's body and cabin) in the frame
+// they were laid out in, each with the clearance it keeps from the path: what a repeating street
+// lays again one, two, ... periods on.
+struct RoadsideGroup {
+  struct Part {
+    ScenePrimitive primitive;
+    double clear = kUnchecked;
+  };
+  RoadFrame frame;
+  std::vector<Part> parts;
+};
+
+// `p`, laid out in the road frame `from`, moved to the frame `to`: the same offsets along,
+// across and above the road, turned with it. The texture seed and parameters stay.
+ScenePrimitive MoveAlongRoad(ScenePrimitive p, const RoadFrame& from, const RoadFrame& to) {
+  // The turn from the one tangent to the other, in x-z.
+  const double c = from.t.dot(to.t), s = from.t.x() * to.t.y() - from.t.y() * to.t.x();
+  const double dx = p.center.x() - from.p.x(), dz = p.center.z() - from.p.z();
+  p.center = {to.p.x() + c * dx - s * dz, to.p.y() + (p.center.y() - from.p.y()),
+              to.p.z() + s * dx + c * dz};
+  if (p.kind == PrimitiveKind::kBox) {
+    const double cos_yaw = p.cos_yaw, sin_yaw = p.sin_yaw;
+    p.cos_yaw = c * cos_yaw - s * sin_yaw;
+    p.sin_yaw = s * cos_yaw + c * sin_yaw;
+  }
+  return p;
+}
 
 void CheckProbability(const double& p) {
   if (!(p >= 0.0 && p <= 1.0)) {
@@ -40,6 +91,11 @@ void SyntheticWorldOptions::Validate() const {
   }
   CheckProbability(building_probability);
   CheckProbability(parked_car_probability);
+  if (!(roadside_period == 0.0 ||
+        (roadside_period >= kMinRoadsidePeriod && roadside_period < 1e5))) {
+    ThrowOptionError(&roadside_period, "must be 0 (off) or within [20, 1e5) m, got " +
+                                           std::to_string(roadside_period));
+  }
   if (!(frame_interval > 0.0 && frame_interval < 10.0)) {
     ThrowOptionError(&frame_interval, "the frame interval must be within (0, 10) s");
   }
@@ -182,35 +238,41 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
 
   std::vector<RoadSegment> segments = CentreLineSegments(road);
 
-  // Roadside objects, lot by lot on each side.
+  // Roadside objects, lot by lot on each side; on a repeating street, those of the first period.
   SeededRandom rng(HashU64(options.seed, 0x776f726c64ULL));
   PathClearance clearance(road);
   const double min_clear = options.object_clearance;
+  const double period = options.roadside_period;
   std::vector<ScenePrimitive> prims;
-  auto add = [&](const ScenePrimitive& p, double clear) {
-    if (!clearance.Clear(p, std::max(clear, min_clear))) return false;
-    prims.push_back(p);
+  std::vector<RoadsideGroup> groups;  // what a repeating street lays again
+  // Places a group of primitives laid out in the road frame f when each keeps its clearance
+  // from the path (kUnchecked: none), all or none.
+  auto place = [&](const RoadFrame& f, std::initializer_list<RoadsideGroup::Part> parts) {
+    for (const RoadsideGroup::Part& part : parts) {
+      if (part.clear != kUnchecked && !clearance.Clear(part.primitive, part.clear)) return false;
+    }
+    for (const RoadsideGroup::Part& part : parts) prims.push_back(part.primitive);
+    if (period > 0.0) groups.push_back({f, parts});
     return true;
   };
-  struct Frame {
-    Eigen::Vector3d p;  // ground point on the centre line
-    Eigen::Vector2d t;  // tangent
-    Eigen::Vector2d n;  // normal towards the side
-    double yaw;         // of a box whose u axis is the tangent
+  auto add = [&](const RoadFrame& f, const ScenePrimitive& p, double clear) {
+    return place(f, {{p, std::max(clear, min_clear)}});
   };
   auto frame_at = [&](double s, int side) {
-    Frame f;
+    RoadFrame f;
+    f.s = s;
+    f.side = side;
     f.p = road.PointAt(s);
     f.t = road.TangentAt(s);
     f.n = side * Eigen::Vector2d(f.t.y(), -f.t.x());
     f.yaw = std::atan2(f.t.y(), f.t.x());
     return f;
   };
-  auto at = [](const Frame& f, double along, double lateral, double y) {
+  auto at = [](const RoadFrame& f, double along, double lateral, double y) {
     return Eigen::Vector3d(f.p.x() + along * f.t.x() + lateral * f.n.x(), y,
                            f.p.z() + along * f.t.y() + lateral * f.n.y());
   };
-  auto building = [&](const Frame& f, double setback, double depth, double len, double height,
+  auto building = [&](const RoadFrame& f, double setback, double depth, double len, double height,
                       double clear) {
     const float albedo = static_cast<float>(rng.Uniform(0.3, 0.85));
     ScenePrimitive b = ScenePrimitive::Box(
@@ -218,13 +280,13 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
         {0.5 * len, 0.5 * height + 1.0, 0.5 * depth}, f.yaw, Material::kFacade, albedo, rng.Seed());
     b.param0 = static_cast<float>(rng.Uniform(2.2, 3.8));  // window spacing
     b.param1 = static_cast<float>(rng.Uniform(2.8, 3.5));  // floor height
-    return add(b, clear);
+    return add(f, b, clear);
   };
-  auto tree = [&](const Frame& f, double along, double lateral, double clear) {
+  auto tree = [&](const RoadFrame& f, double along, double lateral, double clear) {
     const double trunk_h = rng.Uniform(2.0, 3.8);
     const double radius = rng.Uniform(1.3, 3.0);
     const Eigen::Vector3d base = at(f, along, lateral, f.p.y());
-    const ScenePrimitive canopy = ScenePrimitive::Sphere(
+    ScenePrimitive canopy = ScenePrimitive::Sphere(
         {base.x(), base.y() - trunk_h - 0.7 * radius, base.z()}, radius, Material::kFoliage,
         static_cast<float>(rng.Uniform(0.25, 0.45)), rng.Seed());
     const ScenePrimitive trunk =
@@ -233,23 +295,22 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
                                  static_cast<float>(rng.Uniform(0.2, 0.35)), rng.Seed());
     // A second, smaller lobe makes the crown less of a ball.
     const double a = rng.Uniform(0.0, 2.0 * M_PI);
-    const ScenePrimitive lobe = ScenePrimitive::Sphere(
+    ScenePrimitive lobe = ScenePrimitive::Sphere(
         canopy.center + radius * Eigen::Vector3d(0.55 * std::cos(a), rng.Uniform(-0.5, 0.1),
                                                  0.55 * std::sin(a)),
         radius * rng.Uniform(0.5, 0.75), Material::kFoliage, canopy.albedo, rng.Seed());
-    if (!clearance.Clear(canopy, min_clear) || !clearance.Clear(lobe, min_clear) ||
-        !clearance.Clear(trunk, clear)) {
-      return;
-    }
-    prims.push_back(trunk);
-    prims.push_back(canopy);
-    prims.push_back(lobe);
+    if (period > 0.0) canopy.param0 = lobe.param0 = 1.0f;  // leaves fixed to the crown
+    place(f, {{trunk, clear}, {canopy, min_clear}, {lobe, min_clear}});
   };
   for (int side : {1, -1}) {
     double s = rng.Uniform(0.0, 8.0);
     while (s < length) {
-      const double lot = rng.Uniform(10.0, 26.0);
-      const Frame f = frame_at(s + 0.5 * lot, side);
+      double lot = rng.Uniform(kMinLot, 26.0);
+      if (period > 0.0) {  // the lots of one period end within it, the last one shortened
+        if (period - s < kMinLot) break;
+        lot = std::min(lot, period - s);
+      }
+      const RoadFrame f = frame_at(s + 0.5 * lot, side);
       const double r = rng.Uniform(0.0, 1.0);
       if (r < options.building_probability) {
         const double setback = rng.Uniform(9.5, 15.0);
@@ -271,7 +332,7 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
               at(f, 0.0, rng.Uniform(8.6, 10.0) + 0.15, f.p.y() - 0.5 * height + 0.5),
               {0.5 * lot - 0.2, 0.5 * height + 0.5, 0.15}, f.yaw, Material::kWall,
               static_cast<float>(rng.Uniform(0.35, 0.8)), rng.Seed());
-          add(w, 8.0);
+          add(f, w, 8.0);
         }
         for (double a = -0.5 * lot + rng.Uniform(1.0, 4.0); a < 0.5 * lot;
              a += rng.Uniform(5.0, 9.0)) {
@@ -293,18 +354,23 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
       }
       s += lot + rng.Uniform(0.0, 2.5);
     }
-    // Street lamps and parked cars.
-    for (double a = rng.Uniform(0.0, 20.0); a < length; a += rng.Uniform(18.0, 35.0)) {
-      const Frame f = frame_at(a, side);
+    // Street lamps and parked cars (on a repeating street, the last ones of a period as far
+    // from the next period's first as the smallest spacing).
+    auto more = [&](double a, double spacing) {
+      return a < length && (period <= 0.0 || a <= period - spacing);
+    };
+    for (double a = rng.Uniform(0.0, 20.0); more(a, 18.0); a += rng.Uniform(18.0, 35.0)) {
+      const RoadFrame f = frame_at(a, side);
       const Eigen::Vector3d p = at(f, 0.0, 6.7, f.p.y());
-      add(ScenePrimitive::Cylinder(p.x(), p.z(), p.y() - rng.Uniform(5.5, 8.0), p.y() + 0.5,
+      add(f,
+          ScenePrimitive::Cylinder(p.x(), p.z(), p.y() - rng.Uniform(5.5, 8.0), p.y() + 0.5,
                                    rng.Uniform(0.07, 0.12), Material::kMetal,
                                    static_cast<float>(rng.Uniform(0.3, 0.6)), rng.Seed()),
           6.0);
     }
-    for (double a = rng.Uniform(0.0, 6.0); a < length; a += 6.0) {
+    for (double a = rng.Uniform(0.0, 6.0); more(a, 6.0); a += 6.0) {
       if (!rng.Chance(options.parked_car_probability)) continue;
-      const Frame f = frame_at(a, side);
+      const RoadFrame f = frame_at(a, side);
       const float color = static_cast<float>(rng.Uniform(0.06, 0.85));
       const uint32_t seed = rng.Seed();
       const double len = rng.Uniform(3.8, 4.8);
@@ -314,10 +380,21 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
       ScenePrimitive cabin =
           ScenePrimitive::Box(at(f, -0.1 * len, 4.95, f.p.y() - 1.25), {0.28 * len, 0.27, 0.8},
                               f.yaw, Material::kCarGlass, color, seed);
-      if (clearance.Clear(body, min_clear)) {
-        prims.push_back(body);
-        prims.push_back(cabin);
+      place(f, {{body, min_clear}, {cabin, kUnchecked}});
+    }
+  }
+  // The later periods: every group again in the road frame one, two, ... periods on.
+  for (int k = 1; period > 0.0 && k * period < length; ++k) {
+    for (const RoadsideGroup& g : groups) {
+      if (g.frame.s + k * period >= length) continue;
+      const RoadFrame to = frame_at(g.frame.s + k * period, g.frame.side);
+      std::vector<ScenePrimitive> moved;
+      bool clear = true;
+      for (const RoadsideGroup::Part& part : g.parts) {
+        moved.push_back(MoveAlongRoad(part.primitive, g.frame, to));
+        clear = clear && (part.clear == kUnchecked || clearance.Clear(moved.back(), part.clear));
       }
+      if (clear) prims.insert(prims.end(), moved.begin(), moved.end());
     }
   }
 
@@ -335,9 +412,15 @@ SyntheticWorld SyntheticWorld::AlongPath(const std::vector<Pose>& T_w_c,
   spec.enabled = true;
   spec.default_y = (T_w_c.front() * Eigen::Vector3d(0.0, options.camera_height, 0.0)).y();
   spec.anchors = points;
+  SceneGridOptions grid = options.grid;
+  if (period > 0.0) {
+    // The ground repeats where the road is listed: out to where little of it is seen.
+    spec.texture_period = period;
+    grid.road_reach = std::max(grid.road_reach, kRepeatedGroundReach);
+  }
   std::vector<Eigen::Vector2d> extra;
   for (const Pose& T : T_w_c) extra.emplace_back(T.translation().x(), T.translation().z());
-  world.scene_ = SyntheticScene(std::move(prims), std::move(segments), spec, extra, options.grid);
+  world.scene_ = SyntheticScene(std::move(prims), std::move(segments), spec, extra, grid);
   return world;
 }
 

@@ -21,6 +21,13 @@ struct SyntheticWorldOptions {
   double object_clearance = 4.0;        // nothing static closer than this to any part of the path
   double building_probability = 0.6;    // share of the roadside lots with a building
   double parked_car_probability = 0.3;  // per 6 m parking slot
+  // > 0: the roadside repeats every this many metres of road (arc length): the buildings,
+  // walls, trees, lamps and parked cars of the first period, with their texture seeds, are laid
+  // again in the road's frame at s + period, s + 2 period, ..., and the ground near the road
+  // takes its texture in road coordinates modulo the period, so that places one period apart
+  // look alike (look-alike places for the loop closer). 0: off; else >= kMinRoadsidePeriod.
+  double roadside_period = 0.0;
+  static constexpr double kMinRoadsidePeriod = 20.0;  // a lot (>= 10 m) after the first offset
   SceneGridOptions grid;
   double frame_interval = 0.1;  // s from one frame to the next, for the moving cars
   // Throws OptionError naming the bad field (synth/synthetic_config.h names its key).

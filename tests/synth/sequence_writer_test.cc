@@ -262,5 +262,22 @@ TEST(SyntheticCommand, RightTimeOffsetFlagIsBoundAndChecked) {
   EXPECT_NE(out.find("50"), std::string::npos) << out;
 }
 
+TEST(SyntheticCommand, RepeatRoadsideFlagIsBoundAndChecked) {
+  test::TempDir dir;
+  test::WriteTextFile(dir / "small.yaml",
+                      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n");
+  const std::string synth = test::StereovoBinary() + " synth --output " + (dir / "root") +
+                            " --frames 2 --config " + (dir / "small.yaml") + " ";
+  std::string out;
+  ASSERT_EQ(test::RunShell(synth + "--repeat-roadside-m 25", &out), 0) << out;
+  EXPECT_NE(out.find("roadside repeated every 25 m of road"), std::string::npos) << out;
+  EXPECT_EQ(test::RunShell(synth + "--repeat-roadside-m 10", &out), 2) << out;
+  EXPECT_NE(out.find("config key 'synth.repeat_roadside_m': must be 0 (off) or within [20"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(test::RunShell(synth + "--repeat-roadside-m 25 --scene highway", &out), 2) << out;
+  EXPECT_NE(out.find("applies to --scene street only"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace stereovo
