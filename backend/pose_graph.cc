@@ -1,5 +1,8 @@
 #include "backend/pose_graph.h"
 
+#include <cmath>
+#include <vector>
+
 #include <ceres/ceres.h>
 #include <Eigen/Geometry>
 
@@ -49,11 +52,14 @@ PoseGraphSummary OptimizePoseGraph(const std::vector<PoseGraphEdge>& edges,
   Stopwatch watch;
   PoseGraphSummary summary;
   const size_t n = T_w_c->size();
-  std::vector<Eigen::Quaterniond> q(n);
-  std::vector<Eigen::Vector3d> t(n);
+  // One array for all parameters, node after node (a quaternion x, y, z, w then a translation):
+  // their memory order, which Ceres' orderings may follow, is the nodes' order on every run.
+  std::vector<double> parameters(7 * n);
+  auto q = [&parameters](size_t k) { return &parameters[7 * k]; };
+  auto t = [&parameters](size_t k) { return &parameters[7 * k + 4]; };
   for (size_t k = 0; k < n; ++k) {
-    q[k] = Eigen::Quaterniond((*T_w_c)[k].linear()).normalized();
-    t[k] = (*T_w_c)[k].translation();
+    Eigen::Map<Eigen::Quaterniond>(q(k)) = Eigen::Quaterniond((*T_w_c)[k].linear()).normalized();
+    Eigen::Map<Eigen::Vector3d>(t(k)) = (*T_w_c)[k].translation();
   }
 
   // Declared before the problem, which refers to them until it is destroyed.
@@ -69,15 +75,14 @@ PoseGraphSummary OptimizePoseGraph(const std::vector<PoseGraphEdge>& edges,
         new RelativePoseError(e.T_a_b, e.sigma_m, e.sigma_rad));
     const auto a = static_cast<size_t>(e.a);
     const auto b = static_cast<size_t>(e.b);
-    problem.AddResidualBlock(cost, e.robust ? &loss : nullptr, q[a].coeffs().data(), t[a].data(),
-                             q[b].coeffs().data(), t[b].data());
+    problem.AddResidualBlock(cost, e.robust ? &loss : nullptr, q(a), t(a), q(b), t(b));
   }
   for (size_t k = 0; k < n; ++k) {
-    if (!problem.HasParameterBlock(q[k].coeffs().data())) continue;
-    problem.SetManifold(q[k].coeffs().data(), &quaternion_manifold);
+    if (!problem.HasParameterBlock(q(k))) continue;
+    problem.SetManifold(q(k), &quaternion_manifold);
     if (fixed[k]) {
-      problem.SetParameterBlockConstant(q[k].coeffs().data());
-      problem.SetParameterBlockConstant(t[k].data());
+      problem.SetParameterBlockConstant(q(k));
+      problem.SetParameterBlockConstant(t(k));
     }
   }
 
@@ -97,14 +102,12 @@ PoseGraphSummary OptimizePoseGraph(const std::vector<PoseGraphEdge>& edges,
   summary.initial_cost = squared.initial_cost;
   summary.final_cost = robust.final_cost;
   bool finite = squared.IsSolutionUsable() && robust.IsSolutionUsable();
-  for (size_t k = 0; k < n && finite; ++k) {
-    finite = q[k].coeffs().allFinite() && t[k].allFinite();
-  }
+  for (const double v : parameters) finite = finite && std::isfinite(v);
   if (finite) {
     for (size_t k = 0; k < n; ++k) {
       Pose pose = Pose::Identity();
-      pose.linear() = q[k].normalized().toRotationMatrix();
-      pose.translation() = t[k];
+      pose.linear() = Eigen::Map<const Eigen::Quaterniond>(q(k)).normalized().toRotationMatrix();
+      pose.translation() = Eigen::Map<const Eigen::Vector3d>(t(k));
       (*T_w_c)[k] = pose;
     }
   }
