@@ -17,7 +17,8 @@ function(stereovo_test_suite name folder)
     return()
   endif()
   add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cc
-                 ${CMAKE_CURRENT_SOURCE_DIR}/support/synthetic_scene.cc)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/support/synthetic_scene.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/support/street_drive.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE stereovo_backend stereovo_diagnostics stereovo_eval stereovo_synth
                         opencv_imgcodecs ZLIB::ZLIB

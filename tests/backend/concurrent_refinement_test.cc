@@ -16,55 +16,17 @@
 
 #include "backend/odometry.h"
 #include "backend/sliding_window_optimizer.h"
+#include "support/street_drive.h"
 #include "support/synthetic_scene.h"
-#include "synth/renderer.h"
-#include "synth/trajectory.h"
-#include "synth/world.h"
 
 namespace stereovo {
 namespace {
 
 constexpr int kFrames = 24;
 
-// KITTI's rectified camera at half resolution (620x188), as in odometry_test.cc: the street
-// renders quickly and still gives the frontend hundreds of stereo features.
-StereoCamera HalfKittiCamera() {
-  StereoCamera cam;
-  cam.fx = 359.428;
-  cam.fy = 359.428;
-  cam.cx = 303.5964;
-  cam.cy = 92.6079;
-  cam.baseline = 0.54;
-  cam.width = 620;
-  cam.height = 188;
-  return cam;
-}
-
-struct Drive {
-  StereoCamera camera = HalfKittiCamera();
-  std::vector<StereoFrame> frames;
-};
-
-// The built-in street drive without moving cars, rendered once for the file.
-const Drive& StreetDrive() {
-  static const Drive drive = [] {
-    Drive d;
-    const std::vector<Pose> truth = GenerateSyntheticTrajectory(kFrames, 5);
-    SyntheticWorldOptions world_options;
-    world_options.seed = 5;
-    world_options.moving_objects = 0;
-    const SyntheticWorld world = SyntheticWorld::AlongPath(truth, world_options);
-    for (int i = 0; i < kFrames; ++i) {
-      const StereoImages images = RenderStereoPair(world, d.camera, truth[i], i);
-      StereoFrame frame;
-      frame.index = i;
-      frame.timestamp = world.frame_interval() * i;
-      frame.left = images.left;
-      frame.right = images.right;
-      d.frames.push_back(frame);
-    }
-    return d;
-  }();
+// The street drive, rendered once for the file.
+const test::StreetDrive& StreetDrive() {
+  static const test::StreetDrive drive = test::RenderStreetDrive(kFrames, 5);
   return drive;
 }
 
@@ -89,7 +51,7 @@ struct RunResult {
   BackendStats stats;
 };
 
-RunResult RunOdometry(const Drive& drive, const OdometryOptions& options) {
+RunResult RunOdometry(const test::StreetDrive& drive, const OdometryOptions& options) {
   Odometry odometry(drive.camera, options);
   for (const StereoFrame& frame : drive.frames) {
     odometry.ProcessFeatures(odometry.frontend().Extract(frame));
@@ -113,7 +75,7 @@ void ExpectIdentical(const RunResult& a, const RunResult& b, const std::string& 
 class ConcurrentRefinementTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(ConcurrentRefinementTest, TwoRunsSideBySideAreBitIdentical) {
-  const Drive& drive = StreetDrive();
+  const test::StreetDrive& drive = StreetDrive();
   const int dense_max = GetParam();
   const RunResult serial = RunOdometry(drive, RefineOptions(1, dense_max));
   // The refinement ran in several blocks and estimated the offset: the path under test.

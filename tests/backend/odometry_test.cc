@@ -12,10 +12,8 @@
 #include <opencv2/core.hpp>
 
 #include "core/util/enum_names.h"
+#include "support/street_drive.h"
 #include "support/synthetic_scene.h"
-#include "synth/renderer.h"
-#include "synth/trajectory.h"
-#include "synth/world.h"
 
 namespace stereovo {
 namespace {
@@ -23,48 +21,9 @@ namespace {
 constexpr int kFrames = 24;
 constexpr int kBlackFrame = 12;
 
-// KITTI's rectified camera at half resolution (620x188): the street renders in a fraction of
-// the time and still gives the frontend hundreds of stereo features.
-StereoCamera HalfKittiCamera() {
-  StereoCamera cam;
-  cam.fx = 359.428;
-  cam.fy = 359.428;
-  cam.cx = 303.5964;
-  cam.cy = 92.6079;
-  cam.baseline = 0.54;
-  cam.width = 620;
-  cam.height = 188;
-  return cam;
-}
-
-struct Drive {
-  StereoCamera camera;
-  std::vector<Pose> truth;  // T_w_c of every frame, the first the identity
-  std::vector<StereoFrame> frames;
-};
-
-// The built-in street drive (about 20 m at 10 Hz) without moving cars, rendered once for all
-// the tests of this file.
-const Drive& StreetDrive() {
-  static const Drive drive = [] {
-    Drive d;
-    d.camera = HalfKittiCamera();
-    d.truth = GenerateSyntheticTrajectory(kFrames, 3);
-    SyntheticWorldOptions world_options;
-    world_options.seed = 3;
-    world_options.moving_objects = 0;
-    const SyntheticWorld world = SyntheticWorld::AlongPath(d.truth, world_options);
-    for (int i = 0; i < kFrames; ++i) {
-      const StereoImages images = RenderStereoPair(world, d.camera, d.truth[i], i);
-      StereoFrame frame;
-      frame.index = i;
-      frame.timestamp = world.frame_interval() * i;
-      frame.left = images.left;
-      frame.right = images.right;
-      d.frames.push_back(frame);
-    }
-    return d;
-  }();
+// The street drive, rendered once for the file.
+const test::StreetDrive& StreetDrive() {
+  static const test::StreetDrive drive = test::RenderStreetDrive(kFrames, 3);
   return drive;
 }
 
@@ -75,7 +34,7 @@ struct RunResult {
 };
 
 // Runs the odometry over the drive; frame `black_frame` (if any) is replaced by a black pair.
-RunResult RunOdometry(const Drive& drive, OdometryMode mode, int black_frame = -1) {
+RunResult RunOdometry(const test::StreetDrive& drive, OdometryMode mode, int black_frame = -1) {
   OdometryOptions options;
   options.mode = mode;
   Odometry odometry(drive.camera, options);
@@ -129,7 +88,7 @@ struct ModeCase {
 class OdometryDriveTest : public ::testing::TestWithParam<ModeCase> {};
 
 TEST_P(OdometryDriveTest, EveryFrameGetsAPoseCloseToTheTruth) {
-  const Drive& drive = StreetDrive();
+  const test::StreetDrive& drive = StreetDrive();
   const ModeCase& c = GetParam();
   const RunResult& run = CleanRun(c.mode);
   ASSERT_EQ(run.poses.size(), drive.truth.size());
@@ -141,7 +100,7 @@ TEST_P(OdometryDriveTest, EveryFrameGetsAPoseCloseToTheTruth) {
 }
 
 TEST_P(OdometryDriveTest, TwoRunsAreBitIdentical) {
-  const Drive& drive = StreetDrive();
+  const test::StreetDrive& drive = StreetDrive();
   const RunResult& a = CleanRun(GetParam().mode);
   const RunResult b = RunOdometry(drive, GetParam().mode);
   ASSERT_EQ(a.poses.size(), b.poses.size());
@@ -154,7 +113,7 @@ TEST_P(OdometryDriveTest, TwoRunsAreBitIdentical) {
 // The black frame is lost and keeps the constant-velocity prediction; the next one tracks
 // against the map again, and the drive ends where it should.
 TEST_P(OdometryDriveTest, BlackFrameIsLostAndTheDriveGoesOn) {
-  const Drive& drive = StreetDrive();
+  const test::StreetDrive& drive = StreetDrive();
   const ModeCase& c = GetParam();
   const RunResult run = RunOdometry(drive, c.mode, kBlackFrame);
   ASSERT_EQ(run.poses.size(), drive.truth.size());
