@@ -31,7 +31,8 @@ struct LoopOptions {
 
   // Verification: descriptor matches of b's features to a's stereo points (ratio test, mutual),
   // P3P RANSAC, the robust pose refinement with the stereo residual; accepted with at least
-  // min_inliers inliers that are at least min_inlier_ratio of the matches, and a relative pose
+  // min_inliers inliers (fewer leave the relative pose off by up to 0.8 m on the 4541-frame
+  // replay: docs/measurements.md, "Loop closure") that are at least min_inlier_ratio of the matches, and a relative pose
   // within the drift bound of the odometry's (the same radius; rotation within
   // max_rotation_drift_deg + rotation_drift_deg_per_100m per 100 m of path).
   MatcherOptions matcher{/*ratio=*/0.8, /*max_hamming=*/64, /*max_l2=*/300.0,
@@ -39,7 +40,7 @@ struct LoopOptions {
   PnpRansacOptions ransac{/*max_iterations=*/300, /*confidence=*/0.999,
                           /*reprojection_threshold_px=*/2.0, /*min_inliers=*/20};
   PoseRefinerOptions refiner;
-  int min_inliers = 60;
+  int min_inliers = 100;
   double min_inlier_ratio = 0.3;
   double max_rotation_drift_deg = 2.0;
   double rotation_drift_deg_per_100m = 0.5;
@@ -52,8 +53,11 @@ struct LoopOptions {
   double agreement_deg = 1.0;
 
   // Pose graph: odometry edges between consecutive keyframes with standard deviations
-  // odometry_sigma_m + odometry_sigma_ratio * step length and odometry_sigma_deg; loop edges with
-  // loop_sigma_m and loop_sigma_deg under a Cauchy loss of scale loop_loss_scale (whitened).
+  // odometry_sigma_m + odometry_sigma_ratio * step length and odometry_sigma_deg; loop edges
+  // with loop_sigma_m and loop_sigma_deg under a Cauchy loss of scale loop_loss_scale (whitened).
+  // The odometry's sigmas allow for drift well beyond the replays' (docs/measurements.md, "Loop
+  // closure"): a chain held tighter than its drift leaves the misclosure to the loop edges, and
+  // the robust solve then lets correct loops go.
   double odometry_sigma_m = 0.002;
   double odometry_sigma_ratio = 0.002;
   double odometry_sigma_deg = 0.01;

@@ -219,7 +219,7 @@ loops:
   ratio: 0.8
   ransac_iterations: 300
   ransac_threshold_px: 2.0
-  min_inliers: 60
+  min_inliers: 100
   min_inlier_ratio: 0.3
   # ... and the relative pose within the drift bound of the odometry's: the radius above, and
   # max_rotation_drift_deg + rotation_drift_deg_per_100m per 100 m of path
