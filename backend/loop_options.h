@@ -32,9 +32,9 @@ struct LoopOptions {
   // Verification: descriptor matches of b's features to a's stereo points (ratio test, mutual),
   // P3P RANSAC, the robust pose refinement with the stereo residual; accepted with at least
   // min_inliers inliers (fewer leave the relative pose off by up to 0.8 m on the 4541-frame
-  // replay: docs/measurements.md, "Loop closure") that are at least min_inlier_ratio of the matches, and a relative pose
-  // within the drift bound of the odometry's (the same radius; rotation within
-  // max_rotation_drift_deg + rotation_drift_deg_per_100m per 100 m of path).
+  // replay: docs/measurements.md, "Loop closure") that are at least min_inlier_ratio of the
+  // matches, and a relative pose within the drift bound of the odometry's (the same radius;
+  // rotation within max_rotation_drift_deg + rotation_drift_deg_per_100m per 100 m of path).
   MatcherOptions matcher{/*ratio=*/0.8, /*max_hamming=*/64, /*max_l2=*/300.0,
                          /*cross_check=*/true};
   PnpRansacOptions ransac{/*max_iterations=*/300, /*confidence=*/0.999,
