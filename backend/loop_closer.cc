@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "backend/loop_candidates.h"
+#include "core/util/seed_mixing.h"
 #include "core/util/stage_timer.h"
 
 namespace stereovo {
@@ -12,11 +13,8 @@ namespace {
 // A seed per pair from the run's seed (splitmix64), so that each verification is reproducible
 // on its own.
 uint64_t PairSeed(uint64_t seed, int a, int b) {
-  uint64_t z = seed ^ (0x9E3779B97F4A7C15ULL *
-                       (static_cast<uint64_t>(a) * 0x100000001ULL + static_cast<uint64_t>(b) + 1));
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return MixSeed(seed ^ (kSeedIncrement * (static_cast<uint64_t>(a) * 0x100000001ULL +
+                                           static_cast<uint64_t>(b) + 1)));
 }
 
 struct Verified {

@@ -7,6 +7,7 @@
 #include "backend/cost_functions.h"
 #include "backend/odometry_config.h"
 #include "backend/sliding_window_optimizer.h"
+#include "core/util/seed_mixing.h"
 
 namespace stereovo {
 
@@ -14,10 +15,7 @@ namespace {
 
 // Per-frame RANSAC seed from the run seed and the frame index (splitmix64).
 uint64_t FrameSeed(uint64_t seed, int frame) {
-  uint64_t z = seed + 0x9E3779B97F4A7C15ULL * static_cast<uint64_t>(frame + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return MixSeed(seed + kSeedIncrement * static_cast<uint64_t>(frame + 1));
 }
 
 // How static points move in the camera's frame (WindowKeyframe::point_velocity) when the camera
