@@ -43,9 +43,7 @@ void RefinementArchive::DropBefore(int keyframe) {
   for (auto it = points_.begin(); it != points_.end();) {
     it = referenced.count(it->first) ? std::next(it) : points_.erase(it);
   }
-  // Give the memory of the dropped observations back: the archive refills to the same size
-  // block after block, so this only bounds what an earlier, longer stretch left reserved.
-  if (observations_.capacity() > 2 * observations_.size() + 1024) observations_.shrink_to_fit();
+  observations_.shrink_to_fit();  // gives the dropped observations' blocks back
 }
 
 }  // namespace stereovo

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <map>
 #include <vector>
 
@@ -31,8 +32,10 @@ class RefinementArchive {
   size_t num_points() const { return points_.size(); }
 
  private:
-  std::vector<StereoObservation> observations_;  // in the order added
-  std::map<int, Eigen::Vector3d> points_;        // by landmark id
+  // In the order added. A deque: it grows without copying itself, so a run that keeps its whole
+  // archive (a second refinement pass) holds it once, not up to three times while it grows.
+  std::deque<StereoObservation> observations_;
+  std::map<int, Eigen::Vector3d> points_;  // by landmark id
 };
 
 }  // namespace stereovo
