@@ -283,6 +283,18 @@ nlohmann::ordered_json StereoToJson(const StereoStatistics& stereo) {
 
 namespace {
 
+nlohmann::ordered_json RefinementStatsToJson(const BlockRefinementStats& r) {
+  return {{"keyframes", r.keyframes},
+          {"blocks", r.blocks},
+          {"failed_blocks", r.failed_blocks},
+          {"landmarks", r.landmarks},
+          {"initial_cost", r.initial_cost},
+          {"final_cost", r.final_cost},
+          {"iterations", r.iterations},
+          {"unconverged_blocks", r.unconverged_blocks},
+          {"seconds", r.seconds}};
+}
+
 nlohmann::ordered_json LoopStatsToJson(const LoopClosureStats& stats) {
   nlohmann::ordered_json outcomes;
   for (const auto& [outcome, name] : EnumNames(LoopRejection{})) {
@@ -299,6 +311,10 @@ nlohmann::ordered_json LoopStatsToJson(const LoopClosureStats& stats) {
                        {"initial_cost", stats.graph.initial_cost},
                        {"final_cost", stats.graph.final_cost},
                        {"seconds", stats.graph.seconds}};
+  }
+  if (stats.refinement.blocks > 0) {
+    j["refinement"] = RefinementStatsToJson(stats.refinement);
+    j["refinement"]["shared_landmarks"] = stats.refinement.shared_landmarks;
   }
   return j;
 }
@@ -321,16 +337,7 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
     }
   }
   if (stats.refined) {
-    const BlockRefinementStats& r = stats.refine;
-    b["refine"] = {{"keyframes", r.keyframes},
-                   {"blocks", r.blocks},
-                   {"failed_blocks", r.failed_blocks},
-                   {"landmarks", r.landmarks},
-                   {"initial_cost", r.initial_cost},
-                   {"final_cost", r.final_cost},
-                   {"iterations", r.iterations},
-                   {"unconverged_blocks", r.unconverged_blocks},
-                   {"seconds", r.seconds}};
+    b["refine"] = RefinementStatsToJson(stats.refine);
   }
   if (stats.loops.ran) b["loops"] = LoopStatsToJson(stats.loops);
   return b;

@@ -17,18 +17,50 @@ struct BlockRefinement::Block {
   std::future<BatchRefineSummary> summary;
 };
 
-BlockRefinement::BlockRefinement(const BatchRefinerOptions& options, bool background)
+BlockRefinement::BlockRefinement(const BatchRefinerOptions& options, bool background,
+                                 bool keep_archive)
     : refiner_(options),
       background_(background),
+      keep_archive_(keep_archive),
       block_keyframes_(options.block_keyframes),
       overlap_(options.block_keyframes > 0 ? options.block_overlap : 0) {}
 
 // A block still being solved is waited for (std::future's destructor): it only reads its own data.
 BlockRefinement::~BlockRefinement() = default;
 
+void BlockRefinement::Guide(std::vector<Pose> start_T_w_c, std::vector<LoopLandmark> shared) {
+  guide_T_w_c_ = std::move(start_T_w_c);
+  shared_ = std::move(shared);
+}
+
 Pose BlockRefinement::StartPose(int k, const Pose& map_T_w_c) const {
   if (k < static_cast<int>(refined_T_w_c_.size())) return refined_T_w_c_[static_cast<size_t>(k)];
+  if (!guide_T_w_c_.empty()) return guide_T_w_c_.at(static_cast<size_t>(k));
   return correction_ * map_T_w_c;
+}
+
+void BlockRefinement::AddSharedLandmarks(int end, WindowProblem* problem) const {
+  auto it = std::lower_bound(shared_.begin(), shared_.end(), finalized_,
+                             [](const LoopLandmark& l, int k) { return l.keyframe_b < k; });
+  if (it == shared_.end() || it->keyframe_b >= end) return;
+  std::unordered_map<int, int> index = problem->KeyframeIndex();
+  int id = -1;  // the map's landmark ids are >= 0
+  for (; it != shared_.end() && it->keyframe_b < end; ++it) {
+    auto a = index.find(it->keyframe_a);
+    if (a == index.end()) {
+      // Before the block (a < b): final.
+      const Pose& T_w_a = refined_T_w_c_.at(static_cast<size_t>(it->keyframe_a));
+      problem->keyframes.push_back({it->keyframe_a, T_w_a.inverse(), true});
+      a = index.emplace(it->keyframe_a, static_cast<int>(problem->keyframes.size()) - 1).first;
+    }
+    const Pose T_w_a = problem->keyframes[static_cast<size_t>(a->second)].T_c_w.inverse();
+    problem->landmarks.push_back({id, T_w_a * it->p_a, false});
+    problem->observations.push_back(it->in_a);
+    problem->observations.back().landmark_id = id;
+    problem->observations.push_back(it->in_b);
+    problem->observations.back().landmark_id = id;
+    --id;
+  }
 }
 
 void BlockRefinement::Advance(const StereoCamera& camera, WindowMap* map) {
@@ -68,7 +100,11 @@ void BlockRefinement::StartBlock(const StereoCamera& camera, int end, bool last,
   started_->map_T_w_last = map.keyframe(end - 1).T_w_c;
   WindowProblem& problem = started_->problem;
   const int first = std::max(0, finalized_ - overlap_);
-  problem = map.RefinementProblem(first, finalized_, end);
+  const bool guided = !guide_T_w_c_.empty();
+  // Guided: the overlap keyframes after the block, fixed at the guide's poses.
+  const int stop = guided && !last ? std::min(map.num_keyframes(), end + overlap_) : end;
+  problem = map.RefinementProblem(first, finalized_, stop);
+  for (WindowKeyframe& kf : problem.keyframes) kf.fixed = kf.fixed || kf.id >= end;
   problem.disparity_offset = disparity_offset_;
   // Start values. A landmark moves with the newest keyframe observing it in the block: the
   // window solve placed it consistently with that keyframe's map pose.
@@ -88,6 +124,9 @@ void BlockRefinement::StartBlock(const StereoCamera& camera, int end, bool last,
     auto it = refined_points_.find(l.id);
     l.p_w = it != refined_points_.end() ? it->second : moved.at(newest.at(l.id)) * l.p_w;
   }
+  const size_t map_landmarks = problem.landmarks.size();
+  if (guided) AddSharedLandmarks(end, &problem);
+  stats_.shared_landmarks += static_cast<long long>(problem.landmarks.size() - map_landmarks);
 
   started_->build_s = watch.ElapsedMs() / 1000.0;
   const BatchRefiner& refiner = refiner_;
@@ -114,13 +153,17 @@ void BlockRefinement::LandBlock(WindowMap* map) {
   // Not usable: the problem is as it was, at the start values, which are then kept.
   refined_T_w_c_.resize(static_cast<size_t>(end));
   for (const WindowKeyframe& kf : problem.keyframes) {
-    if (kf.id >= finalized_) refined_T_w_c_[static_cast<size_t>(kf.id)] = kf.T_c_w.inverse();
+    if (kf.id >= finalized_ && kf.id < end) {
+      refined_T_w_c_[static_cast<size_t>(kf.id)] = kf.T_c_w.inverse();
+    }
   }
   refined_points_.clear();
-  for (const WindowLandmark& l : problem.landmarks) refined_points_.emplace(l.id, l.p_w);
+  for (const WindowLandmark& l : problem.landmarks) {
+    if (l.id >= 0) refined_points_.emplace(l.id, l.p_w);  // not the shared ones (guided)
+  }
   correction_ = refined_T_w_c_.back() * block->map_T_w_last.inverse();
   finalized_ = block->last ? end : end - overlap_;
-  map->DropArchivedBefore(std::max(0, finalized_ - overlap_));
+  if (!keep_archive_) map->DropArchivedBefore(std::max(0, finalized_ - overlap_));
 
   ++stats_.blocks;
   stats_.failed_blocks += summary.usable ? 0 : 1;

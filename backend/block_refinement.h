@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "backend/batch_refiner.h"
+#include "backend/loop_landmarks.h"
 #include "backend/window_map.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/se3.h"
@@ -17,13 +18,14 @@ namespace stereovo {
 // What the refinement did, for reports and progress lines.
 struct BlockRefinementStats {
   int blocks = 0;
-  int failed_blocks = 0;       // not usable: those keyframes keep their (corrected) poses
-  int keyframes = 0;           // refined so far (final)
-  long long landmarks = 0;     // summed over the blocks
-  double initial_cost = 0.0;   // summed over the blocks
-  double final_cost = 0.0;     // summed over the blocks
-  int iterations = 0;          // Ceres iterations, summed over the blocks
-  int unconverged_blocks = 0;  // the last solve stopped on its iteration limit
+  int failed_blocks = 0;           // not usable: those keyframes keep their (corrected) poses
+  int keyframes = 0;               // refined so far (final)
+  long long landmarks = 0;         // summed over the blocks
+  long long shared_landmarks = 0;  // guided: of them, loop landmarks (LoopLandmark)
+  double initial_cost = 0.0;       // summed over the blocks
+  double final_cost = 0.0;         // summed over the blocks
+  int iterations = 0;              // Ceres iterations, summed over the blocks
+  int unconverged_blocks = 0;      // the last solve stopped on its iteration limit
   double seconds = 0.0;
 };
 
@@ -43,9 +45,18 @@ struct BlockRefinementStats {
 // With `background`, a block is solved on a thread of its own (at a lower priority, named
 // block-refine) while the run goes on; it lands when the next block is due or at Finish(). The
 // next block is built only after it landed, so the result is the same as without.
+//
+// Guided (Guide()), for a second pass over a run whose keyframes a pose graph has placed: blocks
+// start from the given poses, and each block also holds the block_overlap keyframes after it,
+// fixed at them, so that every block keeps the guide's placement at both of its ends and only
+// straightens the run between them (without, a second pass would drift off the guide again and
+// a loop's block would take up the whole misclosure). Landmarks shared by two keyframes far
+// apart (loops) join the block of the newer keyframe, with the older one fixed at its refined
+// pose. A guided pass needs the whole archive: the first pass keeps it (`keep_archive`).
 class BlockRefinement {
  public:
-  BlockRefinement(const BatchRefinerOptions& options, bool background);  // validates
+  // Validates. With `keep_archive`, nothing is dropped from the map's archive.
+  BlockRefinement(const BatchRefinerOptions& options, bool background, bool keep_archive = false);
   ~BlockRefinement();
 
   // Refines every block whose keyframes have all left the window; drops from the map's archive
@@ -58,6 +69,9 @@ class BlockRefinement {
   const BlockRefinementStats& stats() const { return stats_; }
   // The disparity offset term of the blocks started from now on (window_problem.h).
   void SetDisparityOffset(const DisparityOffsetTerm& term) { disparity_offset_ = term; }
+  // Guided refinement (above): start_T_w_c holds every keyframe's pose; `shared` is ordered by
+  // keyframe_b. Call before the first block.
+  void Guide(std::vector<Pose> start_T_w_c, std::vector<LoopLandmark> shared);
 
  private:
   struct Block;
@@ -67,10 +81,15 @@ class BlockRefinement {
   void LandBlock(WindowMap* map);
   // Where keyframe k starts in a block (its pose in the map is `map_T_w_c`).
   Pose StartPose(int k, const Pose& map_T_w_c) const;
+  // Adds the shared landmarks of the block's free keyframes [finalized_, end) (guided).
+  void AddSharedLandmarks(int end, WindowProblem* problem) const;
 
   BatchRefiner refiner_;
   bool background_;
-  std::unique_ptr<Block> started_;  // the block being solved, if any
+  bool keep_archive_;
+  std::vector<Pose> guide_T_w_c_;     // guided: where each keyframe starts
+  std::vector<LoopLandmark> shared_;  // guided: by keyframe_b
+  std::unique_ptr<Block> started_;    // the block being solved, if any
   int block_keyframes_;
   int overlap_;
   int finalized_ = 0;                   // keyframes [0, finalized_) are final

@@ -117,7 +117,7 @@ LoopClosureResult CloseLoops(const StereoCamera& camera, const std::vector<LoopK
     result.loops.push_back({c.a, c.b, keyframes[static_cast<size_t>(c.a)].frame,
                             keyframes[static_cast<size_t>(c.b)].frame, v.verification.T_a_b,
                             v.verification.matches, v.verification.inliers,
-                            v.verification.inlier_ratio});
+                            v.verification.inlier_ratio, v.verification.inlier_matches});
   }
   stats.verification_s = verify_watch.ElapsedMs() / 1000.0;
   if (result.loops.empty()) return result;

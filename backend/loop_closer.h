@@ -2,8 +2,10 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
+#include "backend/block_refinement.h"
 #include "backend/loop_keyframes.h"
 #include "backend/loop_options.h"
 #include "backend/loop_verification.h"
@@ -23,6 +25,7 @@ struct LoopClosure {
   int matches = 0;
   int inliers = 0;
   double inlier_ratio = 0.0;
+  std::vector<std::pair<int, int>> inlier_matches;  // LoopVerification::inlier_matches
 };
 
 // What the loop closer did, for the run report.
@@ -36,6 +39,8 @@ struct LoopClosureStats {
   PoseGraphSummary graph;
   double search_s = 0.0;        // proposing candidates
   double verification_s = 0.0;  // verifying them and checking agreement
+  // The batch refinement after the pose graph (LoopOptions::refine; blocks == 0: not run).
+  BlockRefinementStats refinement;
   int accepted() const { return outcomes[static_cast<size_t>(LoopRejection::kNone)]; }
 };
 

@@ -4,7 +4,8 @@
 
 namespace stereovo {
 
-LoopKeyframe MakeLoopKeyframe(int frame, const StereoFeatures& features, int max_features) {
+LoopKeyframe MakeLoopKeyframe(int frame, const StereoFeatures& features, int max_features,
+                              const std::vector<double>* applied_offsets_px) {
   std::vector<size_t> order;
   for (size_t i = 0; i < features.size(); ++i) {
     if (features.HasDepth(i)) order.push_back(i);
@@ -23,6 +24,8 @@ LoopKeyframe MakeLoopKeyframe(int frame, const StereoFeatures& features, int max
     f.u = kps[i].pt.x;
     f.v = kps[i].pt.y;
     f.u_right = features.u_right[i];
+    const double applied = applied_offsets_px ? (*applied_offsets_px)[i] : 0.0;
+    f.u_right_measured = static_cast<float>(features.u_right[i] - applied);
     f.x = static_cast<float>(features.points[i].x());
     f.y = static_cast<float>(features.points[i].y());
     f.z = static_cast<float>(features.points[i].z());

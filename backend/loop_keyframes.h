@@ -17,6 +17,7 @@ struct LoopKeyframe {
   struct Feature {
     float u = 0.0f, v = 0.0f;            // left image keypoint
     float u_right = 0.0f;                // right image column (the disparity-corrected one)
+    float u_right_measured = 0.0f;       // ... as the camera took it (for the refinement)
     float x = 0.0f, y = 0.0f, z = 0.0f;  // stereo point in this camera's frame
     uint8_t octave = 0;
   };
@@ -31,7 +32,9 @@ struct LoopKeyframe {
 };
 
 // Keeps `max_features` features with depth of `features` (the strongest by detector response;
-// ties in feature order).
-LoopKeyframe MakeLoopKeyframe(int frame, const StereoFeatures& features, int max_features);
+// ties in feature order). `applied_offsets_px`: the disparity offset correction each feature's
+// u_right carries (WindowMap::AddKeyframe), if any.
+LoopKeyframe MakeLoopKeyframe(int frame, const StereoFeatures& features, int max_features,
+                              const std::vector<double>* applied_offsets_px = nullptr);
 
 }  // namespace stereovo

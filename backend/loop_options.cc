@@ -65,6 +65,7 @@ void LoopOptions::Validate() const {
   RequirePositive(loop_sigma_deg);
   RequirePositive(loop_loss_scale);
   RequireRange(pose_graph_iterations, 1, 10000);
+  RequireRange(refine_block_keyframes, 0, 100000);
 }
 
 }  // namespace stereovo

@@ -48,6 +48,9 @@ LoopVerification VerifyLoop(const StereoCamera& camera, const LoopKeyframe& a,
   std::vector<bool> inliers;
   result.inliers = RefinePose(camera, observations, options.refiner, &T_b_a, &inliers);
   result.inlier_ratio = static_cast<double>(result.inliers) / result.matches;
+  for (size_t i = 0; i < matches.size(); ++i) {
+    if (inliers[i]) result.inlier_matches.emplace_back(matches[i].first, matches[i].second);
+  }
   result.T_a_b = T_b_a.inverse();
   if (result.inliers < options.min_inliers) {
     result.rejection = LoopRejection::kFewInliers;

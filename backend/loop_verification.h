@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "backend/loop_keyframes.h"
 #include "backend/loop_options.h"
@@ -37,6 +39,8 @@ struct LoopVerification {
   int matches = 0;
   int inliers = 0;
   double inlier_ratio = 0.0;
+  // The refined pose's inliers: (a's feature, b's feature), indices into LoopKeyframe::features.
+  std::vector<std::pair<int, int>> inlier_matches;
 };
 
 // Verifies that keyframe b sees a's place: b's features matched to a's stereo points by

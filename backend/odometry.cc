@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "backend/cost_functions.h"
+#include "backend/loop_landmarks.h"
 #include "backend/odometry_config.h"
 #include "backend/sliding_window_optimizer.h"
 #include "core/util/seed_mixing.h"
@@ -61,7 +62,8 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
     *d = std::max(*d, trusted_disparity);
   }
   if (ba() && options_.refine) {
-    refinement_ = std::make_unique<BlockRefinement>(options_.batch, options_.frontend.threads > 1);
+    refinement_ = std::make_unique<BlockRefinement>(options_.batch, options_.frontend.threads > 1,
+                                                    refines_loops());
   }
 }
 
@@ -146,7 +148,9 @@ void Odometry::AddKeyframe(int index, const Pose& T_w_c, const StereoFeatures& f
     k = map_.AddKeyframe(T_w_c, anchor, features, tracks,
                          applied_offsets_.empty() ? nullptr : &applied_offsets_, frame_velocity_);
     if (closes_loops()) {
-      loop_keyframes_.push_back(MakeLoopKeyframe(index, features, options_.loops.max_features));
+      loop_keyframes_.push_back(
+          MakeLoopKeyframe(index, features, options_.loops.max_features,
+                           applied_offsets_.empty() ? nullptr : &applied_offsets_));
     }
     if (refinement_) {
       refinement_->SetDisparityOffset(disparity_offset_.RefinementTerm());
@@ -203,13 +207,16 @@ void Odometry::Finish() {
   LandWindowSolve(nullptr);
   if (!refinement_ || map_.num_keyframes() < 2) return;
   refinement_->SetDisparityOffset(disparity_offset_.RefinementTerm());
+  // The poses and points the archive's observations were made with, for a second pass.
+  WindowMap::Geometry window_state;
+  if (refines_loops()) window_state = map_.SaveGeometry();
   refinement_->Finish(camera_, &map_);
   stats_.refined = refinement_->stats().blocks > 0;
   stats_.refine = refinement_->stats();
-  if (closes_loops()) CloseRunLoops();
+  if (closes_loops()) CloseRunLoops(window_state);
 }
 
-void Odometry::CloseRunLoops() {
+void Odometry::CloseRunLoops(const WindowMap::Geometry& window_state) {
   const int n = map_.num_keyframes();
   std::vector<Pose> T_w_c;
   std::vector<bool> anchors;
@@ -220,7 +227,20 @@ void Odometry::CloseRunLoops() {
   LoopClosureResult result =
       CloseLoops(camera_, loop_keyframes_, anchors, options_.frontend.features.scale_factor,
                  options_.loops, options_.seed, &T_w_c);
-  if (result.stats.corrected) {
+  if (result.stats.corrected && refines_loops()) {
+    // The batch refinement again, from the pose graph's poses, with the loops' matches as
+    // landmarks of both keyframes. It starts from the map as the first pass found it.
+    map_.RestoreGeometry(window_state);
+    BatchRefinerOptions second_options = options_.batch;
+    second_options.block_keyframes = options_.loops.refine_block_keyframes;
+    BlockRefinement second(second_options, false);
+    second.SetDisparityOffset(disparity_offset_.RefinementTerm());
+    second.Guide(T_w_c, LoopLandmarks(result.loops, loop_keyframes_,
+                                      options_.frontend.features.scale_factor));
+    loop_keyframes_ = {};  // not needed any more: the pass needs the memory
+    second.Finish(camera_, &map_);
+    result.stats.refinement = second.stats();
+  } else if (result.stats.corrected) {
     for (int k = 0; k < n; ++k) map_.SetKeyframePose(k, T_w_c[static_cast<size_t>(k)]);
   }
   loops_ = std::move(result.loops);

@@ -76,8 +76,14 @@ class Odometry {
                                      const Eigen::Matrix<double, 6, 1>& velocity) const;
   void LandWindowSolve(StageTimes* times);
   bool closes_loops() const { return refinement_ && options_.loops.enable; }
-  // Closes the loops of the refined run and moves the keyframes by the pose graph's correction.
-  void CloseRunLoops();
+  // ... and refines the run again with them (LoopOptions::refine).
+  bool refines_loops() const {
+    return ba() && options_.refine && options_.loops.enable && options_.loops.refine;
+  }
+  // Closes the loops of the refined run and moves the keyframes by the pose graph's correction;
+  // with refines_loops(), then refines the run again from `window_state` (the map before the
+  // first pass wrote its result), guided by the graph's poses and the loops' landmarks.
+  void CloseRunLoops(const WindowMap::Geometry& window_state);
 
   StereoCamera camera_;
   OdometryOptions options_;

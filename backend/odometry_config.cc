@@ -166,6 +166,8 @@ void BindLoopKeys(Loops& l, Key& key) {
   key("loops.loop_sigma_deg", &l.loop_sigma_deg);
   key("loops.loop_loss_scale", &l.loop_loss_scale);
   key("loops.pose_graph_iterations", &l.pose_graph_iterations);
+  key("loops.refine", &l.refine);
+  key("loops.refine_block_keyframes", &l.refine_block_keyframes);
 }
 
 // The whole table. Each backend section is passed to section_read() as soon as its keys are read

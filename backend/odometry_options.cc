@@ -69,6 +69,11 @@ void OdometryOptions::Validate() const {
   batch.Validate();
   disparity_offset.Validate();
   loops.Validate();
+  // The loops' refinement pass takes the batch refinement's overlap.
+  if (loops.refine_block_keyframes > 0 && loops.refine_block_keyframes <= batch.block_overlap) {
+    ThrowOptionError(&loops.refine_block_keyframes, "must be 0 or more than {other}",
+                     &batch.block_overlap);
+  }
 }
 
 }  // namespace stereovo

@@ -276,4 +276,16 @@ std::vector<int> WindowMap::LandmarkIds() const {
   return ids;
 }
 
+WindowMap::Geometry WindowMap::SaveGeometry() const {
+  Geometry geometry;
+  for (const Keyframe& kf : keyframes_) geometry.T_w_c.push_back(kf.T_w_c);
+  for (const auto& [id, lm] : landmarks_) geometry.points.emplace_back(id, lm.p_w);
+  return geometry;
+}
+
+void WindowMap::RestoreGeometry(const Geometry& geometry) {
+  for (size_t k = 0; k < geometry.T_w_c.size(); ++k) keyframes_[k].T_w_c = geometry.T_w_c[k];
+  for (const auto& [id, p_w] : geometry.points) SetLandmarkPoint(id, p_w);
+}
+
 }  // namespace stereovo

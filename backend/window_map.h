@@ -112,6 +112,14 @@ class WindowMap {
   bool SetLandmarkPoint(int id, const Eigen::Vector3d& p_w);
   // The ids of the window's landmarks, in id order.
   std::vector<int> LandmarkIds() const;
+  // The keyframes' poses and the window landmarks' points, to go back to later (a second
+  // refinement pass starts from the map as the first found it).
+  struct Geometry {
+    std::vector<Pose> T_w_c;
+    std::vector<std::pair<int, Eigen::Vector3d>> points;
+  };
+  Geometry SaveGeometry() const;
+  void RestoreGeometry(const Geometry& geometry);
 
  private:
   int WindowStart() const;

@@ -238,6 +238,11 @@ loops:
   loop_sigma_deg: 0.1
   loop_loss_scale: 2.0
   pose_graph_iterations: 100
+  # then the batch refinement again from the graph's poses, with the loops' inlier matches as
+  # landmarks of both keyframes (keeps every observation of the run in memory: off)
+  refine: false
+  # free keyframes per block of that pass (0: one problem over the whole run)
+  refine_block_keyframes: 150
 
 # `stereovo synth --config FILE` reads synth.* keys instead; `run` rejects them, so they are not
 # listed above. The one about the image files, with its default:

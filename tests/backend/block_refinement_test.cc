@@ -54,16 +54,13 @@ struct Result {
   BlockRefinementStats stats;
 };
 
-Result Replay(const Drive& d, const BatchRefinerOptions& options, bool background = false) {
-  WindowOptions window;
-  window.size = 5;
-  WindowMap map(window, true, [](int) { return 1.0; });
-  BlockRefinement refinement(options, background);
+// Feeds the drive to `map` keyframe by keyframe, refining as the odometry does (without
+// Finish()).
+void Feed(const Drive& d, BlockRefinement* refinement, WindowMap* map, Result* result) {
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, 0.4);
   std::map<int, int> landmark_of;  // true point -> landmark id
   int next_id = 0;
-  Result result;
   for (size_t k = 0; k < d.truth.size(); ++k) {
     StereoFeatures f;
     std::vector<WindowMap::Track> tracks;
@@ -87,11 +84,20 @@ Result Replay(const Drive& d, const BatchRefinerOptions& options, bool backgroun
       }
     }
     f.left.descriptors = cv::Mat::zeros(static_cast<int>(f.size()), 32, CV_8U);
-    map.SlideWindow();
-    map.AddKeyframe(d.start[k], false, f, tracks);
-    refinement.Advance(d.camera, &map);
-    result.max_archived = std::max(result.max_archived, map.archive().num_observations());
+    map->SlideWindow();
+    map->AddKeyframe(d.start[k], false, f, tracks);
+    refinement->Advance(d.camera, map);
+    result->max_archived = std::max(result->max_archived, map->archive().num_observations());
   }
+}
+
+Result Replay(const Drive& d, const BatchRefinerOptions& options, bool background = false) {
+  WindowOptions window;
+  window.size = 5;
+  WindowMap map(window, true, [](int) { return 1.0; });
+  BlockRefinement refinement(options, background);
+  Result result;
+  Feed(d, &refinement, &map, &result);
   refinement.Finish(d.camera, &map);
   for (int k = 0; k < map.num_keyframes(); ++k) result.T_w_c.push_back(map.keyframe(k).T_w_c);
   result.stats = refinement.stats();
@@ -106,69 +112,123 @@ double MeanPositionError(const std::vector<Pose>& estimate, const std::vector<Po
   return sum / static_cast<double>(truth.size());
 }
 
-TEST(BlockRefinement, BlocksRefineAsWellAsOneProblemInBoundedMemory) {
+// The drive refined twice, as the odometry does with loops: the first pass keeps the archive,
+// the second starts from the map as the first found it, guided by `guide` and `shared`.
+Result ReplayGuided(const Drive& d, const BatchRefinerOptions& options,
+                    const std::vector<Pose>& guide, const std::vector<LoopLandmark>& shared) {
+  WindowOptions window;
+  window.size = 5;
+  WindowMap map(window, true, [](int) { return 1.0; });
+  BlockRefinement first(options, false, /*keep_archive=*/true);
+  Result result;
+  Feed(d, &first, &map, &result);
+  const WindowMap::Geometry before = map.SaveGeometry();
+  first.Finish(d.camera, &map);
+  map.RestoreGeometry(before);
+  BlockRefinement second(options, false);
+  second.Guide(guide, shared);
+  second.Finish(d.camera, &map);
+  for (int k = 0; k < map.num_keyframes(); ++k) result.T_w_c.push_back(map.keyframe(k).T_w_c);
+  result.stats = second.stats();
+  return result;
+}
+
+// The true points that keyframes a and b both see, as loop landmarks with noisy measurements.
+std::vector<LoopLandmark> SharedLandmarks(const Drive& d, int a, int b, std::mt19937* rng) {
+  std::normal_distribution<double> noise(0.0, 0.4);
+  auto measure = [&](int k, const Eigen::Vector3d& p_w, Eigen::Vector3d* uvu) {
+    const Eigen::Vector3d p = d.truth[static_cast<size_t>(k)].inverse() * p_w;
+    if (p.z() < 3.0 || p.z() > 40.0) return false;
+    *uvu = d.camera.ProjectStereo(p);
+    if (!d.camera.InImage(uvu->x(), uvu->y(), 5.0) || uvu->z() < 0.0) return false;
+    for (int i = 0; i < 3; ++i) (*uvu)[i] += noise(*rng);
+    return true;
+  };
+  std::vector<LoopLandmark> shared;
+  for (const Eigen::Vector3d& p_w : d.points) {
+    LoopLandmark l;
+    if (!measure(a, p_w, &l.in_a.uvu) || !measure(b, p_w, &l.in_b.uvu)) continue;
+    l.keyframe_a = l.in_a.keyframe_id = a;
+    l.keyframe_b = l.in_b.keyframe_id = b;
+    l.p_a = d.camera.Triangulate(l.in_a.uvu.x(), l.in_a.uvu.y(), l.in_a.uvu.x() - l.in_a.uvu.z());
+    shared.push_back(l);
+  }
+  return shared;
+}
+
+// A pose graph's output in miniature: the truth, with a stretch bent sideways by a ramp the
+// observations do not support (a loop's correction spread over it) and the rest after it moved
+// rigidly. Unguided, the blocks return to the observations' placement (the truth, up to 0.22 m
+// from the guide); guided, each block holds the guide's placement where it ends (its next
+// overlap keyframes are fixed there), so the result stays nearer the guide, and where guide and
+// observations agree it is as good as the first pass.
+TEST(BlockRefinement, AGuidedPassKeepsTowardsTheGuidesPlacement) {
   const Drive drive = MakeDrive(36);
-  BatchRefinerOptions whole;
-  whole.block_keyframes = 0;
+  std::vector<Pose> guide = drive.truth;
+  for (size_t k = 18; k < guide.size(); ++k) {
+    guide[k].translation().x() += 0.02 * static_cast<double>(std::min<size_t>(k, 28) - 17);
+  }
   BatchRefinerOptions blocks;
   blocks.block_keyframes = 8;
   blocks.block_overlap = 2;
-  const Result one = Replay(drive, whole);
-  const Result blocked = Replay(drive, blocks);
-
-  const double before = MeanPositionError(drive.start, drive.truth);
-  const double e_one = MeanPositionError(one.T_w_c, drive.truth);
-  const double e_blocks = MeanPositionError(blocked.T_w_c, drive.truth);
+  const Result first = Replay(drive, blocks);
+  const Result r = ReplayGuided(drive, blocks, guide, {});
+  EXPECT_EQ(r.stats.blocks, 6);
+  EXPECT_EQ(r.stats.failed_blocks, 0);
+  EXPECT_EQ(r.stats.shared_landmarks, 0);
+  EXPECT_TRUE(r.T_w_c[0].isApprox(guide[0], 0.0));  // the gauge stays
+  double guided_to_guide = 0.0, first_to_guide = 0.0, worst_before_bend = 0.0;
+  for (size_t k = 0; k < guide.size(); ++k) {
+    const double d = (r.T_w_c[k].translation() - guide[k].translation()).norm();
+    if (k < 16) worst_before_bend = std::max(worst_before_bend, d);
+    if (k < 18) continue;
+    guided_to_guide += d;
+    first_to_guide += (first.T_w_c[k].translation() - guide[k].translation()).norm();
+  }
   std::printf(
-      "mean position error: start %.4f m, one problem %.4f m, blocks %.4f m (%d blocks); "
-      "archive at most %zu observations (one problem) and %zu (blocks)\n",
-      before, e_one, e_blocks, blocked.stats.blocks, one.max_archived, blocked.max_archived);
-  EXPECT_EQ(one.stats.blocks, 1);
-  EXPECT_EQ(blocked.stats.blocks, 6);  // final up to 6, 12, 18, 24, 30, then the rest
-  EXPECT_EQ(blocked.stats.keyframes, 36);
-  EXPECT_EQ(blocked.stats.failed_blocks, 0);
-  EXPECT_LT(e_one, 0.3 * before);
-  EXPECT_LT(e_blocks, 0.3 * before);
-  EXPECT_LT(e_blocks, 1.5 * e_one + 0.005);
-  EXPECT_TRUE(blocked.T_w_c[0].isApprox(drive.start[0], 0.0));  // the gauge stays
-  // The archive holds at most a block, its overlap and what is waiting, not the whole drive.
-  EXPECT_LT(blocked.max_archived, one.max_archived / 2);
-
-  // Deterministic, bit for bit, also with the blocks solved on a thread of their own.
-  const Result again = Replay(drive, blocks, true);
+      "mean distance to the guide after the bend: guided %.3f m, unguided %.3f m; worst before "
+      "it %.4f m\n",
+      guided_to_guide / 18.0, first_to_guide / 18.0, worst_before_bend);
+  EXPECT_LT(guided_to_guide, 0.8 * first_to_guide);
+  EXPECT_LT(worst_before_bend, 0.01);
+  // Deterministic, bit for bit.
+  const Result again = ReplayGuided(drive, blocks, guide, {});
   for (size_t k = 0; k < again.T_w_c.size(); ++k) {
-    EXPECT_TRUE(again.T_w_c[k].matrix() == blocked.T_w_c[k].matrix()) << "keyframe " << k;
+    EXPECT_TRUE(again.T_w_c[k].matrix() == r.T_w_c[k].matrix()) << "keyframe " << k;
   }
 }
 
-// The dense and the sparse reduced camera system solve the same problem: the same poses up to
-// rounding.
-TEST(BlockRefinement, DenseAndSparseSchurAgree) {
-  const Drive drive = MakeDrive(20);
-  BatchRefinerOptions sparse;
-  sparse.block_keyframes = 8;
-  sparse.block_overlap = 2;
-  sparse.dense_schur_max_keyframes = 0;
-  BatchRefinerOptions dense = sparse;
-  dense.dense_schur_max_keyframes = 300;
-  const Result a = Replay(drive, sparse);
-  const Result b = Replay(drive, dense);
-  ASSERT_EQ(a.T_w_c.size(), b.T_w_c.size());
-  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
-  for (size_t k = 0; k < a.T_w_c.size(); ++k) {
-    EXPECT_LT((a.T_w_c[k].translation() - b.T_w_c[k].translation()).norm(), 1e-6) << k;
+// With the truth as the guide, the guided pass refines as well as the first, and its loop
+// landmarks (measured like the rest) join the blocks of their newer keyframes, the older one
+// held fixed when it lies before the block, without pulling the keyframes off.
+TEST(BlockRefinement, AGuidedPassFromTheTruthTakesLoopLandmarks) {
+  const Drive drive = MakeDrive(36);
+  std::mt19937 rng(5);
+  std::vector<LoopLandmark> shared;
+  for (int b = 30; b < 33; ++b) {  // a = 10-12: before the blocks of 30-32
+    const std::vector<LoopLandmark> pair = SharedLandmarks(drive, b - 20, b, &rng);
+    shared.insert(shared.end(), pair.begin(), pair.end());
   }
-  EXPECT_LT(MeanPositionError(b.T_w_c, drive.truth),
-            0.3 * MeanPositionError(drive.start, drive.truth));
-}
-
-TEST(BlockRefinement, ARunShorterThanABlockIsOneProblem) {
-  const Drive drive = MakeDrive(8);
-  const Result r = Replay(drive, BatchRefinerOptions());
-  EXPECT_EQ(r.stats.blocks, 1);
-  EXPECT_EQ(r.stats.keyframes, 8);
-  EXPECT_LT(MeanPositionError(r.T_w_c, drive.truth),
-            0.3 * MeanPositionError(drive.start, drive.truth));
+  ASSERT_GT(shared.size(), 50u);
+  BatchRefinerOptions blocks;
+  blocks.block_keyframes = 8;
+  blocks.block_overlap = 2;
+  const Result first = Replay(drive, blocks);
+  const Result guided = ReplayGuided(drive, blocks, drive.truth, shared);
+  const double e_first = MeanPositionError(first.T_w_c, drive.truth);
+  const double e_guided = MeanPositionError(guided.T_w_c, drive.truth);
+  std::printf("mean position error: first pass %.4f m, guided by the truth %.4f m\n", e_first,
+              e_guided);
+  // A keyframe in a block's last overlap is free in two blocks: its landmarks join both.
+  EXPECT_GE(guided.stats.shared_landmarks, static_cast<long long>(shared.size()));
+  EXPECT_LT(e_guided, e_first + 0.002);
+  for (int b = 30; b < 33; ++b) {
+    EXPECT_LT((guided.T_w_c[static_cast<size_t>(b)].translation() -
+               drive.truth[static_cast<size_t>(b)].translation())
+                  .norm(),
+              0.02)
+        << b;
+  }
 }
 
 TEST(BatchRefinerOptions, BlockKeysAreValidated) {

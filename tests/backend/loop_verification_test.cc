@@ -44,6 +44,11 @@ TEST(LoopVerification, TheSamePlaceIsVerifiedWithItsRelativePose) {
   const PoseDifference error = DifferenceOf(r.T_a_b, v.TrueT_a_b());
   EXPECT_LT(error.meters, 0.05);
   EXPECT_LT(error.degrees, 0.1);
+  // The inliers, as feature pairs: each one the same world point (descriptors are unique).
+  ASSERT_EQ(r.inlier_matches.size(), static_cast<size_t>(r.inliers));
+  for (const auto& [ia, ib] : r.inlier_matches) {
+    EXPECT_EQ(cv::norm(v.a.descriptors.row(ia), v.b.descriptors.row(ib), cv::NORM_HAMMING), 0.0);
+  }
   // Seeded: the same result again.
   const LoopVerification again =
       VerifyLoop(v.camera, v.a, v.b, odometry, 500.0, 1.2, LoopOptions(), 7);

@@ -26,4 +26,9 @@ struct StreetDrive {
 // HalfKittiCamera().
 StreetDrive RenderStreetDrive(int frames, uint32_t seed);
 
+// `frames` frames `step_m` apart around a ring road of radius `radius_m` (turning right, level,
+// from the identity), with the street of `seed` laid out along it: after one lap the drive
+// passes the same places again, in the same direction.
+StreetDrive RenderRingDrive(int frames, double radius_m, double step_m, uint32_t seed);
+
 }  // namespace stereovo::test
