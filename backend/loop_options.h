@@ -69,7 +69,7 @@ struct LoopOptions {
   // After the pose graph, the batch refinement runs once more over the whole drive, from the
   // graph's poses, with each loop's inlier matches as landmarks observed by both keyframes
   // (BlockRefinement::Guide). Off by default: it keeps every observation of the run in memory
-  // for that (the 4541-frame replay: 1.0 GB against 0.6) and takes as long as the first pass
+  // for that (the 4541-frame replay: 0.9 GB against 0.6) and takes as long as the first pass
   // again, for a few per cent of t_err (docs/measurements.md, "Loop closure").
   bool refine = false;
   // Free keyframes per block of that pass (its overlap is backend.batch.block_overlap); 0: one
