@@ -48,9 +48,10 @@ struct BlockRefinementStats {
 //
 // Guided (Guide()), for a second pass over a run whose keyframes a pose graph has placed: blocks
 // start from the given poses, and each block also holds the block_overlap keyframes after it,
-// fixed at them, so that every block keeps the guide's placement at both of its ends and only
-// straightens the run between them (without, a second pass would drift off the guide again and
-// a loop's block would take up the whole misclosure). Landmarks shared by two keyframes far
+// fixed at them, so that a block is held towards the guide's placement at both of its ends
+// (without, the blocks would return to the first pass's placement, and a loop's block would
+// take up the misclosure the guide spread out). The observations still pull: where they and
+// the guide disagree the result lies between them. Landmarks shared by two keyframes far
 // apart (loops) join the block of the newer keyframe, with the older one fixed at its refined
 // pose. A guided pass needs the whole archive: the first pass keeps it (`keep_archive`).
 class BlockRefinement {
