@@ -134,12 +134,12 @@ void PrintRunSummary(const RunResult& run, const OdometryOptions& options,
                  l.accepted(), l.candidates,
                  l.outcomes[static_cast<size_t>(LoopRejection::kNoAgreement)], l.search_s,
                  l.verification_s, l.graph.seconds);
-    if (l.refinement.blocks > 0) {
+    const BlockRefinementStats& r = run.backend.loops_refine;
+    if (r.blocks > 0) {
       std::fprintf(stderr,
                    "loops: refined again from the pose graph: %d blocks, %lld loop landmarks, "
                    "cost %.6g -> %.6g in %.2f s\n",
-                   l.refinement.blocks, l.refinement.shared_landmarks, l.refinement.initial_cost,
-                   l.refinement.final_cost, l.refinement.seconds);
+                   r.blocks, r.shared_landmarks, r.initial_cost, r.final_cost, r.seconds);
     }
   }
   if (e) {

@@ -295,7 +295,9 @@ nlohmann::ordered_json RefinementStatsToJson(const BlockRefinementStats& r) {
           {"seconds", r.seconds}};
 }
 
-nlohmann::ordered_json LoopStatsToJson(const LoopClosureStats& stats) {
+// `refine`: the refinement again after the pose graph (loops.refine).
+nlohmann::ordered_json LoopStatsToJson(const LoopClosureStats& stats,
+                                       const BlockRefinementStats& refine) {
   nlohmann::ordered_json outcomes;
   for (const auto& [outcome, name] : EnumNames(LoopRejection{})) {
     outcomes[name] = stats.outcomes[static_cast<size_t>(outcome)];
@@ -312,9 +314,9 @@ nlohmann::ordered_json LoopStatsToJson(const LoopClosureStats& stats) {
                        {"final_cost", stats.graph.final_cost},
                        {"seconds", stats.graph.seconds}};
   }
-  if (stats.refinement.blocks > 0) {
-    j["refinement"] = RefinementStatsToJson(stats.refinement);
-    j["refinement"]["shared_landmarks"] = stats.refinement.shared_landmarks;
+  if (refine.blocks > 0) {
+    j["refinement"] = RefinementStatsToJson(refine);
+    j["refinement"]["shared_landmarks"] = refine.shared_landmarks;
   }
   return j;
 }
@@ -339,7 +341,7 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
   if (stats.refined) {
     b["refine"] = RefinementStatsToJson(stats.refine);
   }
-  if (stats.loops.ran) b["loops"] = LoopStatsToJson(stats.loops);
+  if (stats.loops.ran) b["loops"] = LoopStatsToJson(stats.loops, stats.loops_refine);
   return b;
 }
 

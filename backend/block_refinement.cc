@@ -49,8 +49,8 @@ void BlockRefinement::AddSharedLandmarks(int end, WindowProblem* problem) const 
     auto a = index.find(it->keyframe_a);
     if (a == index.end()) {
       // Before the block (a < b): final.
-      const Pose& T_w_a = refined_T_w_c_.at(static_cast<size_t>(it->keyframe_a));
-      problem->keyframes.push_back({it->keyframe_a, T_w_a.inverse(), true});
+      const Pose& final_T_w_a = refined_T_w_c_.at(static_cast<size_t>(it->keyframe_a));
+      problem->keyframes.push_back({it->keyframe_a, final_T_w_a.inverse(), true});
       a = index.emplace(it->keyframe_a, static_cast<int>(problem->keyframes.size()) - 1).first;
     }
     const Pose T_w_a = problem->keyframes[static_cast<size_t>(a->second)].T_c_w.inverse();

@@ -5,7 +5,6 @@
 #include <utility>
 #include <vector>
 
-#include "backend/block_refinement.h"
 #include "backend/loop_keyframes.h"
 #include "backend/loop_options.h"
 #include "backend/loop_verification.h"
@@ -39,8 +38,6 @@ struct LoopClosureStats {
   PoseGraphSummary graph;
   double search_s = 0.0;        // proposing candidates
   double verification_s = 0.0;  // verifying them and checking agreement
-  // The batch refinement after the pose graph (LoopOptions::refine; blocks == 0: not run).
-  BlockRefinementStats refinement;
   int accepted() const { return outcomes[static_cast<size_t>(LoopRejection::kNone)]; }
 };
 

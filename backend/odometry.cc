@@ -239,7 +239,7 @@ void Odometry::CloseRunLoops(const WindowMap::Geometry& window_state) {
                                       options_.frontend.features.scale_factor));
     loop_keyframes_ = {};  // not needed any more: the pass needs the memory
     second.Finish(camera_, &map_);
-    result.stats.refinement = second.stats();
+    stats_.loops_refine = second.stats();
   } else if (result.stats.corrected) {
     for (int k = 0; k < n; ++k) map_.SetKeyframePose(k, T_w_c[static_cast<size_t>(k)]);
   }

@@ -30,6 +30,8 @@ struct BackendStats {
   BlockRefinementStats refine;
   DisparityOffsetEstimate disparity_offset;
   LoopClosureStats loops;  // loops.ran: the loop closer ran (ba, refine, loops.enable)
+  // The refinement again after the loops' pose graph (loops.refine; blocks == 0: not run).
+  BlockRefinementStats loops_refine;
 };
 
 // The odometry pipeline: frames go in one at a time and every frame gets a pose.

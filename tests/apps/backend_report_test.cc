@@ -25,10 +25,10 @@ TEST(BackendReport, TheLoopsRefinementIsReportedWhenItRan) {
   EXPECT_TRUE(without["loops"].contains("pose_graph"));
   EXPECT_FALSE(without["loops"].contains("refinement"));
 
-  stats.loops.refinement.blocks = 5;
-  stats.loops.refinement.keyframes = 600;
-  stats.loops.refinement.shared_landmarks = 1234;
-  stats.loops.refinement.seconds = 2.5;
+  stats.loops_refine.blocks = 5;
+  stats.loops_refine.keyframes = 600;
+  stats.loops_refine.shared_landmarks = 1234;
+  stats.loops_refine.seconds = 2.5;
   const nlohmann::ordered_json with = BackendStatsToJson(stats);
   const nlohmann::ordered_json& r = with["loops"]["refinement"];
   EXPECT_EQ(r["blocks"], 5);

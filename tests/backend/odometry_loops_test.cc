@@ -58,12 +58,12 @@ TEST(OdometryLoops, TheRingIsClosedAndRefinedAgainWithTheLoops) {
   std::printf(
       "ring: worst position error without loops %.3f m, with %.3f m; %d loops of %d candidates, "
       "%lld loop landmarks\n",
-      e_plain, e_refined, s.accepted(), s.candidates, s.refinement.shared_landmarks);
+      e_plain, e_refined, s.accepted(), s.candidates, refined.stats.loops_refine.shared_landmarks);
   ASSERT_TRUE(s.ran);
   ASSERT_GT(s.accepted(), 0);
   EXPECT_TRUE(s.corrected);
-  EXPECT_GT(s.refinement.blocks, 0);
-  EXPECT_GT(s.refinement.shared_landmarks, 0);
+  EXPECT_GT(refined.stats.loops_refine.blocks, 0);
+  EXPECT_GT(refined.stats.loops_refine.shared_landmarks, 0);
   EXPECT_EQ(refined.poses.size(), drive.frames.size());
   // No false loop: each agrees with the truth's relative pose.
   for (const LoopClosure& loop : refined.loops) {
