@@ -23,6 +23,9 @@ namespace {
 // Row offsets on every frame, not the run's every 5th: they are half of what the check reports,
 // and cost about 1 ms of a prefetch worker each.
 constexpr int kRowOffsetEvery = 1;
+// The offset's profile over the image, unless the configuration asks for other bands: 8 bands of
+// 47 rows and of 155 columns on KITTI's images; a band solve per window and axis.
+constexpr int kProfileBands = 8;
 
 // The largest distance of a pose from the first, in metres.
 double LargestDisplacementM(const std::vector<Pose>& poses) {
@@ -70,6 +73,8 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   j["disparity_offset_upper_half_sigma_px"] = NumberOrNull(up.estimated, up.sigma_px);
   j["disparity_offset_lower_half_px"] = NumberOrNull(low.estimated, low.px);
   j["disparity_offset_lower_half_sigma_px"] = NumberOrNull(low.estimated, low.sigma_px);
+  j["disparity_offset_row_profile"] = OffsetProfileToJson(d.row_profile);
+  j["disparity_offset_column_profile"] = OffsetProfileToJson(d.column_profile);
   j["disparity_offset_systematic_px"] = NumberOrNull(d.estimated, SystematicOffsetPx(m));
   j["disparity_offset_total_sigma_px"] = NumberOrNull(d.estimated, TotalOffsetSigmaPx(m));
   j["time_offset_ms"] = NumberOrNull(d.time_estimated, d.time_offset_ms);
@@ -111,12 +116,37 @@ DisparityOffsetEstimate HalfImageOffset(const StereoSequence& seq, OdometryOptio
                                         bool quiet) {
   options.frontend.features.row_begin = row_begin;
   options.frontend.features.row_end = row_end;
+  options.disparity_offset.profile_rows = 0;
+  options.disparity_offset.profile_columns = 0;
   settings.row_offset_every = std::numeric_limits<int>::max();  // the first frame's only
   settings.label = row_begin == 0 ? "upper half" : "lower half";
   settings.progress = !quiet;
   const RunResult run = RunOdometry(seq, options, settings);
   if (!run.failure.empty() || run.interrupted_by != 0) return {};
   return run.backend.disparity_offset;
+}
+
+// "  rows 0-47 +0.47 (0.05), 47-94 ...: spread 0.67 px", where `what` is "rows" or "columns";
+// nothing when not measured.
+void PrintProfile(const char* heading, const char* what, const std::vector<OffsetBand>& profile) {
+  if (profile.empty()) return;
+  std::string line;
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (const OffsetBand& b : profile) {
+    char text[96];
+    if (b.estimated) {
+      std::snprintf(text, sizeof(text), "%d-%d %+.2f (%.2f)", b.begin_px, b.end_px, b.px,
+                    b.sigma_px);
+      lowest = std::min(lowest, b.px);
+      highest = std::max(highest, b.px);
+    } else {
+      std::snprintf(text, sizeof(text), "%d-%d -", b.begin_px, b.end_px);
+    }
+    line += (line.empty() ? "" : ", ") + std::string(text);
+  }
+  std::printf("  %s, %s %s px", heading, what, line.c_str());
+  if (highest >= lowest) std::printf(": spread %.2f px", highest - lowest);
+  std::printf("\n");
 }
 
 void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const RunSettings& settings,
@@ -145,6 +175,9 @@ void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const Ru
         m.upper_half.px, m.upper_half.sigma_px, m.lower_half.px, m.lower_half.sigma_px,
         SystematicOffsetPx(m), TotalOffsetSigmaPx(m));
   }
+  PrintProfile("down the image (each band its own offset, the poses shared)", "rows",
+               d.row_profile);
+  PrintProfile("across the image", "columns", d.column_profile);
   if (d.time_estimated) {
     std::printf(
         "right exposure time offset: %+.3f +- %.3f ms (positive: the right image is taken after "
@@ -168,6 +201,11 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   // The offset is estimated in the window solves of ba, whatever the configuration's mode.
   options.mode = OdometryMode::kBa;
   options.disparity_offset.estimate = true;
+  DisparityOffsetOptions& offset = options.disparity_offset;
+  if (offset.profile_rows == 0 && offset.profile_columns == 0) {
+    offset.profile_rows = kProfileBands;
+    offset.profile_columns = kProfileBands;
+  }
   ValidateOdometryOptions(options);
   const TrajectoryFormat format = ParseTrajectoryFormat(args.format);
 

@@ -410,13 +410,19 @@ Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
       "Exposure time offset (with backend.estimate_time_offset: true in --config): how many ms\n"
       "after the left image the right one was taken; in motion it moves the right image by the\n"
       "image motion over that time, which a constant disparity offset cannot absorb.\n"
+      "Profile: the offset read by 8 bands of rows and 8 of columns, each its own offset with\n"
+      "the window's poses shared (backend.disparity_offset_profile_rows, _columns in --config);\n"
+      "bands that differ beyond their sigmas disagree about the geometry, which one offset\n"
+      "cannot reconcile. It does not change the estimate.\n"
       "\n" +
       DescribeCalibCheckThresholds() +
       "\n\n"
       "--json FILE: disparity_offset_px, disparity_offset_sigma_px (null when not estimated),\n"
-      "disparity_offset_observable, row_offset_median_px, row_offset_mad_px, the trend slopes,\n"
-      "time_offset_ms, time_offset_sigma_ms (null when not estimated), the checks' outcomes,\n"
-      "frames_used (frames processed), verdict, findings, the calibration and the thresholds.\n"
+      "disparity_offset_observable, disparity_offset_row_profile and _column_profile (each band's\n"
+      "begin_px, end_px, px, sigma_px, windows), row_offset_median_px, row_offset_mad_px, the\n"
+      "trend slopes, time_offset_ms, time_offset_sigma_ms (null when not estimated), the checks'\n"
+      "outcomes, frames_used (frames processed), verdict, findings, the calibration and the\n"
+      "thresholds.\n"
       "The exit status is 0 whatever the verdict, 2 on bad input.");
   AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
   AddText(c, "--config", &a->config_path,

@@ -330,6 +330,21 @@ nlohmann::ordered_json LoopStatsToJson(const LoopClosureStats& stats,
 
 }  // namespace
 
+nlohmann::ordered_json OffsetProfileToJson(const std::vector<OffsetBand>& profile) {
+  nlohmann::ordered_json bands = nlohmann::ordered_json::array();
+  for (const OffsetBand& b : profile) {
+    const auto value = [&](double v) {
+      return b.estimated ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+    };
+    bands.push_back({{"begin_px", b.begin_px},
+                     {"end_px", b.end_px},
+                     {"px", value(b.px)},
+                     {"sigma_px", value(b.sigma_px)},
+                     {"windows", b.windows}});
+  }
+  return bands;
+}
+
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
   nlohmann::ordered_json b = {{"window_solves", stats.window_solves},
                               {"failed_solves", stats.failed_solves},
@@ -343,6 +358,11 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
     if (d.time_estimated) {
       b["time_offset_ms"] = d.time_offset_ms;
       b["time_offset_sigma_ms"] = d.time_sigma_ms;
+    }
+    if (!d.row_profile.empty())
+      b["disparity_offset_row_profile"] = OffsetProfileToJson(d.row_profile);
+    if (!d.column_profile.empty()) {
+      b["disparity_offset_column_profile"] = OffsetProfileToJson(d.column_profile);
     }
   }
   if (stats.refined) {

@@ -100,6 +100,11 @@ nlohmann::ordered_json StereoToJson(const StereoStatistics& stereo);
 // Window solve counts and the offline refinement's cost before/after and time, as JSON.
 nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats);
 
+// The disparity offset's profile over the image (DisparityOffsetEstimate::row_profile or
+// column_profile) as a JSON array of bands: begin_px, end_px, px and sigma_px (null when the band
+// was never read), windows.
+nlohmann::ordered_json OffsetProfileToJson(const std::vector<OffsetBand>& profile);
+
 // The accepted loops as the loops file holds them (core/io/loop_file.h).
 std::vector<LoopFileEntry> LoopFileEntries(const std::vector<LoopClosure>& loops);
 

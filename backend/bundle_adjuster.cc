@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -23,6 +24,21 @@ namespace stereovo {
 namespace {
 
 constexpr int kPoseSize = 7;  // quaternion (x, y, z, w) followed by the translation
+// DisparityOffsetTerm's profiles: the iterations of a band solve (from the solution, with one
+// offset more per band), and the stereo observations through a band's offset it needs.
+constexpr int kProfileIterations = 10;
+constexpr int kMinProfileObservations = 30;
+
+// The loss and the manifolds belong to the BundleRun. The blocks come from SelectObservations()
+// (finite, in front of the camera) and each is added once: Ceres's own checks per
+// AddResidualBlock() cost 5 % of a window solve.
+ceres::Problem::Options ProblemOptions() {
+  ceres::Problem::Options options;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.disable_all_safety_checks = true;
+  return options;
+}
 
 // An observation that takes part in the solve, with its keyframe and landmark positions.
 struct ActiveObservation {
@@ -71,8 +87,22 @@ class BundleRun {
   // Which blocks the active observations use and which of those are free (pose_used_,
   // pose_free_, point_used_, point_free_, and the summary's counts).
   FreeBlocks MarkBlocks(BundleSummary* summary);
-  // Adds the residuals of one observation; true when they involve the offset block.
-  bool AddObservation(const ActiveObservation& a, ceres::Problem* cp);
+  // Adds the residuals of one observation, with `offset` as its offset block; true when they
+  // involve it.
+  bool AddObservation(const ActiveObservation& a, double* offset, ceres::Problem* cp);
+  // DisparityOffsetTerm::profile_rows / profile_columns, after WriteBack().
+  void MeasureProfiles();
+  // Each landmark's band of `bands` equal bands along image axis `axis` (0: columns, 1: rows);
+  // -1 without a stereo observation.
+  std::vector<int> LandmarkBands(int axis, int bands) const;
+  // The offset of each band, with the poses shared (NaN: too few observations through it), solved
+  // for from the current parameters, which it leaves as they were.
+  std::vector<double> BandOffsets(const std::vector<int>& band, int bands);
+  // Its blocks: constant, free or on a manifold as in the solve, each band's with `delta_only`
+  // and the offset prior; adds the free ones to `free`.
+  std::shared_ptr<ceres::ParameterBlockOrdering> SetBandOrdering(
+      bool solve_offset_used, const std::vector<int>& through, ceres::Manifold* delta_only,
+      std::vector<double>* band_params, ceres::Problem* cp, FreeBlocks* free);
   // Manifolds, constant blocks and the elimination order (landmarks first); the offset prior.
   std::shared_ptr<ceres::ParameterBlockOrdering> SetOrdering(bool offset_in_problem,
                                                              ceres::Problem* cp);
@@ -299,7 +329,7 @@ BundleRun::FreeBlocks BundleRun::MarkBlocks(BundleSummary* summary) {
   return free;
 }
 
-bool BundleRun::AddObservation(const ActiveObservation& a, ceres::Problem* cp) {
+bool BundleRun::AddObservation(const ActiveObservation& a, double* offset, ceres::Problem* cp) {
   const StereoObservation& o = problem_->observations[a.obs];
   double* q = Quaternion(a.kf);
   double* t = Translation(a.kf);
@@ -313,7 +343,7 @@ bool BundleRun::AddObservation(const ActiveObservation& a, ceres::Problem* cp) {
     ceres::CostFunction* hosted =
         NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo());
     cp->AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
-                         Translation(h), q, t, p, offset_param_);
+                         Translation(h), q, t, p, offset);
     return true;
   }
   if (!o.IsStereo()) {
@@ -325,7 +355,7 @@ bool BundleRun::AddObservation(const ActiveObservation& a, ceres::Problem* cp) {
   if (with_offset) {
     cp->AddResidualBlock(
         Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)), loss_.get(),
-        q, t, p, offset_param_);
+        q, t, p, offset);
   } else {
     cp->AddResidualBlock(Stereo(new StereoReprojectionError(camera_, o.uvu, o.sigma_px)),
                          loss_.get(), q, t, p);
@@ -449,16 +479,10 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   const FreeBlocks free = MarkBlocks(summary);
   if (active_.empty() || (free.poses == 0 && free.points == 0)) return true;
 
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  // The blocks come from SelectObservations() (finite, in front of the camera) and each is
-  // added once: Ceres's own checks per AddResidualBlock() cost 5 % of a window solve.
-  problem_options.disable_all_safety_checks = true;
-  ceres::Problem cp(problem_options);
+  ceres::Problem cp(ProblemOptions());
   bool offset_in_problem = false;
   for (const ActiveObservation& a : active_) {
-    if (AddObservation(a, &cp)) offset_in_problem = true;
+    if (AddObservation(a, offset_param_, &cp)) offset_in_problem = true;
   }
   ceres::Solver::Options solver = SetMinimizerOptions(max_iterations);
   SetLinearSolver(free, SetOrdering(offset_in_problem, &cp), &solver);
@@ -466,6 +490,117 @@ bool BundleRun::Solve(int max_iterations, BundleSummary* summary) {
   ceres::Solver::Summary result;
   ceres::Solve(solver, &cp, &result);
   return ReadResult(result, max_iterations, summary);
+}
+
+void BundleRun::MeasureProfiles() {
+  DisparityOffsetTerm& term = problem_->disparity_offset;
+  if (!term.estimate) return;
+  if (term.profile_rows > 0) {
+    term.row_profile = BandOffsets(LandmarkBands(1, term.profile_rows), term.profile_rows);
+  }
+  if (term.profile_columns > 0) {
+    term.column_profile = BandOffsets(LandmarkBands(0, term.profile_columns), term.profile_columns);
+  }
+}
+
+std::vector<int> BundleRun::LandmarkBands(int axis, int bands) const {
+  double extent = axis == 0 ? camera_.width : camera_.height;
+  if (!(extent > 0.0)) {  // the image size unknown: the observations' extent
+    for (const ActiveObservation& a : active_) {
+      extent = std::max(extent, problem_->observations[a.obs].uvu[axis] + 1.0);
+    }
+  }
+  std::vector<int> band(problem_->landmarks.size(), -1);
+  std::vector<int> band_kf(problem_->landmarks.size(), -1);
+  for (const ActiveObservation& a : active_) {
+    const StereoObservation& o = problem_->observations[a.obs];
+    if (!o.IsStereo() || (band_kf[a.lm] >= 0 && band_kf[a.lm] <= a.kf)) continue;
+    band_kf[a.lm] = a.kf;
+    const double b = std::floor(o.uvu[axis] / extent * bands);
+    band[a.lm] = static_cast<int>(std::clamp(b, 0.0, bands - 1.0));
+  }
+  return band;
+}
+
+std::vector<double> BundleRun::BandOffsets(const std::vector<int>& band, int bands) {
+  std::vector<double> offsets(bands, std::numeric_limits<double>::quiet_NaN());
+  const std::vector<double> poses = pose_params_, points = point_params_;
+  // One offset block per band, from the solve's.
+  std::vector<double> band_params(3 * bands);
+  for (int b = 0; b < bands; ++b) std::copy(offset_param_, offset_param_ + 3, &band_params[3 * b]);
+  ceres::Problem cp(ProblemOptions());
+  std::vector<int> through(bands, 0);
+  bool solve_offset_used = false;
+  for (const ActiveObservation& a : active_) {
+    const int b = band[a.lm];
+    if (!AddObservation(a, b >= 0 ? &band_params[3 * b] : offset_param_, &cp)) continue;
+    if (b >= 0) {
+      ++through[b];
+    } else {
+      solve_offset_used = true;
+    }
+  }
+  ceres::SubsetManifold delta_only(3, {1, 2});
+  FreeBlocks free;
+  auto ordering =
+      SetBandOrdering(solve_offset_used, through, &delta_only, &band_params, &cp, &free);
+  if (free.points > 0 && free.poses > 0) {
+    ceres::Solver::Options solver = SetMinimizerOptions(kProfileIterations);
+    SetLinearSolver(free, ordering, &solver);
+    ceres::Solver::Summary result;
+    ceres::Solve(solver, &cp, &result);
+    const bool usable = result.termination_type != ceres::FAILURE &&
+                        result.termination_type != ceres::USER_FAILURE &&
+                        std::isfinite(result.final_cost);
+    for (int b = 0; usable && b < bands; ++b) {
+      if (through[b] >= kMinProfileObservations && std::isfinite(band_params[3 * b])) {
+        offsets[b] = band_params[3 * b];
+      }
+    }
+  }
+  std::copy(poses.begin(), poses.end(), pose_params_.begin());  // offset_param_ points into it
+  std::copy(points.begin(), points.end(), point_params_.begin());
+  return offsets;
+}
+
+std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetBandOrdering(
+    bool solve_offset_used, const std::vector<int>& through, ceres::Manifold* delta_only,
+    std::vector<double>* band_params, ceres::Problem* cp, FreeBlocks* free) {
+  // The blocks as in the solve; the last Cull() may have left some without observations.
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (size_t i = 0; i < pose_used_.size(); ++i) {
+    if (!cp->HasParameterBlock(Quaternion(i))) continue;
+    cp->SetManifold(Quaternion(i), &quaternion_manifold_);
+    if (pose_free_[i]) {
+      ++free->poses;
+    } else {
+      cp->SetParameterBlockConstant(Quaternion(i));
+      cp->SetParameterBlockConstant(Translation(i));
+    }
+    ordering->AddElementToGroup(Quaternion(i), 1);
+    ordering->AddElementToGroup(Translation(i), 1);
+  }
+  for (size_t i = 0; i < point_used_.size(); ++i) {
+    if (!cp->HasParameterBlock(Point(i))) continue;
+    if (!point_free_[i]) cp->SetParameterBlockConstant(Point(i));
+    free->points += point_free_[i];
+    ordering->AddElementToGroup(Point(i), 0);
+  }
+  // The solve's own block, for the landmarks without a band, is held.
+  if (solve_offset_used) {
+    cp->SetParameterBlockConstant(offset_param_);
+    ordering->AddElementToGroup(offset_param_, 1);
+  }
+  // In a band's block only the offset is free: the time offset is held and the pad unused.
+  for (size_t b = 0; b < through.size(); ++b) {
+    if (through[b] == 0) continue;
+    double* block = &(*band_params)[3 * b];
+    cp->SetManifold(block, delta_only);
+    cp->AddResidualBlock(new OffsetPrior(problem_->disparity_offset), nullptr, block);
+    ordering->AddElementToGroup(block, 1);
+    ++free->poses;  // a block solved for beside the poses
+  }
+  return ordering;
 }
 
 int BundleRun::Cull() {
@@ -566,6 +701,7 @@ BundleSummary BundleRun::Run() {
     if (!summary.hit_time_limit) summary.num_new_outliers += Cull();
     summary.num_observations_used = static_cast<int>(active_.size());
     WriteBack();
+    MeasureProfiles();
     summary.usable = true;
     if (summary.message.empty()) summary.message = "ok";
   }

@@ -24,8 +24,13 @@ constexpr int kMinBatches = 3;
 }  // namespace
 
 DisparityOffsetTracker::DisparityOffsetTracker(const DisparityOffsetOptions& options,
-                                               double baseline_m)
-    : options_(options), baseline_m_(baseline_m) {}
+                                               double baseline_m, int width, int height)
+    : options_(options),
+      baseline_m_(baseline_m),
+      width_(width),
+      height_(height),
+      row_readings_(options.profile_rows),
+      column_readings_(options.profile_columns) {}
 
 bool DisparityOffsetTracker::Observable(const WindowProblem& problem) const {
   if (problem.keyframes.size() < 2) return false;
@@ -54,6 +59,8 @@ DisparityOffsetTerm DisparityOffsetTracker::TermFor(const WindowProblem& problem
   DisparityOffsetTerm term = RefinementTerm();
   term.estimate = term.estimate && Observable(problem);
   term.estimate_time = term.estimate_time && term.estimate;
+  term.profile_rows = options_.profile_rows;
+  term.profile_columns = options_.profile_columns;
   return term;
 }
 
@@ -81,6 +88,14 @@ void DisparityOffsetTracker::Add(const WindowProblem& solved) {
     time_estimates_.push_back(term.time_offset_ms);
     time_value_ = Median(Recent(time_estimates_));
   }
+  const auto read = [](const std::vector<double>& profile, std::vector<std::vector<double>>* to) {
+    if (profile.size() != to->size()) return;
+    for (size_t b = 0; b < profile.size(); ++b) {
+      if (std::isfinite(profile[b])) (*to)[b].push_back(profile[b]);
+    }
+  };
+  read(term.row_profile, &row_readings_);
+  read(term.column_profile, &column_readings_);
   for (const WindowKeyframe& k : solved.keyframes) {
     const auto it = std::lower_bound(keyframes_seen_.begin(), keyframes_seen_.end(), k.id);
     if (it == keyframes_seen_.end() || *it != k.id) keyframes_seen_.insert(it, k.id);
@@ -105,7 +120,27 @@ DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
     e.time_offset_ms = time_value_;
     e.time_sigma_ms = BatchMeansSigma(Recent(time_estimates_), options_.time_offset_prior_sigma_ms);
   }
+  e.row_profile = Profile(row_readings_, height_);
+  e.column_profile = Profile(column_readings_, width_);
   return e;
+}
+
+std::vector<OffsetBand> DisparityOffsetTracker::Profile(
+    const std::vector<std::vector<double>>& readings, int extent) const {
+  std::vector<OffsetBand> profile(readings.size());
+  const int bands = static_cast<int>(readings.size());
+  for (int b = 0; b < bands; ++b) {
+    OffsetBand& band = profile[b];
+    // BundleRun's bands: pixel coordinate c is in band floor(c / extent * bands).
+    band.begin_px = static_cast<int>(std::ceil(static_cast<double>(b) * extent / bands));
+    band.end_px = static_cast<int>(std::ceil(static_cast<double>(b + 1) * extent / bands));
+    band.windows = static_cast<int>(readings[b].size());
+    if (readings[b].empty()) continue;
+    band.estimated = true;
+    band.px = Median(Recent(readings[b]));
+    band.sigma_px = BatchMeansSigma(Recent(readings[b]), options_.prior_sigma_px);
+  }
+  return profile;
 }
 
 double DisparityOffsetTracker::BatchMeansSigma(const std::vector<double>& recent, double fallback) {

@@ -7,6 +7,19 @@
 
 namespace stereovo {
 
+// One band of the offset's profile over the image (DisparityOffsetOptions::profile_rows and
+// profile_columns): the offset the image rows (or columns) [begin_px, end_px) read in the window
+// solves, with the poses shared and each band its own offset. Made like the estimate: the median
+// of the newest window readings, with a batch-means sigma.
+struct OffsetBand {
+  int begin_px = 0;
+  int end_px = 0;
+  bool estimated = false;  // some window had enough observations in the band
+  double px = 0.0;
+  double sigma_px = 0.0;
+  int windows = 0;
+};
+
 // The disparity offset the window solves estimated, for reports (measured minus implied
 // disparity, px; negative when measured disparities are too small).
 struct DisparityOffsetEstimate {
@@ -19,6 +32,8 @@ struct DisparityOffsetEstimate {
   bool time_estimated = false;
   double time_offset_ms = 0.0;
   double time_sigma_ms = 0.0;
+  // Top band first, and left band first; empty when not measured.
+  std::vector<OffsetBand> row_profile, column_profile;
 };
 
 // A prior at 0 would pull every window towards 0 by sigma_data^2 / (sigma_data^2 + sigma_prior^2):
@@ -48,7 +63,9 @@ struct DisparityOffsetEstimate {
 // differently across the window's points: forward motion (outward flow of both signs) and turns.
 class DisparityOffsetTracker {
  public:
-  DisparityOffsetTracker(const DisparityOffsetOptions& options, double baseline_m);
+  // The image size names the profile's bands in pixels (0: unknown, the bands are then numbered).
+  DisparityOffsetTracker(const DisparityOffsetOptions& options, double baseline_m, int width = 0,
+                         int height = 0);
 
   bool enabled() const { return options_.estimate; }
   bool time_enabled() const { return options_.estimate && options_.estimate_time_offset; }
@@ -69,9 +86,14 @@ class DisparityOffsetTracker {
   static std::vector<double> Recent(const std::vector<double>& estimates);
   // Batch-means standard error of the median of `recent`; `fallback` with too few windows.
   static double BatchMeansSigma(const std::vector<double>& recent, double fallback);
+  // The profile from each band's window readings, over an image `extent` px wide (or high).
+  std::vector<OffsetBand> Profile(const std::vector<std::vector<double>>& readings,
+                                  int extent) const;
 
   DisparityOffsetOptions options_;
   double baseline_m_;
+  int width_, height_;
+  std::vector<std::vector<double>> row_readings_, column_readings_;  // per band, per window
   std::vector<double> estimates_;
   std::vector<double> time_estimates_;
   double time_value_ = 0.0;

@@ -49,7 +49,7 @@ Odometry::Odometry(const StereoCamera& camera, const OdometryOptions& options)
       map_(options_.window, options_.refine,
            [this](int octave) { return frontend_.Sigma(octave); }),
       keyframe_policy_(options_.keyframes),
-      disparity_offset_(options_.disparity_offset, camera.baseline),
+      disparity_offset_(options_.disparity_offset, camera.baseline, camera.width, camera.height),
       window_scheduler_(
           [this](WindowProblem* problem) { return Optimize(camera_, options_.optimizer, problem); },
           options_.frontend.threads > 1) {

@@ -129,6 +129,8 @@ void BindWindowBackendKeys(Options* o, Key& key) {
   key("backend.disparity_offset_min_travel_baselines", &o->disparity_offset.min_travel_baselines);
   key("backend.estimate_time_offset", &o->disparity_offset.estimate_time_offset);
   key("backend.time_offset_prior_sigma_ms", &o->disparity_offset.time_offset_prior_sigma_ms);
+  key("backend.disparity_offset_profile_rows", &o->disparity_offset.profile_rows);
+  key("backend.disparity_offset_profile_columns", &o->disparity_offset.profile_columns);
 }
 
 template <typename Batch, typename Key>

@@ -1,5 +1,7 @@
 #include "backend/odometry_options.h"
 
+#include <string>
+
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -44,6 +46,12 @@ void DisparityOffsetOptions::Validate() const {
   }
   if (!(time_offset_prior_sigma_ms > 0.0 && time_offset_prior_sigma_ms <= 100.0)) {
     ThrowOptionError(&time_offset_prior_sigma_ms, "must be in (0, 100]");
+  }
+  if (!(profile_rows >= 0 && profile_rows <= kMaxProfileBands)) {
+    ThrowOptionError(&profile_rows, "must be in [0, " + std::to_string(kMaxProfileBands) + "]");
+  }
+  if (!(profile_columns >= 0 && profile_columns <= kMaxProfileBands)) {
+    ThrowOptionError(&profile_columns, "must be in [0, " + std::to_string(kMaxProfileBands) + "]");
   }
 }
 

@@ -56,6 +56,7 @@ struct WindowOptions {
 // implies (negative: measured disparities are too small, e.g. a right principal point stated
 // too small by that many pixels).
 struct DisparityOffsetOptions {
+  static constexpr int kMaxProfileBands = 32;
   bool estimate = true;  // backend.estimate_disparity_offset
   // backend.disparity_offset_prior_sigma_px: of each window's prior, centred on the estimate so
   // far (0 at first)
@@ -68,6 +69,13 @@ struct DisparityOffsetOptions {
   // backend.time_offset_prior_sigma_ms centred on the estimate so far.
   bool estimate_time_offset = false;
   double time_offset_prior_sigma_ms = 2.0;
+  // How the offset varies over the image, measured in every window that estimates it
+  // (DisparityOffsetTerm::profile_rows / profile_columns) and reported (DisparityOffsetEstimate):
+  // this many bands of rows (backend.disparity_offset_profile_rows) and of columns
+  // (backend.disparity_offset_profile_columns); 0 (the default) measures none. It does not change
+  // the trajectory. calib-check measures 8 and 8.
+  int profile_rows = 0;
+  int profile_columns = 0;
 
   void Validate() const;
 };

@@ -58,6 +58,16 @@ struct DisparityOffsetTerm {
   bool estimate_time = false;
   double time_prior_ms = 0.0;
   double time_prior_sigma_ms = 2.0;
+  // How the offset varies over the image (with estimate; 0: not measured): after the solve, the
+  // offsets of profile_rows equal bands of image rows, each with its own offset (a landmark's
+  // band: where its stereo observation in its earliest keyframe lies) and the poses shared, are
+  // solved for from the solution and written to row_profile, top band first (NaN where a band
+  // had too few observations through the offset); the same for profile_columns bands across,
+  // left first. The window's own solution (poses, points, value) is that of the solve.
+  int profile_rows = 0;
+  int profile_columns = 0;
+  std::vector<double> row_profile;
+  std::vector<double> column_profile;
 
   bool used() const { return estimate || value != 0.0 || time_used(); }
   bool time_used() const { return estimate_time || time_offset_ms != 0.0; }

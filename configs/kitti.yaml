@@ -152,6 +152,12 @@ backend:
   # N(estimate so far, sigma^2)
   estimate_time_offset: false
   time_offset_prior_sigma_ms: 2.0
+  # How the offset varies over the image: in every window that estimates it, this many bands of
+  # rows (and of columns) read their own offsets with the poses shared, in the run report as
+  # backend.disparity_offset_row_profile / _column_profile (0: none; the trajectory is the same
+  # either way; calib-check measures 8 and 8)
+  disparity_offset_profile_rows: 0
+  disparity_offset_profile_columns: 0
   # the third residual of a stereo observation: disparity (its own sigma, this ratio x the left
   # keypoint's) | right_column (the right image's column, as if measured independently)
   stereo_residual: disparity

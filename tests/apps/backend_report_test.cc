@@ -1,5 +1,5 @@
 // The backend's part of the run report (BackendStatsToJson): the loops' block, with the second
-// refinement pass only when it ran.
+// refinement pass only when it ran; the disparity offset's profile when it was measured.
 #include <gtest/gtest.h>
 
 #include "apps/sequence_runner.h"
@@ -59,6 +59,37 @@ TEST(BackendReport, NoMisclosureWithoutAcceptedLoops) {
   const nlohmann::ordered_json j = BackendStatsToJson(stats);
   EXPECT_EQ(j["loops"]["accepted"], 0);
   EXPECT_FALSE(j["loops"].contains("misclosure"));
+}
+
+TEST(BackendReport, TheOffsetProfileWhenMeasured) {
+  BackendStats stats;
+  stats.disparity_offset.estimated = true;
+  stats.disparity_offset.px = -0.2;
+  EXPECT_FALSE(BackendStatsToJson(stats).contains("disparity_offset_row_profile"));
+  OffsetBand read;
+  read.begin_px = 0;
+  read.end_px = 188;
+  read.estimated = true;
+  read.px = 0.3;
+  read.sigma_px = 0.05;
+  read.windows = 7;
+  OffsetBand unread;
+  unread.begin_px = 188;
+  unread.end_px = 376;
+  stats.disparity_offset.row_profile = {read, unread};
+  const nlohmann::ordered_json j = BackendStatsToJson(stats);
+  ASSERT_EQ(j["disparity_offset_row_profile"].size(), 2u);
+  EXPECT_FALSE(j.contains("disparity_offset_column_profile"));
+  const nlohmann::ordered_json& first = j["disparity_offset_row_profile"][0];
+  EXPECT_EQ(first["begin_px"], 0);
+  EXPECT_EQ(first["end_px"], 188);
+  EXPECT_EQ(first["px"], 0.3);
+  EXPECT_EQ(first["sigma_px"], 0.05);
+  EXPECT_EQ(first["windows"], 7);
+  const nlohmann::ordered_json& second = j["disparity_offset_row_profile"][1];
+  EXPECT_TRUE(second["px"].is_null());
+  EXPECT_TRUE(second["sigma_px"].is_null());
+  EXPECT_EQ(second["windows"], 0);
 }
 
 }  // namespace

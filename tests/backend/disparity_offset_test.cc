@@ -1,6 +1,8 @@
 #include "backend/disparity_offset.h"
 
+#include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -119,6 +121,47 @@ TEST(DisparityOffsetTracker, TimeOffsetOnlyWhenAskedFor) {
 }
 
 // The key each field is bound to is checked in odometry_config_test.cc.
+// The profile's bands are named in pixels of the image, and each is the median of the windows'
+// readings of it; a band no window could read stays unestimated.
+TEST(DisparityOffsetTracker, TheProfileIsTheMedianOfEachBandsReadings) {
+  DisparityOffsetOptions options = Enabled();
+  options.profile_rows = 3;
+  options.profile_columns = 2;
+  DisparityOffsetTracker tracker(options, 0.54, 1241, 376);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::vector<double>> rows = {{0.5, 0.1, nan}, {0.7, 0.2, nan}, {0.6, 0.0, nan}};
+  for (const std::vector<double>& reading : rows) {
+    WindowProblem w = Window(8, 1.0, 2.0, 60.0);
+    w.disparity_offset = tracker.TermFor(w);
+    ASSERT_TRUE(w.disparity_offset.estimate);
+    EXPECT_EQ(w.disparity_offset.profile_rows, 3);
+    EXPECT_EQ(w.disparity_offset.profile_columns, 2);
+    w.disparity_offset.value = 0.3;
+    w.disparity_offset.row_profile = reading;
+    w.disparity_offset.column_profile = {-0.4, 0.4};
+    tracker.Add(w);
+  }
+  const DisparityOffsetEstimate e = tracker.Estimate();
+  ASSERT_EQ(e.row_profile.size(), 3u);
+  ASSERT_EQ(e.column_profile.size(), 2u);
+  EXPECT_EQ(e.row_profile[0].begin_px, 0);
+  EXPECT_EQ(e.row_profile[0].end_px, 126);
+  EXPECT_EQ(e.row_profile[2].begin_px, 251);
+  EXPECT_EQ(e.row_profile[2].end_px, 376);
+  EXPECT_DOUBLE_EQ(e.row_profile[0].px, 0.6);
+  EXPECT_DOUBLE_EQ(e.row_profile[1].px, 0.1);
+  EXPECT_EQ(e.row_profile[1].windows, 3);
+  EXPECT_FALSE(e.row_profile[2].estimated);
+  EXPECT_EQ(e.row_profile[2].windows, 0);
+  EXPECT_EQ(e.column_profile[1].begin_px, 621);
+  EXPECT_DOUBLE_EQ(e.column_profile[1].px, 0.4);
+  // A refinement block measures no profile, and without profile options a window asks for none.
+  EXPECT_EQ(tracker.RefinementTerm().profile_rows, 0);
+  DisparityOffsetTracker plain(Enabled(), 0.54);
+  EXPECT_EQ(plain.TermFor(Window(8, 1.0, 2.0, 60.0)).profile_rows, 0);
+  EXPECT_TRUE(plain.Estimate().row_profile.empty());
+}
+
 TEST(DisparityOffsetOptions, ValidateNamesTheField) {
   DisparityOffsetOptions o;
   o.prior_sigma_px = 0.0;
@@ -135,6 +178,16 @@ TEST(DisparityOffsetOptions, ValidateNamesTheField) {
     FAIL() << "expected OptionError";
   } catch (const OptionError& e) {
     EXPECT_EQ(e.field(), &t.time_offset_prior_sigma_ms);
+  }
+  for (const int bands : {-1, DisparityOffsetOptions::kMaxProfileBands + 1}) {
+    DisparityOffsetOptions p;
+    p.profile_columns = bands;
+    try {
+      p.Validate();
+      FAIL() << "expected OptionError for " << bands;
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.field(), &p.profile_columns);
+    }
   }
 }
 

@@ -208,6 +208,8 @@ TEST(OdometryConfig, EveryValidationErrorNamesItsKey) {
       {"backend.disparity_offset_prior_sigma_px", "0.0", "must be in (0, 100]"},
       {"backend.disparity_offset_min_travel_baselines", "-1.0", "must be in [0, 1000]"},
       {"backend.time_offset_prior_sigma_ms", "0.0", "must be in (0, 100]"},
+      {"backend.disparity_offset_profile_rows", "-1", "must be in [0, 32]"},
+      {"backend.disparity_offset_profile_columns", "33", "must be in [0, 32]"},
       {"backend.batch.block_keyframes", "-1", "must be >= 0"},
       {"backend.batch.block_overlap", "0",
        "must be at least 1 and less than backend.batch.block_keyframes"},

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -271,6 +273,65 @@ TEST(SlidingWindowOptimizer, EstimatesADisparityOffset) {
   ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &known).usable);
   EXPECT_EQ(known.disparity_offset.value, -1.3);
   EXPECT_LT(worst_error(known), 0.5 * worst_error(ignored));
+}
+
+// The profile: with the upper half's landmarks' disparities 0.6 px further off than the lower
+// half's, two row bands read offsets 0.6 px apart and two column bands (each half upper, half
+// lower) read the same; the window's own solution is the one without the profile, bit for bit.
+TEST(SlidingWindowOptimizer, MeasuresTheOffsetProfileWithoutChangingTheSolution) {
+  test::SceneSpec spec;
+  spec.outlier_fraction = 0.0;
+  const test::Scene scene = test::MakeScene(spec);
+  WindowProblem shifted = scene.initial;
+  const auto keyframe = shifted.KeyframeIndex();
+  // A landmark's band: the row of its stereo observation in its earliest keyframe.
+  std::unordered_map<int, std::pair<int, double>> first_row;  // landmark -> (keyframe, row)
+  for (const StereoObservation& o : shifted.observations) {
+    if (!o.IsStereo()) continue;
+    const int k = keyframe.at(o.keyframe_id);
+    const auto it = first_row.find(o.landmark_id);
+    if (it == first_row.end() || k < it->second.first) first_row[o.landmark_id] = {k, o.uvu.y()};
+  }
+  int upper = 0, lower = 0;
+  for (StereoObservation& o : shifted.observations) {
+    if (!o.IsStereo()) continue;
+    const bool top = first_row.at(o.landmark_id).second < 0.5 * scene.camera.height;
+    o.uvu.z() += top ? 1.9 : 1.3;
+    (top ? upper : lower) += 1;
+  }
+  ASSERT_GT(upper, 200);
+  ASSERT_GT(lower, 200);
+  WindowProblem plain = shifted;
+  plain.disparity_offset.estimate = true;
+  WindowProblem profiled = plain;
+  profiled.disparity_offset.profile_rows = 2;
+  profiled.disparity_offset.profile_columns = 2;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &plain).usable);
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &profiled).usable);
+  const DisparityOffsetTerm& term = profiled.disparity_offset;
+  EXPECT_EQ(term.value, plain.disparity_offset.value);
+  for (size_t i = 0; i < plain.keyframes.size(); ++i) {
+    EXPECT_TRUE(profiled.keyframes[i].T_c_w.isApprox(plain.keyframes[i].T_c_w, 0.0)) << i;
+  }
+  for (size_t i = 0; i < plain.landmarks.size(); ++i) {
+    EXPECT_EQ(profiled.landmarks[i].p_w, plain.landmarks[i].p_w) << i;
+  }
+  ASSERT_EQ(term.row_profile.size(), 2u);
+  ASSERT_EQ(term.column_profile.size(), 2u);
+  std::printf("offset %+.3f; rows %+.3f %+.3f; columns %+.3f %+.3f\n", term.value,
+              term.row_profile[0], term.row_profile[1], term.column_profile[0],
+              term.column_profile[1]);
+  EXPECT_NEAR(term.row_profile[0], -1.9, 0.1);
+  EXPECT_NEAR(term.row_profile[1], -1.3, 0.1);
+  EXPECT_NEAR(term.row_profile[0] - term.row_profile[1], -0.6, 0.1);
+  EXPECT_NEAR(term.column_profile[0], term.column_profile[1], 0.1);
+  EXPECT_LT(term.value, -1.3);
+  EXPECT_GT(term.value, -1.9);
+  // Without the offset estimated there is no profile.
+  WindowProblem held = shifted;
+  held.disparity_offset.profile_rows = 2;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &held).usable);
+  EXPECT_TRUE(held.disparity_offset.row_profile.empty());
 }
 
 // A far-field window (10-150 m) whose observations carry the errors the sparse matcher makes: a

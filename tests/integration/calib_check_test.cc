@@ -103,6 +103,24 @@ TEST(CalibCheck, SyntheticDriveFindsTheRightCxOffsetAndAlignedRows) {
   EXPECT_GE(j["disparity_offset_total_sigma_px"].get<double>(),
             j["disparity_offset_sigma_px"].get<double>());
   EXPECT_FALSE(Contains(j["verdict"], "not one number")) << j["verdict"];
+  // Its profile over 8 bands of rows and of columns is flat to a few tenths of a pixel around
+  // the offset, and names the bands' pixels.
+  for (const char* key : {"disparity_offset_row_profile", "disparity_offset_column_profile"}) {
+    const nlohmann::ordered_json& profile = j[key];
+    ASSERT_TRUE(profile.is_array()) << key;
+    ASSERT_EQ(profile.size(), 8u) << key;
+    EXPECT_EQ(profile[0]["begin_px"], 0) << key;
+    EXPECT_EQ(profile[7]["end_px"], std::string(key).find("row") != std::string::npos ? 376 : 1241);
+    int read = 0;
+    for (const auto& band : profile) {
+      if (!band["px"].is_number()) continue;
+      ++read;
+      EXPECT_NEAR(band["px"].get<double>(), j["disparity_offset_px"].get<double>(), 0.4)
+          << key << " " << band.dump();
+    }
+    EXPECT_GE(read, 6) << key;
+  }
+  EXPECT_TRUE(Contains(out, "  down the image (each band its own offset")) << out;
   // The human report ends with the same verdict.
   EXPECT_TRUE(Contains(out, "verdict: " + j["verdict"].get<std::string>() + "\n")) << out;
   std::printf("synthetic verdict: %s\n", j["verdict"].get<std::string>().c_str());
