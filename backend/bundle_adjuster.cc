@@ -102,7 +102,7 @@ class BundleRun {
   // and the offset prior; adds the free ones to `free`.
   std::shared_ptr<ceres::ParameterBlockOrdering> SetBandOrdering(
       bool solve_offset_used, const std::vector<int>& through, ceres::Manifold* delta_only,
-      std::vector<double>* band_params, ceres::Problem* cp, FreeBlocks* free);
+      double* band_params, ceres::Problem* cp, FreeBlocks* free);
   // Manifolds, constant blocks and the elimination order (landmarks first); the offset prior.
   std::shared_ptr<ceres::ParameterBlockOrdering> SetOrdering(bool offset_in_problem,
                                                              ceres::Problem* cp);
@@ -144,10 +144,12 @@ class BundleRun {
   std::vector<double> point_params_;
   std::vector<int> host_;  // per landmark: its host keyframe, -1 for a world point
   // problem_->disparity_offset's value and time_offset_ms, refined when estimated, and a pad (see
-  // StereoReprojectionOffsetError): the last 3 entries of pose_params_. Ceres orders the blocks
-  // of an elimination group by address; inside one vector that order is the same in every run,
-  // whereas a member of this (stack) object against the heap varied with the thread a solve ran
-  // on, and with it the summation order (1e-11 m differences between runs).
+  // StereoReprojectionOffsetError): the 3 entries of pose_params_ after the poses, followed by
+  // the profile bands' blocks when measured. Ceres orders the blocks of an elimination group by
+  // address; inside one vector that order is the same in every run, whereas a member of this
+  // (stack) object against the heap varied with the thread a solve ran on, and with it the
+  // summation order (1e-11 m differences between runs; so did the bands' blocks in a vector of
+  // their own).
   double* offset_param_ = nullptr;
   std::vector<char> pose_ok_, point_ok_;
   std::vector<char> new_outlier_;  // per observation
@@ -181,9 +183,11 @@ class OffsetPrior final : public ceres::SizedCostFunction<3, 3> {
 
 void BundleRun::LoadParameters() {
   const auto& kfs = problem_->keyframes;
-  pose_params_.assign(kPoseSize * kfs.size() + 3, 0.0);
-  offset_param_ = &pose_params_[kPoseSize * kfs.size()];
   const DisparityOffsetTerm& offset = problem_->disparity_offset;
+  // The offset block, then those of the profile's bands (BandOffsets()).
+  const int bands = offset.estimate ? std::max(offset.profile_rows, offset.profile_columns) : 0;
+  pose_params_.assign(kPoseSize * kfs.size() + 3 * (1 + std::max(bands, 0)), 0.0);
+  offset_param_ = &pose_params_[kPoseSize * kfs.size()];
   offset_param_[0] = std::isfinite(offset.value) ? offset.value : 0.0;
   offset_param_[1] = std::isfinite(offset.time_offset_ms) ? offset.time_offset_ms : 0.0;
   pose_ok_.assign(kfs.size(), 0);
@@ -525,15 +529,16 @@ std::vector<int> BundleRun::LandmarkBands(int axis, int bands) const {
 std::vector<double> BundleRun::BandOffsets(const std::vector<int>& band, int bands) {
   std::vector<double> offsets(bands, std::numeric_limits<double>::quiet_NaN());
   const std::vector<double> poses = pose_params_, points = point_params_;
-  // One offset block per band, from the solve's.
-  std::vector<double> band_params(3 * bands);
-  for (int b = 0; b < bands; ++b) std::copy(offset_param_, offset_param_ + 3, &band_params[3 * b]);
+  // One offset block per band, from the solve's, after it in pose_params_ (one vector: Ceres
+  // orders a group's blocks by address, and so the same in every run).
+  double* band_params = offset_param_ + 3;
+  for (int b = 0; b < bands; ++b) std::copy(offset_param_, offset_param_ + 3, band_params + 3 * b);
   ceres::Problem cp(ProblemOptions());
   std::vector<int> through(bands, 0);
   bool solve_offset_used = false;
   for (const ActiveObservation& a : active_) {
     const int b = band[a.lm];
-    if (!AddObservation(a, b >= 0 ? &band_params[3 * b] : offset_param_, &cp)) continue;
+    if (!AddObservation(a, b >= 0 ? band_params + 3 * b : offset_param_, &cp)) continue;
     if (b >= 0) {
       ++through[b];
     } else {
@@ -542,8 +547,7 @@ std::vector<double> BundleRun::BandOffsets(const std::vector<int>& band, int ban
   }
   ceres::SubsetManifold delta_only(3, {1, 2});
   FreeBlocks free;
-  auto ordering =
-      SetBandOrdering(solve_offset_used, through, &delta_only, &band_params, &cp, &free);
+  auto ordering = SetBandOrdering(solve_offset_used, through, &delta_only, band_params, &cp, &free);
   if (free.points > 0 && free.poses > 0) {
     ceres::Solver::Options solver = SetMinimizerOptions(kProfileIterations);
     SetLinearSolver(free, ordering, &solver);
@@ -565,7 +569,7 @@ std::vector<double> BundleRun::BandOffsets(const std::vector<int>& band, int ban
 
 std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetBandOrdering(
     bool solve_offset_used, const std::vector<int>& through, ceres::Manifold* delta_only,
-    std::vector<double>* band_params, ceres::Problem* cp, FreeBlocks* free) {
+    double* band_params, ceres::Problem* cp, FreeBlocks* free) {
   // The blocks as in the solve; the last Cull() may have left some without observations.
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (size_t i = 0; i < pose_used_.size(); ++i) {
@@ -594,7 +598,7 @@ std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetBandOrdering(
   // In a band's block only the offset is free: the time offset is held and the pad unused.
   for (size_t b = 0; b < through.size(); ++b) {
     if (through[b] == 0) continue;
-    double* block = &(*band_params)[3 * b];
+    double* block = band_params + 3 * b;
     cp->SetManifold(block, delta_only);
     cp->AddResidualBlock(new OffsetPrior(problem_->disparity_offset), nullptr, block);
     ordering->AddElementToGroup(block, 1);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -327,6 +328,17 @@ TEST(SlidingWindowOptimizer, MeasuresTheOffsetProfileWithoutChangingTheSolution)
   EXPECT_NEAR(term.column_profile[0], term.column_profile[1], 0.1);
   EXPECT_LT(term.value, -1.3);
   EXPECT_GT(term.value, -1.9);
+  // Bit-reproducible: solved again on another thread, the same profile. (The bands' blocks live in
+  // the poses' vector, so Ceres orders them the same in every run; in a vector of their own they
+  // varied between calib-check runs in the last digits, which this window does not show.)
+  WindowProblem again = shifted;
+  again.disparity_offset = profiled.disparity_offset;
+  again.disparity_offset.value = 0.0;
+  again.disparity_offset.row_profile.clear();
+  again.disparity_offset.column_profile.clear();
+  std::thread([&] { Optimize(scene.camera, DeterministicOptions(), &again); }).join();
+  EXPECT_EQ(again.disparity_offset.row_profile, term.row_profile);
+  EXPECT_EQ(again.disparity_offset.column_profile, term.column_profile);
   // Without the offset estimated there is no profile.
   WindowProblem held = shifted;
   held.disparity_offset.profile_rows = 2;
