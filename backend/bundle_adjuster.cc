@@ -93,7 +93,7 @@ class BundleRun {
   // DisparityOffsetTerm::profile_rows / profile_columns, after WriteBack().
   void MeasureProfiles();
   // Each landmark's band of `bands` equal bands along image axis `axis` (0: columns, 1: rows);
-  // -1 without a stereo observation.
+  // -1 without a stereo observation, or for all when the camera's image size is unknown.
   std::vector<int> LandmarkBands(int axis, int bands) const;
   // The offset of each band, with the poses shared (NaN: too few observations through it), solved
   // for from the current parameters, which it leaves as they were.
@@ -508,13 +508,9 @@ void BundleRun::MeasureProfiles() {
 }
 
 std::vector<int> BundleRun::LandmarkBands(int axis, int bands) const {
-  double extent = axis == 0 ? camera_.width : camera_.height;
-  if (!(extent > 0.0)) {  // the image size unknown: the observations' extent
-    for (const ActiveObservation& a : active_) {
-      extent = std::max(extent, problem_->observations[a.obs].uvu[axis] + 1.0);
-    }
-  }
+  const double extent = axis == 0 ? camera_.width : camera_.height;
   std::vector<int> band(problem_->landmarks.size(), -1);
+  if (!(extent > 0.0)) return band;  // the image size unknown: no bands
   std::vector<int> band_kf(problem_->landmarks.size(), -1);
   for (const ActiveObservation& a : active_) {
     const StereoObservation& o = problem_->observations[a.obs];
@@ -548,7 +544,8 @@ std::vector<double> BundleRun::BandOffsets(const std::vector<int>& band, int ban
   ceres::SubsetManifold delta_only(3, {1, 2});
   FreeBlocks free;
   auto ordering = SetBandOrdering(solve_offset_used, through, &delta_only, band_params, &cp, &free);
-  if (free.points > 0 && free.poses > 0) {
+  const bool any_band = std::any_of(through.begin(), through.end(), [](int n) { return n > 0; });
+  if (any_band && free.points > 0 && free.poses > 0) {
     ceres::Solver::Options solver = SetMinimizerOptions(kProfileIterations);
     SetLinearSolver(free, ordering, &solver);
     ceres::Solver::Summary result;

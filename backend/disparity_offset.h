@@ -63,7 +63,8 @@ struct DisparityOffsetEstimate {
 // differently across the window's points: forward motion (outward flow of both signs) and turns.
 class DisparityOffsetTracker {
  public:
-  // The image size names the profile's bands in pixels (0: unknown, the bands are then numbered).
+  // The image size names the profile's bands in pixels (the window solves need it for the bands:
+  // StereoCamera::width and height).
   DisparityOffsetTracker(const DisparityOffsetOptions& options, double baseline_m, int width = 0,
                          int height = 0);
 

@@ -339,6 +339,16 @@ TEST(SlidingWindowOptimizer, MeasuresTheOffsetProfileWithoutChangingTheSolution)
   std::thread([&] { Optimize(scene.camera, DeterministicOptions(), &again); }).join();
   EXPECT_EQ(again.disparity_offset.row_profile, term.row_profile);
   EXPECT_EQ(again.disparity_offset.column_profile, term.column_profile);
+  // Without the image size there are no bands to read.
+  StereoCamera sizeless = scene.camera;
+  sizeless.width = 0;
+  sizeless.height = 0;
+  WindowProblem unsized = plain;
+  unsized.disparity_offset = profiled.disparity_offset;
+  ASSERT_TRUE(Optimize(sizeless, DeterministicOptions(), &unsized).usable);
+  ASSERT_EQ(unsized.disparity_offset.row_profile.size(), 2u);
+  EXPECT_TRUE(std::isnan(unsized.disparity_offset.row_profile[0]));
+  EXPECT_TRUE(std::isnan(unsized.disparity_offset.row_profile[1]));
   // Without the offset estimated there is no profile.
   WindowProblem held = shifted;
   held.disparity_offset.profile_rows = 2;
