@@ -73,7 +73,7 @@ struct DisparityOffsetOptions {
   // (DisparityOffsetTerm::profile_rows / profile_columns) and reported (DisparityOffsetEstimate):
   // this many bands of rows (backend.disparity_offset_profile_rows) and of columns
   // (backend.disparity_offset_profile_columns); 0 (the default) measures none. It does not change
-  // the trajectory. calib-check measures 8 and 8.
+  // the trajectory. calib-check measures 8 and 8 unless either is set.
   int profile_rows = 0;
   int profile_columns = 0;
 

@@ -155,7 +155,7 @@ backend:
   # How the offset varies over the image: in every window that estimates it, this many bands of
   # rows (and of columns) read their own offsets with the poses shared, in the run report as
   # backend.disparity_offset_row_profile / _column_profile (0: none; the trajectory is the same
-  # either way; calib-check measures 8 and 8)
+  # either way; calib-check measures 8 and 8 unless either is set)
   disparity_offset_profile_rows: 0
   disparity_offset_profile_columns: 0
   # the third residual of a stereo observation: disparity (its own sigma, this ratio x the left
