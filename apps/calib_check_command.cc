@@ -79,6 +79,10 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   j["disparity_offset_total_sigma_px"] = NumberOrNull(d.estimated, TotalOffsetSigmaPx(m));
   j["time_offset_ms"] = NumberOrNull(d.time_estimated, d.time_offset_ms);
   j["time_offset_sigma_ms"] = NumberOrNull(d.time_estimated, d.time_sigma_ms);
+  j["disparity_field_rows_px"] = NumberOrNull(d.field_estimated, d.field_rows_px);
+  j["disparity_field_rows_sigma_px"] = NumberOrNull(d.field_estimated, d.field_rows_sigma_px);
+  j["disparity_field_columns_px"] = NumberOrNull(d.field_estimated, d.field_columns_px);
+  j["disparity_field_columns_sigma_px"] = NumberOrNull(d.field_estimated, d.field_columns_sigma_px);
   j["row_offset_median_px"] = NumberOrNull(has_rows, rows.median_px);
   j["row_offset_mad_px"] = NumberOrNull(has_rows, rows.mad_px);
   j["row_offset_median_abs_px"] = NumberOrNull(has_rows, rows.median_abs_px);
@@ -184,6 +188,12 @@ void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const Ru
         "the left; backend.estimate_time_offset)\n",
         d.time_offset_ms, d.time_sigma_ms);
   }
+  if (d.field_estimated) {
+    std::printf(
+        "disparity field: %+.3f +- %.3f px y^2, %+.3f +- %.3f px -x^2 (u_right + offset + rows "
+        "y^2 - columns x^2, x and y over the half image; backend.estimate_disparity_field)\n",
+        d.field_rows_px, d.field_rows_sigma_px, d.field_columns_px, d.field_columns_sigma_px);
+  }
   const RowOffsetStats& r = m.row_offset;
   std::printf(
       "row offset (v_right - v_left): median %+.3f px, MAD %.3f px, %d matches on %d "
@@ -202,6 +212,9 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   options.mode = OdometryMode::kBa;
   options.disparity_offset.estimate = true;
   DisparityOffsetOptions& offset = options.disparity_offset;
+  // And the disparity field with it: real rectifications carry a saddle of up to 1.4 px that a
+  // single offset averages by where the features lie (docs/calibration.md, "The disparity field").
+  offset.estimate_field = true;
   if (offset.profile_rows == 0 && offset.profile_columns == 0) {
     offset.profile_rows = kProfileBands;
     offset.profile_columns = kProfileBands;

@@ -414,13 +414,18 @@ Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
       "the window's poses shared (backend.disparity_offset_profile_rows, _columns in --config);\n"
       "bands that differ beyond their sigmas disagree about the geometry, which one offset\n"
       "cannot reconcile. It does not change the estimate.\n"
+      "Disparity field: a static saddle estimated beside the offset, u_right + offset +\n"
+      "rows y^2 - columns x^2 (x, y from the principal point over the half image; px), which\n"
+      "the profile then reads what is left of (backend.disparity_field_rows_px, _columns_px\n"
+      "set it for run; backend.estimate_disparity_field estimates it there).\n"
       "\n" +
       DescribeCalibCheckThresholds() +
       "\n\n"
       "--json FILE: disparity_offset_px, disparity_offset_sigma_px (null when not estimated),\n"
       "disparity_offset_observable, disparity_offset_row_profile and _column_profile (each band's\n"
       "begin_px, end_px, px, sigma_px, windows), row_offset_median_px, row_offset_mad_px, the\n"
-      "trend slopes, time_offset_ms, time_offset_sigma_ms (null when not estimated), the checks'\n"
+      "trend slopes, time_offset_ms, time_offset_sigma_ms (null when not estimated),\n"
+      "disparity_field_rows_px, _columns_px and their _sigma_px, the checks'\n"
       "outcomes, frames_used (frames processed), verdict, findings, the calibration and the\n"
       "thresholds.\n"
       "The exit status is 0 whatever the verdict, 2 on bad input.");

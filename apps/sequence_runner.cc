@@ -359,6 +359,12 @@ nlohmann::ordered_json BackendStatsToJson(const BackendStats& stats) {
       b["time_offset_ms"] = d.time_offset_ms;
       b["time_offset_sigma_ms"] = d.time_sigma_ms;
     }
+    if (d.field_estimated) {
+      b["disparity_field_rows_px"] = d.field_rows_px;
+      b["disparity_field_rows_sigma_px"] = d.field_rows_sigma_px;
+      b["disparity_field_columns_px"] = d.field_columns_px;
+      b["disparity_field_columns_sigma_px"] = d.field_columns_sigma_px;
+    }
     if (!d.row_profile.empty())
       b["disparity_offset_row_profile"] = OffsetProfileToJson(d.row_profile);
     if (!d.column_profile.empty()) {

@@ -16,6 +16,7 @@
 #include <ceres/types.h>
 
 #include "backend/cost_functions.h"
+#include "backend/disparity_field.h"
 #include "backend/host_disparity_landmark.h"
 #include "backend/robust_loss.h"
 #include "core/geometry/stereo_triangulation.h"
@@ -100,9 +101,11 @@ class BundleRun {
   std::vector<double> BandOffsets(const std::vector<int>& band, int bands);
   // Its blocks: constant, free or on a manifold as in the solve, each band's with `delta_only`
   // and the offset prior; adds the free ones to `free`.
-  std::shared_ptr<ceres::ParameterBlockOrdering> SetBandOrdering(
-      bool solve_offset_used, const std::vector<int>& through, ceres::Manifold* delta_only,
-      double* band_params, ceres::Problem* cp, FreeBlocks* free);
+  std::shared_ptr<ceres::ParameterBlockOrdering> SetBandOrdering(const std::vector<int>& through,
+                                                                 ceres::Manifold* delta_only,
+                                                                 double* band_params,
+                                                                 ceres::Problem* cp,
+                                                                 FreeBlocks* free);
   // Manifolds, constant blocks and the elimination order (landmarks first); the offset prior.
   std::shared_ptr<ceres::ParameterBlockOrdering> SetOrdering(bool offset_in_problem,
                                                              ceres::Problem* cp);
@@ -117,12 +120,20 @@ class BundleRun {
   ceres::CostFunction* Stereo(ceres::CostFunction* f) const {
     return disparity_scale_ > 0.0 ? new DisparityResidualError(f, disparity_scale_) : f;
   }
-  // The observation's uvu with the current disparity and time offsets applied to a stereo
-  // u_right.
+  // The observation's uvu with the current disparity and time offsets and field applied to a
+  // stereo u_right.
   Eigen::Vector3d CorrectedMeasurement(const ActiveObservation& a) const {
-    const StereoObservation& o = problem_->observations[a.obs];
+    Eigen::Vector3d uvu = FieldCorrected(problem_->observations[a.obs]);
+    if (uvu.z() >= 0.0) uvu.z() += offset_param_[0] - a.flow * offset_param_[1];
+    return uvu;
+  }
+  // The observation's uvu with the current field applied to a stereo u_right.
+  Eigen::Vector3d FieldCorrected(const StereoObservation& o) const {
     Eigen::Vector3d uvu = o.uvu;
-    if (o.IsStereo()) uvu.z() += offset_param_[0] - a.flow * offset_param_[1];
+    if (field_param_ && o.IsStereo()) {
+      uvu.z() += DisparityFieldBasis(camera_, o.uvu.x(), o.uvu.y())
+                     .dot(Eigen::Map<const Eigen::Vector2d>(field_param_));
+    }
     return uvu;
   }
   // Flags active observations that fail the chi-square or depth test; returns how many.
@@ -151,6 +162,9 @@ class BundleRun {
   // summation order (1e-11 m differences between runs; so did the bands' blocks in a vector of
   // their own).
   double* offset_param_ = nullptr;
+  // With DisparityOffsetTerm::field_used(): its field_rows_px, field_columns_px and a pad, the 3
+  // entries after the offset block (before the bands'); else null.
+  double* field_param_ = nullptr;
   std::vector<char> pose_ok_, point_ok_;
   std::vector<char> new_outlier_;  // per observation
   std::vector<ActiveObservation> active_;
@@ -164,9 +178,17 @@ class BundleRun {
 class OffsetPrior final : public ceres::SizedCostFunction<3, 3> {
  public:
   explicit OffsetPrior(const DisparityOffsetTerm& term)
-      : prior_{term.prior, term.estimate_time ? term.time_prior_ms : term.time_offset_ms, 0.0},
-        inv_sigma_{1.0 / term.prior_sigma_px,
-                   term.estimate_time ? 1.0 / term.time_prior_sigma_ms : 1.0, 1.0} {}
+      : OffsetPrior({term.prior, term.estimate_time ? term.time_prior_ms : term.time_offset_ms},
+                    {1.0 / term.prior_sigma_px,
+                     term.estimate_time ? 1.0 / term.time_prior_sigma_ms : 1.0}) {}
+  // The field block's: each coefficient about its prior, the pad at 0.
+  static OffsetPrior* Field(const DisparityOffsetTerm& term) {
+    const double inv_sigma = 1.0 / term.field_prior_sigma_px;
+    return new OffsetPrior({term.field_prior_rows_px, term.field_prior_columns_px},
+                           {inv_sigma, inv_sigma});
+  }
+  OffsetPrior(const Eigen::Vector2d& prior, const Eigen::Vector2d& inv_sigma)
+      : prior_{prior.x(), prior.y(), 0.0}, inv_sigma_{inv_sigma.x(), inv_sigma.y(), 1.0} {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     for (int i = 0; i < 3; ++i) residuals[i] = (parameters[0][i] - prior_[i]) * inv_sigma_[i];
@@ -184,12 +206,18 @@ class OffsetPrior final : public ceres::SizedCostFunction<3, 3> {
 void BundleRun::LoadParameters() {
   const auto& kfs = problem_->keyframes;
   const DisparityOffsetTerm& offset = problem_->disparity_offset;
-  // The offset block, then those of the profile's bands (BandOffsets()).
+  // The offset block, the field's, then those of the profile's bands (BandOffsets()).
   const int bands = offset.estimate ? std::max(offset.profile_rows, offset.profile_columns) : 0;
-  pose_params_.assign(kPoseSize * kfs.size() + 3 * (1 + std::max(bands, 0)), 0.0);
+  const int field_blocks = offset.field_used() ? 1 : 0;
+  pose_params_.assign(kPoseSize * kfs.size() + 3 * (1 + field_blocks + std::max(bands, 0)), 0.0);
   offset_param_ = &pose_params_[kPoseSize * kfs.size()];
   offset_param_[0] = std::isfinite(offset.value) ? offset.value : 0.0;
   offset_param_[1] = std::isfinite(offset.time_offset_ms) ? offset.time_offset_ms : 0.0;
+  field_param_ = field_blocks > 0 ? offset_param_ + 3 : nullptr;
+  if (field_param_) {
+    field_param_[0] = std::isfinite(offset.field_rows_px) ? offset.field_rows_px : 0.0;
+    field_param_[1] = std::isfinite(offset.field_columns_px) ? offset.field_columns_px : 0.0;
+  }
   pose_ok_.assign(kfs.size(), 0);
   for (size_t i = 0; i < kfs.size(); ++i) {
     const Pose& T = kfs[i].T_c_w;
@@ -339,13 +367,15 @@ bool BundleRun::AddObservation(const ActiveObservation& a, double* offset, ceres
   double* t = Translation(a.kf);
   double* p = Point(a.lm);
   const int h = host_[a.lm];
+  // Hosted observations take the field as a constant (it is estimated from the others).
   if (h == a.kf) {
-    cp->AddResidualBlock(Stereo(new HostStereoObservationError(o.uvu, o.sigma_px)), loss_.get(), p);
+    cp->AddResidualBlock(Stereo(new HostStereoObservationError(FieldCorrected(o), o.sigma_px)),
+                         loss_.get(), p);
     return false;
   }
   if (h >= 0) {
     ceres::CostFunction* hosted =
-        NewHostedObservationError(intrinsics_, o.uvu, o.sigma_px, o.IsStereo());
+        NewHostedObservationError(intrinsics_, FieldCorrected(o), o.sigma_px, o.IsStereo());
     cp->AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
                          Translation(h), q, t, p, offset);
     return true;
@@ -355,8 +385,13 @@ bool BundleRun::AddObservation(const ActiveObservation& a, double* offset, ceres
                          loss_.get(), q, t, p);
     return false;
   }
-  const bool with_offset = problem_->disparity_offset.used();
-  if (with_offset) {
+  const bool with_offset = problem_->disparity_offset.used() || field_param_;
+  if (field_param_) {
+    cp->AddResidualBlock(Stereo(new StereoReprojectionFieldError(
+                             camera_, o.uvu, o.sigma_px, a.flow,
+                             DisparityFieldBasis(camera_, o.uvu.x(), o.uvu.y()))),
+                         loss_.get(), q, t, p, offset, field_param_);
+  } else if (with_offset) {
     cp->AddResidualBlock(
         Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)), loss_.get(),
         q, t, p, offset);
@@ -401,6 +436,14 @@ std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetOrdering(bool offse
       cp->AddResidualBlock(new OffsetPrior(offset), nullptr, offset_param_);
     } else {
       cp->SetParameterBlockConstant(offset_param_);
+    }
+    if (cp->HasParameterBlock(field_param_)) {
+      ordering->AddElementToGroup(field_param_, 1);
+      if (offset.estimate_field) {
+        cp->AddResidualBlock(OffsetPrior::Field(offset), nullptr, field_param_);
+      } else {
+        cp->SetParameterBlockConstant(field_param_);
+      }
     }
   }
   return ordering;
@@ -527,23 +570,19 @@ std::vector<double> BundleRun::BandOffsets(const std::vector<int>& band, int ban
   const std::vector<double> poses = pose_params_, points = point_params_;
   // One offset block per band, from the solve's, after it in pose_params_ (one vector: Ceres
   // orders a group's blocks by address, and so the same in every run).
-  double* band_params = offset_param_ + 3;
+  double* band_params = offset_param_ + (field_param_ ? 6 : 3);
   for (int b = 0; b < bands; ++b) std::copy(offset_param_, offset_param_ + 3, band_params + 3 * b);
   ceres::Problem cp(ProblemOptions());
   std::vector<int> through(bands, 0);
-  bool solve_offset_used = false;
   for (const ActiveObservation& a : active_) {
     const int b = band[a.lm];
-    if (!AddObservation(a, b >= 0 ? band_params + 3 * b : offset_param_, &cp)) continue;
-    if (b >= 0) {
+    if (AddObservation(a, b >= 0 ? band_params + 3 * b : offset_param_, &cp) && b >= 0) {
       ++through[b];
-    } else {
-      solve_offset_used = true;
     }
   }
   ceres::SubsetManifold delta_only(3, {1, 2});
   FreeBlocks free;
-  auto ordering = SetBandOrdering(solve_offset_used, through, &delta_only, band_params, &cp, &free);
+  auto ordering = SetBandOrdering(through, &delta_only, band_params, &cp, &free);
   const bool any_band = std::any_of(through.begin(), through.end(), [](int n) { return n > 0; });
   if (any_band && free.points > 0 && free.poses > 0) {
     ceres::Solver::Options solver = SetMinimizerOptions(kProfileIterations);
@@ -565,8 +604,8 @@ std::vector<double> BundleRun::BandOffsets(const std::vector<int>& band, int ban
 }
 
 std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetBandOrdering(
-    bool solve_offset_used, const std::vector<int>& through, ceres::Manifold* delta_only,
-    double* band_params, ceres::Problem* cp, FreeBlocks* free) {
+    const std::vector<int>& through, ceres::Manifold* delta_only, double* band_params,
+    ceres::Problem* cp, FreeBlocks* free) {
   // The blocks as in the solve; the last Cull() may have left some without observations.
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (size_t i = 0; i < pose_used_.size(); ++i) {
@@ -587,10 +626,11 @@ std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetBandOrdering(
     free->points += point_free_[i];
     ordering->AddElementToGroup(Point(i), 0);
   }
-  // The solve's own block, for the landmarks without a band, is held.
-  if (solve_offset_used) {
-    cp->SetParameterBlockConstant(offset_param_);
-    ordering->AddElementToGroup(offset_param_, 1);
+  // The solve's own block, for the landmarks without a band, is held, and so is the field.
+  for (double* held : {offset_param_, field_param_}) {
+    if (held == nullptr || !cp->HasParameterBlock(held)) continue;
+    cp->SetParameterBlockConstant(held);
+    ordering->AddElementToGroup(held, 1);
   }
   // In a band's block only the offset is free: the time offset is held and the pad unused.
   for (size_t b = 0; b < through.size(); ++b) {
@@ -642,6 +682,9 @@ int BundleRun::Cull() {
 
 bool BundleRun::Finite() const {
   if (!std::isfinite(offset_param_[0]) || !std::isfinite(offset_param_[1])) return false;
+  if (field_param_ && (!std::isfinite(field_param_[0]) || !std::isfinite(field_param_[1]))) {
+    return false;
+  }
   for (size_t i = 0; i < pose_used_.size(); ++i) {
     if (!pose_used_[i]) continue;
     for (int j = 0; j < kPoseSize; ++j) {
@@ -676,6 +719,10 @@ void BundleRun::WriteBack() {
   DisparityOffsetTerm& offset = problem_->disparity_offset;
   if (offset.estimate) offset.value = offset_param_[0];
   if (offset.estimate_time) offset.time_offset_ms = offset_param_[1];
+  if (field_param_ && offset.estimate_field) {
+    offset.field_rows_px = field_param_[0];
+    offset.field_columns_px = field_param_[1];
+  }
 }
 
 BundleSummary BundleRun::Run() {

@@ -123,6 +123,20 @@ bool StereoReprojectionOffsetError::Evaluate(double const* const* parameters, do
   return true;
 }
 
+bool StereoReprojectionFieldError::Evaluate(double const* const* parameters, double* residuals,
+                                            double** jacobians) const {
+  if (!offset_.Evaluate(parameters, residuals, jacobians)) return false;
+  residuals[2] += field_basis_.dot(Eigen::Map<const Eigen::Vector2d>(parameters[4])) * inv_sigma_;
+  if (jacobians && jacobians[4]) {
+    using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    Eigen::Map<RowMajor3> j{jacobians[4]};
+    j.setZero();
+    j(2, 0) = field_basis_.x() * inv_sigma_;
+    j(2, 1) = field_basis_.y() * inv_sigma_;
+  }
+  return true;
+}
+
 double RightColumnFlow(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,
                        const Eigen::Matrix<double, 6, 1>& velocity) {
   if (!(p_c.z() > kMinProjectionDepth)) return 0.0;

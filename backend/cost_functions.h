@@ -73,6 +73,27 @@ class StereoReprojectionOffsetError final : public ceres::SizedCostFunction<3, 4
   double flow_;
 };
 
+// The same with a static disparity field as a fifth parameter (DisparityOffsetTerm's
+// field_rows_px, field_columns_px, and a pad; the pad as the offset block's): the measured u_r is
+// corrected to u_r + δ - flow τ + basis . (c_rows, c_columns), with the observation's
+// DisparityFieldBasis a constant.
+class StereoReprojectionFieldError final : public ceres::SizedCostFunction<3, 4, 3, 3, 3, 3> {
+ public:
+  StereoReprojectionFieldError(const StereoCamera& camera, const Eigen::Vector3d& uvu,
+                               double sigma_px, double flow_px_per_ms,
+                               const Eigen::Vector2d& field_basis)
+      : offset_(camera, uvu, sigma_px, flow_px_per_ms),
+        field_basis_(field_basis),
+        inv_sigma_(1.0 / sigma_px) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  StereoReprojectionOffsetError offset_;
+  Eigen::Vector2d field_basis_;
+  double inv_sigma_;
+};
+
 // du_r/dt of the right image column of a camera-frame point p_c (px per ms) when static points
 // move as dp/dt = velocity.head(3) x p + velocity.tail(3) (rad/s, m/s); 0 when z <= kMinDepth.
 double RightColumnFlow(const StereoIntrinsics& k, const Eigen::Vector3d& p_c,

@@ -30,7 +30,9 @@ DisparityOffsetTracker::DisparityOffsetTracker(const DisparityOffsetOptions& opt
       width_(width),
       height_(height),
       row_readings_(options.profile_rows),
-      column_readings_(options.profile_columns) {}
+      column_readings_(options.profile_columns),
+      field_rows_value_(options.field_rows_px),
+      field_columns_value_(options.field_columns_px) {}
 
 bool DisparityOffsetTracker::Observable(const WindowProblem& problem) const {
   if (problem.keyframes.size() < 2) return false;
@@ -59,6 +61,7 @@ DisparityOffsetTerm DisparityOffsetTracker::TermFor(const WindowProblem& problem
   DisparityOffsetTerm term = RefinementTerm();
   term.estimate = term.estimate && Observable(problem);
   term.estimate_time = term.estimate_time && term.estimate;
+  term.estimate_field = term.estimate_field && term.estimate;
   term.profile_rows = options_.profile_rows;
   term.profile_columns = options_.profile_columns;
   return term;
@@ -66,7 +69,13 @@ DisparityOffsetTerm DisparityOffsetTracker::TermFor(const WindowProblem& problem
 
 DisparityOffsetTerm DisparityOffsetTracker::RefinementTerm() const {
   DisparityOffsetTerm term;
+  term.field_rows_px = field_rows_value_;
+  term.field_columns_px = field_columns_value_;
   if (!enabled()) return term;
+  term.estimate_field = field_enabled();
+  term.field_prior_rows_px = field_rows_value_;
+  term.field_prior_columns_px = field_columns_value_;
+  term.field_prior_sigma_px = options_.field_prior_sigma_px;
   term.value = value_;
   term.estimate = true;
   term.prior = value_;
@@ -82,11 +91,21 @@ void DisparityOffsetTracker::Add(const WindowProblem& solved) {
   const DisparityOffsetTerm& term = solved.disparity_offset;
   if (!term.estimate || !std::isfinite(term.value)) return;
   if (term.estimate_time && !std::isfinite(term.time_offset_ms)) return;
+  if (term.estimate_field &&
+      !(std::isfinite(term.field_rows_px) && std::isfinite(term.field_columns_px))) {
+    return;
+  }
   estimates_.push_back(term.value);
   value_ = Median(Recent(estimates_));
   if (term.estimate_time) {
     time_estimates_.push_back(term.time_offset_ms);
     time_value_ = Median(Recent(time_estimates_));
+  }
+  if (term.estimate_field) {
+    field_rows_estimates_.push_back(term.field_rows_px);
+    field_columns_estimates_.push_back(term.field_columns_px);
+    field_rows_value_ = Median(Recent(field_rows_estimates_));
+    field_columns_value_ = Median(Recent(field_columns_estimates_));
   }
   const auto read = [](const std::vector<double>& profile, std::vector<std::vector<double>>* to) {
     if (profile.size() != to->size()) return;
@@ -119,6 +138,15 @@ DisparityOffsetEstimate DisparityOffsetTracker::Estimate() const {
     e.time_estimated = true;
     e.time_offset_ms = time_value_;
     e.time_sigma_ms = BatchMeansSigma(Recent(time_estimates_), options_.time_offset_prior_sigma_ms);
+  }
+  if (!field_rows_estimates_.empty()) {
+    e.field_estimated = true;
+    e.field_rows_px = field_rows_value_;
+    e.field_columns_px = field_columns_value_;
+    e.field_rows_sigma_px =
+        BatchMeansSigma(Recent(field_rows_estimates_), options_.field_prior_sigma_px);
+    e.field_columns_sigma_px =
+        BatchMeansSigma(Recent(field_columns_estimates_), options_.field_prior_sigma_px);
   }
   e.row_profile = Profile(row_readings_, height_);
   e.column_profile = Profile(column_readings_, width_);

@@ -34,6 +34,10 @@ struct DisparityOffsetEstimate {
   double time_sigma_ms = 0.0;
   // Top band first, and left band first; empty when not measured.
   std::vector<OffsetBand> row_profile, column_profile;
+  // The disparity field (DisparityOffsetOptions::estimate_field; px), when estimated.
+  bool field_estimated = false;
+  double field_rows_px = 0.0, field_columns_px = 0.0;
+  double field_rows_sigma_px = 0.0, field_columns_sigma_px = 0.0;
 };
 
 // A prior at 0 would pull every window towards 0 by sigma_data^2 / (sigma_data^2 + sigma_prior^2):
@@ -61,6 +65,11 @@ struct DisparityOffsetEstimate {
 // offset (DisparityOffsetTerm::time_offset_ms) under a prior centred on its estimate so far, and
 // its estimate and sigma are made the same way. It is observable where the image moves
 // differently across the window's points: forward motion (outward flow of both signs) and turns.
+//
+// With estimate_field, the same windows also estimate the disparity field's two coefficients
+// (DisparityOffsetTerm::field_rows_px, field_columns_px) under a prior centred on their estimate
+// so far (the configured values at first), each made the same way. Without it the configured
+// field is applied as a constant.
 class DisparityOffsetTracker {
  public:
   // The image size names the profile's bands in pixels (the window solves need it for the bands:
@@ -70,9 +79,13 @@ class DisparityOffsetTracker {
 
   bool enabled() const { return options_.estimate; }
   bool time_enabled() const { return options_.estimate && options_.estimate_time_offset; }
+  bool field_enabled() const { return options_.estimate && options_.estimate_field; }
   // The current estimates (0 before any window observed them, or when disabled).
   double value() const { return value_; }
   double time_offset_ms() const { return time_value_; }
+  // The disparity field's coefficients (the configured ones until estimated).
+  double field_rows_px() const { return field_rows_value_; }
+  double field_columns_px() const { return field_columns_value_; }
   // The term a window solve over `problem` starts from.
   DisparityOffsetTerm TermFor(const WindowProblem& problem) const;
   // The term of a batch refinement block: the current estimate, refined when enabled.
@@ -98,6 +111,8 @@ class DisparityOffsetTracker {
   std::vector<double> estimates_;
   std::vector<double> time_estimates_;
   double time_value_ = 0.0;
+  std::vector<double> field_rows_estimates_, field_columns_estimates_;
+  double field_rows_value_ = 0.0, field_columns_value_ = 0.0;
   std::vector<int> keyframes_seen_;  // sorted ids of the keyframes in observing windows
   double value_ = 0.0;
 };

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "backend/cost_functions.h"
+#include "backend/disparity_field.h"
 #include "backend/loop_landmarks.h"
 #include "backend/odometry_config.h"
 #include "backend/sliding_window_optimizer.h"
@@ -119,8 +120,17 @@ std::vector<double> Odometry::AppliedOffsets(const StereoFeatures& measured,
                                              const Eigen::Matrix<double, 6, 1>& velocity) const {
   const double offset = disparity_offset_.value();
   const double time_offset_ms = disparity_offset_.time_offset_ms();
-  if (offset == 0.0 && time_offset_ms == 0.0) return {};
+  const double field_rows = disparity_offset_.field_rows_px();
+  const double field_columns = disparity_offset_.field_columns_px();
+  const bool field = field_rows != 0.0 || field_columns != 0.0;
+  if (offset == 0.0 && time_offset_ms == 0.0 && !field) return {};
   std::vector<double> offsets(measured.size(), offset);
+  if (field) {
+    for (size_t i = 0; i < measured.size(); ++i) {
+      const cv::Point2f& uv = measured.left.keypoints[i].pt;
+      offsets[i] += DisparityFieldAt(camera_, field_rows, field_columns, uv.x, uv.y);
+    }
+  }
   if (time_offset_ms == 0.0) return offsets;
   const StereoIntrinsics intrinsics = StereoIntrinsics::From(camera_);
   for (size_t i = 0; i < measured.size(); ++i) {

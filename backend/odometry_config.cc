@@ -131,6 +131,10 @@ void BindWindowBackendKeys(Options* o, Key& key) {
   key("backend.time_offset_prior_sigma_ms", &o->disparity_offset.time_offset_prior_sigma_ms);
   key("backend.disparity_offset_profile_rows", &o->disparity_offset.profile_rows);
   key("backend.disparity_offset_profile_columns", &o->disparity_offset.profile_columns);
+  key("backend.estimate_disparity_field", &o->disparity_offset.estimate_field);
+  key("backend.disparity_field_prior_sigma_px", &o->disparity_offset.field_prior_sigma_px);
+  key("backend.disparity_field_rows_px", &o->disparity_offset.field_rows_px);
+  key("backend.disparity_field_columns_px", &o->disparity_offset.field_columns_px);
 }
 
 template <typename Batch, typename Key>

@@ -1,5 +1,6 @@
 #include "backend/odometry_options.h"
 
+#include <cmath>
 #include <string>
 
 #include "core/util/error.h"
@@ -52,6 +53,12 @@ void DisparityOffsetOptions::Validate() const {
   }
   if (!(profile_columns >= 0 && profile_columns <= kMaxProfileBands)) {
     ThrowOptionError(&profile_columns, "must be in [0, " + std::to_string(kMaxProfileBands) + "]");
+  }
+  if (!(field_prior_sigma_px > 0.0 && field_prior_sigma_px <= 100.0)) {
+    ThrowOptionError(&field_prior_sigma_px, "must be in (0, 100]");
+  }
+  for (const double* c : {&field_rows_px, &field_columns_px}) {
+    if (!(std::abs(*c) <= 100.0)) ThrowOptionError(c, "must be in [-100, 100]");
   }
 }
 

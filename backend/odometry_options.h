@@ -76,6 +76,16 @@ struct DisparityOffsetOptions {
   // the trajectory. calib-check measures 8 and 8 unless either is set.
   int profile_rows = 0;
   int profile_columns = 0;
+  // A static disparity field over the image on top of the offset (DisparityOffsetTerm's
+  // field_rows_px and field_columns_px; backend/disparity_field.h): its coefficients at the start
+  // (backend.disparity_field_rows_px, backend.disparity_field_columns_px, px), applied in every
+  // mode, and with backend.estimate_disparity_field (ba, with the offset estimated) refined by
+  // the windows that estimate the offset, under a prior of backend.disparity_field_prior_sigma_px
+  // centred on the estimate so far.
+  bool estimate_field = false;
+  double field_prior_sigma_px = 1.0;
+  double field_rows_px = 0.0;
+  double field_columns_px = 0.0;
 
   void Validate() const;
 };

@@ -68,9 +68,24 @@ struct DisparityOffsetTerm {
   int profile_columns = 0;
   std::vector<double> row_profile;
   std::vector<double> column_profile;
+  // A static field over the image on top of the offset (DisparityFieldBasis): a stereo
+  // observation at left pixel (u, v) has its u_right taken as u_right + value + field_rows_px *
+  // y^2 - field_columns_px * x^2, x and y its offsets from the principal point over the half image
+  // width and height. With `estimate_field` the solve refines both coefficients under the prior
+  // N(field_prior_*_px, field_prior_sigma_px^2) (only together with `estimate`); the profile's
+  // bands then read what the field leaves.
+  double field_rows_px = 0.0;
+  double field_columns_px = 0.0;
+  bool estimate_field = false;
+  double field_prior_rows_px = 0.0;
+  double field_prior_columns_px = 0.0;
+  double field_prior_sigma_px = 1.0;
 
   bool used() const { return estimate || value != 0.0 || time_used(); }
   bool time_used() const { return estimate_time || time_offset_ms != 0.0; }
+  bool field_used() const {
+    return estimate_field || field_rows_px != 0.0 || field_columns_px != 0.0;
+  }
 };
 
 struct WindowProblem {

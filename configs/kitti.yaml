@@ -158,6 +158,15 @@ backend:
   # either way; calib-check measures 8 and 8 unless either is set)
   disparity_offset_profile_rows: 0
   disparity_offset_profile_columns: 0
+  # A static disparity field on top of the offset: u_right + offset + rows y^2 - columns x^2, with
+  # x and y a keypoint's offsets from the principal point over the half image width and height
+  # (px; real KITTI rectifications read a saddle of about 0.6-1.1 and 0.7-1.4, docs/calibration.md).
+  # The coefficients at the start, applied in every mode; with estimate_disparity_field (ba, with
+  # the offset estimated) refined by the same windows, prior N(estimate so far, sigma^2)
+  estimate_disparity_field: false
+  disparity_field_prior_sigma_px: 1.0
+  disparity_field_rows_px: 0.0
+  disparity_field_columns_px: 0.0
   # the third residual of a stereo observation: disparity (its own sigma, this ratio x the left
   # keypoint's) | right_column (the right image's column, as if measured independently)
   stereo_residual: disparity

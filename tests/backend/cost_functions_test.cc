@@ -8,6 +8,7 @@
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
+#include "backend/disparity_field.h"
 #include "core/geometry/stereo_triangulation.h"
 #include "support/synthetic_scene.h"
 #include "tests/backend/autodiff_cost_functors.h"
@@ -154,6 +155,45 @@ TEST(StereoReprojectionOffsetError, JacobiansMatchNumericAndAutodiff) {
     ASSERT_TRUE(StereoReprojectionError(cam, uvu, 1.2).Evaluate(params, plain, nullptr));
     for (int i = 0; i < 3; ++i) EXPECT_EQ(with[i], plain[i]);
   }
+}
+
+// The field adds basis . (c_rows, c_columns) to the corrected u_r: the residual of an offset
+// larger by that much, with the field block's Jacobian its column of the basis.
+TEST(StereoReprojectionFieldError, IsTheOffsetErrorPlusTheFieldAndMatchesNumeric) {
+  const StereoCamera cam = test::TestCamera();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomState s = MakeState(&rng);
+    const Eigen::Vector3d uvu = cam.ProjectStereo(s.p_c) + test::Draw3(&noise, &rng);
+    const Eigen::Vector2d basis = DisparityFieldBasis(cam, uvu.x(), uvu.y());
+    double offset[3] = {noise(rng), noise(rng), 0.0};
+    double field[3] = {noise(rng), noise(rng), 0.0};
+    const double flow = noise(rng);
+    const StereoReprojectionFieldError analytic(cam, uvu, 1.2, flow, basis);
+    double* params[] = {s.q.data(), s.t.data(), s.p_w.data(), offset, field};
+    const std::vector<Matrix> a = TangentJacobians(analytic, {params, params + 5});
+    const std::vector<Matrix> n = NumericJacobians(analytic, {params, params + 5});
+    for (size_t b = 0; b < a.size(); ++b) {
+      EXPECT_LT(RelativeDifference(a[b], n[b]), 1e-6) << "block " << b << "\n" << a[b];
+    }
+    double moved[3] = {offset[0] + basis.dot(Eigen::Vector2d(field[0], field[1])), offset[1], 0.0};
+    const double* moved_params[] = {s.q.data(), s.t.data(), s.p_w.data(), moved};
+    double r_field[3], r_moved[3];
+    ASSERT_TRUE(analytic.Evaluate(params, r_field, nullptr));
+    ASSERT_TRUE(StereoReprojectionOffsetError(cam, uvu, 1.2, flow)
+                    .Evaluate(moved_params, r_moved, nullptr));
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r_field[i], r_moved[i], 1e-9);
+  }
+  // The basis: (y^2, -x^2) over the half image, zero at the principal point and without a size.
+  const Eigen::Vector2d corner = DisparityFieldBasis(cam, cam.cx + 0.5 * cam.width, cam.cy);
+  EXPECT_NEAR(corner.x(), 0.0, 1e-12);
+  EXPECT_NEAR(corner.y(), -1.0, 1e-12);
+  EXPECT_NEAR(DisparityFieldBasis(cam, cam.cx, cam.cy - 0.25 * cam.height).x(), 0.25, 1e-12);
+  StereoCamera sizeless = cam;
+  sizeless.width = 0;
+  EXPECT_EQ(DisparityFieldBasis(sizeless, 0.0, 0.0), Eigen::Vector2d::Zero());
+  EXPECT_NEAR(DisparityFieldAt(cam, 2.0, 3.0, cam.cx + 0.5 * cam.width, cam.cy), -3.0, 1e-12);
 }
 
 // The time offset shifts the corrected u_r by -flow * tau: the same residual as a disparity

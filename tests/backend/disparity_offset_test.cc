@@ -120,6 +120,62 @@ TEST(DisparityOffsetTracker, TimeOffsetOnlyWhenAskedFor) {
   EXPECT_TRUE(tracker.RefinementTerm().estimate_time);
 }
 
+// The field: the configured coefficients in every term (also with the offset not estimated), and
+// with estimate_field each window's prior centred on the median of the windows' estimates so far.
+TEST(DisparityOffsetTracker, TheFieldIsTheMedianOfTheWindows) {
+  const WindowProblem window = Window(8, 1.0, 2.0, 60.0);
+  DisparityOffsetOptions held;
+  held.estimate = false;
+  held.field_rows_px = 0.8;
+  held.field_columns_px = 0.6;
+  DisparityOffsetTracker fixed(held, 0.54);
+  EXPECT_TRUE(fixed.TermFor(window).field_used());
+  EXPECT_FALSE(fixed.TermFor(window).estimate_field);
+  EXPECT_EQ(fixed.RefinementTerm().field_rows_px, 0.8);
+  EXPECT_EQ(fixed.field_columns_px(), 0.6);
+  EXPECT_FALSE(fixed.Estimate().field_estimated);
+  DisparityOffsetTracker plain(Enabled(), 0.54);
+  EXPECT_FALSE(plain.TermFor(window).field_used());
+
+  DisparityOffsetOptions options = Enabled();
+  options.estimate_field = true;
+  options.field_prior_sigma_px = 0.7;
+  options.field_rows_px = 0.5;
+  DisparityOffsetTracker tracker(options, 0.54);
+  EXPECT_FALSE(tracker.TermFor(Window(8, 0.01, 2.0, 60.0)).estimate_field);
+  const double rows[] = {0.9, 1.1, 1.0, 4.0, 1.2, 0.95, 1.05, 0.8, 1.0, 1.0};
+  for (int i = 0; i < 10; ++i) {
+    WindowProblem w = Window(8, 1.0, 2.0, 60.0);
+    for (WindowKeyframe& k : w.keyframes) k.id += 4 * i;
+    w.disparity_offset = tracker.TermFor(w);
+    ASSERT_TRUE(w.disparity_offset.estimate_field);
+    EXPECT_EQ(w.disparity_offset.field_prior_rows_px, tracker.field_rows_px());
+    EXPECT_EQ(w.disparity_offset.field_rows_px, tracker.field_rows_px());
+    EXPECT_EQ(w.disparity_offset.field_prior_sigma_px, 0.7);
+    if (i == 0) {
+      EXPECT_EQ(w.disparity_offset.field_prior_rows_px, 0.5);
+    }
+    w.disparity_offset.value = -0.5;
+    w.disparity_offset.field_rows_px = rows[i];
+    w.disparity_offset.field_columns_px = 0.1 * i;
+    tracker.Add(w);
+  }
+  const DisparityOffsetEstimate e = tracker.Estimate();
+  EXPECT_TRUE(e.field_estimated);
+  EXPECT_DOUBLE_EQ(e.field_rows_px, 1.0);  // the median: the outlier 4.0 does not move it
+  EXPECT_DOUBLE_EQ(e.field_columns_px, 0.45);
+  EXPECT_GT(e.field_rows_sigma_px, 0.0);
+  EXPECT_LT(e.field_rows_sigma_px, 0.2);
+  EXPECT_TRUE(tracker.RefinementTerm().estimate_field);
+  EXPECT_DOUBLE_EQ(tracker.RefinementTerm().field_rows_px, 1.0);
+  // A window whose field is not finite adds nothing.
+  WindowProblem bad = Window(8, 1.0, 2.0, 60.0);
+  bad.disparity_offset = tracker.TermFor(bad);
+  bad.disparity_offset.field_columns_px = std::numeric_limits<double>::quiet_NaN();
+  tracker.Add(bad);
+  EXPECT_DOUBLE_EQ(tracker.Estimate().field_columns_px, 0.45);
+}
+
 // The key each field is bound to is checked in odometry_config_test.cc.
 // The profile's bands are named in pixels of the image, and each is the median of the windows'
 // readings of it; a band no window could read stays unestimated.
@@ -178,6 +234,14 @@ TEST(DisparityOffsetOptions, ValidateNamesTheField) {
     FAIL() << "expected OptionError";
   } catch (const OptionError& e) {
     EXPECT_EQ(e.field(), &t.time_offset_prior_sigma_ms);
+  }
+  DisparityOffsetOptions f;
+  f.field_columns_px = std::numeric_limits<double>::infinity();
+  try {
+    f.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &f.field_columns_px);
   }
   for (const int bands : {-1, DisparityOffsetOptions::kMaxProfileBands + 1}) {
     DisparityOffsetOptions p;

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "backend/disparity_field.h"
 #include "core/util/error.h"
 #include "support/synthetic_scene.h"
 
@@ -58,6 +59,16 @@ WindowErrors Measure(const test::Scene& scene, const WindowProblem& result) {
     e.median_landmark_error_m = errors[errors.size() / 2];
   }
   return e;
+}
+
+// The largest keyframe position error of a solved window against the scene's truth, m.
+double WorstPositionError(const test::Scene& scene, const WindowProblem& p) {
+  double worst = 0.0;
+  for (size_t i = 0; i < p.keyframes.size(); ++i) {
+    worst =
+        std::max(worst, test::PositionError(p.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
+  }
+  return worst;
 }
 
 WindowOptimizerOptions DeterministicOptions() {
@@ -252,14 +263,7 @@ TEST(SlidingWindowOptimizer, EstimatesADisparityOffset) {
   for (StereoObservation& o : shifted.observations) {
     if (o.IsStereo()) o.uvu.z() += 1.3;
   }
-  const auto worst_error = [&](const WindowProblem& p) {
-    double worst = 0.0;
-    for (size_t i = 0; i < p.keyframes.size(); ++i) {
-      worst = std::max(worst,
-                       test::PositionError(p.keyframes[i].T_c_w, scene.truth.keyframes[i].T_c_w));
-    }
-    return worst;
-  };
+  const auto worst_error = [&](const WindowProblem& p) { return WorstPositionError(scene, p); };
   WindowProblem ignored = shifted;
   ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &ignored).usable);
   WindowProblem estimated = shifted;
@@ -354,6 +358,88 @@ TEST(SlidingWindowOptimizer, MeasuresTheOffsetProfileWithoutChangingTheSolution)
   held.disparity_offset.profile_rows = 2;
   ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &held).usable);
   EXPECT_TRUE(held.disparity_offset.row_profile.empty());
+}
+
+// A static disparity field: u_right off by 1.3 px plus a saddle (1.0 px y^2 - 0.8 px x^2, x and y
+// over the half image). Estimated jointly with the offset, the window recovers both coefficients
+// and the offset, and places the keyframes closer than the offset alone (on this seed 0.004 m
+// against 0.013 m; the truth-corrected solve's is 0.011, so part of that is luck of the noise);
+// known and held, the field corrects the measurements exactly; with the profile measured, the
+// bands read what the field leaves (flat).
+TEST(SlidingWindowOptimizer, EstimatesADisparityField) {
+  test::SceneSpec spec;
+  spec.outlier_fraction = 0.0;
+  const test::Scene scene = test::MakeScene(spec);
+  constexpr double kRows = 1.0, kColumns = 0.8;
+  WindowProblem shifted = scene.initial;
+  for (StereoObservation& o : shifted.observations) {
+    if (!o.IsStereo()) continue;
+    o.uvu.z() += 1.3 - DisparityFieldAt(scene.camera, kRows, kColumns, o.uvu.x(), o.uvu.y());
+  }
+  const auto worst_error = [&](const WindowProblem& p) { return WorstPositionError(scene, p); };
+  WindowProblem offset_only = shifted;
+  offset_only.disparity_offset.estimate = true;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &offset_only).usable);
+  EXPECT_EQ(offset_only.disparity_offset.field_rows_px, 0.0);
+  WindowProblem field = shifted;
+  field.disparity_offset.estimate = true;
+  field.disparity_offset.estimate_field = true;
+  field.disparity_offset.field_prior_sigma_px = 2.0;
+  field.disparity_offset.profile_rows = 4;
+  field.disparity_offset.profile_columns = 4;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &field).usable);
+  const DisparityOffsetTerm& term = field.disparity_offset;
+  std::printf("offset %+.3f, field %+.3f y^2 %+.3f -x^2; worst position %.4f m, offset only %.4f\n",
+              term.value, term.field_rows_px, term.field_columns_px, worst_error(field),
+              worst_error(offset_only));
+  EXPECT_NEAR(term.value, -1.3, 0.1);
+  EXPECT_NEAR(term.field_rows_px, kRows, 0.15);
+  EXPECT_NEAR(term.field_columns_px, kColumns, 0.15);
+  EXPECT_LT(worst_error(field), worst_error(offset_only));
+  double lo = 1e9, hi = -1e9;
+  for (const std::vector<double>* profile : {&term.row_profile, &term.column_profile}) {
+    ASSERT_EQ(profile->size(), 4u);
+    for (double band : *profile) {
+      if (!std::isfinite(band)) continue;
+      lo = std::min(lo, band);
+      hi = std::max(hi, band);
+    }
+  }
+  EXPECT_LT(hi - lo, 0.2);
+  // Known and held constant, the field corrects the measurements exactly: the solve is that of
+  // the observations without the shift, to rounding; the held field is not written over.
+  WindowProblem clean = scene.initial;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &clean).usable);
+  WindowProblem known = shifted;
+  known.disparity_offset.value = -1.3;
+  known.disparity_offset.field_rows_px = kRows;
+  known.disparity_offset.field_columns_px = kColumns;
+  ASSERT_TRUE(Optimize(scene.camera, DeterministicOptions(), &known).usable);
+  EXPECT_EQ(known.disparity_offset.field_rows_px, kRows);
+  for (size_t i = 0; i < known.keyframes.size(); ++i) {
+    EXPECT_LT(test::PositionError(known.keyframes[i].T_c_w, clean.keyframes[i].T_c_w), 1e-6) << i;
+  }
+  // Without the image size the field is zero: nothing to estimate, the offset alone.
+  StereoCamera sizeless = scene.camera;
+  sizeless.width = 0;
+  sizeless.height = 0;
+  WindowProblem unsized = shifted;
+  unsized.disparity_offset = field.disparity_offset;
+  unsized.disparity_offset.value = 0.0;
+  unsized.disparity_offset.field_rows_px = 0.0;
+  unsized.disparity_offset.field_columns_px = 0.0;
+  ASSERT_TRUE(Optimize(sizeless, DeterministicOptions(), &unsized).usable);
+  EXPECT_NEAR(unsized.disparity_offset.field_rows_px, 0.0, 1e-9);
+  // Reproducible on another thread.
+  WindowProblem again = shifted;
+  again.disparity_offset = field.disparity_offset;
+  again.disparity_offset.value = 0.0;
+  again.disparity_offset.field_rows_px = 0.0;
+  again.disparity_offset.field_columns_px = 0.0;
+  std::thread([&] { Optimize(scene.camera, DeterministicOptions(), &again); }).join();
+  EXPECT_EQ(again.disparity_offset.field_rows_px, term.field_rows_px);
+  EXPECT_EQ(again.disparity_offset.field_columns_px, term.field_columns_px);
+  EXPECT_EQ(again.disparity_offset.row_profile, term.row_profile);
 }
 
 // A far-field window (10-150 m) whose observations carry the errors the sparse matcher makes: a

@@ -121,6 +121,16 @@ TEST(CalibCheck, SyntheticDriveFindsTheRightCxOffsetAndAlignedRows) {
     EXPECT_GE(read, 6) << key;
   }
   EXPECT_TRUE(Contains(out, "  down the image (each band its own offset")) << out;
+  // The disparity field is estimated beside the offset; the rendered images have none.
+  for (const char* key : {"disparity_field_rows_px", "disparity_field_columns_px"}) {
+    ASSERT_TRUE(j[key].is_number()) << key;
+    std::printf("%s %+.3f\n", key, j[key].get<double>());
+    EXPECT_NEAR(j[key].get<double>(), 0.0, 0.3) << key;
+    EXPECT_GT(
+        j[std::string(key).replace(std::string(key).size() - 3, 3, "_sigma_px")].get<double>(),
+        0.0);
+  }
+  EXPECT_TRUE(Contains(out, "disparity field: ")) << out;
   // The human report ends with the same verdict.
   EXPECT_TRUE(Contains(out, "verdict: " + j["verdict"].get<std::string>() + "\n")) << out;
   std::printf("synthetic verdict: %s\n", j["verdict"].get<std::string>().c_str());
