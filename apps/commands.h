@@ -65,6 +65,7 @@ struct SynthArgs {
   std::optional<double> right_cx_offset;
   std::optional<double> right_cy_offset;
   std::vector<double> right_rotation_deg;  // empty or x, y, z
+  std::vector<double> right_field_px;      // empty or rows, columns
   std::optional<double> baseline_error_m;
   std::optional<double> right_time_offset_ms;
   std::optional<double> repeat_roadside_m;  // synth.repeat_roadside_m, over the configuration's

@@ -290,6 +290,14 @@ Subcommand AddSynth(CLI::App* stereovo, SynthArgs* a) {
             "take the right (euroc: cam1) images T ms after the left, |T| <= 50 (times.txt, "
             "ground truth and calib.txt stay the left's)",
             "T");
+  AddNumber(c, "--right-field-px", &a->right_field_px,
+            "bend the right image's columns by a static saddle: pixel (u, v) sees column u + "
+            "ROWS y^2 - COLUMNS x^2, x and y from the principal point over the half image, "
+            "|ROWS|, |COLUMNS| <= 50 (real KITTI rectifications: about 0.8,0.7)",
+            "ROWS,COLUMNS")
+      ->delimiter(',')
+      ->expected(2)
+      ->allow_extra_args(false);
   AddNumber(c, "--repeat-roadside-m", &a->repeat_roadside_m,
             "street: lay the same roadside (buildings, trees, cars, textures) every P m of road, "
             "P >= 20, so that places P m apart look alike (default 0: off)",

@@ -51,6 +51,10 @@ int SynthCommand(const SynthArgs& args) {
   }
   if (args.baseline_error_m) r.baseline_error_m = *args.baseline_error_m;
   if (args.right_time_offset_ms) r.time_offset_ms = *args.right_time_offset_ms;
+  if (args.right_field_px.size() == 2) {
+    r.field_rows_px = args.right_field_px[0];
+    r.field_columns_px = args.right_field_px[1];
+  }
   if (args.repeat_roadside_m) options.world.roadside_period = *args.repeat_roadside_m;
   if (args.flatten_height) options.flatten_height = true;
   if (args.scene) options.scene = defaults.scene;  // over the configuration's synth.scene
@@ -64,12 +68,19 @@ int SynthCommand(const SynthArgs& args) {
       });
   RightCameraError calibration = r;
   calibration.time_offset_ms = 0.0;
+  calibration.field_rows_px = calibration.field_columns_px = 0.0;
   if (!calibration.IsExact()) {
     std::printf(
         "right camera rendered off calib.txt: cx %+g px, cy %+g px, rotation (%g, %g, %g) deg, "
         "baseline %+g m\n",
         r.cx_offset_px, r.cy_offset_px, r.rotation_x_deg, r.rotation_y_deg, r.rotation_z_deg,
         r.baseline_error_m);
+  }
+  if (r.HasField()) {
+    std::printf(
+        "right image's columns bent by %+g px y^2 %+g px -x^2 (x, y over the half image; the "
+        "disparity field calib-check reads)\n",
+        r.field_rows_px, r.field_columns_px);
   }
   if (r.time_offset_ms != 0.0) {
     std::printf(

@@ -49,6 +49,10 @@ synth:
   baseline_error_m: 0
   # ms (|x| <= 50), both formats: the right image taken this long after the left one
   right_time_offset_ms: 0
+  # kitti: the right image's columns bent by a static saddle, right pixel (u, v) seeing column
+  # u + rows y^2 - columns x^2 (x, y from the principal point over the half image), px (|x| <= 50)
+  right_field_rows_px: 0
+  right_field_columns_px: 0
 
   # Gaussian pixel noise, grey levels
   noise_sigma: 1.5

@@ -67,7 +67,8 @@ void RejectKittiRendering(const SyntheticSequenceOptions& o) {
   const RightCameraError& r = o.right_error;
   RejectChanged(
       {Used(r.cx_offset_px, 0.0), Used(r.cy_offset_px, 0.0), Used(r.rotation_x_deg, 0.0),
-       Used(r.rotation_y_deg, 0.0), Used(r.rotation_z_deg, 0.0), Used(r.baseline_error_m, 0.0)},
+       Used(r.rotation_y_deg, 0.0), Used(r.rotation_z_deg, 0.0), Used(r.baseline_error_m, 0.0),
+       Used(r.field_rows_px, 0.0), Used(r.field_columns_px, 0.0)},
       "calibration errors are rendered for --format kitti only (the euroc format "
       "takes {other})",
       &r.time_offset_ms);
@@ -187,6 +188,10 @@ void SyntheticSequenceOptions::Validate() const {
   ValidateCamera(camera);
   right_error.Validate(camera);
   if (format != SyntheticFormat::kKitti) RejectKittiRendering(*this);
+  if (right_error.HasField() && image.antialias_samples != 1) {
+    ThrowOptionError(&image.antialias_samples,
+                     "must be 1 with a right camera field (tabulated rays are not antialiased)");
+  }
   world.Validate();
   image.Validate();
   trajectory.Validate();

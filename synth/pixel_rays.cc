@@ -10,7 +10,21 @@
 
 namespace stereovo {
 
-PixelRays::PixelRays(const RadtanCamera& camera) : camera_(camera) {
+PixelRays::PixelRays(const RadtanCamera& camera) : PixelRays(camera, 0.0, 0.0) {}
+
+RadtanCamera PixelRays::Pinhole(const StereoCamera& camera) {
+  RadtanCamera r;
+  r.fx = camera.fx;
+  r.fy = camera.fy;
+  r.cx = camera.cx;
+  r.cy = camera.cy;
+  r.width = camera.width;
+  r.height = camera.height;
+  return r;
+}
+
+PixelRays::PixelRays(const RadtanCamera& camera, double field_rows_px, double field_columns_px)
+    : camera_(camera) {
   camera.Validate("synthetic camera");
   const int w = camera.width, h = camera.height;
   rays_.resize(static_cast<size_t>(w) * h);
@@ -29,6 +43,10 @@ PixelRays::PixelRays(const RadtanCamera& camera) : camera_(camera) {
       Ray& r = rays_[static_cast<size_t>(v) * w + u];
       r.x = xy.x();
       r.y = xy.y();
+      if (field_rows_px != 0.0 || field_columns_px != 0.0) {
+        const double x = (u - camera.cx) / (0.5 * w), y = (v - camera.cy) / (0.5 * h);
+        r.x += (field_rows_px * y * y - field_columns_px * x * x) / camera.fx;
+      }
       r.footprint = 1.0 / std::sqrt(J.determinant() * camera.fx * camera.fy);
       const double iu = camera.fx * r.x + camera.cx, iv = camera.fy * r.y + camera.cy;
       u_lo = std::min(u_lo, iu);

@@ -29,6 +29,13 @@ class PixelRays {
   // Throws InputError when the camera is invalid or its distortion cannot be inverted at some
   // pixel (a folded model).
   explicit PixelRays(const RadtanCamera& camera);
+  // With the columns bent by a static saddle (RightCameraError::field_rows_px, field_columns_px):
+  // pixel (u, v) sees along the ray of column u + rows y^2 - columns x^2, x = (u - cx) / (width /
+  // 2), y = (v - cy) / (height / 2). The footprint is the unbent pixel's (the bend changes it by
+  // a part in a thousand).
+  PixelRays(const RadtanCamera& camera, double field_rows_px, double field_columns_px);
+  // The pinhole camera of a StereoCamera, without distortion.
+  static RadtanCamera Pinhole(const StereoCamera& camera);
 
   const RadtanCamera& camera() const { return camera_; }
   const StereoCamera& bin_camera() const { return bin_camera_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -326,11 +327,16 @@ const Pose* RigAtRightImage(const SyntheticWorld& world, double offset_ms, int f
 
 }  // namespace
 
+FieldPairRays::FieldPairRays(const StereoCamera& camera, const RightCameraError& right_error)
+    : left(PixelRays::Pinhole(camera)),
+      right(PixelRays::Pinhole(right_error.RenderedIntrinsics(camera)), right_error.field_rows_px,
+            right_error.field_columns_px) {}
+
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
                               const SyntheticImageOptions& options, const Pose* T_w_c_previous,
-                              const RightCameraError& right_error,
-                              const Pose* T_w_c_at_right_image) {
+                              const RightCameraError& right_error, const Pose* T_w_c_at_right_image,
+                              const FieldPairRays* field_rays) {
   options.Validate();
   right_error.Validate(camera);
   const StereoCamera right_camera = right_error.RenderedIntrinsics(camera);
@@ -339,6 +345,27 @@ StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& c
   const Pose* T_right = RigAtRightImage(world, right_error.time_offset_ms, frame_index,
                                         T_w_c_at_right_image, &right_frame);
   const int n = options.antialias_samples;
+  if (right_error.HasField()) {
+    if (n != 1) {
+      ThrowOptionError(&options.antialias_samples,
+                       "must be 1 with a right camera field (synth.right_field_rows_px, "
+                       "_columns_px), got " +
+                           std::to_string(n));
+    }
+    std::unique_ptr<FieldPairRays> made;
+    if (!field_rays) {
+      made = std::make_unique<FieldPairRays>(camera, right_error);
+      field_rays = made.get();
+    }
+    const FieldPairRays& rays = *field_rays;
+    return RenderPair(world.seed(), T_w_c, T_w_c_previous, T_right, frame_index, options,
+                      [&](int cam, const Pose& T) {
+                        return cam == 0 ? RenderRadiance(world, rays.left, T, frame_index,
+                                                         options.threads)
+                                        : RenderRadiance(world, rays.right, T * right_offset,
+                                                         right_frame, options.threads);
+                      });
+  }
   return RenderPair(world.seed(), T_w_c, T_w_c_previous, T_right, frame_index, options,
                     [&](int cam, const Pose& T) {
                       return cam == 0 ? RenderRadianceAcross(world, camera, T, frame_index,

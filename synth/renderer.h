@@ -36,6 +36,15 @@ struct StereoImages {
   cv::Mat right;  // CV_8UC1
 };
 
+// The tabulated rays of a pair whose right camera has a disparity field
+// (RightCameraError::HasField()): the left camera's pinhole rays and the right camera's
+// (RenderedIntrinsics) bent by the field. Made once for a sequence, they spare RenderStereoPair
+// making them for every frame.
+struct FieldPairRays {
+  FieldPairRays(const StereoCamera& camera, const RightCameraError& right_error);
+  PixelRays left, right;
+};
+
 // Renders the pair seen by `camera` with the left camera at T_w_c at the time of
 // `frame_index`. With motion blur on and `T_w_c_previous` given, the exposure spans the second
 // half of the interval from the previous pose. The right camera is rendered with `right_error`
@@ -43,13 +52,16 @@ struct StereoImages {
 // taken that much later: from T_w_c_at_right_image (the left camera's pose then,
 // RightCameraError::LeftPoseAtRightImage; required) composed with RenderedLeftToRight, with the
 // moving objects as they are then (the world's frame_interval() apart), and blurred by the same
-// motion as the left image. The noise and exposure stay those of frame `frame_index`.
+// motion as the left image. The noise and exposure stay those of frame `frame_index`. With a
+// field in right_error, both cameras are rendered through tabulated rays (`field_rays`, made
+// here when null), which antialiasing does not support (options.antialias_samples must be 1).
 StereoImages RenderStereoPair(const SyntheticWorld& world, const StereoCamera& camera,
                               const Pose& T_w_c, int frame_index,
                               const SyntheticImageOptions& options = {},
                               const Pose* T_w_c_previous = nullptr,
                               const RightCameraError& right_error = {},
-                              const Pose* T_w_c_at_right_image = nullptr);
+                              const Pose* T_w_c_at_right_image = nullptr,
+                              const FieldPairRays* field_rays = nullptr);
 
 // Renders the raw pair of a rig of two distorted cameras: cam0 at T_w_cam0, cam1 at
 // T_w_cam0 * T_cam0_cam1, each pixel seeing along its ray (PixelRays). The sensor effects are

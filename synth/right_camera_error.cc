@@ -30,7 +30,7 @@ void CheckRange(const double& value, double limit, const char* unit) {
 bool RightCameraError::IsExact() const {
   return cx_offset_px == 0.0 && cy_offset_px == 0.0 && rotation_x_deg == 0.0 &&
          rotation_y_deg == 0.0 && rotation_z_deg == 0.0 && baseline_error_m == 0.0 &&
-         time_offset_ms == 0.0;
+         time_offset_ms == 0.0 && !HasField();
 }
 
 void RightCameraError::Validate(const StereoCamera& stated) const {
@@ -40,6 +40,8 @@ void RightCameraError::Validate(const StereoCamera& stated) const {
   CheckRange(rotation_y_deg, kMaxAngleDeg, "deg");
   CheckRange(rotation_z_deg, kMaxAngleDeg, "deg");
   CheckRange(time_offset_ms, kMaxTimeOffsetMs, "ms");
+  CheckRange(field_rows_px, kMaxOffsetPx, "px");
+  CheckRange(field_columns_px, kMaxOffsetPx, "px");
   if (!std::isfinite(baseline_error_m) || !(stated.baseline + baseline_error_m > 0.0) ||
       std::abs(baseline_error_m) > 0.5 * stated.baseline) {
     char text[96];

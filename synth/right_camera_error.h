@@ -23,6 +23,11 @@ namespace stereovo {
 //    the moving objects where they are then), while times.txt, the ground truth and calib.txt
 //    stay those of the left camera. Turning at w rad/s, it shifts the right image by about
 //    fx * w * offset px: a disparity error, mostly in the turns.
+//  - field_rows_px, field_columns_px: the right image's columns bent by a static saddle, as the
+//    real KITTI rectifications show (docs/calibration.md, "The disparity field"): right pixel
+//    (u, v) sees what the exact camera sees at column u + rows y^2 - columns x^2, with x = (u -
+//    cx) / (width / 2) and y = (v - cy) / (height / 2) of the right camera, so a point's measured
+//    u_right is that much too small there; the odometry's disparity field reads (rows, columns).
 struct RightCameraError {
   double cx_offset_px = 0.0;
   double cy_offset_px = 0.0;
@@ -31,10 +36,13 @@ struct RightCameraError {
   double rotation_z_deg = 0.0;  // roll: rows shift across u
   double baseline_error_m = 0.0;
   double time_offset_ms = 0.0;
+  double field_rows_px = 0.0;
+  double field_columns_px = 0.0;
 
   bool IsExact() const;
-  // Throws OptionError naming the bad field (|offsets| <= 50 px, |angles| <= 5
-  // deg, the rendered baseline positive, |time offset| <= 50 ms).
+  bool HasField() const { return field_rows_px != 0.0 || field_columns_px != 0.0; }
+  // Throws OptionError naming the bad field (|offsets| and |field coefficients| <= 50 px,
+  // |angles| <= 5 deg, the rendered baseline positive, |time offset| <= 50 ms).
   void Validate(const StereoCamera& stated) const;
   // The camera the right image is rendered with: the stated one with the principal point moved.
   StereoCamera RenderedIntrinsics(const StereoCamera& stated) const;

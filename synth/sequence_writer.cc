@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "core/io/atomic_file.h"
 #include "core/io/trajectory_io.h"
@@ -45,11 +46,15 @@ SyntheticSequenceInfo WriteKittiSequence(const std::string& root,
   const auto start = std::chrono::steady_clock::now();
   // Frame i's PNGs are encoded while frame i + 1 renders.
   BackgroundPngWriter writer(options.png_compression);
+  std::unique_ptr<FieldPairRays> field_rays;
+  if (options.right_error.HasField()) {
+    field_rays = std::make_unique<FieldPairRays>(options.camera, options.right_error);
+  }
   for (int i = 0; i < info.frames; ++i) {
     const Pose T_w_c_at_right_image = options.right_error.LeftPoseAtRightImage(poses, i, interval);
     StereoImages images = RenderStereoPair(world, options.camera, poses[i], i, options.image,
                                            i > 0 ? &poses[i - 1] : nullptr, options.right_error,
-                                           &T_w_c_at_right_image);
+                                           &T_w_c_at_right_image, field_rays.get());
     char file[32];
     std::snprintf(file, sizeof(file), "/%06d.png", i);
     writer.Write(

@@ -41,6 +41,8 @@ void BindSyntheticKeys(Options* o, Key&& key, DeriveCamera&& derive_camera) {
   key("synth.right_rotation_z_deg", &r.rotation_z_deg);
   key("synth.baseline_error_m", &r.baseline_error_m);
   key("synth.right_time_offset_ms", &r.time_offset_ms);
+  key("synth.right_field_rows_px", &r.field_rows_px);
+  key("synth.right_field_columns_px", &r.field_columns_px);
 
   auto& im = o->image;
   key("synth.noise_sigma", &im.noise_sigma);

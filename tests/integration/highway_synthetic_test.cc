@@ -48,6 +48,22 @@ TEST(HighwaySynthetic, FarFeaturesAndEveryFramePosed) {
   EXPECT_LT(r["evaluation"]["ate_rmse_m"].get<double>(), 0.5);
 }
 
+// The highway (seed 21) along the first 100 frames of `gt_path` rendered into `dir`/hw with the
+// synth flags `right_camera`.
+void RenderFirst100(const std::string& gt_path, const std::string& right_camera,
+                    const test::TempDir& dir) {
+  std::vector<Pose> drive = ReadKittiPoses(gt_path);
+  drive.resize(100);
+  WriteKittiPoses(dir / "drive.txt", drive);
+  std::string out;
+  ASSERT_EQ(
+      test::RunShell(test::StereovoBinary() + " synth --scene highway --seed 21 " + right_camera +
+                         " --trajectory " + (dir / "drive.txt") + " --output " + (dir / "hw"),
+                     &out),
+      0)
+      << out;
+}
+
 // A right camera exposed 2 ms after the left (`synth --right-time-offset-ms 2`) on the first 100
 // frames of KITTI 01's highway replay: ba with backend.estimate_time_offset measures it and
 // keeps its accuracy; without it the offset passes for a disparity offset and costs accuracy.
@@ -57,16 +73,9 @@ TEST(HighwaySynthetic, RightExposureTimeOffsetIsEstimated) {
   const std::string gt_path = test::SharedDataDir() + "/kitti-gt/01.txt";
   STEREOVO_REQUIRE_SHARED_DATA(gt_path);
   test::TempDir dir;
-  std::vector<Pose> drive = ReadKittiPoses(gt_path);
-  drive.resize(100);
-  WriteKittiPoses(dir / "drive.txt", drive);
   const std::string bin = test::StereovoBinary();
   std::string out;
-  ASSERT_EQ(test::RunShell(bin + " synth --scene highway --seed 21 --right-time-offset-ms 2 " +
-                               "--trajectory " + (dir / "drive.txt") + " --output " + (dir / "hw"),
-                           &out),
-            0)
-      << out;
+  ASSERT_NO_FATAL_FAILURE(RenderFirst100(gt_path, "--right-time-offset-ms 2", dir));
   test::WriteTextFile(dir / "timed.yaml", "%YAML:1.0\nbackend:\n  estimate_time_offset: true\n");
   const auto run = [&](const std::string& name, const std::string& args) {
     const std::string report = dir / (name + ".json");
@@ -93,6 +102,39 @@ TEST(HighwaySynthetic, RightExposureTimeOffsetIsEstimated) {
   EXPECT_LT(ate_timed, 0.6 * ate_plain) << "with " << ate_timed << " without " << ate_plain;
   std::printf("time offset %.3f +- %.3f ms; ATE %.3f m with, %.3f m without\n", tau,
               timed["backend"]["time_offset_sigma_ms"].get<double>(), ate_timed, ate_plain);
+}
+
+// The saddle the real KITTI rectifications read, rendered into a 100-frame highway
+// (--right-field-px 0.85,0.7): the windows estimate it (0.96 and 0.70 px on this drive) and the
+// offset is not mistaken for it.
+TEST(HighwaySynthetic, RightFieldIsEstimated) {
+  const std::string gt_path = test::SharedDataDir() + "/kitti-gt/01.txt";
+  STEREOVO_REQUIRE_SHARED_DATA(gt_path);
+  test::TempDir dir;
+  const std::string bin = test::StereovoBinary();
+  std::string out;
+  ASSERT_NO_FATAL_FAILURE(RenderFirst100(gt_path, "--right-field-px 0.85,0.7", dir));
+  test::WriteTextFile(dir / "field.yaml",
+                      "%YAML:1.0\nbackend:\n  estimate_disparity_field: true\n");
+  const std::string report = dir / "field.json";
+  ASSERT_EQ(test::RunShell(bin + " run --quiet --mode ba --sequence " + (dir / "hw/sequences/00") +
+                               " --output " + (dir / "field.txt") + " --report " + report +
+                               " --config " + (dir / "field.yaml"),
+                           &out),
+            0)
+      << out;
+  const nlohmann::ordered_json backend = test::ReadJsonFile(report)["backend"];
+  ASSERT_TRUE(backend.contains("disparity_field_rows_px")) << backend.dump(2);
+  const double rows = backend["disparity_field_rows_px"].get<double>();
+  const double columns = backend["disparity_field_columns_px"].get<double>();
+  std::printf("field %.3f +- %.3f, %.3f +- %.3f px; offset %+.3f px\n", rows,
+              backend["disparity_field_rows_sigma_px"].get<double>(), columns,
+              backend["disparity_field_columns_sigma_px"].get<double>(),
+              backend["disparity_offset_px"].get<double>());
+  EXPECT_NEAR(rows, 0.85, 0.2);
+  EXPECT_NEAR(columns, 0.7, 0.14);
+  EXPECT_GT(backend["disparity_field_rows_sigma_px"].get<double>(), 0.0);
+  EXPECT_LT(std::abs(backend["disparity_offset_px"].get<double>()), 0.15);
 }
 
 }  // namespace

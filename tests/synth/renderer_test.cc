@@ -186,14 +186,25 @@ TEST(SyntheticRenderer, DeterministicForSeedAndThreadCount) {
 
 // A right principal point moved by an integer number of pixels shifts the noise-free right
 // image by exactly that many columns (rows for cy), and leaves the left image as it was.
-TEST(SyntheticRenderer, RightCameraErrorsShiftTheRightImage) {
-  const StereoCamera cam = KittiLikeCamera();
-  const SyntheticWorld world = WallWorld({Wall({0.0, 0.0, 10.0}, 0.0, 3)});
+// Images without pixel noise or exposure drift.
+SyntheticImageOptions Noiseless() {
   SyntheticImageOptions clean;
   clean.noise_sigma = 0.0;
   clean.exposure_jitter = 0.0;
+  return clean;
+}
+
+// A test-pattern wall 10 m ahead of the KITTI-like camera at the origin, and its exact pair.
+class WallAt10m : public ::testing::Test {
+ protected:
+  const StereoCamera cam = KittiLikeCamera();
+  const SyntheticWorld world = WallWorld({Wall({0.0, 0.0, 10.0}, 0.0, 3)});
+  const SyntheticImageOptions clean = Noiseless();
   const Pose I = Pose::Identity();
   const StereoImages exact = RenderStereoPair(world, cam, I, 0, clean);
+};
+
+TEST_F(WallAt10m, RightCameraErrorsShiftTheRightImage) {
   RightCameraError error;
   error.cx_offset_px = 2.0;
   error.cy_offset_px = -1.0;
@@ -210,6 +221,44 @@ TEST(SyntheticRenderer, RightCameraErrorsShiftTheRightImage) {
   cx_only.cx_offset_px = 2.0;
   const StereoImages cx_off = RenderStereoPair(world, cam, I, 0, clean, nullptr, cx_only);
   EXPECT_NEAR(MatchDisparity(cx_off, u, v, 80), cam.fx * cam.baseline / 10.0 - 2.0, 0.5);
+}
+
+// A field bends the right image's columns: on a wall at 10 m, the disparity at left pixel (u, v)
+// reads larger than the exact render's by rows y^2 - columns x^2 at the right pixel; the left
+// image (now through tabulated pinhole rays) is the same picture.
+TEST_F(WallAt10m, RightCameraFieldBendsTheRightColumns) {
+  RightCameraError error;
+  error.field_rows_px = 2.0;
+  error.field_columns_px = 1.5;
+  EXPECT_TRUE(error.HasField());
+  EXPECT_FALSE(error.IsExact());
+  const StereoImages bent = RenderStereoPair(world, cam, I, 0, clean, nullptr, error);
+  const FieldPairRays rays(cam, error);
+  const StereoImages again =
+      RenderStereoPair(world, cam, I, 0, clean, nullptr, error, nullptr, &rays);
+  EXPECT_EQ(cv::norm(again.right, bent.right, cv::NORM_INF), 0.0);
+  EXPECT_LE(cv::norm(bent.left, exact.left, cv::NORM_INF), 1.0);
+  const double d = cam.fx * cam.baseline / 10.0;
+  for (const double x : {-0.8, -0.4, 0.0, 0.4, 0.8}) {
+    for (const double y : {-0.75, 0.0, 0.75}) {
+      const int u = static_cast<int>(std::lround(cam.cx + x * 0.5 * cam.width));
+      const int v = static_cast<int>(std::lround(cam.cy + y * 0.5 * cam.height));
+      const double xr = (u - d - cam.cx) / (0.5 * cam.width);
+      const double yr = (v - cam.cy) / (0.5 * cam.height);
+      const double predicted = 2.0 * yr * yr - 1.5 * xr * xr;
+      const double measured = MatchDisparity(bent, u, v, 80) - MatchDisparity(exact, u, v, 80);
+      EXPECT_NEAR(measured, predicted, 0.15) << "x " << x << " y " << y;
+    }
+  }
+  // Antialiasing cannot bend the rays.
+  SyntheticImageOptions smooth = clean;
+  smooth.antialias_samples = 3;
+  EXPECT_EQ(
+      test::OptionErrorField([&] { RenderStereoPair(world, cam, I, 0, smooth, nullptr, error); }),
+      &smooth.antialias_samples);
+  RightCameraError wild;
+  wild.field_columns_px = 60.0;
+  EXPECT_EQ(test::OptionErrorField([&] { wild.Validate(cam); }), &wild.field_columns_px);
 }
 
 TEST(SyntheticRenderer, RightCameraErrorPoseAndValidation) {

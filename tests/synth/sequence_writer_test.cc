@@ -277,6 +277,15 @@ TEST(SyntheticCommand, WritesASequenceAndRejectsBadInput) {
   EXPECT_NE(out.find("--output"), std::string::npos) << out;
 }
 
+// `stereovo synth` rendering 2 frames of a 160 x 64 image into `dir`/root, with a trailing space
+// for more flags.
+std::string SmallSynthCommand(const test::TempDir& dir) {
+  test::WriteTextFile(dir / "small.yaml",
+                      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n");
+  return test::StereovoBinary() + " synth --output " + (dir / "root") + " --frames 2 --config " +
+         (dir / "small.yaml") + " ";
+}
+
 TEST(SyntheticCommand, RightTimeOffsetFlagIsBoundAndChecked) {
   test::TempDir dir;
   test::WriteTextFile(dir / "small.yaml",
@@ -303,12 +312,31 @@ TEST(SyntheticCommand, RightTimeOffsetFlagIsBoundAndChecked) {
   EXPECT_NE(out.find("50"), std::string::npos) << out;
 }
 
+TEST(SyntheticCommand, RightFieldFlagIsBoundAndChecked) {
+  test::TempDir dir;
+  const std::string synth = SmallSynthCommand(dir);
+  std::string out;
+  ASSERT_EQ(test::RunShell(synth + "--right-field-px 0.85,0.7", &out), 0) << out;
+  EXPECT_NE(out.find("right image's columns bent by +0.85 px y^2 +0.7 px -x^2"), std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("rendered off calib.txt"), std::string::npos) << out;
+  EXPECT_EQ(test::RunShell(synth + "--right-field-px 0.5,51", &out), 2) << out;
+  EXPECT_NE(out.find("synth.right_field_columns_px"), std::string::npos) << out;
+  EXPECT_EQ(test::RunShell(synth + "--right-field-px 0.5", &out), 2) << out;
+  test::WriteTextFile(dir / "smooth.yaml",
+                      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n  "
+                      "antialias_samples: 3\n  right_field_rows_px: 0.5\n");
+  EXPECT_EQ(test::RunShell(test::StereovoBinary() + " synth --output " + (dir / "root2") +
+                               " --frames 2 --config " + (dir / "smooth.yaml"),
+                           &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("synth.antialias_samples"), std::string::npos) << out;
+}
+
 TEST(SyntheticCommand, RepeatRoadsideFlagIsBoundAndChecked) {
   test::TempDir dir;
-  test::WriteTextFile(dir / "small.yaml",
-                      "%YAML:1.0\nsynth:\n  width: 160\n  height: 64\n  fx: 120\n");
-  const std::string synth = test::StereovoBinary() + " synth --output " + (dir / "root") +
-                            " --frames 2 --config " + (dir / "small.yaml") + " ";
+  const std::string synth = SmallSynthCommand(dir);
   std::string out;
   ASSERT_EQ(test::RunShell(synth + "--repeat-roadside-m 25", &out), 0) << out;
   EXPECT_NE(out.find("roadside repeated every 25 m of road"), std::string::npos) << out;
