@@ -106,6 +106,12 @@ class BundleRun {
                                                                  double* band_params,
                                                                  ceres::Problem* cp,
                                                                  FreeBlocks* free);
+  // The pose and point blocks' manifolds, constant blocks and elimination order (landmarks
+  // first): those of the solve's used blocks, or with `present_only` those in `cp` (counting the
+  // free ones into `free` when given).
+  std::shared_ptr<ceres::ParameterBlockOrdering> OrderPosesAndPoints(bool present_only,
+                                                                     ceres::Problem* cp,
+                                                                     FreeBlocks* free);
   // Manifolds, constant blocks and the elimination order (landmarks first); the offset prior.
   std::shared_ptr<ceres::ParameterBlockOrdering> SetOrdering(bool offset_in_problem,
                                                              ceres::Problem* cp);
@@ -410,25 +416,35 @@ bool BundleRun::AddObservation(const ActiveObservation& a, double* offset, ceres
   return with_offset;
 }
 
-std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetOrdering(bool offset_in_problem,
-                                                                      ceres::Problem* cp) {
+std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::OrderPosesAndPoints(bool present_only,
+                                                                              ceres::Problem* cp,
+                                                                              FreeBlocks* free) {
   // Landmarks are eliminated first (Schur complement), then the poses are solved for.
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (size_t i = 0; i < pose_used_.size(); ++i) {
-    if (!pose_used_[i]) continue;
+    if (present_only ? !cp->HasParameterBlock(Quaternion(i)) : !pose_used_[i]) continue;
     cp->SetManifold(Quaternion(i), &quaternion_manifold_);
     if (!pose_free_[i]) {
       cp->SetParameterBlockConstant(Quaternion(i));
       cp->SetParameterBlockConstant(Translation(i));
+    } else if (free) {
+      ++free->poses;
     }
     ordering->AddElementToGroup(Quaternion(i), 1);
     ordering->AddElementToGroup(Translation(i), 1);
   }
   for (size_t i = 0; i < point_used_.size(); ++i) {
-    if (!point_used_[i]) continue;
+    if (present_only ? !cp->HasParameterBlock(Point(i)) : !point_used_[i]) continue;
     if (!point_free_[i]) cp->SetParameterBlockConstant(Point(i));
+    if (free) free->points += point_free_[i];
     ordering->AddElementToGroup(Point(i), 0);
   }
+  return ordering;
+}
+
+std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetOrdering(bool offset_in_problem,
+                                                                      ceres::Problem* cp) {
+  auto ordering = OrderPosesAndPoints(false, cp, nullptr);
   if (offset_in_problem) {
     const DisparityOffsetTerm& offset = problem_->disparity_offset;
     ordering->AddElementToGroup(offset_param_, 1);
@@ -607,25 +623,7 @@ std::shared_ptr<ceres::ParameterBlockOrdering> BundleRun::SetBandOrdering(
     const std::vector<int>& through, ceres::Manifold* delta_only, double* band_params,
     ceres::Problem* cp, FreeBlocks* free) {
   // The blocks as in the solve; the last Cull() may have left some without observations.
-  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  for (size_t i = 0; i < pose_used_.size(); ++i) {
-    if (!cp->HasParameterBlock(Quaternion(i))) continue;
-    cp->SetManifold(Quaternion(i), &quaternion_manifold_);
-    if (pose_free_[i]) {
-      ++free->poses;
-    } else {
-      cp->SetParameterBlockConstant(Quaternion(i));
-      cp->SetParameterBlockConstant(Translation(i));
-    }
-    ordering->AddElementToGroup(Quaternion(i), 1);
-    ordering->AddElementToGroup(Translation(i), 1);
-  }
-  for (size_t i = 0; i < point_used_.size(); ++i) {
-    if (!cp->HasParameterBlock(Point(i))) continue;
-    if (!point_free_[i]) cp->SetParameterBlockConstant(Point(i));
-    free->points += point_free_[i];
-    ordering->AddElementToGroup(Point(i), 0);
-  }
+  auto ordering = OrderPosesAndPoints(true, cp, free);
   // The solve's own block, for the landmarks without a band, is held, and so is the field.
   for (double* held : {offset_param_, field_param_}) {
     if (held == nullptr || !cp->HasParameterBlock(held)) continue;
