@@ -97,6 +97,7 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   j["disparity_offset_check"] = ToName(v.disparity_offset);
   j["row_offset_check"] = ToName(v.row_offset);
   j["time_offset_check"] = ToName(v.time_offset);
+  j["disparity_field_check"] = ToName(v.disparity_field);
   j["findings"] = v.findings;
   j["verdict"] = v.line;
   // The calibration the odometry ran with: for a raw rig the rectified camera made on load.
@@ -106,7 +107,9 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
                      {"max_disparity_sigma_px", thresholds.max_disparity_sigma_px},
                      {"min_row_offset_px", thresholds.min_row_offset_px},
                      {"min_row_slope_per_100px", thresholds.min_row_slope_per_100px},
-                     {"min_row_samples", thresholds.min_row_samples}};
+                     {"min_row_samples", thresholds.min_row_samples},
+                     {"min_time_offset_ms", thresholds.min_time_offset_ms},
+                     {"min_field_px", thresholds.min_field_px}};
   j["config"] = args.config_path.empty() ? nlohmann::ordered_json()
                                          : nlohmann::ordered_json(args.config_path);
   j["output"] = args.output ? nlohmann::ordered_json(*args.output) : nlohmann::ordered_json();

@@ -161,6 +161,33 @@ CheckOutcome JudgeTimeOffset(const CalibCheckMeasurements& m, const CalibCheckOp
   return CheckOutcome::kOff;
 }
 
+// The disparity field check, when it was estimated; else kUndetermined and no clause.
+CheckOutcome JudgeField(const CalibCheckMeasurements& m, const CalibCheckOptions& o,
+                        std::string* clause) {
+  const DisparityOffsetEstimate& d = m.disparity_offset;
+  const double values[] = {d.field_rows_px, d.field_columns_px};
+  const double sigmas[] = {d.field_rows_sigma_px, d.field_columns_sigma_px};
+  if (!d.field_estimated) return CheckOutcome::kUndetermined;
+  bool off = false;
+  for (int i = 0; i < 2; ++i) {
+    if (!std::isfinite(values[i]) || !std::isfinite(sigmas[i])) return CheckOutcome::kUndetermined;
+    off = off || (std::abs(values[i]) > o.min_field_px &&
+                  std::abs(values[i]) > o.significance_sigmas * sigmas[i]);
+  }
+  if (!off) {
+    *clause = Format("disparity field consistent (%+.2f +- %.2f px y^2, %+.2f +- %.2f px -x^2)",
+                     values[0], sigmas[0], values[1], sigmas[1]);
+    return CheckOutcome::kConsistent;
+  }
+  *clause = Format(
+      "the right image's columns bend by a saddle of %+.2f +- %.2f px y^2 and %+.2f +- %.2f px "
+      "-x^2 (x, y from the principal point over the half image), a static bend the offset "
+      "alone cannot correct; set backend.disparity_field_rows_px: %.2f and "
+      "backend.disparity_field_columns_px: %.2f, or backend.estimate_disparity_field: true (ba)",
+      values[0], sigmas[0], values[1], sigmas[1], values[0], values[1]);
+  return CheckOutcome::kOff;
+}
+
 // The row offset check; fills `off` with one clause per finding, or `clause`.
 CheckOutcome JudgeRowOffset(const CalibCheckMeasurements& m, const CalibCheckOptions& o,
                             const RightCameraNames& names, std::vector<std::string>* off,
@@ -225,6 +252,7 @@ void CalibCheckOptions::Validate() const {
   positive(min_row_offset_px, "calib-check min_row_offset_px");
   positive(min_row_slope_per_100px, "calib-check min_row_slope_per_100px");
   positive(min_time_offset_ms, "calib-check min_time_offset_ms");
+  positive(min_field_px, "calib-check min_field_px");
   if (min_row_samples < 1) throw InputError("calib-check min_row_samples must be at least 1");
 }
 
@@ -233,15 +261,17 @@ CalibCheckVerdict JudgeCalibration(const CalibCheckMeasurements& measured,
   options.Validate();
   const RightCameraNames names = NamesOf(measured.source, measured.right_camera);
   CalibCheckVerdict v;
-  std::string disparity_clause, rows_clause, time_clause;
+  std::string disparity_clause, rows_clause, time_clause, field_clause;
   std::vector<std::string> rows_off;
   v.disparity_offset = JudgeDisparityOffset(measured, options, names,
                                             &v.disparity_offset_observable, &disparity_clause);
   v.row_offset = JudgeRowOffset(measured, options, names, &rows_off, &rows_clause);
   v.time_offset = JudgeTimeOffset(measured, options, &time_clause);
+  v.disparity_field = JudgeField(measured, options, &field_clause);
 
   if (v.disparity_offset == CheckOutcome::kOff) v.findings.push_back(disparity_clause);
   if (v.time_offset == CheckOutcome::kOff) v.findings.push_back(time_clause);
+  if (v.disparity_field == CheckOutcome::kOff) v.findings.push_back(field_clause);
   const std::string halves_clause = HalvesClause(measured, options);
   if (!halves_clause.empty()) v.findings.push_back(halves_clause);
   v.findings.insert(v.findings.end(), rows_off.begin(), rows_off.end());
@@ -250,9 +280,10 @@ CalibCheckVerdict JudgeCalibration(const CalibCheckMeasurements& measured,
     if (v.row_offset == outcome) v.findings.push_back(rows_clause);
   }
   if (v.time_offset == CheckOutcome::kConsistent) v.findings.push_back(time_clause);
+  if (v.disparity_field == CheckOutcome::kConsistent) v.findings.push_back(field_clause);
   if (v.disparity_offset == CheckOutcome::kConsistent &&
       v.row_offset == CheckOutcome::kConsistent && v.time_offset != CheckOutcome::kOff &&
-      halves_clause.empty()) {
+      v.disparity_field != CheckOutcome::kOff && halves_clause.empty()) {
     v.line = "consistent";
     return v;
   }
@@ -282,10 +313,12 @@ std::string DescribeCalibCheckThresholds(const CalibCheckOptions& o) {
       "by\n"
       "more than %.2g px per 100 px across the image (roll) or down it (vertical focal length);\n"
       "they are not checked with fewer than %d stereo matches. An estimated exposure time\n"
-      "offset is off when |offset| > %.2g ms and > %.3g sigma.",
+      "offset is off when |offset| > %.2g ms and > %.3g sigma; the disparity field when a\n"
+      "coefficient is > %.2g px and > %.3g sigma.",
       o.min_disparity_offset_px, o.significance_sigmas, o.min_disparity_offset_px,
       o.significance_sigmas, o.max_disparity_sigma_px, o.min_row_offset_px, o.significance_sigmas,
-      o.min_row_slope_per_100px, o.min_row_samples, o.min_time_offset_ms, o.significance_sigmas);
+      o.min_row_slope_per_100px, o.min_row_samples, o.min_time_offset_ms, o.significance_sigmas,
+      o.min_field_px, o.significance_sigmas);
 }
 
 }  // namespace stereovo

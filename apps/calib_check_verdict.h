@@ -57,6 +57,9 @@ struct CalibCheckOptions {
   // when |offset| > min_time_offset_ms and > significance_sigmas * sigma. 0.3 ms moves the right
   // image by 0.1 px in a 0.46 rad/s turn at KITTI's focal length.
   double min_time_offset_ms = 0.3;
+  // The disparity field (when estimated): off when either coefficient exceeds min_field_px and
+  // significance_sigmas of its sigma. 0.2 px, as the offset: what the sub-pixel matching resolves.
+  double min_field_px = 0.2;
 
   // Throws InputError naming the field.
   void Validate() const;
@@ -101,6 +104,8 @@ struct CalibCheckVerdict {
   CheckOutcome row_offset = CheckOutcome::kUndetermined;
   // kUndetermined (and no clause) when the time offset was not estimated.
   CheckOutcome time_offset = CheckOutcome::kUndetermined;
+  // kUndetermined (and no clause) when the disparity field was not estimated.
+  CheckOutcome disparity_field = CheckOutcome::kUndetermined;
   // One clause per finding: what looks off first, then what could not be checked, then what is
   // consistent (only when something else is not).
   std::vector<std::string> findings;

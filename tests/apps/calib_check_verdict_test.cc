@@ -71,6 +71,38 @@ TEST(CalibCheckVerdict, ExposureTimeOffsetWhenEstimated) {
   EXPECT_TRUE(Contains(JudgeCalibration(m).line, "earlier than the left's"));
 }
 
+// Estimated by calib-check: consistent while both coefficients are within max(0.2 px, 3 sigma);
+// otherwise the saddle named with its size and the keys that take it.
+TEST(CalibCheckVerdict, DisparityFieldWhenEstimated) {
+  CalibCheckMeasurements m = Consistent();
+  EXPECT_EQ(JudgeCalibration(m).disparity_field, CheckOutcome::kUndetermined);
+  m.disparity_offset.field_estimated = true;
+  m.disparity_offset.field_rows_px = 0.15;
+  m.disparity_offset.field_rows_sigma_px = 0.02;
+  m.disparity_offset.field_columns_px = -0.5;
+  m.disparity_offset.field_columns_sigma_px = 0.3;  // within 3 sigma
+  CalibCheckVerdict v = JudgeCalibration(m);
+  EXPECT_EQ(v.disparity_field, CheckOutcome::kConsistent);
+  EXPECT_EQ(v.line, "consistent");
+  ASSERT_EQ(v.findings.size(), 3u);
+  EXPECT_TRUE(Contains(v.findings[2], "disparity field consistent (+0.15 +- 0.02 px y^2, -0.50"))
+      << v.findings[2];
+  m.disparity_offset.field_rows_px = 0.78;
+  m.disparity_offset.field_rows_sigma_px = 0.06;
+  m.disparity_offset.field_columns_px = 0.68;
+  m.disparity_offset.field_columns_sigma_px = 0.07;
+  v = JudgeCalibration(m);
+  EXPECT_EQ(v.disparity_field, CheckOutcome::kOff);
+  EXPECT_TRUE(Contains(v.line, "bend by a saddle of +0.78 +- 0.06 px y^2 and +0.68 +- 0.07 px"))
+      << v.line;
+  EXPECT_TRUE(Contains(v.line,
+                       "backend.disparity_field_rows_px: 0.78 and "
+                       "backend.disparity_field_columns_px: 0.68"))
+      << v.line;
+  m.disparity_offset.field_columns_sigma_px = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(JudgeCalibration(m).disparity_field, CheckOutcome::kUndetermined);
+}
+
 // The halves of the image: half their difference is a systematic uncertainty of the offset; a
 // clause when they differ beyond their noise and 0.2 px.
 TEST(CalibCheckVerdict, HalvesThatDisagreeAreNamed) {
