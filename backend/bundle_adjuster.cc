@@ -129,8 +129,9 @@ class BundleRun {
   // The observation's uvu with the current disparity and time offsets and field applied to a
   // stereo u_right.
   Eigen::Vector3d CorrectedMeasurement(const ActiveObservation& a) const {
-    Eigen::Vector3d uvu = FieldCorrected(problem_->observations[a.obs]);
-    if (uvu.z() >= 0.0) uvu.z() += offset_param_[0] - a.flow * offset_param_[1];
+    const StereoObservation& o = problem_->observations[a.obs];
+    Eigen::Vector3d uvu = FieldCorrected(o);
+    if (o.IsStereo()) uvu.z() += offset_param_[0] - a.flow * offset_param_[1];
     return uvu;
   }
   // The observation's uvu with the current field applied to a stereo u_right.
