@@ -16,9 +16,9 @@
 #include <ceres/types.h>
 
 #include "backend/cost_functions.h"
-#include "backend/disparity_field.h"
 #include "backend/host_disparity_landmark.h"
 #include "backend/robust_loss.h"
+#include "core/geometry/disparity_field.h"
 #include "core/geometry/stereo_triangulation.h"
 
 namespace stereovo {
@@ -47,6 +47,8 @@ struct ActiveObservation {
   int kf = 0;
   int lm = 0;
   double flow = 0.0;  // du_right/dt of a stereo observation, px/ms (RightColumnFlow)
+  // A stereo observation's DisparityFieldBasis when the solve has a field; else zero.
+  Eigen::Vector2d field_basis = Eigen::Vector2d::Zero();
 };
 
 // One SolveBundle() call: the parameter values it optimises and the observations still in use.
@@ -130,17 +132,14 @@ class BundleRun {
   // stereo u_right.
   Eigen::Vector3d CorrectedMeasurement(const ActiveObservation& a) const {
     const StereoObservation& o = problem_->observations[a.obs];
-    Eigen::Vector3d uvu = FieldCorrected(o);
+    Eigen::Vector3d uvu = FieldCorrected(a);
     if (o.IsStereo()) uvu.z() += offset_param_[0] - a.flow * offset_param_[1];
     return uvu;
   }
   // The observation's uvu with the current field applied to a stereo u_right.
-  Eigen::Vector3d FieldCorrected(const StereoObservation& o) const {
-    Eigen::Vector3d uvu = o.uvu;
-    if (field_param_ && o.IsStereo()) {
-      uvu.z() += DisparityFieldBasis(camera_, o.uvu.x(), o.uvu.y())
-                     .dot(Eigen::Map<const Eigen::Vector2d>(field_param_));
-    }
+  Eigen::Vector3d FieldCorrected(const ActiveObservation& a) const {
+    Eigen::Vector3d uvu = problem_->observations[a.obs].uvu;
+    if (field_param_) uvu.z() += a.field_basis.dot(Eigen::Map<const Eigen::Vector2d>(field_param_));
     return uvu;
   }
   // Flags active observations that fail the chi-square or depth test; returns how many.
@@ -275,7 +274,10 @@ void BundleRun::SelectObservations() {
           time_offset_used && o.IsStereo()
               ? RightColumnFlow(intrinsics_, p_c, problem_->keyframes[kf->second].point_velocity)
               : 0.0;
-      active_.push_back({static_cast<int>(i), kf->second, lm->second, flow});
+      const Eigen::Vector2d field_basis = field_param_ && o.IsStereo()
+                                              ? DisparityFieldBasis(camera_, o.uvu.x(), o.uvu.y())
+                                              : Eigen::Vector2d::Zero();
+      active_.push_back({static_cast<int>(i), kf->second, lm->second, flow, field_basis});
     } else {
       new_outlier_[i] = 1;
     }
@@ -376,13 +378,13 @@ bool BundleRun::AddObservation(const ActiveObservation& a, double* offset, ceres
   const int h = host_[a.lm];
   // Hosted observations take the field as a constant (it is estimated from the others).
   if (h == a.kf) {
-    cp->AddResidualBlock(Stereo(new HostStereoObservationError(FieldCorrected(o), o.sigma_px)),
+    cp->AddResidualBlock(Stereo(new HostStereoObservationError(FieldCorrected(a), o.sigma_px)),
                          loss_.get(), p);
     return false;
   }
   if (h >= 0) {
     ceres::CostFunction* hosted =
-        NewHostedObservationError(intrinsics_, FieldCorrected(o), o.sigma_px, o.IsStereo());
+        NewHostedObservationError(intrinsics_, FieldCorrected(a), o.sigma_px, o.IsStereo());
     cp->AddResidualBlock(o.IsStereo() ? Stereo(hosted) : hosted, loss_.get(), Quaternion(h),
                          Translation(h), q, t, p, offset);
     return true;
@@ -394,10 +396,9 @@ bool BundleRun::AddObservation(const ActiveObservation& a, double* offset, ceres
   }
   const bool with_offset = problem_->disparity_offset.used() || field_param_;
   if (field_param_) {
-    cp->AddResidualBlock(Stereo(new StereoReprojectionFieldError(
-                             camera_, o.uvu, o.sigma_px, a.flow,
-                             DisparityFieldBasis(camera_, o.uvu.x(), o.uvu.y()))),
-                         loss_.get(), q, t, p, offset, field_param_);
+    cp->AddResidualBlock(
+        Stereo(new StereoReprojectionFieldError(camera_, o.uvu, o.sigma_px, a.flow, a.field_basis)),
+        loss_.get(), q, t, p, offset, field_param_);
   } else if (with_offset) {
     cp->AddResidualBlock(
         Stereo(new StereoReprojectionOffsetError(camera_, o.uvu, o.sigma_px, a.flow)), loss_.get(),

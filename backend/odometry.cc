@@ -5,10 +5,10 @@
 #include <memory>
 
 #include "backend/cost_functions.h"
-#include "backend/disparity_field.h"
 #include "backend/loop_landmarks.h"
 #include "backend/odometry_config.h"
 #include "backend/sliding_window_optimizer.h"
+#include "core/geometry/disparity_field.h"
 #include "core/util/seed_mixing.h"
 
 namespace stereovo {

@@ -6,6 +6,7 @@
 
 #include <Eigen/LU>
 
+#include "core/geometry/disparity_field.h"
 #include "core/util/error.h"
 
 namespace stereovo {
@@ -44,8 +45,9 @@ PixelRays::PixelRays(const RadtanCamera& camera, double field_rows_px, double fi
       r.x = xy.x();
       r.y = xy.y();
       if (field_rows_px != 0.0 || field_columns_px != 0.0) {
-        const double x = (u - camera.cx) / (0.5 * w), y = (v - camera.cy) / (0.5 * h);
-        r.x += (field_rows_px * y * y - field_columns_px * x * x) / camera.fx;
+        // The right pixel's own position in the field (the renderer's model of the cause).
+        const Eigen::Vector2d basis = DisparityFieldBasis(camera.cx, camera.cy, w, h, u, v);
+        r.x += (field_rows_px * basis.x() + field_columns_px * basis.y()) / camera.fx;
       }
       r.footprint = 1.0 / std::sqrt(J.determinant() * camera.fx * camera.fy);
       const double iu = camera.fx * r.x + camera.cx, iv = camera.fy * r.y + camera.cy;

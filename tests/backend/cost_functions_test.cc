@@ -8,7 +8,7 @@
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
-#include "backend/disparity_field.h"
+#include "core/geometry/disparity_field.h"
 #include "core/geometry/stereo_triangulation.h"
 #include "support/synthetic_scene.h"
 #include "tests/backend/autodiff_cost_functors.h"

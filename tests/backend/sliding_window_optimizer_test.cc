@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "backend/disparity_field.h"
+#include "core/geometry/disparity_field.h"
 #include "core/util/error.h"
 #include "support/synthetic_scene.h"
 
