@@ -32,7 +32,8 @@ DisparityOffsetTracker::DisparityOffsetTracker(const DisparityOffsetOptions& opt
       row_readings_(options.profile_rows),
       column_readings_(options.profile_columns),
       field_rows_value_(options.field_rows_px),
-      field_columns_value_(options.field_columns_px) {}
+      field_columns_value_(options.field_columns_px),
+      value_(options.offset_px) {}
 
 bool DisparityOffsetTracker::Observable(const WindowProblem& problem) const {
   if (problem.keyframes.size() < 2) return false;
@@ -71,12 +72,12 @@ DisparityOffsetTerm DisparityOffsetTracker::RefinementTerm() const {
   DisparityOffsetTerm term;
   term.field_rows_px = field_rows_value_;
   term.field_columns_px = field_columns_value_;
+  term.value = value_;
   if (!enabled()) return term;
   term.estimate_field = field_enabled();
   term.field_prior_rows_px = field_rows_value_;
   term.field_prior_columns_px = field_columns_value_;
   term.field_prior_sigma_px = options_.field_prior_sigma_px;
-  term.value = value_;
   term.estimate = true;
   term.prior = value_;
   term.prior_sigma_px = options_.prior_sigma_px;

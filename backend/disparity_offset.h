@@ -80,7 +80,8 @@ class DisparityOffsetTracker {
   bool enabled() const { return options_.estimate; }
   bool time_enabled() const { return options_.estimate && options_.estimate_time_offset; }
   bool field_enabled() const { return options_.estimate && options_.estimate_field; }
-  // The current estimates (0 before any window observed them, or when disabled).
+  // The current estimates (the configured offset, or 0 for the time offset, before any window
+  // observed them, or when disabled).
   double value() const { return value_; }
   double time_offset_ms() const { return time_value_; }
   // The disparity field's coefficients (the configured ones until estimated).

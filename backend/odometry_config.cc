@@ -125,6 +125,7 @@ void BindWindowBackendKeys(Options* o, Key& key) {
   key("backend.max_solver_time_s", &o->optimizer.max_solver_time_s);
   key("backend.host_disparity_landmarks", &o->optimizer.host_disparity_landmarks);
   key("backend.estimate_disparity_offset", &o->disparity_offset.estimate);
+  key("backend.disparity_offset_px", &o->disparity_offset.offset_px);
   key("backend.disparity_offset_prior_sigma_px", &o->disparity_offset.prior_sigma_px);
   key("backend.disparity_offset_min_travel_baselines", &o->disparity_offset.min_travel_baselines);
   key("backend.estimate_time_offset", &o->disparity_offset.estimate_time_offset);

@@ -57,7 +57,7 @@ void DisparityOffsetOptions::Validate() const {
   if (!(field_prior_sigma_px > 0.0 && field_prior_sigma_px <= 100.0)) {
     ThrowOptionError(&field_prior_sigma_px, "must be in (0, 100]");
   }
-  for (const double* c : {&field_rows_px, &field_columns_px}) {
+  for (const double* c : {&offset_px, &field_rows_px, &field_columns_px}) {
     if (!(std::abs(*c) <= 100.0)) ThrowOptionError(c, "must be in [-100, 100]");
   }
 }

@@ -58,8 +58,12 @@ struct WindowOptions {
 struct DisparityOffsetOptions {
   static constexpr int kMaxProfileBands = 32;
   bool estimate = true;  // backend.estimate_disparity_offset
+  // backend.disparity_offset_px: the offset at the start, applied in every mode: the constant
+  // offset when not estimated, the first windows' prior centre when estimated (calib-check
+  // --write-config sets it to what it measured).
+  double offset_px = 0.0;
   // backend.disparity_offset_prior_sigma_px: of each window's prior, centred on the estimate so
-  // far (0 at first)
+  // far (offset_px at first)
   double prior_sigma_px = 2.0;
   // A window solve adds to the estimate only when its keyframes span at least this many stereo
   // baselines of travel (backend.disparity_offset_min_travel_baselines).
@@ -77,11 +81,11 @@ struct DisparityOffsetOptions {
   int profile_rows = 0;
   int profile_columns = 0;
   // A static disparity field over the image on top of the offset (DisparityOffsetTerm's
-  // field_rows_px and field_columns_px; backend/disparity_field.h): its coefficients at the start
-  // (backend.disparity_field_rows_px, backend.disparity_field_columns_px, px), applied in every
-  // mode, and with backend.estimate_disparity_field (ba, with the offset estimated) refined by
-  // the windows that estimate the offset, under a prior of backend.disparity_field_prior_sigma_px
-  // centred on the estimate so far.
+  // field_rows_px and field_columns_px; core/geometry/disparity_field.h): its coefficients at
+  // the start (backend.disparity_field_rows_px, backend.disparity_field_columns_px, px), applied
+  // in every mode, and with backend.estimate_disparity_field (ba, with the offset estimated)
+  // refined by the windows that estimate the offset, under a prior of
+  // backend.disparity_field_prior_sigma_px centred on the estimate so far.
   bool estimate_field = false;
   double field_prior_sigma_px = 1.0;
   double field_rows_px = 0.0;

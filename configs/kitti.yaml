@@ -145,6 +145,9 @@ backend:
   # window solves, from motion parallax against stereo disparity; prior N(estimate so far,
   # sigma^2); a window adds to the estimate only when its keyframes travelled this many baselines
   estimate_disparity_offset: true
+  # the offset at the start (px), applied in every mode: constant when not estimated, else the
+  # first windows' prior centre (calib-check --write-config writes what it measured)
+  disparity_offset_px: 0.0
   disparity_offset_prior_sigma_px: 2.0
   disparity_offset_min_travel_baselines: 4.0
   # Also estimate the right camera's exposure time offset against the left (ms, positive: right

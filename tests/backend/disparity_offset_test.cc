@@ -42,6 +42,33 @@ TEST(DisparityOffsetTracker, DisabledLeavesTheWindowAlone) {
   EXPECT_FALSE(tracker.Estimate().estimated);
 }
 
+TEST(DisparityOffsetTracker, TheConfiguredOffsetIsTheStart) {
+  const WindowProblem window = Window(8, 1.0, 2.0, 60.0);
+  // Not estimated: a constant in every window and refinement block, and in the frontend.
+  DisparityOffsetOptions held;
+  held.estimate = false;
+  held.offset_px = -1.2;
+  DisparityOffsetTracker fixed(held, 0.54);
+  EXPECT_EQ(fixed.value(), -1.2);
+  EXPECT_TRUE(fixed.TermFor(window).used());
+  EXPECT_FALSE(fixed.TermFor(window).estimate);
+  EXPECT_EQ(fixed.TermFor(window).value, -1.2);
+  EXPECT_EQ(fixed.RefinementTerm().value, -1.2);
+  EXPECT_FALSE(fixed.Estimate().estimated);
+  // Estimated: the first window starts from it and is drawn towards it, then the windows decide.
+  DisparityOffsetOptions options = Enabled();
+  options.offset_px = -1.2;
+  DisparityOffsetTracker tracker(options, 0.54);
+  WindowProblem w = window;
+  w.disparity_offset = tracker.TermFor(w);
+  EXPECT_EQ(w.disparity_offset.value, -1.2);
+  EXPECT_EQ(w.disparity_offset.prior, -1.2);
+  w.disparity_offset.value = -0.9;
+  tracker.Add(w);
+  EXPECT_EQ(tracker.value(), -0.9);
+  EXPECT_EQ(tracker.Estimate().px, -0.9);
+}
+
 TEST(DisparityOffsetTracker, EstimatesOnlyWhereMotionAndDepthsAllowIt) {
   DisparityOffsetTracker tracker(Enabled(), 0.54);
   EXPECT_TRUE(tracker.TermFor(Window(8, 1.0, 2.0, 60.0)).estimate);
@@ -234,6 +261,14 @@ TEST(DisparityOffsetOptions, ValidateNamesTheField) {
     FAIL() << "expected OptionError";
   } catch (const OptionError& e) {
     EXPECT_EQ(e.field(), &t.time_offset_prior_sigma_ms);
+  }
+  DisparityOffsetOptions c;
+  c.offset_px = -101.0;
+  try {
+    c.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &c.offset_px);
   }
   DisparityOffsetOptions f;
   f.field_columns_px = std::numeric_limits<double>::infinity();
