@@ -116,6 +116,51 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
   return j;
 }
 
+// The configuration --write-config writes: `given` (--config's options) with the offset and the
+// field set to what the check found off, else to 0, and a comment saying what was measured.
+std::string WrittenConfig(const CalibCheckArgs& args, const RunSettings& settings,
+                          const RunResult& run, OdometryOptions given,
+                          const CalibCheckMeasurements& m, const CalibCheckVerdict& v) {
+  const DisparityOffsetEstimate& d = m.disparity_offset;
+  DisparityOffsetOptions& offset = given.disparity_offset;
+  const bool offset_off = v.disparity_offset == CheckOutcome::kOff && d.estimated;
+  const bool field_off = v.disparity_field == CheckOutcome::kOff && d.field_estimated;
+  offset.offset_px = offset_off ? d.px : 0.0;
+  offset.field_rows_px = field_off ? d.field_rows_px : 0.0;
+  offset.field_columns_px = field_off ? d.field_columns_px : 0.0;
+  char text[512];
+  std::string comment;
+  std::snprintf(text, sizeof(text),
+                "Written by stereovo calib-check on %s, frames %d-%d, with %s.\n",
+                args.sequence_dir.c_str(), settings.first, settings.first + run.frames - 1,
+                args.config_path.empty() ? "the default configuration"
+                                         : ("--config " + args.config_path).c_str());
+  comment += text;
+  comment +=
+      "For stereovo run --config on this rig with its calibration files as they are: the\n"
+      "options calib-check was given, and the corrections it found (0 where it found none).\n";
+  if (d.estimated) {
+    std::snprintf(text, sizeof(text),
+                  "backend.disparity_offset_px: measured %+.3f +- %.3f px, %s\n", d.px, d.sigma_px,
+                  ToName(v.disparity_offset));
+    comment += text;
+  }
+  if (d.field_estimated) {
+    std::snprintf(text, sizeof(text),
+                  "backend.disparity_field_rows_px, _columns_px: measured %+.3f +- %.3f, "
+                  "%+.3f +- %.3f px, %s\n",
+                  d.field_rows_px, d.field_rows_sigma_px, d.field_columns_px,
+                  d.field_columns_sigma_px, ToName(v.disparity_field));
+    comment += text;
+  }
+  if (v.time_offset == CheckOutcome::kOff) {
+    comment +=
+        "The exposure time offset is not written: backend.estimate_time_offset estimates it.\n";
+  }
+  comment += "verdict: " + v.line + "\n";
+  return OdometryConfigYaml(given, comment);
+}
+
 // The disparity offset a run estimates from the features of the image rows [row_begin, row_end)
 // alone (row_end 0: to the last row); not estimated when the run fails.
 DisparityOffsetEstimate HalfImageOffset(const StereoSequence& seq, OdometryOptions options,
@@ -210,7 +255,8 @@ void PrintReport(const CalibCheckArgs& args, const StereoSequence& seq, const Ru
 int CalibCheckCommand(const CalibCheckArgs& args) {
   const CalibCheckOptions thresholds;
   thresholds.Validate();
-  OdometryOptions options = LoadOdometryOptions(args.config_path);
+  const OdometryOptions given = LoadOdometryOptions(args.config_path);
+  OdometryOptions options = given;
   // The offset is estimated in the window solves of ba, whatever the configuration's mode.
   options.mode = OdometryMode::kBa;
   options.disparity_offset.estimate = true;
@@ -233,6 +279,7 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   settings.row_offset_every = kRowOffsetEvery;
   if (args.json_path) CheckWritable(*args.json_path);
   if (args.output) CheckWritable(*args.output);
+  if (args.write_config) CheckWritable(*args.write_config);
 
   InstallStopSignals();
   const RunResult run = RunOdometry(seq, options, settings);
@@ -272,6 +319,9 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   if (args.json_path) {
     WriteFileAtomically(*args.json_path, JsonReportText(CalibCheckJson(args, seq, settings, run, m,
                                                                        verdict, thresholds)));
+  }
+  if (args.write_config) {
+    WriteFileAtomically(*args.write_config, WrittenConfig(args, settings, run, given, m, verdict));
   }
   PrintReport(args, seq, settings, run, m, verdict);
   return kExitOk;

@@ -117,6 +117,8 @@ struct CalibCheckArgs {
   std::optional<std::string> json_path;
   std::optional<std::string> output;  // the trajectory, when given
   std::string format = "kitti";       // of the trajectory: kitti or tum
+  // A configuration for run: --config's options with the measured corrections (WrittenConfig).
+  std::optional<std::string> write_config;
   int first = 0;
   std::optional<int> last;  // default: the last frame
   bool quiet = false;

@@ -436,6 +436,11 @@ Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
       "disparity_field_rows_px, _columns_px and their _sigma_px, the checks'\n"
       "outcomes, frames_used (frames processed), verdict, findings, the calibration and the\n"
       "thresholds.\n"
+      "--write-config FILE: a configuration for `stereovo run --config FILE` on this rig with its\n"
+      "calibration files as they are: every key, with --config's values (or the defaults) and\n"
+      "the corrections found: backend.disparity_offset_px the offset when it is off, and\n"
+      "backend.disparity_field_rows_px, _columns_px the field when it is off (each 0 when\n"
+      "consistent). Whoever corrects calib.txt instead sets disparity_offset_px to 0 there.\n"
       "The exit status is 0 whatever the verdict, 2 on bad input.");
   AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
   AddText(c, "--config", &a->config_path,
@@ -443,6 +448,8 @@ Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
   AddText(c, "--json", &a->json_path, "write the measurements and the verdict as JSON");
   AddText(c, "--output", &a->output, "also write the trajectory, as run does");
   AddChoice(c, "--format", &a->format, {"kitti", "tum"}, "trajectory format (default kitti)");
+  AddText(c, "--write-config", &a->write_config,
+          "write --config's options with the corrections found as a configuration for run");
   AddFrameRangeFlags(c, &a->first, &a->last);
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
   return {c, [a] { return CalibCheckCommand(*a); }};

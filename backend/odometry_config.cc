@@ -1,6 +1,7 @@
 #include "backend/odometry_config.h"
 
 #include <cstdint>
+#include <sstream>
 
 #include "core/config/config_reader.h"
 #include "core/util/enum_names.h"
@@ -218,6 +219,55 @@ std::string KeyOfField(const OdometryOptions& options, const void* field) {
   ThrowConfigError(key, e.Message(other.empty() ? "another option" : other));
 }
 
+// A scalar as YAML writes it: plain when it is a word or a number, else double-quoted.
+std::string YamlScalar(const std::string& text) {
+  const bool plain = !text.empty() && text.find_first_not_of(
+                                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_.+-") == std::string::npos;
+  if (plain) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// The keys' nested maps, each map's entries in the order of their first key.
+struct YamlMap {
+  std::vector<std::pair<std::string, std::string>> scalars;  // name, value (leaves)
+  std::vector<std::pair<std::string, YamlMap>> maps;         // name, nested map
+  std::vector<std::pair<bool, size_t>> order;                // (is map, index), as first seen
+
+  void Insert(const std::string& key, const std::string& value) {
+    const size_t dot = key.find('.');
+    if (dot == std::string::npos) {
+      order.emplace_back(false, scalars.size());
+      scalars.emplace_back(key, value);
+      return;
+    }
+    const std::string name = key.substr(0, dot);
+    size_t i = 0;
+    while (i < maps.size() && maps[i].first != name) ++i;
+    if (i == maps.size()) {
+      order.emplace_back(true, maps.size());
+      maps.emplace_back(name, YamlMap());
+    }
+    maps[i].second.Insert(key.substr(dot + 1), value);
+  }
+
+  void Write(const std::string& indent, std::ostringstream* out) const {
+    for (const auto& [is_map, i] : order) {
+      if (is_map) {
+        *out << indent << maps[i].first << ":\n";
+        maps[i].second.Write(indent + "  ", out);
+      } else {
+        *out << indent << scalars[i].first << ": " << YamlScalar(scalars[i].second) << "\n";
+      }
+    }
+  }
+};
+
 }  // namespace
 
 void ValidateOdometryOptions(const OdometryOptions& options) {
@@ -259,6 +309,29 @@ std::vector<std::pair<std::string, std::string>> OdometryConfigValues(
       },
       [](const auto&) {});
   return values;
+}
+
+std::string OdometryConfigYaml(const OdometryOptions& options, const std::string& comment) {
+  std::ostringstream out;
+  out << "%YAML:1.0\n";
+  // Each line of the comment, wrapped at spaces to 100 columns.
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) {
+    std::string text = "#";
+    std::istringstream words(line);
+    for (std::string word; words >> word;) {
+      if (text.size() > 2 && text.size() + 1 + word.size() > 100) {
+        out << text << "\n";
+        text = "#";
+      }
+      text += " " + word;
+    }
+    out << text << "\n";
+  }
+  YamlMap root;
+  for (const auto& [key, value] : OdometryConfigValues(options)) root.Insert(key, value);
+  root.Write("", &out);
+  return out.str();
 }
 
 }  // namespace stereovo

@@ -27,4 +27,9 @@ void ValidateOdometryOptions(const OdometryOptions& options);
 std::vector<std::pair<std::string, std::string>> OdometryConfigValues(
     const OdometryOptions& options);
 
+// A configuration file that LoadOdometryOptions() reads back as `options`, every key with its
+// value, as nested maps in reading order; `comment` (lines without the leading "# ", wrapped to
+// 100 columns) after the %YAML line.
+std::string OdometryConfigYaml(const OdometryOptions& options, const std::string& comment);
+
 }  // namespace stereovo

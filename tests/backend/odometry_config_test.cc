@@ -294,5 +294,40 @@ TEST(OdometryConfig, PresetsLoad) {
   EXPECT_EQ(pnp.mode, OdometryMode::kPnp);
 }
 
+TEST(OdometryConfig, WrittenConfigReadsBackAsItsOptions) {
+  test::TempDir dir;
+  const auto reread = [&](const OdometryOptions& options, const std::string& comment) {
+    const std::string path = dir / "written.yaml";
+    std::ofstream(path) << OdometryConfigYaml(options, comment);
+    return ValuesOf(LoadOdometryOptions(path));
+  };
+  EXPECT_EQ(reread(OdometryOptions(), ""), ValuesOf(OdometryOptions()));
+  // Numbers that need every digit, enums, bools, integers and the nested batch section.
+  OdometryOptions o = LoadOdometryOptions(test::SourceDir() + "/configs/accurate.yaml");
+  o.mode = OdometryMode::kPnp;
+  o.seed = 12345;
+  o.disparity_offset.offset_px = -1.1796775719152914;
+  o.disparity_offset.field_rows_px = 0.1;
+  o.disparity_offset.field_columns_px = 1e-7;
+  o.batch.bundle.loss = RobustLoss::kCauchy;
+  o.disparity_offset.estimate = false;
+  ValidateOdometryOptions(o);
+  EXPECT_EQ(reread(o, "one\n\nthree"), ValuesOf(o));
+  EXPECT_EQ(LoadOdometryOptions(dir / "written.yaml").disparity_offset.offset_px,
+            -1.1796775719152914);
+
+  // The comment: after the %YAML line, each line behind "# ", wrapped at spaces to 100 columns.
+  const std::string words(60, 'w');
+  const std::string text = OdometryConfigYaml(o, "first line\n" + words + " " + words);
+  std::istringstream lines(text);
+  std::vector<std::string> head(4);
+  for (std::string& line : head) std::getline(lines, line);
+  EXPECT_EQ(head[0], "%YAML:1.0");
+  EXPECT_EQ(head[1], "# first line");
+  EXPECT_EQ(head[2], "# " + words);
+  EXPECT_EQ(head[3], "# " + words);
+  for (std::string line; std::getline(lines, line);) EXPECT_LE(line.size(), 100u) << line;
+}
+
 }  // namespace
 }  // namespace stereovo

@@ -363,6 +363,12 @@ TEST_F(BadCalibCheckInputTest, UnwritableJsonFailsBeforeProcessing) {
   ExpectCalibCheckRejects("--sequence " + seq_ + " --json " + out_dir_, {out_dir_, "directory"});
 }
 
+TEST_F(BadCalibCheckInputTest, UnwritableConfigFailsBeforeProcessing) {
+  const std::string config = "/nonexistent/dir/rig.yaml";
+  ExpectCalibCheckRejects("--sequence " + seq_ + " --json " + json_ + " --write-config " + config,
+                          {config, "cannot write"});
+}
+
 TEST_F(BadCalibCheckInputTest, BadConfig) {
   const std::string config = dir_ / "typo.yaml";
   test::WriteFile(config, "features:\n  max_featurs: 500\n");

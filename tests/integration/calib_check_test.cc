@@ -2,8 +2,10 @@
 // 1.3 px off its stated cx (then again with calib.txt corrected), and on the shared resting
 // EuRoC clip, where the JSON must say honestly that the offset could not be observed.
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -74,8 +76,10 @@ TEST(CalibCheck, SyntheticDriveFindsTheRightCxOffsetAndAlignedRows) {
             0)
       << out;
   const std::string sequence = dir / "synth/sequences/00";
-  const nlohmann::ordered_json j = CalibCheck(
-      "--sequence " + sequence + " --output " + dir / "traj.txt", dir / "check.json", &out);
+  const nlohmann::ordered_json j =
+      CalibCheck("--sequence " + sequence + " --output " + dir / "traj.txt" + " --write-config " +
+                     dir / "rig.yaml",
+                 dir / "check.json", &out);
   ExpectReportShape(j);
   EXPECT_EQ(j["frames_used"], 48);
   EXPECT_EQ(j["layout"], "kitti");
@@ -134,6 +138,49 @@ TEST(CalibCheck, SyntheticDriveFindsTheRightCxOffsetAndAlignedRows) {
   // The human report ends with the same verdict.
   EXPECT_TRUE(Contains(out, "verdict: " + j["verdict"].get<std::string>() + "\n")) << out;
   std::printf("synthetic verdict: %s\n", j["verdict"].get<std::string>().c_str());
+
+  // --write-config: every key, the defaults' values but for the offset it found off; the field,
+  // consistent, is 0. pnp, which has no window to estimate the offset in, run with it lands
+  // within a small fraction of its error without (rendered: 0.365 m -> 0.014 m ATE).
+  const std::map<std::string, std::string> written = test::YamlKeyValues(dir / "rig.yaml");
+  std::map<std::string, std::string> defaults =
+      test::YamlKeyValues(test::SourceDir() + "/configs/kitti.yaml");
+  ASSERT_EQ(written.size(), defaults.size());
+  // The same value: the same number ("2.0", "2") or the same word (kitti.yaml's comments cut).
+  const auto same = [](const std::string& a, std::string b) {
+    b = b.substr(0, b.find('#'));
+    while (!b.empty() && b.back() == ' ') b.pop_back();
+    char* end_a = nullptr;
+    char* end_b = nullptr;
+    const double x = std::strtod(a.c_str(), &end_a), y = std::strtod(b.c_str(), &end_b);
+    return *end_a == '\0' && *end_b == '\0' && !a.empty() && !b.empty() ? x == y : a == b;
+  };
+  for (const auto& [key, value] : written) {
+    ASSERT_TRUE(defaults.count(key)) << key;
+    if (key == "backend.disparity_offset_px") {
+      EXPECT_NEAR(std::stod(value), j["disparity_offset_px"].get<double>(), 1e-12);
+    } else {
+      EXPECT_TRUE(same(value, defaults[key])) << key << ": " << value << " vs " << defaults[key];
+    }
+  }
+  EXPECT_EQ(j["disparity_field_check"], "consistent");
+  const auto pnp_ate = [&](const std::string& config) {
+    std::string log;
+    EXPECT_EQ(test::RunShell(test::StereovoBinary() + " run --quiet --mode pnp --sequence " +
+                                 sequence + config + " --output " + dir / "pnp.txt",
+                             &log),
+              0)
+        << log;
+    EXPECT_EQ(test::RunShell(test::StereovoBinary() + " eval --gt " + dir / "synth/poses/00.txt" +
+                                 " --est " + dir / "pnp.txt" + " --json " + dir / "pnp.json",
+                             &log),
+              0)
+        << log;
+    return test::ReadJsonFile(dir / "pnp.json")["ate_rmse_m"].get<double>();
+  };
+  const double uncorrected = pnp_ate(""), corrected = pnp_ate(" --config " + dir / "rig.yaml");
+  std::printf("pnp ATE %.4f m, with the written config %.4f m\n", uncorrected, corrected);
+  EXPECT_LT(corrected, 0.2 * uncorrected);
 
   // The correction the verdict asks for, made in calib.txt (P1[0][2] + 1.3), takes effect: the
   // odometry reads the right principal point and finds the rest consistent.

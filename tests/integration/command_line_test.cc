@@ -83,8 +83,8 @@ TEST(CommandLine, EachCommandsHelpNamesEveryFlag) {
        {"--dataset", "--sequences", "--mode", "--jobs", "--out", "--config", "--lengths", "--shard",
         "--merge"}},
       {"calib-check",
-       {"--sequence", "--layout", "--rig", "--config", "--json", "--output", "--format", "--first",
-        "--last", "--quiet"}},
+       {"--sequence", "--layout", "--rig", "--config", "--json", "--output", "--format",
+        "--write-config", "--first", "--last", "--quiet"}},
   };
   for (const auto& [command, flags] : commands) {
     for (const char* help : {" --help", " -h"}) {
