@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # The real clips with one command, beside the figures last recorded.
 #   scripts/real-clips.sh [--correction PX] [--config FILE] [--modes "pnp ba"] [--extra "ARGS"]
-#                         [--jobs N] [--record]
+#                         [--jobs N] [--calibrated] [--record]
 #     --correction PX  what 01c adds to 01's P1[0][2] (the right camera's cx; default 1.3)
 #     --config FILE    YAML configuration passed to every run and calib-check
 #     --modes "M ..."  run modes (default "pnp ba")
 #     --extra "ARGS"   more arguments for every run and calib-check (split on spaces)
 #     --jobs N         runs at a time (default 1: sequential, the machine has 2 cores)
+#     --calibrated     also run every mode on 06, 01 and 01c with the configuration that the
+#                      clip's own calib-check wrote (--write-config): rows "pnp+cc", "ba+cc",
+#                      the workflow "calibrate, then run"
 #     --record         print the tables without the recorded figures, as markdown to paste into
 #                      docs/measurements.md ("## Real clips (scripts/real-clips.sh)")
 # Clips (../shared/data, read in place; $SHARED overrides ../shared): 06 and 01 (kitti/sequences)
@@ -18,7 +21,8 @@
 # disparity-offset estimate and its sigma (the run report's backend.disparity_offset_*).
 # `stereovo calib-check` on 06, 01, 01c and the raw drive kitti-raw/2011_09_26/
 # 2011_09_26_drive_0001_sync: offset, sigma, the offsets of the image's upper and lower halves and
-# the sigma with their systematic, the two checks and the verdict. The raw drive is tried
+# the sigma with their systematic, the disparity field, the two checks and the verdict (and its
+# --write-config file, runs/NN_calib-check.yaml). The raw drive is tried
 # as it is first; while stereovo does not read that layout ("not a sequence folder") the script
 # converts it: a KITTI-odometry copy in the work dir (image_0/, image_1/ symlinks NNNNNN.png,
 # calib.txt with P0 = P_rect_00 and P1 = P_rect_01 of the day's calib_cam_to_cam.txt, times.txt in
@@ -42,6 +46,7 @@ modes="pnp ba"
 extra=
 jobs=1
 record=0
+calibrated=0
 die() { echo "$me: $*" >&2; exit 2; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -62,7 +67,8 @@ while [[ $# -gt 0 ]]; do
       [[ $# -ge 2 && "$2" =~ ^[1-9][0-9]*$ ]] || die "--jobs needs a positive integer"
       jobs=$2; shift 2 ;;
     --record) record=1; shift ;;
-    -h|--help) sed -n '2,33p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --calibrated) calibrated=1; shift ;;
+    -h|--help) sed -n '2,38p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -233,7 +239,7 @@ def num(v, fmt):
 ODO_COLS = ["clip", "run", "frames", "lost", "gt path m", "path err %", "ATE m", "ATE sim3 m",
             "sim3 scale", "endpoint m", "drift %", "offset px", "sigma px"]
 CC_COLS = ["clip", "run", "input", "frames", "offset px", "sigma px", "upper px", "lower px",
-           "total sigma px", "disparity", "rows", "verdict"]
+           "total sigma px", "field rows px", "field columns px", "disparity", "rows", "verdict"]
 
 def odo_row(runs, clip, mode):
     base = os.path.join(runs, "%s_%s" % (clip, mode))
@@ -280,6 +286,8 @@ def cc_row(runs, clip):
         "upper px": num(cc.get("disparity_offset_upper_half_px"), "%+.3f"),
         "lower px": num(cc.get("disparity_offset_lower_half_px"), "%+.3f"),
         "total sigma px": num(cc.get("disparity_offset_total_sigma_px"), "%.3f"),
+        "field rows px": num(cc.get("disparity_field_rows_px"), "%+.2f"),
+        "field columns px": num(cc.get("disparity_field_columns_px"), "%+.2f"),
         "disparity": cc.get("disparity_offset_check") or "-",
         "rows": cc.get("row_offset_check") or "-",
         "verdict": " ".join(str(cc.get("verdict") or "-").split()),
@@ -354,10 +362,11 @@ def table(cols, rows, rec, with_rec):
         out.append("| " + " | ".join(v.ljust(w) for v, w in zip(b, widths)) + " |")
     return "\n".join(out)
 
-def tables(runs, doc, opts, modes, record, stamp):
+def tables(runs, doc, opts, modes, record, stamp, calibrated):
     rec, rec_opts = recorded(doc)
     clips = ["06", "01", "01c"]
-    odo = [odo_row(runs, c, m) for c in clips for m in modes]
+    runs_of = modes + ([m + "+cc" for m in modes] if calibrated else [])
+    odo = [odo_row(runs, c, m) for c in clips for m in runs_of]
     cc = [cc_row(runs, c) for c in clips + ["raw"]]
     if not record:
         if not rec:
@@ -383,8 +392,8 @@ if cmd == "shift-calib":
 elif cmd == "convert-raw":
     convert_raw(sys.argv[2], sys.argv[3], sys.argv[4])
 elif cmd == "tables":
-    runs, doc, opts, modes, record, stamp = sys.argv[2:8]
-    sys.exit(tables(runs, doc, opts, modes.split(), record == "1", stamp))
+    runs, doc, opts, modes, record, stamp, calibrated = sys.argv[2:9]
+    sys.exit(tables(runs, doc, opts, modes.split(), record == "1", stamp, calibrated == "1"))
 else:
     die("unknown helper %s" % cmd)
 EOF
@@ -407,10 +416,19 @@ py shift-calib "$kitti/sequences/01/calib.txt" "$out/clips/01c/calib.txt" "$corr
 
 # One task: an odometry run with its two evaluations, or a calib-check. Writes NAME.status ("ok"
 # or what failed) and NAME.log; never fails itself.
+# With a third argument "cc", with the configuration the clip's calib-check wrote (it holds
+# --config's options), as run MODE+cc.
 odo_task() {
-  local clip=$1 mode=$2 base=$out/runs/$1_$2 rc=0
+  local clip=$1 mode=$2 base=$out/runs/$1_$2 rc=0 args=("${common_args[@]}")
+  if [[ ${3:-} == cc ]]; then
+    base=$out/runs/$1_$2+cc
+    args=(--config "$out/runs/${clip}_calib-check.yaml" "${extra_args[@]}")
+  fi
   : >"$base.log"
-  "$bin" run --sequence "$(clip_dir "$clip")" --mode "$mode" "${common_args[@]}" --quiet \
+  if [[ ${3:-} == cc && ! -f "$out/runs/${clip}_calib-check.yaml" ]]; then
+    echo "no calib-check config" >"$base.status"; return 0
+  fi
+  "$bin" run --sequence "$(clip_dir "$clip")" --mode "$mode" "${args[@]}" --quiet \
     --output "$base.txt" --report "$base.json" >>"$base.log" 2>&1 || rc=$?
   if [[ $rc -ne 0 ]]; then echo "run rc $rc" >"$base.status"; return 0; fi
   for align in se3 sim3; do
@@ -425,7 +443,7 @@ cc_task() {
   dir=$(clip_dir "$clip")
   : >"$base.log"
   "$bin" calib-check --sequence "$dir" "${common_args[@]}" --json "$base.json" --quiet \
-    >>"$base.log" 2>&1 || rc=$?
+    --write-config "$base.yaml" >>"$base.log" 2>&1 || rc=$?
   if [[ $clip == raw && $rc -eq 2 ]] && grep -q "not a sequence folder" "$base.log"; then
     echo "$me: stereovo does not read the raw layout; calib-check on a converted copy" >&2
     : >"$base.converted"
@@ -433,7 +451,7 @@ cc_task() {
     py convert-raw "$raw_drive" "$raw_day/calib_cam_to_cam.txt" "$out/clips/raw" >>"$base.log" 2>&1 || rc=$?
     if [[ $rc -ne 0 ]]; then echo "conversion rc $rc" >"$base.status"; return 0; fi
     "$bin" calib-check --sequence "$out/clips/raw" "${common_args[@]}" --json "$base.json" --quiet \
-      >>"$base.log" 2>&1 || rc=$?
+      --write-config "$base.yaml" >>"$base.log" 2>&1 || rc=$?
   fi
   if [[ $rc -ne 0 ]]; then echo "calib-check rc $rc" >"$base.status"; return 0; fi
   echo ok >"$base.status"
@@ -444,29 +462,41 @@ for clip in 06 01 01c; do
   for m in "${mode_list[@]}"; do tasks+=("odo $clip $m"); done
 done
 for clip in 06 01 01c raw; do tasks+=("cc $clip"); done
+# The calibrated runs need the calib-checks' configurations: a second round.
+later=()
+if [[ $calibrated -eq 1 ]]; then
+  for clip in 06 01 01c; do
+    for m in "${mode_list[@]}"; do later+=("odo $clip $m cc"); done
+  done
+fi
+total=$((${#tasks[@]} + ${#later[@]}))
 
 start=$SECONDS
-echo "$me: $bin on $data, work dir $out, ${#tasks[@]} tasks, $jobs at a time" >&2
-running=0
+echo "$me: $bin on $data, work dir $out, $total tasks, $jobs at a time" >&2
 n=0
-for t in "${tasks[@]}"; do
-  n=$((n + 1))
-  read -r kind clip m <<<"$t"
-  if [[ $kind == odo ]]; then
-    task=(odo_task "$clip" "$m"); what="run $m"
-  else
-    task=(cc_task "$clip"); what=calib-check
-  fi
-  echo "$me: [$n/${#tasks[@]}] $clip $what ($((SECONDS - start)) s)" >&2
-  if [[ $jobs -le 1 ]]; then
-    "${task[@]}"
-  else
-    "${task[@]}" &
-    running=$((running + 1))
-    if [[ $running -ge $jobs ]]; then wait -n || true; running=$((running - 1)); fi
-  fi
-done
-wait
+run_tasks() {
+  local t kind clip m cc task what running=0
+  for t in "$@"; do
+    n=$((n + 1))
+    read -r kind clip m cc <<<"$t"
+    if [[ $kind == odo ]]; then
+      task=(odo_task "$clip" "$m" "$cc"); what="run $m${cc:++cc}"
+    else
+      task=(cc_task "$clip"); what=calib-check
+    fi
+    echo "$me: [$n/$total] $clip $what ($((SECONDS - start)) s)" >&2
+    if [[ $jobs -le 1 ]]; then
+      "${task[@]}"
+    else
+      "${task[@]}" &
+      running=$((running + 1))
+      if [[ $running -ge $jobs ]]; then wait -n || true; running=$((running - 1)); fi
+    fi
+  done
+  wait
+}
+run_tasks "${tasks[@]}"
+[[ ${#later[@]} -gt 0 ]] && run_tasks "${later[@]}"
 echo "$me: done in $((SECONDS - start)) s" >&2
 
 config_name=default
@@ -476,4 +506,5 @@ opts+=" extra=${extra:-none}"
 head=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
 dirty=$(git -C "$root" status --porcelain --untracked-files=no 2>/dev/null | head -c1)
 stamp="$(date +%Y-%m-%d), repo at $head${dirty:+ (uncommitted changes)}, binary $bin"
-py tables "$out/runs" "$root/docs/measurements.md" "$opts" "${mode_list[*]}" "$record" "$stamp"
+py tables "$out/runs" "$root/docs/measurements.md" "$opts" "${mode_list[*]}" "$record" "$stamp" \
+  "$calibrated"
