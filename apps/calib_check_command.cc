@@ -26,6 +26,9 @@ constexpr int kRowOffsetEvery = 1;
 // The offset's profile over the image, unless the configuration asks for other bands: 8 bands of
 // 47 rows and of 155 columns on KITTI's images; a band solve per window and axis.
 constexpr int kProfileBands = 8;
+// The field's per-window prior sigma, at least (px): run's 0.2 lets a 51-frame clip's windows
+// reach only 85-90 % of the field that 1.0 reads on 06, 01 and the raw drive.
+constexpr double kFieldPriorSigmaPx = 1.0;
 
 // The largest distance of a pose from the first, in metres.
 double LargestDisplacementM(const std::vector<Pose>& poses) {
@@ -263,7 +266,9 @@ int CalibCheckCommand(const CalibCheckArgs& args) {
   DisparityOffsetOptions& offset = options.disparity_offset;
   // And the disparity field with it: real rectifications carry a saddle of up to 1.4 px that a
   // single offset averages by where the features lie (docs/calibration.md, "The disparity field").
+  // Under a prior of at least kFieldPriorSigmaPx, so that a short clip's windows reach it.
   offset.estimate_field = true;
+  offset.field_prior_sigma_px = std::max(offset.field_prior_sigma_px, kFieldPriorSigmaPx);
   if (offset.profile_rows == 0 && offset.profile_columns == 0) {
     offset.profile_rows = kProfileBands;
     offset.profile_columns = kProfileBands;

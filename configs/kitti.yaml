@@ -165,9 +165,10 @@ backend:
   # x and y a keypoint's offsets from the principal point over the half image width and height
   # (px; real KITTI rectifications read a saddle of about 0.6-1.1 and 0.7-1.4, docs/calibration.md).
   # The coefficients at the start, applied in every mode; with estimate_disparity_field (ba, with
-  # the offset estimated) refined by the same windows, prior N(estimate so far, sigma^2)
-  estimate_disparity_field: false
-  disparity_field_prior_sigma_px: 1.0
+  # the offset estimated) refined by the same windows, prior N(estimate so far, sigma^2): a static
+  # field moves by about what the matching resolves per window (calib-check takes at least 1.0)
+  estimate_disparity_field: true
+  disparity_field_prior_sigma_px: 0.2
   disparity_field_rows_px: 0.0
   disparity_field_columns_px: 0.0
   # the third residual of a stereo observation: disparity (its own sigma, this ratio x the left

@@ -161,7 +161,11 @@ TEST(DisparityOffsetTracker, TheFieldIsTheMedianOfTheWindows) {
   EXPECT_EQ(fixed.RefinementTerm().field_rows_px, 0.8);
   EXPECT_EQ(fixed.field_columns_px(), 0.6);
   EXPECT_FALSE(fixed.Estimate().field_estimated);
-  DisparityOffsetTracker plain(Enabled(), 0.54);
+  // Estimated by default; with estimate_field off and no coefficients there is no field.
+  EXPECT_TRUE(DisparityOffsetTracker(Enabled(), 0.54).TermFor(window).estimate_field);
+  DisparityOffsetOptions no_field = Enabled();
+  no_field.estimate_field = false;
+  DisparityOffsetTracker plain(no_field, 0.54);
   EXPECT_FALSE(plain.TermFor(window).field_used());
 
   DisparityOffsetOptions options = Enabled();

@@ -105,8 +105,9 @@ TEST(HighwaySynthetic, RightExposureTimeOffsetIsEstimated) {
 }
 
 // The saddle the real KITTI rectifications read, rendered into a 100-frame highway
-// (--right-field-px 0.85,0.7): the windows estimate it (0.96 and 0.70 px on this drive) and the
-// offset is not mistaken for it.
+// (--right-field-px 0.85,0.7): the windows estimate it and the offset is not mistaken for it.
+// Under calib-check's prior of 1.0 px they read 0.96 and 0.70 px on this drive; under run's
+// default 0.2 px they are on their way there after 100 frames (0.53, 0.61; 0.79, 0.76 after 600).
 TEST(HighwaySynthetic, RightFieldIsEstimated) {
   const std::string gt_path = test::SharedDataDir() + "/kitti-gt/01.txt";
   STEREOVO_REQUIRE_SHARED_DATA(gt_path);
@@ -115,7 +116,7 @@ TEST(HighwaySynthetic, RightFieldIsEstimated) {
   std::string out;
   ASSERT_NO_FATAL_FAILURE(RenderFirst100(gt_path, "--right-field-px 0.85,0.7", dir));
   test::WriteTextFile(dir / "field.yaml",
-                      "%YAML:1.0\nbackend:\n  estimate_disparity_field: true\n");
+                      "%YAML:1.0\nbackend:\n  disparity_field_prior_sigma_px: 1.0\n");
   const std::string report = dir / "field.json";
   ASSERT_EQ(test::RunShell(bin + " run --quiet --mode ba --sequence " + (dir / "hw/sequences/00") +
                                " --output " + (dir / "field.txt") + " --report " + report +
