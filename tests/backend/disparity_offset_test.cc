@@ -249,48 +249,28 @@ TEST(DisparityOffsetTracker, TheProfileIsTheMedianOfEachBandsReadings) {
   EXPECT_TRUE(plain.Estimate().row_profile.empty());
 }
 
-TEST(DisparityOffsetOptions, ValidateNamesTheField) {
+// Options with one field set to `value` fail Validate() naming that field.
+template <typename T>
+void ExpectRejected(T DisparityOffsetOptions::*field, T value) {
   DisparityOffsetOptions o;
-  o.prior_sigma_px = 0.0;
+  o.*field = value;
   try {
     o.Validate();
-    FAIL() << "expected OptionError";
+    FAIL() << "expected OptionError for " << value;
   } catch (const OptionError& e) {
-    EXPECT_EQ(e.field(), &o.prior_sigma_px);
+    EXPECT_EQ(e.field(), &(o.*field)) << value;
   }
-  DisparityOffsetOptions t;
-  t.time_offset_prior_sigma_ms = -1.0;
-  try {
-    t.Validate();
-    FAIL() << "expected OptionError";
-  } catch (const OptionError& e) {
-    EXPECT_EQ(e.field(), &t.time_offset_prior_sigma_ms);
-  }
-  DisparityOffsetOptions c;
-  c.offset_px = -101.0;
-  try {
-    c.Validate();
-    FAIL() << "expected OptionError";
-  } catch (const OptionError& e) {
-    EXPECT_EQ(e.field(), &c.offset_px);
-  }
-  DisparityOffsetOptions f;
-  f.field_columns_px = std::numeric_limits<double>::infinity();
-  try {
-    f.Validate();
-    FAIL() << "expected OptionError";
-  } catch (const OptionError& e) {
-    EXPECT_EQ(e.field(), &f.field_columns_px);
-  }
+}
+
+TEST(DisparityOffsetOptions, ValidateNamesTheField) {
+  ExpectRejected(&DisparityOffsetOptions::prior_sigma_px, 0.0);
+  ExpectRejected(&DisparityOffsetOptions::time_offset_prior_sigma_ms, -1.0);
+  ExpectRejected(&DisparityOffsetOptions::offset_px, -101.0);
+  ExpectRejected(&DisparityOffsetOptions::field_columns_px,
+                 std::numeric_limits<double>::infinity());
+  ExpectRejected(&DisparityOffsetOptions::field_prior_sigma_px, 0.0);
   for (const int bands : {-1, DisparityOffsetOptions::kMaxProfileBands + 1}) {
-    DisparityOffsetOptions p;
-    p.profile_columns = bands;
-    try {
-      p.Validate();
-      FAIL() << "expected OptionError for " << bands;
-    } catch (const OptionError& e) {
-      EXPECT_EQ(e.field(), &p.profile_columns);
-    }
+    ExpectRejected(&DisparityOffsetOptions::profile_columns, bands);
   }
 }
 
