@@ -27,7 +27,7 @@ constexpr int kRowOffsetEvery = 1;
 // 47 rows and of 155 columns on KITTI's images; a band solve per window and axis.
 constexpr int kProfileBands = 8;
 // The field's per-window prior sigma, at least (px): run's 0.2 lets a 51-frame clip's windows
-// reach only 85-90 % of the field that 1.0 reads on 06, 01 and the raw drive.
+// reach only 80-86 % of the field that 1.0 reads (01: 0.95 / 0.61 px against 1.10 / 0.76).
 constexpr double kFieldPriorSigmaPx = 1.0;
 
 // The largest distance of a pose from the first, in metres.
@@ -120,28 +120,34 @@ nlohmann::ordered_json CalibCheckJson(const CalibCheckArgs& args, const StereoSe
 }
 
 // The configuration --write-config writes: `given` (--config's options) with the offset and the
-// field set to what the check found off, else to 0, and a comment saying what was measured.
+// field set to what the check found off, 0 where it found them consistent (a sub-threshold
+// offset written into the file made pnp worse: 06 0.042 -> 0.068 m ATE), as given where it could
+// not tell; and a comment saying what was measured.
 std::string WrittenConfig(const CalibCheckArgs& args, const RunSettings& settings,
                           const RunResult& run, OdometryOptions given,
                           const CalibCheckMeasurements& m, const CalibCheckVerdict& v) {
   const DisparityOffsetEstimate& d = m.disparity_offset;
   DisparityOffsetOptions& offset = given.disparity_offset;
-  const bool offset_off = v.disparity_offset == CheckOutcome::kOff && d.estimated;
-  const bool field_off = v.disparity_field == CheckOutcome::kOff && d.field_estimated;
-  offset.offset_px = offset_off ? d.px : 0.0;
-  offset.field_rows_px = field_off ? d.field_rows_px : 0.0;
-  offset.field_columns_px = field_off ? d.field_columns_px : 0.0;
+  if (v.disparity_offset != CheckOutcome::kUndetermined && d.estimated) {
+    offset.offset_px = v.disparity_offset == CheckOutcome::kOff ? d.px : 0.0;
+  }
+  if (v.disparity_field != CheckOutcome::kUndetermined && d.field_estimated) {
+    const bool off = v.disparity_field == CheckOutcome::kOff;
+    offset.field_rows_px = off ? d.field_rows_px : 0.0;
+    offset.field_columns_px = off ? d.field_columns_px : 0.0;
+  }
+  ValidateOdometryOptions(given);  // a measurement beyond the keys' ranges: exit 2, no file
   char text[512];
-  std::string comment;
-  std::snprintf(text, sizeof(text),
-                "Written by stereovo calib-check on %s, frames %d-%d, with %s.\n",
-                args.sequence_dir.c_str(), settings.first, settings.first + run.frames - 1,
-                args.config_path.empty() ? "the default configuration"
-                                         : ("--config " + args.config_path).c_str());
-  comment += text;
+  std::string comment = "Written by stereovo calib-check on " + args.sequence_dir + ", frames " +
+                        std::to_string(settings.first) + "-" +
+                        std::to_string(settings.first + run.frames - 1) + ", with " +
+                        (args.config_path.empty() ? std::string("the default configuration")
+                                                  : "--config " + args.config_path) +
+                        ".\n";
   comment +=
       "For stereovo run --config on this rig with its calibration files as they are: the\n"
-      "options calib-check was given, and the corrections it found (0 where it found none).\n";
+      "options calib-check was given, and the corrections it found (0 where it found the\n"
+      "quantity consistent, as given where it could not tell).\n";
   if (d.estimated) {
     std::snprintf(text, sizeof(text),
                   "backend.disparity_offset_px: measured %+.3f +- %.3f px, %s\n", d.px, d.sigma_px,

@@ -183,7 +183,7 @@ CheckOutcome JudgeField(const CalibCheckMeasurements& m, const CalibCheckOptions
       "the right image's columns bend by a saddle of %+.2f +- %.2f px y^2 and %+.2f +- %.2f px "
       "-x^2 (x, y from the principal point over the half image), a static bend the offset "
       "alone cannot correct; set backend.disparity_field_rows_px: %.2f and "
-      "backend.disparity_field_columns_px: %.2f, or backend.estimate_disparity_field: true (ba)",
+      "backend.disparity_field_columns_px: %.2f (ba also estimates it in its windows)",
       values[0], sigmas[0], values[1], sigmas[1], values[0], values[1]);
   return CheckOutcome::kOff;
 }

@@ -425,7 +425,9 @@ Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
       "Disparity field: a static saddle estimated beside the offset, u_right + offset +\n"
       "rows y^2 - columns x^2 (x, y from the principal point over the half image; px), which\n"
       "the profile then reads what is left of (backend.disparity_field_rows_px, _columns_px\n"
-      "set it for run; backend.estimate_disparity_field estimates it there).\n"
+      "set it for run; ba estimates it too, backend.estimate_disparity_field). calib-check\n"
+      "estimates it under a prior of at least 1 px per window (run's default is 0.2), so that\n"
+      "a short clip's windows reach it.\n"
       "\n" +
       DescribeCalibCheckThresholds() +
       "\n\n"
@@ -440,7 +442,8 @@ Subcommand AddCalibCheck(CLI::App* stereovo, CalibCheckArgs* a) {
       "calibration files as they are: every key, with --config's values (or the defaults) and\n"
       "the corrections found: backend.disparity_offset_px the offset when it is off, and\n"
       "backend.disparity_field_rows_px, _columns_px the field when it is off (each 0 when\n"
-      "consistent). Whoever corrects calib.txt instead sets disparity_offset_px to 0 there.\n"
+      "consistent, as --config had it when undetermined). Whoever corrects calib.txt instead\n"
+      "sets disparity_offset_px to 0 there.\n"
       "The exit status is 0 whatever the verdict, 2 on bad input.");
   AddSequenceFlags(c, &a->sequence_dir, &a->layout, &a->rig_path);
   AddText(c, "--config", &a->config_path,

@@ -104,7 +104,8 @@ void Odometry::ProcessFeatures(const StereoFeatures& measured, StageTimes* times
 
   const bool reinit =
       !tracking.ok && features.CountWithDepth() >= options_.frontend.motion.min_inliers;
-  keyframe_policy_.SetDisparityOffset(offset);
+  // The rule for a large offset is about one being estimated: not a configured constant.
+  keyframe_policy_.SetDisparityOffset(ba() && disparity_offset_.enabled() ? offset : 0.0);
   const int inliers = static_cast<int>(tracking.inlier_matches.size());
   const bool keyframe =
       reinit || (tracking.ok && keyframe_policy_.NeedKeyframe(index, T_w_c, inliers,

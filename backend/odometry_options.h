@@ -85,8 +85,9 @@ struct DisparityOffsetOptions {
   // the start (backend.disparity_field_rows_px, backend.disparity_field_columns_px, px), applied
   // in every mode, and with backend.estimate_disparity_field (ba, with the offset estimated)
   // refined by the windows that estimate the offset, under a prior of
-  // backend.disparity_field_prior_sigma_px centred on the estimate so far. On by default: every
-  // real clip gains or holds (docs/measurements.md, "The disparity field estimated by default");
+  // backend.disparity_field_prior_sigma_px centred on the estimate so far. On by default: in ba
+  // every real clip gains or holds, with --refine 06 loses a little (docs/measurements.md, "The
+  // disparity field estimated by default");
   // the prior is tight because the field is static: a window moves it by about what the matching
   // resolves (0.2 px), so one window's errors do not become the field.
   bool estimate_field = true;

@@ -9,7 +9,8 @@
 # geometric mean (600-frame highway exact 0.384 %, default 0.441; 2.5 m a frame 1.3 px off 0.552 %,
 # default 2.136), the 06 clip ATE 0.045 m (default 0.028). Not the default: worse on the 06 clip,
 # on the 600-frame highways 1.3 px off (0.894 %, default 0.700), and in the first 51 frames of a
-# highway 1.3 px off it converges on the offset later than the default.
+# highway 1.3 px off it converges on the offset later than the default. (Measured before ba
+# estimated the disparity field by default; not re-measured since.)
 keyframes:
   max_frames_between: 2
   every_frame_above_offset_px: 0.3

@@ -211,6 +211,7 @@ TEST(OdometryConfig, EveryValidationErrorNamesItsKey) {
       {"backend.disparity_offset_profile_rows", "-1", "must be in [0, 32]"},
       {"backend.disparity_offset_profile_columns", "33", "must be in [0, 32]"},
       {"backend.disparity_field_prior_sigma_px", "0.0", "must be in (0, 100]"},
+      {"backend.disparity_offset_px", "101", "must be in [-100, 100]"},
       {"backend.disparity_field_rows_px", "101", "must be in [-100, 100]"},
       {"backend.disparity_field_columns_px", "-101", "must be in [-100, 100]"},
       {"backend.batch.block_keyframes", "-1", "must be >= 0"},
