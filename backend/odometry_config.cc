@@ -1,5 +1,6 @@
 #include "backend/odometry_config.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <sstream>
 
@@ -233,36 +234,33 @@ std::string YamlScalar(const std::string& text) {
   return quoted + "\"";
 }
 
-// The keys' nested maps, each map's entries in the order of their first key.
-struct YamlMap {
-  std::vector<std::pair<std::string, std::string>> scalars;  // name, value (leaves)
-  std::vector<std::pair<std::string, YamlMap>> maps;         // name, nested map
-  std::vector<std::pair<bool, size_t>> order;                // (is map, index), as first seen
+// The keys' nested maps: each entry a leaf (value) or a map (entries), in the order of the first
+// key under it.
+struct YamlEntry {
+  std::string name;
+  std::string value;
+  std::vector<YamlEntry> entries;
 
-  void Insert(const std::string& key, const std::string& value) {
+  void Insert(const std::string& key, const std::string& leaf_value) {
     const size_t dot = key.find('.');
     if (dot == std::string::npos) {
-      order.emplace_back(false, scalars.size());
-      scalars.emplace_back(key, value);
+      entries.push_back({key, leaf_value, {}});
       return;
     }
-    const std::string name = key.substr(0, dot);
-    size_t i = 0;
-    while (i < maps.size() && maps[i].first != name) ++i;
-    if (i == maps.size()) {
-      order.emplace_back(true, maps.size());
-      maps.emplace_back(name, YamlMap());
-    }
-    maps[i].second.Insert(key.substr(dot + 1), value);
+    const std::string map = key.substr(0, dot);
+    auto it = std::find_if(entries.begin(), entries.end(),
+                           [&](const YamlEntry& e) { return e.name == map && !e.entries.empty(); });
+    if (it == entries.end()) it = entries.insert(entries.end(), {map, "", {}});
+    it->Insert(key.substr(dot + 1), leaf_value);
   }
 
   void Write(const std::string& indent, std::ostringstream* out) const {
-    for (const auto& [is_map, i] : order) {
-      if (is_map) {
-        *out << indent << maps[i].first << ":\n";
-        maps[i].second.Write(indent + "  ", out);
+    for (const YamlEntry& e : entries) {
+      if (e.entries.empty()) {
+        *out << indent << e.name << ": " << YamlScalar(e.value) << "\n";
       } else {
-        *out << indent << scalars[i].first << ": " << YamlScalar(scalars[i].second) << "\n";
+        *out << indent << e.name << ":\n";
+        e.Write(indent + "  ", out);
       }
     }
   }
@@ -328,7 +326,7 @@ std::string OdometryConfigYaml(const OdometryOptions& options, const std::string
     }
     out << text << "\n";
   }
-  YamlMap root;
+  YamlEntry root;
   for (const auto& [key, value] : OdometryConfigValues(options)) root.Insert(key, value);
   root.Write("", &out);
   return out.str();
