@@ -47,10 +47,8 @@ struct DisparityOffsetEstimate {
 // Online self-calibration of the right camera's disparity offset (its principal point cx against
 // the calibration): every window solve that can observe it estimates it jointly with the poses and
 // points, under a prior N(current estimate, prior_sigma_px^2) (offset_px before the first); the
-// run's
-// estimate is the median of the newest
-// 60 window estimates (the first windows of a run are still converging), and the frontend
-// triangulates with disparities corrected by it.
+// run's estimate is the median of the newest 60 window estimates (the first windows of a run are
+// still converging), and the frontend triangulates with disparities corrected by it.
 //
 // Observable means motion parallax can tell the offset from a scale: the window's keyframes
 // travelled at least min_travel_baselines stereo baselines (standing still, stereo depth alone
