@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "core/util/free_memory.h"
 #include "core/util/stage_timer.h"
 #include "core/util/thread_attributes.h"
 
@@ -146,7 +147,7 @@ void BlockRefinement::StartBlock(const StereoCamera& camera, int end, bool last,
 
 void BlockRefinement::LandBlock(WindowMap* map) {
   Stopwatch watch;
-  const std::unique_ptr<Block> block = std::move(started_);
+  std::unique_ptr<Block> block = std::move(started_);
   const BatchRefineSummary summary = block->summary.get();
   const WindowProblem& problem = block->problem;
   const int end = block->end;
@@ -175,6 +176,8 @@ void BlockRefinement::LandBlock(WindowMap* map) {
   stats_.unconverged_blocks += summary.usable && !summary.converged ? 1 : 0;
   // Building, solving (wherever it ran) and taking the result.
   stats_.seconds += block->build_s + summary.solve_time_s + watch.ElapsedMs() / 1000.0;
+  block.reset();
+  ReturnFreeMemory();
 }
 
 }  // namespace stereovo

@@ -9,6 +9,7 @@
 #include "backend/odometry_config.h"
 #include "backend/sliding_window_optimizer.h"
 #include "core/geometry/disparity_field.h"
+#include "core/util/free_memory.h"
 #include "core/util/seed_mixing.h"
 
 namespace stereovo {
@@ -249,6 +250,7 @@ void Odometry::CloseRunLoops(const WindowMap::Geometry& window_state) {
     second.Guide(T_w_c, LoopLandmarks(result.loops, loop_keyframes_,
                                       options_.frontend.features.scale_factor));
     loop_keyframes_ = {};  // not needed any more: the pass needs the memory
+    ReturnFreeMemory();
     second.Finish(camera_, &map_);
     stats_.loops_refine = second.stats();
   } else if (result.stats.corrected) {

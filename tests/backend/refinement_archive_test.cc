@@ -1,5 +1,8 @@
 #include "backend/refinement_archive.h"
 
+#include <cmath>
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 namespace stereovo {
@@ -66,6 +69,84 @@ TEST(RefinementArchive, DropsOldObservationsAndThePointsNothingRefersTo) {
   archive.DropBefore(3);
   EXPECT_EQ(archive.num_observations(), 0u);
   EXPECT_EQ(archive.num_points(), 0u);
+}
+
+// Points are kept by id in any order (a landmark older than every kept one may leave the window
+// later), and dropping frees ids at both ends without losing the ones still referred to.
+TEST(RefinementArchive, KeepsPointsOfIdsInAnyOrder) {
+  RefinementArchive archive;
+  archive.KeepPoint(10, Eigen::Vector3d(10, 0, 0));
+  archive.KeepPoint(5, Eigen::Vector3d(5, 0, 0));
+  archive.KeepPoint(20, Eigen::Vector3d(20, 0, 0));
+  archive.KeepPoint(12, Eigen::Vector3d(12, 0, 0));
+  EXPECT_EQ(archive.num_points(), 4u);
+  for (const int id : {5, 10, 12, 20}) {
+    ASSERT_NE(archive.FindPoint(id), nullptr) << id;
+    EXPECT_EQ(archive.FindPoint(id)->x(), id);
+  }
+  for (const int id : {-1, 4, 6, 11, 19, 21}) EXPECT_EQ(archive.FindPoint(id), nullptr) << id;
+  EXPECT_FALSE(archive.UpdatePoint(11, Eigen::Vector3d(11, 0, 0)));
+  archive.AddObservation(Observed(3, 10));
+  archive.AddObservation(Observed(4, 12));
+  archive.AddObservation(Observed(1, 5));
+  archive.AddObservation(Observed(1, 20));
+  archive.DropBefore(2);  // 5 and 20 are only seen by keyframe 1
+  EXPECT_EQ(archive.num_points(), 2u);
+  EXPECT_EQ(archive.FindPoint(5), nullptr);
+  EXPECT_EQ(archive.FindPoint(20), nullptr);
+  ASSERT_NE(archive.FindPoint(10), nullptr);
+  EXPECT_EQ(*archive.FindPoint(12), Eigen::Vector3d(12, 0, 0));
+  archive.KeepPoint(3, Eigen::Vector3d(3, 0, 0));  // below every kept id again
+  EXPECT_EQ(*archive.FindPoint(3), Eigen::Vector3d(3, 0, 0));
+  EXPECT_EQ(*archive.FindPoint(10), Eigen::Vector3d(10, 0, 0));
+  EXPECT_EQ(archive.num_points(), 3u);
+}
+
+// Kept compactly, an observation still comes back bit for bit: float pixel coordinates, a
+// u_right that is no float (a measurement less a double offset), and each octave's sigma.
+TEST(RefinementArchive, GivesObservationsBackExactly) {
+  RefinementArchive archive;
+  std::vector<StereoObservation> in;
+  for (int i = 0; i < 40; ++i) {
+    StereoObservation o = Observed(i / 4, 1000 + i);
+    // Float arithmetic: GCC 12's vectorizer at -O2 drops a double-to-float cast here.
+    const float u_left = 12.3456f * static_cast<float>(i);
+    const float v = 370.1f - 0.37f * static_cast<float>(i);
+    o.uvu = Eigen::Vector3d(u_left, v, i % 5 == 0 ? -1.0 : 3.1 * i - 0.1234567891234);
+    o.sigma_px = std::pow(1.2, i % 8);
+    in.push_back(o);
+    archive.AddObservation(o);
+  }
+  std::vector<StereoObservation> out;
+  archive.AppendObservations(0, 10, &out);
+  ASSERT_EQ(out.size(), in.size());
+  for (size_t i = 0; i < in.size(); ++i) {
+    EXPECT_EQ(out[i].keyframe_id, in[i].keyframe_id);
+    EXPECT_EQ(out[i].landmark_id, in[i].landmark_id);
+    EXPECT_EQ(out[i].uvu, in[i].uvu);
+    EXPECT_EQ(out[i].sigma_px, in[i].sigma_px);
+    EXPECT_FALSE(out[i].outlier);
+  }
+}
+
+TEST(RefinementArchive, RefusesWhatItCannotKeepExactly) {
+  RefinementArchive archive;
+  StereoObservation o = Observed(1, 2);
+  o.uvu.x() = 0.1;  // no float
+  EXPECT_THROW(archive.AddObservation(o), std::invalid_argument);
+  o = Observed(1, 2);
+  o.outlier = true;
+  EXPECT_THROW(archive.AddObservation(o), std::invalid_argument);
+  EXPECT_THROW(archive.AddObservation(Observed(1 << 24, 2)), std::length_error);
+  EXPECT_THROW(archive.AddObservation(Observed(-1, 2)), std::length_error);
+  for (int i = 0; i < 256; ++i) {
+    o = Observed(1, i);
+    o.sigma_px = 1.0 + i;
+    archive.AddObservation(o);
+  }
+  o.sigma_px = 0.5;  // the 257th distinct sigma
+  EXPECT_THROW(archive.AddObservation(o), std::invalid_argument);
+  EXPECT_EQ(archive.num_observations(), 256u);
 }
 
 }  // namespace
