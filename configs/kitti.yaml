@@ -258,7 +258,8 @@ loops:
   loop_loss_scale: 2.0
   pose_graph_iterations: 100
   # then the batch refinement again from the graph's poses, with the loops' inlier matches as
-  # landmarks of both keyframes (keeps every observation of the run in memory: off)
+  # landmarks of both keyframes (keeps every observation of the run in memory, and doubles the
+  # refinement time: off)
   refine: false
   # free keyframes per block of that pass (0: one problem over the whole run)
   refine_block_keyframes: 150
