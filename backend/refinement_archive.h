@@ -60,8 +60,8 @@ class RefinementArchive {
   std::deque<Kept> observations_;
   std::vector<double> sigmas_;  // the distinct sigma_px values, in order of first use
   // The kept points by landmark id, from first_point_id_ on, and whether each id has one.
-  // Landmark ids are dense and most landmarks that leave the window are kept, so this takes 25
-  // bytes an id where a map took 80 a point.
+  // Landmark ids are dense and about half of them are kept (1.04 M of 2.1 M on the 4541-frame
+  // street replay), so 25 bytes an id cost about 50 a point, where a std::map took 80.
   std::deque<Eigen::Vector3d> points_;
   std::deque<bool> kept_;
   int first_point_id_ = 0;
